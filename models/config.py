@@ -1,0 +1,238 @@
+"""The one configuration object of a unit, shared by the model, ROM generator, RTL and reports.
+
+A :class:`Config` names every choice: formats and rounding of each quantization point, the
+ROM (entries, index scheme, value format, which value a cell stores), the pole policy and the
+schedule. The arithmetic is fixed by these fields alone; the schedule only says how the RTL
+spreads the same eight products over its multipliers and cycles.
+
+The datapath (formula (9) of the paper), with the quantization points named by their fields::
+
+    S  = ax*nx + ay*ny + az*nz                      exact
+    D  = q(S,            dot_format, dot_rounding)  Axyz as an operand
+    Xn = q(ax*nz - az*nx, num_format, num_rounding)
+    Yn = q(ay - ny*D,     num_format, num_rounding)
+    R  = rom[index(|ny|)]                           rom_format
+    x  = q(Xn*R, out_format, out_rounding)
+    y  = q(Yn*R, out_format, out_rounding)
+    z  = q(S,    out_format, out_rounding)
+
+Every ``q`` saturates and sets :data:`~models.flags.Flag.SAT`.
+"""
+
+from dataclasses import dataclass, field, fields, replace
+import difflib
+import json
+import math
+
+from .fixed import FixedFormat, ROUNDINGS
+
+__all__ = ["Config", "PRESETS", "preset", "ROM_INDEXES", "ROM_VALUES", "POLE_POLICIES",
+           "SCHEDULES", "CONFIG_VERSION"]
+
+#: ``"uniform"``: index = |Ny| with its low bits dropped (``index_rounding``), entries at
+#: Ny = k / rom_entries. ``"segmented"``: index on u = 1 - |Ny| in floating-point style,
+#: the position of its leading one (the segment) and the bits below it (the mantissa), so the
+#: cells shrink towards the pole where R grows.
+ROM_INDEXES = ("uniform", "segmented")
+#: ``"grid"``: a cell stores R at its grid point (uniform: Ny = k / rom_entries, the paper;
+#: segmented: the smallest |Ny| of the cell). ``"minimax"``:
+#: the value with the least worst relative error over the cell's input codes.
+ROM_VALUES = ("grid", "minimax")
+#: What happens when |Ny| is beyond the last ROM cell (always so at |Ny| = 1):
+#: ``"clamp"`` reads the last entry and computes as usual; ``"axis"`` outputs the limit of the
+#: frame with azimuth 0, (ax, -sign(ny) az, Axyz). Both set :data:`~models.flags.Flag.POLE`.
+POLE_POLICIES = ("clamp", "axis")
+#: How the RTL schedules the eight products: ``"figure2"`` (the paper's 5 multipliers, MUL5
+#: shared through two multiplexers), ``"ii2"`` (5 multipliers, a new vector every 2 cycles),
+#: ``"pipelined"`` (8 multipliers, a new vector every cycle).
+SCHEDULES = ("figure2", "ii2", "pipelined")
+#: Bumped whenever a field changes meaning; JSON of another version is refused.
+CONFIG_VERSION = 1
+
+_FORMAT_FIELDS = ("in_format", "out_format", "dot_format", "num_format", "rom_format")
+_CHOICE_FIELDS = {
+    "dot_rounding": ROUNDINGS, "num_rounding": ROUNDINGS, "out_rounding": ROUNDINGS,
+    "index_rounding": ROUNDINGS, "rom_index": ROM_INDEXES, "rom_value": ROM_VALUES,
+    "pole_policy": POLE_POLICIES, "schedule": SCHEDULES,
+}
+
+
+def _fmt(text):
+    return field(default_factory=lambda: FixedFormat.parse(text))
+
+
+@dataclass(frozen=True)
+class Config:
+    """A configuration of the unit. Invalid values raise :class:`ValueError` at construction.
+
+    >>> Config().rom_entries
+    1024
+    >>> str(preset("paper").rom_format)
+    'u5.11'
+    """
+
+    name: str = "custom"
+    in_format: FixedFormat = _fmt("s1.14")
+    out_format: FixedFormat = _fmt("s1.14")
+    dot_format: FixedFormat = _fmt("s1.14")
+    num_format: FixedFormat = _fmt("s1.14")
+    dot_rounding: str = "truncate"
+    num_rounding: str = "truncate"
+    out_rounding: str = "truncate"
+    rom_index: str = "uniform"
+    rom_entries: int = 1024
+    index_rounding: str = "truncate"
+    rom_format: FixedFormat = _fmt("u5.11")
+    rom_value: str = "grid"
+    pole_policy: str = "clamp"
+    schedule: str = "figure2"
+    multipliers: int = 5
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"`name` must be a non-empty string, not {self.name!r}")
+        for name in _FORMAT_FIELDS:
+            value = getattr(self, name)
+            if isinstance(value, str):
+                object.__setattr__(self, name, FixedFormat.parse(value))
+            elif not isinstance(value, FixedFormat):
+                raise ValueError(f"`{name}` must be a fixed-point format such as 's1.14', "
+                                 f"not {value!r}")
+        for name in ("in_format", "out_format", "dot_format", "num_format"):
+            if not getattr(self, name).signed:
+                raise ValueError(f"`{name}` must be signed (sI.F), not {getattr(self, name)}")
+        if self.rom_format.signed:
+            raise ValueError(f"`rom_format` must be unsigned (uI.F), not {self.rom_format}")
+        if self.in_format.frac_bits < 4:
+            raise ValueError(f"`in_format` must have at least 4 fraction bits, "
+                             f"not {self.in_format}")
+        for name, choices in _CHOICE_FIELDS.items():
+            value = getattr(self, name)
+            if value not in choices:
+                raise ValueError(f"`{name}` must be one of {', '.join(map(repr, choices))}, "
+                                 f"not {value!r}" + _did_you_mean(value, choices))
+        entries = self.rom_entries
+        if (not isinstance(entries, int) or isinstance(entries, bool) or entries < 16
+                or entries > 65536 or entries & (entries - 1)):
+            raise ValueError(f"`rom_entries` must be a power of two between 16 and 65536, "
+                             f"not {entries!r}")
+        if self.rom_index == "uniform" and self.rom_index_bits > self.in_format.frac_bits:
+            raise ValueError(f"`rom_entries` must be at most 2**{self.in_format.frac_bits} "
+                             f"for a uniform index on {self.in_format} inputs, not {entries}")
+        if self.rom_index == "segmented" and self.rom_mantissa_bits < 1:
+            raise ValueError(f"`rom_entries` must be at least {2 * self.rom_segments} for a "
+                             f"segmented index on {self.in_format} inputs "
+                             f"({self.rom_segments} segments), not {entries}")
+        mults = self.multipliers
+        if not isinstance(mults, int) or isinstance(mults, bool) or not 1 <= mults <= 16:
+            raise ValueError(f"`multipliers` must be an integer between 1 and 16, not {mults!r}")
+        self._check_rom_range()
+
+    # -- derived quantities ------------------------------------------------------------
+
+    @property
+    def rom_index_bits(self):
+        """Address bits of the ROM."""
+        return self.rom_entries.bit_length() - 1
+
+    @property
+    def rom_segments(self):
+        """Segments of a segmented index: one per leading-one position of u = 1 - |Ny|,
+        rounded up to a power of two."""
+        needed = self.in_format.frac_bits + 1
+        return 1 << (needed - 1).bit_length()
+
+    @property
+    def rom_mantissa_bits(self):
+        """Bits of u below its leading one that a segmented index keeps."""
+        return self.rom_index_bits - (self.rom_segments.bit_length() - 1)
+
+    def _check_rom_range(self):
+        # Imported here: rom.py builds on this module.
+        from .rom import rom_real_values
+        largest = float(rom_real_values(self).max())
+        limit = self.rom_format.max_code * self.rom_format.ulp
+        if largest > limit:
+            need = max(1, math.ceil(math.log2(largest + self.rom_format.ulp)))
+            raise ValueError(f"`rom_format` {self.rom_format} cannot hold the largest ROM value "
+                             f"{largest:.4f} (max {limit:.4f}); it needs at least {need} "
+                             f"integer bits")
+
+    # -- serialization -----------------------------------------------------------------
+
+    def to_dict(self):
+        """Plain JSON-able dict, formats as strings, with the config version."""
+        out = {"version": CONFIG_VERSION}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            out[f.name] = str(value) if isinstance(value, FixedFormat) else value
+        return out
+
+    @classmethod
+    def from_dict(cls, data):
+        if not isinstance(data, dict):
+            raise ValueError(f"a configuration must be a JSON object, not {type(data).__name__}")
+        data = dict(data)
+        version = data.pop("version", None)
+        if version != CONFIG_VERSION:
+            raise ValueError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
+        known = {f.name for f in fields(cls)}
+        for key in data:
+            if key not in known:
+                raise ValueError(f"unknown configuration field {key!r}"
+                                 + _did_you_mean(key, sorted(known)))
+        return cls(**data)
+
+    def to_json(self):
+        return json.dumps(self.to_dict(), indent=2)
+
+    @classmethod
+    def from_json(cls, text):
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as error:
+            raise ValueError(f"a configuration must be valid JSON: {error}") from None
+        return cls.from_dict(data)
+
+    def replace(self, **changes):
+        """A copy with some fields changed (validated again)."""
+        return replace(self, **changes)
+
+
+def _did_you_mean(value, choices):
+    close = difflib.get_close_matches(str(value), [str(c) for c in choices], n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+_PAPER = dict(name="paper")
+
+#: The named configurations. ``paper`` is exactly the paper; the others are measured beside it.
+PRESETS = {
+    # Formula (9), 1024 entries R(k/1024), index = |Ny| truncated to 10 fraction bits,
+    # Figure 2's five multipliers. Every dropped bit is truncated (no rounding adders).
+    "paper": Config(**_PAPER),
+    # The same arithmetic, bit for bit, on the same five multipliers, a vector every 2 cycles.
+    "paper-ii2": Config(name="paper-ii2", schedule="ii2"),
+    # The same arithmetic on eight multipliers, a vector every cycle.
+    "paper-pipelined": Config(name="paper-pipelined", schedule="pipelined", multipliers=8),
+    # The ROM fixed near the pole: a segmented index on 1 - |Ny| (cells shrink as R grows),
+    # minimax cell values, wider intermediates, rounding to nearest, the axis frame at the pole.
+    "accurate": Config(
+        name="accurate", dot_format="s1.16", num_format="s1.16",
+        dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
+        rom_index="segmented", rom_entries=4096, rom_format="u7.10", rom_value="minimax",
+        pole_policy="axis", schedule="ii2"),
+}
+
+
+def preset(name):
+    """The preset called ``name``.
+
+    >>> preset("paper").schedule
+    'figure2'
+    """
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ValueError(f"unknown configuration {name!r}; expected one of "
+                         f"{', '.join(PRESETS)}" + _did_you_mean(name, PRESETS)) from None

@@ -1,0 +1,215 @@
+"""The bit-exact fixed-point model: the contract the RTL matches bit for bit.
+
+Integer codes in, integer codes and flags out, with exactly the arithmetic of the datapath in
+:mod:`models.config` (every product exact, every dropped bit rounded as configured, every
+quantization point saturating). It is written for speed: columns, in-place operations and
+chunks that stay in cache.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fixed import shift_round, saturate
+from .flags import Flag
+from .rom import rom_address, rom_codes
+
+__all__ = ["FixedResult", "transform_columns", "transform_codes", "transform_floats", "encode_inputs",
+           "CHUNK"]
+
+#: Vectors per chunk: the dozen int64 columns of one chunk stay in a 2 MiB cache
+#: (measured fastest on this machine among 1024..16384).
+CHUNK = 16384
+
+
+@dataclass(frozen=True)
+class FixedResult:
+    """Output of the model.
+
+    Attributes
+    ----------
+    codes : (n, 3) int64, ``config.out_format``
+    flags : (n,) int64, :class:`~models.flags.Flag` bits
+    """
+
+    codes: np.ndarray
+    flags: np.ndarray
+
+
+def _as_codes(array, name):
+    array = np.asarray(array)
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise ValueError(f"`{name}` must have shape (n, 3), not {array.shape}")
+    if not np.issubdtype(array.dtype, np.integer):
+        raise ValueError(f"`{name}` must hold integer codes, not {array.dtype}")
+    return array.astype(np.int64, copy=False)
+
+
+class _Plan:
+    """Everything about a configuration that the inner loop needs, computed once."""
+
+    def __init__(self, config):
+        c = config
+        self.config = c
+        fin, fdot, fnum, from_, fout = (c.in_format.frac_bits, c.dot_format.frac_bits,
+                                        c.num_format.frac_bits, c.rom_format.frac_bits,
+                                        c.out_format.frac_bits)
+        self.fin = fin
+        self.dot_shift = 2 * fin - fdot                 # S  (2 fin)     -> D
+        self.xnum_shift = 2 * fin - fnum                # Xn (2 fin)     -> num
+        self.ay_shift = fdot                            # ay (fin) aligned with ny*D (fin+fdot)
+        self.ynum_shift = fin + fdot - fnum             # Yn (fin+fdot)  -> num
+        self.out_shift = fnum + from_ - fout            # Xn*R           -> out
+        self.z_shift = 2 * fin - fout                   # S              -> out
+        self.axis_shift = fin - fout                    # ax             -> out (pole "axis")
+        self.rom = rom_codes(c)
+
+
+def _transform_chunk(plan, ax, ay, az, nx, ny, nz, out_x, out_y, out_z, flags, work):
+    """One chunk; every argument is a contiguous int64 column. Results go to out_*, flags.
+
+    ``work`` holds four scratch columns of the chunk's length.
+    """
+    c = plan.config
+    sat = int(Flag.SAT)
+    s, t, xn, d = work
+    # S = ax*nx + ay*ny + az*nz, exact.
+    np.multiply(ax, nx, out=s)
+    np.multiply(ay, ny, out=t)
+    s += t
+    np.multiply(az, nz, out=t)
+    s += t
+    # Xn = q(ax*nz - az*nx)
+    np.multiply(ax, nz, out=xn)
+    np.multiply(az, nx, out=t)
+    xn -= t
+    shift_round(xn, plan.xnum_shift, c.num_rounding, out=xn)
+    saturate(xn, c.num_format, flags, sat)
+    # D = q(S); Yn = q(ay - ny*D)
+    shift_round(s, plan.dot_shift, c.dot_rounding, out=d)
+    saturate(d, c.dot_format, flags, sat)
+    d *= ny
+    yn = np.left_shift(ay, plan.ay_shift, out=t)
+    yn -= d
+    shift_round(yn, plan.ynum_shift, c.num_rounding, out=yn)
+    saturate(yn, c.num_format, flags, sat)
+    # R = rom[index(|ny|)]
+    mag = np.abs(ny, out=d)
+    address, pole = rom_address(mag, c, out=mag)
+    r = np.take(plan.rom, address, out=address)
+    # x, y, z
+    np.multiply(xn, r, out=out_x)
+    shift_round(out_x, plan.out_shift, c.out_rounding, out=out_x)
+    np.multiply(yn, r, out=out_y)
+    shift_round(out_y, plan.out_shift, c.out_rounding, out=out_y)
+    shift_round(s, plan.z_shift, c.out_rounding, out=out_z)
+    if pole is not None:
+        flags[pole] |= int(Flag.POLE)
+        if c.pole_policy == "axis":
+            sign = np.where(ny[pole] < 0, 1, -1)
+            out_x[pole] = shift_round(ax[pole].copy(), plan.axis_shift, c.out_rounding)
+            out_y[pole] = shift_round(sign * az[pole], plan.axis_shift, c.out_rounding)
+    for column in (out_x, out_y, out_z):
+        saturate(column, c.out_format, flags, sat)
+
+
+def transform_columns(columns, config, *, chunk=CHUNK):
+    """The model's core on six contiguous int64 columns ax, ay, az, nx, ny, nz.
+
+    Parameters
+    ----------
+    columns : (6, n) int64, codes of ``config.in_format`` (not checked: see
+        :func:`transform_codes` for arbitrary integers)
+
+    Returns
+    -------
+    codes : (3, n) int64, out_x, out_y, out_z
+    flags : (n,) int64
+    """
+    columns = np.ascontiguousarray(columns, dtype=np.int64)
+    plan = _Plan(config)
+    count = columns.shape[1]
+    flags = np.zeros(count, dtype=np.int64)
+    out = np.empty((3, count), dtype=np.int64)
+    work = np.empty((4, min(chunk, count)), dtype=np.int64)
+    for start in range(0, count, chunk):
+        stop = min(start + chunk, count)
+        w = work[:, :stop - start]
+        _transform_chunk(plan, *columns[:, start:stop], *out[:, start:stop], flags[start:stop],
+                         w)
+    return out, flags
+
+
+def transform_codes(a, n, config, *, chunk=CHUNK):
+    """Run the unit on integer codes.
+
+    Parameters
+    ----------
+    a, n : (n, 3) integer, codes of ``config.in_format``. Codes outside the format are clipped
+        to it and flagged :data:`~models.flags.Flag.CLIP` (the RTL's ports cannot carry them).
+    config : Config
+
+    Returns
+    -------
+    FixedResult
+    """
+    a = _as_codes(a, "a")
+    n = _as_codes(n, "n")
+    if a.shape != n.shape:
+        raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
+    plan = _Plan(config)
+    count = a.shape[0]
+    fmt = config.in_format
+    flags = np.zeros(count, dtype=np.int64)
+    codes = np.empty((count, 3), dtype=np.int64)
+    size = min(chunk, count)
+    cols = np.empty((6, size), dtype=np.int64)
+    outs = np.empty((3, size), dtype=np.int64)
+    work = np.empty((4, size), dtype=np.int64)
+    for start in range(0, count, chunk):
+        stop = min(start + chunk, count)
+        k = stop - start
+        c6, o3, f = cols[:, :k], outs[:, :k], flags[start:stop]
+        # Transposing a block that sits in cache is cheap; a strided pass over all of a is not.
+        c6[:3] = a[start:stop].T
+        c6[3:] = n[start:stop].T
+        if c6.min() < fmt.min_code or c6.max() > fmt.max_code:
+            over = ((c6 < fmt.min_code) | (c6 > fmt.max_code)).any(axis=0)
+            f[over] |= int(Flag.CLIP)
+            np.clip(c6, fmt.min_code, fmt.max_code, out=c6)
+        _transform_chunk(plan, *c6, *o3, f, work[:, :k])
+        codes[start:stop] = o3.T
+    return FixedResult(codes=codes, flags=flags)
+
+
+def encode_inputs(vectors, config):
+    """Float (n, 6) ax, ay, az, nx, ny, nz to codes: rounded to nearest, saturated.
+
+    Returns
+    -------
+    a, n : (n, 3) int64 codes
+    clipped : (n,) bool, True where any component was out of the format's range
+    """
+    vectors = np.asarray(vectors)
+    if vectors.ndim != 2 or vectors.shape[1] != 6:
+        raise ValueError(f"input vectors must have shape (n, 6) (ax, ay, az, nx, ny, nz), "
+                         f"not {vectors.shape}")
+    if not np.issubdtype(vectors.dtype, np.floating):
+        raise ValueError(f"input vectors must be floating point, not {vectors.dtype}")
+    codes, clipped = config.in_format.encode(vectors)
+    return codes[:, :3], codes[:, 3:], clipped.any(axis=1)
+
+
+def transform_floats(vectors, config):
+    """Float (n, 6) in, like ``tangent-unit model``: encode, run, decode.
+
+    Returns
+    -------
+    out : (n, 3) float64, decoded outputs
+    result : FixedResult (``flags`` include :data:`~models.flags.Flag.CLIP` from encoding)
+    """
+    a, n, clipped = encode_inputs(vectors, config)
+    result = transform_codes(a, n, config)
+    flags = result.flags | np.where(clipped, int(Flag.CLIP), 0)
+    result = FixedResult(codes=result.codes, flags=flags)
+    return config.out_format.decode(result.codes), result

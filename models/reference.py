@@ -1,0 +1,84 @@
+"""Float64 references of the transform, vectorized over ``(..., 3)`` arrays.
+
+(a) :func:`polar_rotation`: the literal two rotations by the polar angles of N, equations
+(1)-(5) of the paper. (b) :func:`closed_form`: formula (9). (c) :func:`tbn_transform`: the
+classic transform by the T, B, N rows, with normalization. (d) :func:`inverse_transform`:
+tangent space back to object space. :func:`implicit_frame` is the T, B that (a) and (b) use.
+"""
+
+import numpy as np
+
+__all__ = ["polar_angles", "polar_rotation", "closed_form", "implicit_frame", "tbn_transform",
+           "inverse_transform", "normalize"]
+
+
+def _vec(x, name):
+    x = np.asarray(x, dtype=np.float64)
+    if x.shape[-1:] != (3,):
+        raise ValueError(f"`{name}` must have shape (..., 3), not {x.shape}")
+    return x
+
+
+def normalize(v):
+    """``v / |v|`` along the last axis."""
+    v = _vec(v, "v")
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def polar_angles(n):
+    """Elevation ``alpha = arcsin(Ny)`` and azimuth ``beta = atan2(Nx, Nz)``, equation (2)."""
+    n = _vec(n, "n")
+    return np.arcsin(np.clip(n[..., 1], -1.0, 1.0)), np.arctan2(n[..., 0], n[..., 2])
+
+
+def polar_rotation(a, n):
+    """Rotate ``a`` about y by the azimuth of ``n``, then about x by its elevation.
+
+    ``n`` must be a unit vector; the result is ``a`` in the frame where ``n = (0, 0, 1)``.
+    """
+    a = _vec(a, "a")
+    alpha, beta = polar_angles(n)
+    cb, sb, ca, sa = np.cos(beta), np.sin(beta), np.cos(alpha), np.sin(alpha)
+    x1 = a[..., 0] * cb - a[..., 2] * sb
+    y1 = a[..., 1]
+    z1 = a[..., 0] * sb + a[..., 2] * cb
+    return np.stack([x1, y1 * ca - z1 * sa, y1 * sa + z1 * ca], axis=-1)
+
+
+def closed_form(a, n):
+    """Formula (9): Axyz = A.N, R = 1/sqrt(1 - Ny^2), out = ((Ax Nz - Az Nx) R,
+    (Ay - Ny Axyz) R, Axyz). Infinite or NaN at |Ny| = 1."""
+    a, n = _vec(a, "a"), _vec(n, "n")
+    axyz = np.sum(a * n, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = 1.0 / np.sqrt(1.0 - n[..., 1] ** 2)
+        x = (a[..., 0] * n[..., 2] - a[..., 2] * n[..., 0]) * r
+        y = (a[..., 1] - n[..., 1] * axyz) * r
+    return np.stack([x, y, axyz], axis=-1)
+
+
+def implicit_frame(n):
+    """T = normalize(Y x N) = (Nz, 0, -Nx) R and B = N x T: the frame of (a) and (b)."""
+    n = _vec(n, "n")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = 1.0 / np.sqrt(1.0 - n[..., 1] ** 2)
+    t = np.stack([n[..., 2] * r, np.zeros_like(r), -n[..., 0] * r], axis=-1)
+    return t, np.cross(n, t)
+
+
+def tbn_transform(a, t, b, n):
+    """Classic: ``normalize((T.A, B.A, N.A))``: 9 multiplications and 6 additions, then the
+    normalization (6 multiplications, 2 additions, a square root and a division)."""
+    a, t, b, n = _vec(a, "a"), _vec(t, "t"), _vec(b, "b"), _vec(n, "n")
+    out = np.stack([np.sum(t * a, axis=-1), np.sum(b * a, axis=-1), np.sum(n * a, axis=-1)],
+                   axis=-1)
+    return normalize(out)
+
+
+def inverse_transform(v, n):
+    """Tangent space back to object space: ``x T + y B + z N`` in the implicit frame of ``n``
+    (the transpose of the rotation, since the frame is orthonormal)."""
+    v = _vec(v, "v")
+    t, b = implicit_frame(n)
+    n = _vec(n, "n")
+    return v[..., 0:1] * t + v[..., 1:2] * b + v[..., 2:3] * n

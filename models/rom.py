@@ -1,0 +1,107 @@
+"""The R = 1 / sqrt(1 - Ny^2) table: how |Ny| picks an entry, and what each entry holds.
+
+Everything here is a function of a :class:`~models.config.Config`, so the model, the RTL's
+``Memory(init=...)``, the contents files and the error budget read the same table.
+"""
+
+import numpy as np
+
+__all__ = ["r_exact", "rom_address", "rom_cells", "rom_real_values", "rom_codes"]
+
+
+def r_exact(ny):
+    """R = 1 / sqrt(1 - ny**2) in float64 (infinite at |ny| = 1)."""
+    ny = np.asarray(ny, dtype=np.float64)
+    with np.errstate(divide="ignore"):
+        return 1.0 / np.sqrt(1.0 - ny * ny)
+
+
+def rom_address(mag, config, *, out=None):
+    """ROM address of each |Ny| code.
+
+    Parameters
+    ----------
+    mag : int64 array, |Ny| as a code of ``config.in_format`` (non-negative)
+    out : int64 array for the addresses (may be ``mag`` itself)
+
+    Returns
+    -------
+    address : int64 array, in ``[0, rom_entries)``; the last entry where ``pole``
+    pole : bool array, True where |Ny| is beyond the last cell; None where no element is
+    """
+    frac = config.in_format.frac_bits
+    entries = config.rom_entries
+    if config.rom_index == "uniform":
+        shift = frac - config.rom_index_bits
+        if config.index_rounding == "nearest" and shift > 0:
+            address = np.add(mag, 1 << (shift - 1), out=out)
+            np.right_shift(address, shift, out=address)
+        else:
+            address = np.right_shift(mag, shift, out=out)
+        if address.size == 0 or address.max() < entries:
+            return address, None
+        pole = address >= entries
+    else:
+        u = (1 << frac) - mag
+        pole = u <= 0
+        u[pole] = 1
+        exponent = np.frexp(u.astype(np.float64))[1].astype(np.int64) - 1
+        mbits = config.rom_mantissa_bits
+        mask = (1 << mbits) - 1
+        up = np.left_shift(u, np.maximum(mbits - exponent, 0))
+        mantissa = np.right_shift(up, np.maximum(exponent - mbits, 0)) & mask
+        address = np.bitwise_or(exponent << mbits, mantissa, out=out)
+        if not pole.any():
+            return address, None
+    address[pole] = entries - 1
+    return address, pole
+
+
+def rom_cells(config):
+    """The |Ny| codes each ROM entry serves.
+
+    Returns
+    -------
+    lo, hi : (rom_entries,) int64, the smallest and largest |Ny| code of each cell
+    used : (rom_entries,) bool, False for entries that no code below the pole reaches
+    """
+    frac = config.in_format.frac_bits
+    mags = np.arange(0, 1 << frac, dtype=np.int64)   # every |Ny| code below 1.0
+    address, pole = rom_address(mags, config)
+    if pole is not None:
+        mags, address = mags[~pole], address[~pole]
+    entries = config.rom_entries
+    lo = np.full(entries, -1, dtype=np.int64)
+    hi = np.full(entries, -1, dtype=np.int64)
+    # mags is increasing; the address is monotonic in |Ny| for both index schemes.
+    first = np.r_[True, address[1:] != address[:-1]]
+    last = np.r_[address[1:] != address[:-1], True]
+    lo[address[first]] = mags[first]
+    hi[address[last]] = mags[last]
+    used = lo >= 0
+    return lo, hi, used
+
+
+def rom_real_values(config):
+    """What each entry should hold before rounding to ``rom_format`` (0 where unused)."""
+    lo, hi, used = rom_cells(config)
+    scale = 2.0 ** -config.in_format.frac_bits
+    if config.rom_value == "grid":
+        if config.rom_index == "uniform":
+            grid = np.arange(config.rom_entries) / config.rom_entries
+        else:
+            grid = lo * scale
+        values = r_exact(grid)
+    else:
+        # The value v with the least worst relative error |v/R - 1| over R in
+        # [R(lo), R(hi)] (R grows with |Ny|): the harmonic mean of the two ends.
+        r_lo, r_hi = r_exact(lo * scale), r_exact(hi * scale)
+        values = 2.0 / (1.0 / r_lo + 1.0 / r_hi)
+    return np.where(used, values, 0.0)
+
+
+def rom_codes(config):
+    """The ROM contents: (rom_entries,) int64 codes of ``config.rom_format``, rounded to
+    nearest. The configuration has already checked that they fit."""
+    values = rom_real_values(config)
+    return np.floor(values * (1 << config.rom_format.frac_bits) + 0.5).astype(np.int64)

@@ -1,0 +1,2 @@
+"""The ``tangent-unit`` application: the command line over :mod:`models`, :mod:`rtl` and
+:mod:`sim`."""

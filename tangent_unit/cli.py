@@ -1,0 +1,46 @@
+"""The ``tangent-unit`` command line: one module per subcommand in :mod:`tangent_unit.commands`.
+
+Each command module has ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args)``;
+``run`` returns the exit status. A run that fails for a reason the user can fix raises
+:class:`CommandError` (or :class:`ValueError` from the models) and is reported in one line.
+"""
+
+import argparse
+import importlib
+import sys
+
+__all__ = ["main", "COMMANDS", "CommandError"]
+
+#: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
+COMMANDS = ("model",)
+
+
+class CommandError(Exception):
+    """A failure the user can fix; printed as one line on stderr, exit status 1."""
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="tangent-unit",
+        description="Tangent-space transform unit: models, ROM, error budget, RTL.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        module = importlib.import_module(f"tangent_unit.commands.{name.replace('-', '_')}")
+        command = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        module.add_arguments(command)
+        command.set_defaults(_run=module.run, _parser=command)
+    return parser
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args._run(args)
+    except (CommandError, ValueError, OSError) as error:
+        print(f"tangent-unit {args.command}: error: {error}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
