@@ -1,0 +1,146 @@
+"""The ROM's contents files for FPGA tools, and the numbers that describe the table.
+
+:func:`rom_contents` writes the codes of :func:`models.rom.rom_codes` as a Verilog
+``$readmemh`` file (``"hex"``), an Intel Memory Initialization File (``"mif"``) or a Xilinx
+coefficient file (``"coe"``). :func:`rom_metadata` says what the table is and how far its
+stored values are from the exact R over the |Ny| codes each entry serves.
+"""
+
+import numpy as np
+
+from .rom import r_exact, rom_cells, rom_codes, rom_real_values
+
+__all__ = ["ROM_FORMATS", "rom_contents", "rom_metadata", "index_scheme"]
+
+#: Contents-file formats: Verilog ``$readmemh``, Intel MIF, Xilinx COE.
+ROM_FORMATS = ("hex", "mif", "coe")
+
+
+def _digits(config):
+    return -(-config.rom_format.width // 4)
+
+
+def _words(config):
+    digits = _digits(config)
+    return [format(int(code), f"0{digits}x") for code in rom_codes(config)]
+
+
+def rom_contents(config, fmt="hex"):
+    """The ROM of ``config`` as the text of a contents file.
+
+    Parameters
+    ----------
+    config : Config
+    fmt : {"hex", "mif", "coe"}
+        ``"hex"``: one word per line (line k is entry k), lowercase hex zero-padded to
+        ``ceil(width / 4)`` digits, nothing else, for Verilog ``$readmemh``.
+        ``"mif"``: Intel Memory Initialization File. ``"coe"``: Xilinx coefficient file.
+
+    Returns
+    -------
+    str
+        The file's text, ending in a newline.
+
+    >>> from models.config import preset
+    >>> rom_contents(preset("paper")).splitlines()[:2]
+    ['0800', '0800']
+    """
+    if fmt not in ROM_FORMATS:
+        raise ValueError(f"`fmt` must be one of {', '.join(map(repr, ROM_FORMATS))}, "
+                         f"not {fmt!r}")
+    words = _words(config)
+    if fmt == "hex":
+        return "\n".join(words) + "\n"
+    header = (f"R = 1/sqrt(1 - Ny^2) for configuration {config.name!r}: "
+              f"{config.rom_entries} entries, {index_scheme(config)}, values {config.rom_format}")
+    if fmt == "mif":
+        lines = [f"-- {header}",
+                 f"WIDTH={config.rom_format.width};",
+                 f"DEPTH={config.rom_entries};",
+                 "ADDRESS_RADIX=UNS;",
+                 "DATA_RADIX=HEX;",
+                 "CONTENT BEGIN"]
+        lines += [f"    {address} : {word};" for address, word in enumerate(words)]
+        lines.append("END;")
+        return "\n".join(lines) + "\n"
+    lines = [f"; {header}",
+             "memory_initialization_radix=16;",
+             "memory_initialization_vector="]
+    lines += [word + ("," if k + 1 < len(words) else ";") for k, word in enumerate(words)]
+    return "\n".join(lines) + "\n"
+
+
+def index_scheme(config):
+    """One line saying how |Ny| picks the ROM address."""
+    frac = config.in_format.frac_bits
+    if config.rom_index == "uniform":
+        shift = frac - config.rom_index_bits
+        how = "rounded to nearest" if config.index_rounding == "nearest" else "truncated"
+        return (f"uniform: address = |Ny| {how} to {config.rom_index_bits} fraction bits "
+                f"(the {config.in_format} code >> {shift})")
+    return (f"segmented: on u = 1 - |Ny|, address = leading-one position of u "
+            f"({config.rom_segments} segments) then the {config.rom_mantissa_bits} bits "
+            f"below it")
+
+
+def _cell_errors(config):
+    """Per entry: worst |rom/R - 1| over the |Ny| codes the entry serves, and the code."""
+    lo, hi, used = rom_cells(config)
+    scale = 2.0 ** -config.in_format.frac_bits
+    stored = rom_codes(config) * config.rom_format.ulp
+    # R grows with |Ny|, so stored/R is monotonic over a cell: its worst is at an end.
+    err_lo = np.abs(stored / r_exact(lo * scale) - 1.0)
+    err_hi = np.abs(stored / r_exact(hi * scale) - 1.0)
+    worst = np.where(used, np.maximum(err_lo, err_hi), 0.0)
+    where = np.where(err_hi >= err_lo, hi, lo)
+    return worst, where, used
+
+
+def rom_metadata(config):
+    """What the ROM of ``config`` is, as a JSON-able dict.
+
+    Returns
+    -------
+    dict
+        ``entries``, ``used_entries``, ``address_bits``, ``index_scheme`` (``rom_index`` and a
+        sentence), ``value_format``, ``word_bits``, ``rom_value``; ``worst_relative_error``:
+        the largest ``|rom[k] / R(|Ny|) - 1|`` over every |Ny| code below the pole, with the
+        entry, the code and |Ny| where it occurs; ``worst_rounding_error``: the
+        quantization-only part, the largest ``|rounded / real - 1|`` of a stored value
+        against the value before rounding; ``config``.
+    """
+    worst, where, used = _cell_errors(config)
+    k = int(np.argmax(worst))
+    code = int(where[k])
+    scale = 2.0 ** -config.in_format.frac_bits
+    stored = rom_codes(config) * config.rom_format.ulp
+    real = rom_real_values(config)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rounding = np.where(used, np.abs(stored / real - 1.0), 0.0)
+    j = int(np.argmax(rounding))
+    lo, hi, _ = rom_cells(config)
+    return {
+        "entries": config.rom_entries,
+        "used_entries": int(np.count_nonzero(used)),
+        "address_bits": config.rom_index_bits,
+        "index_scheme": {"rom_index": config.rom_index, "description": index_scheme(config)},
+        "value_format": str(config.rom_format),
+        "word_bits": config.rom_format.width,
+        "rom_value": config.rom_value,
+        "worst_relative_error": {
+            "value": float(worst[k]),
+            "entry": k,
+            "ny_code": code,
+            "ny": code * scale,
+            "stored": float(stored[k]),
+            "exact": float(r_exact(code * scale)),
+            "cell_ny_codes": [int(lo[k]), int(hi[k])],
+        },
+        "worst_rounding_error": {
+            "value": float(rounding[j]),
+            "entry": j,
+            "stored": float(stored[j]),
+            "real": float(real[j]),
+        },
+        "config": config.to_dict(),
+    }

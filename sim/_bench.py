@@ -1,0 +1,83 @@
+"""The simulated top level around a unit, and payload packing between NumPy codes and ints."""
+
+import numpy as np
+from amaranth.hdl import ClockDomain, Elaboratable, Module, Shape, Signal
+
+__all__ = ["Bench", "pack_fields", "unpack_fields", "IN_FIELDS", "OUT_FIELDS"]
+
+#: Payload fields of the unit's input and output streams, in the order of the columns.
+IN_FIELDS = ("ax", "ay", "az", "nx", "ny", "nz")
+OUT_FIELDS = ("x", "y", "z", "flags")
+
+
+class Bench(Elaboratable):
+    """The unit with its own ``sync`` domain, so the harness can drive its reset.
+
+    Attributes
+    ----------
+    domain : ClockDomain, synchronous reset ``domain.rst``
+    unit : the unit under test
+    """
+
+    def __init__(self, unit):
+        self.unit = unit
+        self.domain = ClockDomain("sync")
+        self.rst = Signal()
+
+    def elaborate(self, platform):
+        m = Module()
+        m.domains.sync = self.domain
+        m.d.comb += self.domain.rst.eq(self.rst)
+        m.submodules.unit = self.unit
+        return m
+
+
+def _field_slices(layout, names):
+    """(offset, width, signed) of each named field of a struct layout."""
+    return [(layout[name].offset, layout[name].width, Shape.cast(layout[name].shape).signed)
+            for name in names]
+
+
+def pack_fields(columns, layout, names):
+    """Integer columns to one packed payload int per row.
+
+    Parameters
+    ----------
+    columns : sequence of (n,) int64 arrays, one per name
+    layout : amaranth.lib.data.StructLayout
+    names : the fields, in the order of ``columns``
+
+    Returns
+    -------
+    list of int, the raw bits of each payload
+    """
+    packed = [0] * len(columns[0])
+    for column, (offset, width, _signed) in zip(columns, _field_slices(layout, names)):
+        mask = (1 << width) - 1
+        bits = (np.asarray(column, dtype=np.int64) & mask).tolist()
+        packed = [p | (b << offset) for p, b in zip(packed, bits)]
+    return packed
+
+
+def unpack_fields(packed, layout, names):
+    """Packed payload ints to a (len(names), n) int64 array of field values (sign-extended
+    where the field is signed)."""
+    out = np.zeros((len(names), len(packed)), dtype=np.int64)
+    if not packed:
+        return out
+    fields = _field_slices(layout, names)
+    if max(offset + width for offset, width, _ in fields) <= 64:
+        raw = np.array(packed, dtype=np.uint64)
+        for row, (offset, width, signed) in enumerate(fields):
+            value = ((raw >> np.uint64(offset)) & np.uint64((1 << width) - 1)).astype(np.int64)
+            if signed:
+                value -= (value >> (width - 1)) << width
+            out[row] = value
+        return out
+    for row, (offset, width, signed) in enumerate(fields):
+        mask, half = (1 << width) - 1, 1 << (width - 1)
+        values = [(p >> offset) & mask for p in packed]
+        if signed:
+            values = [v - (v & half) * 2 for v in values]
+        out[row] = values
+    return out

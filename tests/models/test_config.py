@@ -1,0 +1,106 @@
+import json
+
+import pytest
+
+from models.config import CONFIG_VERSION, Config, PRESETS, preset
+from models.fixed import FixedFormat
+
+
+def test_paper_is_the_paper():
+    c = preset("paper")
+    assert c.rom_index == "uniform" and c.rom_entries == 1024
+    assert c.index_rounding == "truncate" and c.rom_value == "grid"
+    assert c.schedule == "figure2" and c.multipliers == 5
+    assert c.rom_index_bits == 10
+
+
+@pytest.mark.parametrize("name", list(PRESETS))
+def test_json_round_trip(name):
+    c = preset(name)
+    again = Config.from_json(c.to_json())
+    assert again == c
+    data = json.loads(c.to_json())
+    assert data["version"] == CONFIG_VERSION and data["in_format"] == "s1.14"
+
+
+def test_presets_differ_only_where_named():
+    paper, ii2, piped = preset("paper"), preset("paper-ii2"), preset("paper-pipelined")
+    assert ii2 == paper.replace(name="paper-ii2", schedule="ii2")
+    assert piped == paper.replace(name="paper-pipelined", schedule="pipelined", multipliers=8)
+
+
+def test_formats_from_strings():
+    c = Config(in_format="s1.17", out_format="s1.15", num_format="s1.17", dot_format="s1.17")
+    assert c.in_format == FixedFormat(True, 1, 17) and c.in_format.width == 19
+
+
+@pytest.mark.parametrize("changes, message", [
+    (dict(rom_entries=1000),
+     r"^`rom_entries` must be a power of two between 16 and 65536, not 1000$"),
+    (dict(rom_entries=8),
+     r"^`rom_entries` must be a power of two between 16 and 65536, not 8$"),
+    (dict(rom_entries=32768),
+     r"^`rom_entries` must be at most 2\*\*14 for a uniform index on s1\.14 inputs, "
+     r"not 32768$"),
+    (dict(rom_index="segmented", rom_entries=16),
+     r"^`rom_entries` must be at least 32 for a segmented index on s1\.14 inputs "
+     r"\(16 segments\), not 16$"),
+    (dict(rom_index="segmentd"),
+     r"^`rom_index` must be one of 'uniform', 'segmented', not 'segmentd'; "
+     r"did you mean 'segmented'\?$"),
+    (dict(schedule="fig2"),
+     r"^`schedule` must be one of 'figure2', 'ii2', 'pipelined', not 'fig2'; "
+     r"did you mean 'figure2'\?$"),
+    (dict(out_rounding="round"),
+     r"^`out_rounding` must be one of 'truncate', 'nearest', not 'round'$"),
+    (dict(pole_policy="zero"), r"^`pole_policy` must be one of 'clamp', 'axis', not 'zero'$"),
+    (dict(in_format="u1.14"), r"^`in_format` must be signed \(sI\.F\), not u1\.14$"),
+    (dict(rom_format="s5.11"), r"^`rom_format` must be unsigned \(uI\.F\), not s5\.11$"),
+    (dict(in_format="s1.2"), r"^`in_format` must have at least 4 fraction bits, not s1\.2$"),
+    (dict(rom_format="u4.11"),
+     r"^`rom_format` u4\.11 cannot hold the largest ROM value 22\.6329 \(max 15\.9995\); "
+     r"it needs at least 5 integer bits$"),
+    (dict(multipliers=0), r"^`multipliers` must be an integer between 1 and 16, not 0$"),
+    (dict(name=""), r"^`name` must be a non-empty string, not ''$"),
+    (dict(dot_format="s1,14"),
+     r"^a fixed-point format must look like 's1\.14' or 'u5\.11', not 's1,14'$"),
+    (dict(num_format=16), r"^`num_format` must be a fixed-point format such as 's1\.14', "
+                          r"not 16$"),
+])
+def test_invalid_values_raise(changes, message):
+    with pytest.raises(ValueError, match=message):
+        Config(**changes)
+
+
+def test_minimax_last_cell_needs_more_integer_bits():
+    # The last uniform cell reaches |Ny| = 16383/16384 where R = 90.5; its minimax value is 36.2.
+    with pytest.raises(ValueError, match=r"^`rom_format` u5\.11 cannot hold the largest ROM "
+                                         r"value 36\.2\d+ \(max 31\.9995\); it needs at least "
+                                         r"6 integer bits$"):
+        Config(rom_value="minimax")
+
+
+def test_unknown_preset():
+    with pytest.raises(ValueError, match=r"^unknown configuration 'papr'; expected one of "
+                                         r"paper, paper-ii2, paper-pipelined, accurate; "
+                                         r"did you mean 'paper'\?$"):
+        preset("papr")
+
+
+def test_from_dict_errors():
+    data = preset("paper").to_dict()
+    with pytest.raises(ValueError, match=r"^unknown configuration field 'rom_entires'; "
+                                         r"did you mean 'rom_entries'\?$"):
+        Config.from_dict({**data, "rom_entires": 1024})
+    with pytest.raises(ValueError, match=r"^configuration `version` must be 1, not 99$"):
+        Config.from_dict({**data, "version": 99})
+    with pytest.raises(ValueError, match=r"^a configuration must be valid JSON: "):
+        Config.from_json("{nope")
+    with pytest.raises(ValueError, match=r"^a configuration must be a JSON object, not list$"):
+        Config.from_json("[]")
+
+
+def test_segmented_geometry():
+    c = preset("accurate")
+    assert c.rom_segments == 16
+    assert c.rom_mantissa_bits == c.rom_index_bits - 4

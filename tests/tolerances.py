@@ -1,0 +1,9 @@
+"""Every numeric tolerance the tests use, by name, in one place."""
+
+#: Two float64 formulas of the same exact quantity (rotations, formula (9), inverses).
+FLOAT_IDENTITY = 1e-12
+#: Orthonormality and determinant of the implicit frame, computed in float64.
+FLOAT_FRAME = 1e-12
+#: Normals are kept at least this far from the pole where a float64 formula divides by
+#: sqrt(1 - Ny^2), so that FLOAT_IDENTITY is not lost to cancellation (R <= 1/sqrt(2e-4)).
+POLE_MARGIN = 1e-4
