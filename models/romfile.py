@@ -10,10 +10,12 @@ import numpy as np
 
 from .rom import r_exact, rom_cells, rom_codes, rom_real_values
 
-__all__ = ["ROM_FORMATS", "rom_contents", "rom_metadata", "index_scheme"]
+__all__ = ["ROM_FORMATS", "METADATA_BANDS", "rom_contents", "rom_metadata", "index_scheme"]
 
 #: Contents-file formats: Verilog ``$readmemh``, Intel MIF, Xilinx COE.
 ROM_FORMATS = ("hex", "mif", "coe")
+#: The |Ny| bands over which :func:`rom_metadata` also gives the worst relative error.
+METADATA_BANDS = (0.5, 0.9, 0.99, 0.999)
 
 
 def _digits(config):
@@ -107,7 +109,8 @@ def rom_metadata(config):
         the largest ``|rom[k] / R(|Ny|) - 1|`` over every |Ny| code below the pole, with the
         entry, the code and |Ny| where it occurs; ``worst_rounding_error``: the
         quantization-only part, the largest ``|rounded / real - 1|`` of a stored value
-        against the value before rounding; ``config``.
+        against the value before rounding; ``worst_relative_error_by_band``: the same worst
+        over the codes with |Ny| <= ``ny_max`` for each of :data:`METADATA_BANDS`; ``config``.
     """
     worst, where, used = _cell_errors(config)
     k = int(np.argmax(worst))
@@ -119,6 +122,16 @@ def rom_metadata(config):
         rounding = np.where(used, np.abs(stored / real - 1.0), 0.0)
     j = int(np.argmax(rounding))
     lo, hi, _ = rom_cells(config)
+    bands = []
+    for ny_max in METADATA_BANDS:
+        # A cell that reaches past ny_max still serves the codes below it: bound it there.
+        limit = int(np.floor(ny_max / scale))
+        inside = used & (lo <= limit)
+        top = np.minimum(hi, limit)
+        stored_in = stored[inside]
+        band = np.maximum(np.abs(stored_in / r_exact(lo[inside] * scale) - 1.0),
+                          np.abs(stored_in / r_exact(top[inside] * scale) - 1.0))
+        bands.append({"ny_max": ny_max, "value": float(band.max()) if band.size else 0.0})
     return {
         "entries": config.rom_entries,
         "used_entries": int(np.count_nonzero(used)),
@@ -142,5 +155,6 @@ def rom_metadata(config):
             "stored": float(stored[j]),
             "real": float(real[j]),
         },
+        "worst_relative_error_by_band": bands,
         "config": config.to_dict(),
     }

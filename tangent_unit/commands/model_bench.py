@@ -1,0 +1,101 @@
+"""``tangent-unit model-bench``: vectors per second of the bit-exact model, variants side by side.
+
+Every variant runs on the same vectors in the same process; the best of ``--repeat`` runs is
+reported, with ratios to the first row and the machine and library versions that made them.
+"""
+
+import json
+import os
+import platform
+import time
+
+import numpy as np
+
+from models.config import preset
+from models.fixed_model import CHUNK, transform_codes, transform_columns
+from models.reference import closed_form, normalize
+from ._common import atomic_write
+
+HELP = "measure the bit-exact model's speed (vectors per second) for several variants"
+
+
+def add_arguments(parser):
+    parser.add_argument("--vectors", type=int, default=4_000_000, metavar="N",
+                        help="vectors per run (default 4,000,000)")
+    parser.add_argument("--repeat", type=int, default=3, metavar="K",
+                        help="runs per variant; the best is reported (default 3)")
+    parser.add_argument("--configs", default="paper,accurate", metavar="A,B",
+                        help="presets to measure (default paper,accurate)")
+    parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+
+
+def _machine():
+    model = platform.processor()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as file:
+            for line in file:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"cpu": model, "cores": os.cpu_count(), "python": platform.python_version(),
+            "numpy": np.__version__, "threads": 1}
+
+
+def _best(function, repeat):
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def run(args):
+    if args.vectors < 1000:
+        args._parser.error(f"--vectors must be at least 1000, not {args.vectors}")
+    if args.repeat < 1:
+        args._parser.error(f"--repeat must be at least 1, not {args.repeat}")
+    names = [name for name in args.configs.split(",") if name]
+    for name in names:
+        try:
+            preset(name)
+        except ValueError as error:
+            args._parser.error(str(error))
+    rng = np.random.default_rng(0)
+    a_f = normalize(rng.normal(size=(args.vectors, 3)))
+    n_f = normalize(rng.normal(size=(args.vectors, 3)))
+    rows = []
+    for name in names:
+        config = preset(name)
+        a, _ = config.in_format.encode(a_f)
+        n, _ = config.in_format.encode(n_f)
+        columns = np.ascontiguousarray(np.concatenate([a, n], axis=1).T)
+        variants = [
+            (f"columns, chunk {CHUNK}", lambda: transform_columns(columns, config)),
+            ("(n, 3) arrays, chunk %d" % CHUNK, lambda: transform_codes(a, n, config)),
+            ("columns, chunk 1024", lambda: transform_columns(columns, config, chunk=1024)),
+            ("columns, one chunk (no blocking)",
+             lambda: transform_columns(columns, config, chunk=args.vectors)),
+        ]
+        for label, function in variants:
+            seconds = _best(function, args.repeat)
+            rows.append({"config": name, "variant": label, "seconds": seconds,
+                         "vectors_per_s": args.vectors / seconds})
+    seconds = _best(lambda: closed_form(a_f, n_f), args.repeat)
+    rows.append({"config": "float64", "variant": "reference closed_form (9)", "seconds": seconds,
+                 "vectors_per_s": args.vectors / seconds})
+    base = rows[0]["vectors_per_s"]
+    print(f"{args.vectors:,} unit vectors, best of {args.repeat}, one core "
+          f"({_machine()['cpu']}, numpy {np.__version__})")
+    print(f"{'config':16} {'variant':36} {'Mvec/s':>8} {'ratio':>6}")
+    for row in rows:
+        row["ratio"] = row["vectors_per_s"] / base
+        print(f"{row['config']:16} {row['variant']:36} {row['vectors_per_s'] / 1e6:8.1f} "
+              f"{row['ratio']:6.2f}")
+    if args.json:
+        atomic_write(args.json, json.dumps({"machine": _machine(), "vectors": args.vectors,
+                                            "repeat": args.repeat, "rows": rows}, indent=2))
+    return 0
+
