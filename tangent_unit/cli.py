@@ -12,7 +12,7 @@ import sys
 __all__ = ["main", "COMMANDS", "CommandError"]
 
 #: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
-COMMANDS = ("model", "model-bench",)
+COMMANDS = ("config", "model", "model-bench",)
 
 
 class CommandError(Exception):

@@ -1,0 +1,133 @@
+"""The schedules as data: which of the eight products runs on which multiplier in which cycle.
+
+A schedule is a list of :class:`Slot`; one generic datapath builder
+(:mod:`rtl.tangent_unit`) consumes it, so the three schedules share every line of arithmetic.
+Cycles count from the input transfer (cycle 0). A product started in cycle ``c`` is read from
+its multiplier's output register in cycle ``c + 1``.
+
+A multiplier that does several products has a multiplexer on each operand. Two vectors that
+enter ``d`` cycles apart would need the same multiplier in the same cycle when ``d`` is the
+distance between two of its slots: the *forbidden distances*. The initiation interval is the
+busiest multiplier's product count; a schedule is refused unless a new vector every ``ii``
+cycles never collides (no two slots of a multiplier in the same cycle modulo ``ii``).
+"""
+
+from dataclasses import dataclass
+
+__all__ = ["PRODUCTS", "Slot", "Schedule", "SCHEDULE_TABLE", "schedule_for"]
+
+#: The eight products of formula (9): name -> (left operand, right operand).
+#: ``D`` is Axyz quantized, ``Xn``/``Yn`` the quantized numerators, ``R`` the ROM value.
+PRODUCTS = {
+    "ax*nx": ("ax", "nx"),
+    "ay*ny": ("ay", "ny"),
+    "az*nz": ("az", "nz"),
+    "ax*nz": ("ax", "nz"),
+    "az*nx": ("az", "nx"),
+    "ny*D": ("ny", "D"),
+    "Xn*R": ("Xn", "R"),
+    "Yn*R": ("Yn", "R"),
+}
+
+
+@dataclass(frozen=True)
+class Slot:
+    """One product on one multiplier (1-based ``multiplier``) in one cycle."""
+
+    product: str
+    multiplier: int
+    cycle: int
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """A schedule of the eight products.
+
+    Parameters
+    ----------
+    name : str, the value of ``Config.schedule``
+    slots : tuple of Slot, one per product
+    summary : str, one line for the docs
+    """
+
+    name: str
+    slots: tuple
+    summary: str
+
+    def __post_init__(self):
+        names = sorted(slot.product for slot in self.slots)
+        if names != sorted(PRODUCTS):
+            raise ValueError(f"schedule {self.name!r} must place each of {', '.join(PRODUCTS)} "
+                             f"exactly once, not {', '.join(names)}")
+        used = sorted({slot.multiplier for slot in self.slots})
+        if used != list(range(1, len(used) + 1)):
+            raise ValueError(f"schedule {self.name!r} must use multipliers 1..N without gaps, "
+                             f"not {used}")
+        for m in used:
+            phases = [slot.cycle % self.ii for slot in self.on(m)]
+            if len(set(phases)) != len(phases):
+                raise ValueError(f"schedule {self.name!r} uses MUL{m} twice in the same cycle "
+                                 f"modulo its initiation interval {self.ii}")
+
+    @property
+    def multipliers(self):
+        """Multipliers the schedule needs."""
+        return max(slot.multiplier for slot in self.slots)
+
+    @property
+    def ii(self):
+        """Initiation interval (cycles): the busiest multiplier's product count."""
+        return max(len(self.on(m)) for m in range(1, self.multipliers + 1))
+
+    def on(self, multiplier):
+        """The slots of one multiplier, in cycle order."""
+        return sorted((s for s in self.slots if s.multiplier == multiplier),
+                      key=lambda s: s.cycle)
+
+    def slot(self, product):
+        """The slot of one product."""
+        return next(s for s in self.slots if s.product == product)
+
+    @property
+    def forbidden(self):
+        """Distances (cycles) at which two vectors would collide on a multiplier."""
+        out = set()
+        for m in range(1, self.multipliers + 1):
+            cycles = [s.cycle for s in self.on(m)]
+            out.update(b - a for a in cycles for b in cycles if b > a)
+        return frozenset(out)
+
+
+def _slots(*rows):
+    return tuple(Slot(product, multiplier, cycle) for product, multiplier, cycle in rows)
+
+
+#: ``Config.schedule`` -> Schedule.
+SCHEDULE_TABLE = {
+    # Figure 2: MUL1..MUL3 form Axyz, MUL4 forms ny*Axyz, MUL5 does the four others through
+    # its two operand multiplexers, one per cycle: II = 4.
+    "figure2": Schedule("figure2", _slots(
+        ("ax*nx", 1, 0), ("ay*ny", 2, 0), ("az*nz", 3, 0), ("ny*D", 4, 1),
+        ("ax*nz", 5, 0), ("az*nx", 5, 1), ("Xn*R", 5, 2), ("Yn*R", 5, 3)),
+        "the paper's Figure 2: MUL1..MUL4 one product each, MUL5 four through two muxes"),
+    # The same five multipliers, three of them shared between an even and an odd cycle:
+    # ten slots for eight products at II = 2.
+    "ii2": Schedule("ii2", _slots(
+        ("ax*nx", 1, 0), ("ay*ny", 2, 0), ("az*nz", 3, 0), ("ax*nz", 4, 0), ("az*nx", 5, 0),
+        ("ny*D", 1, 1), ("Xn*R", 4, 1), ("Yn*R", 5, 3)),
+        "five multipliers, three shared between an even and an odd cycle"),
+    # One multiplier per product, a new vector every cycle.
+    "pipelined": Schedule("pipelined", _slots(
+        ("ax*nx", 1, 0), ("ay*ny", 2, 0), ("az*nz", 3, 0), ("ax*nz", 4, 0), ("az*nx", 5, 0),
+        ("ny*D", 6, 1), ("Xn*R", 7, 1), ("Yn*R", 8, 2)),
+        "eight multipliers, one per product"),
+}
+
+
+def schedule_for(config):
+    """The schedule of ``config``, checked against ``config.multipliers``."""
+    schedule = SCHEDULE_TABLE[config.schedule]
+    if config.multipliers < schedule.multipliers:
+        raise ValueError(f"schedule {schedule.name!r} needs {schedule.multipliers} multipliers, "
+                         f"but `multipliers` is {config.multipliers}")
+    return schedule

@@ -1,0 +1,299 @@
+"""Cycle-by-cycle simulation of the unit, checked against the bit-exact model and the float
+reference.
+
+:func:`simulate` feeds a stream of (a, n) code vectors to a unit's input stream under seeded
+random valid/ready stalls, collects every output in order, and compares each one bit for bit
+(x, y, z and the RTL's flag bits) with :func:`models.fixed_model.transform_codes` and within
+:func:`models.budget.error_bound` with :func:`models.reference.closed_form`.
+
+One testbench drives and collects on every cycle: it sets the inputs, then waits for the clock
+edge sampling ``i.ready``, ``o.valid`` and the raw output payload at that edge, which is one
+await per cycle. Payloads travel as packed integers, unpacked with NumPy at the end.
+"""
+
+from dataclasses import dataclass
+import operator
+import os
+import tempfile
+import time
+
+import numpy as np
+from amaranth.hdl import Value
+from amaranth.sim import Simulator
+
+from models.fixed_model import transform_codes
+from models.flags import Flag, RTL_FLAG_BITS
+from ._bench import Bench, IN_FIELDS, OUT_FIELDS, pack_fields, unpack_fields
+from .checks import budget_violations
+from .results import Mismatch, SimResult
+
+__all__ = ["simulate", "CLOCK_PERIOD"]
+
+#: Simulated clock period in seconds (only the VCD's time axis depends on it).
+CLOCK_PERIOD = 1e-8
+_RTL_FLAG_MASK = (1 << RTL_FLAG_BITS) - 1
+#: Random stall decisions are drawn this many cycles at a time.
+_DRAW_BLOCK = 4096
+
+
+def _check_codes(array, name, fmt):
+    array = np.asarray(array)
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise ValueError(f"`{name}` must have shape (n, 3), not {array.shape}")
+    if not np.issubdtype(array.dtype, np.integer):
+        raise ValueError(f"`{name}` must hold integer codes, not {array.dtype}")
+    array = array.astype(np.int64, copy=False)
+    bad = (array < fmt.min_code) | (array > fmt.max_code)
+    if bad.any():
+        row, col = (int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(f"`{name}` must hold codes of {fmt} ({fmt.min_code}..{fmt.max_code}), "
+                         f"not {int(array[row, col])} (at row {row})")
+    return array
+
+
+def _check_probability(value, name):
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not 0 <= value < 1:
+        raise ValueError(f"`{name}` must be a probability in [0, 1), not {value!r}")
+    return float(value)
+
+
+def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles):
+    a = _check_codes(a, "a", config.in_format)
+    n = _check_codes(n, "n", config.in_format)
+    if a.shape != n.shape:
+        raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
+    if floats is not None:
+        floats = np.asarray(floats)
+        if floats.shape != (len(a), 6) or not np.issubdtype(floats.dtype, np.floating):
+            raise ValueError(f"`floats` must be a float array of shape ({len(a)}, 6), not "
+                             f"{floats.dtype} {floats.shape}")
+    p_in = _check_probability(p_in, "p_in")
+    p_out = _check_probability(p_out, "p_out")
+    if reset_at is not None:
+        if not isinstance(reset_at, int) or isinstance(reset_at, bool) or reset_at < 0:
+            raise ValueError(f"`reset_at` must be a cycle number (an int >= 0) or None, "
+                             f"not {reset_at!r}")
+    if not isinstance(reset_cycles, int) or isinstance(reset_cycles, bool) or reset_cycles < 1:
+        raise ValueError(f"`reset_cycles` must be an int >= 1, not {reset_cycles!r}")
+    return a, n, floats, p_in, p_out
+
+
+def _default_unit(config):
+    # Imported here so that the harness can be pointed at any unit with the same ports.
+    from rtl.tangent_unit import TangentUnit
+    return TangentUnit(config)
+
+
+def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=0, vcd=None,
+             reset_at=None, reset_cycles=1, model=transform_codes, check_budget=True):
+    """Run a stream of vectors through the unit, cycle by cycle, and check every output.
+
+    Parameters
+    ----------
+    a, n : (k, 3) int64, codes of ``config.in_format``
+    config : Config
+    unit : a component with the ports of :class:`rtl.tangent_unit.TangentUnit` and its
+        ``latency`` and ``ii``; ``TangentUnit(config)`` by default
+    floats : (k, 6) float64, the vectors ``a``, ``n`` were encoded from, for the float check
+        (default: the decoded codes)
+    p_in, p_out : float in [0, 1), the chance that the input's valid is withheld before a
+        vector is offered (once offered it stays valid until accepted) and that the output's
+        ready is withheld, each cycle
+    seed : int, seeds the stalls
+    vcd : str, a VCD file to write (through a temporary file and a rename), or None
+    reset_at : int, a cycle at which the sync reset is asserted, or None. The reset holds for
+        ``reset_cycles`` cycles, with no transfer on either side; every vector accepted before
+        it and not yet out must never come out, and those fed after it must come out right.
+    model : the function ``(a, n, config) -> FixedResult`` the outputs must match
+    check_budget : bool, check the float error of every non-pole output against the budget
+
+    Returns
+    -------
+    SimResult
+    """
+    a, n, floats, p_in, p_out = _check_args(a, n, config, floats, p_in, p_out, reset_at,
+                                            reset_cycles)
+    unit = _default_unit(config) if unit is None else unit
+    i_layout, o_layout = unit.i.payload.shape(), unit.o.payload.shape()
+    payloads = pack_fields([*a.T, *n.T], i_layout, IN_FIELDS)
+    run = _Run(unit, payloads, p_in=p_in, p_out=p_out, seed=seed, reset_at=reset_at,
+               reset_cycles=reset_cycles)
+    elapsed = run.simulate(vcd)
+    got = unpack_fields(run.outputs, o_layout, OUT_FIELDS)
+    codes, flags = np.ascontiguousarray(got[:3].T), got[3]
+    expected = model(a, n, config)
+    exp_flags = expected.flags & _RTL_FLAG_MASK
+    seq = np.array(run.expected, dtype=np.int64)
+    indices = np.full(len(codes), -1, dtype=np.int64)
+    indices[:min(len(seq), len(codes))] = seq[:len(codes)]
+    mismatches = _compare(a, n, codes, flags, expected.codes, exp_flags, indices, seq,
+                          np.array(run.flushed, dtype=np.int64))
+    max_error = bound = float("nan")
+    if check_budget:
+        budget, max_error, bound = budget_violations(
+            a, n, config, codes, flags, indices, exp_flags, floats)
+        mismatches += budget
+    return SimResult(codes=codes, flags=flags, indices=indices,
+                     accepted=np.array(run.accepted, dtype=np.int64),
+                     flushed=np.array(run.flushed, dtype=np.int64), cycles=run.cycles,
+                     elapsed_s=elapsed, mismatches=tuple(mismatches), max_error=max_error,
+                     error_bound=bound)
+
+
+def _row(codes, flags, i):
+    return (*(int(v) for v in codes[i]), int(flags[i]))
+
+
+def _compare(a, n, codes, flags, exp_codes, exp_flags, indices, seq, flushed):
+    """Bit-exact comparison of the outputs with the model, in order."""
+    mismatches = []
+    m = min(len(codes), len(seq))
+    ok = np.ones(len(codes), dtype=bool)
+    if m:
+        idx = seq[:m]
+        ok[:m] = (codes[:m] == exp_codes[idx]).all(axis=1) & (flags[:m] == exp_flags[idx])
+    ok[m:] = False
+    bad = np.flatnonzero(~ok)
+    owner = None
+    if bad.size:
+        # Tag every output by the vector whose expected output it is, to tell a lost,
+        # duplicated or reordered vector from a wrong value.
+        owner = {}
+        for i in range(len(exp_codes)):
+            owner.setdefault(_row(exp_codes, exp_flags, i), []).append(i)
+    flushed_set = set(flushed.tolist())
+    for pos in bad.tolist():
+        got = _row(codes, flags, pos)
+        owners = owner.get(got, [])
+        note = ""
+        if owners:
+            late = [o for o in owners if o in flushed_set]
+            note = (f"the output of vector {late[0]}, flushed by the reset" if late else
+                    f"the output of vector {owners[0]}"
+                    + (f" (and {len(owners) - 1} others)" if len(owners) > 1 else ""))
+        else:
+            note = "matches no vector's output"
+        if pos < len(seq):
+            i = int(seq[pos])
+            mismatches.append(Mismatch("bits", i, pos, tuple(a[i].tolist()), tuple(n[i].tolist()),
+                                       _row(exp_codes, exp_flags, i), got, note))
+        else:
+            mismatches.append(Mismatch("extra", -1, pos, (), (), None, got, note))
+    for pos in range(len(codes), len(seq)):
+        i = int(seq[pos])
+        mismatches.append(Mismatch("missing", i, -1, tuple(a[i].tolist()), tuple(n[i].tolist()),
+                                   _row(exp_codes, exp_flags, i), None))
+    return mismatches
+
+
+class _Run:
+    """The drive-and-collect testbench and its bookkeeping."""
+
+    def __init__(self, unit, payloads, *, p_in, p_out, seed, reset_at, reset_cycles):
+        self.unit, self.payloads = unit, payloads
+        self.p_in, self.p_out, self.seed = p_in, p_out, seed
+        self.reset_at, self.reset_cycles = reset_at, reset_cycles
+        self.bench = Bench(unit)
+        latency = operator.index(unit.latency)
+        ii = operator.index(unit.ii)
+        #: Cycles with the output ready and nothing moving before the unit counts as hung.
+        self.patience = 4 * (latency + ii) + 32
+        #: Cycles with the output ready after the last expected output, to catch extra ones.
+        self.tail = latency + 2 * ii + 8
+        self.outputs, self.accepted, self.expected, self.flushed = [], [], [], []
+        self.cycles = 0
+
+    def simulate(self, vcd):
+        sim = Simulator(self.bench)
+        sim.add_clock(CLOCK_PERIOD, domain=self.bench.domain)
+        sim.add_testbench(self._testbench)
+        if vcd is None:
+            start = time.perf_counter()
+            sim.run()
+            return time.perf_counter() - start
+        directory = os.path.dirname(os.path.abspath(vcd))
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".vcd", dir=directory)
+        os.close(fd)
+        try:
+            start = time.perf_counter()
+            with sim.write_vcd(tmp):
+                sim.run()
+            elapsed = time.perf_counter() - start
+            os.replace(tmp, vcd)
+        except BaseException:
+            os.unlink(tmp)
+            raise
+        return elapsed
+
+    async def _testbench(self, ctx):
+        unit, payloads = self.unit, self.payloads
+        i_valid, i_ready, i_payload = unit.i.valid, unit.i.ready, Value.cast(unit.i.payload)
+        o_valid, o_ready, o_payload = unit.o.valid, unit.o.ready, Value.cast(unit.o.payload)
+        rst = self.bench.rst
+        outputs, accepted, expected, flushed = (self.outputs, self.accepted, self.expected,
+                                                self.flushed)
+        rng = np.random.default_rng(self.seed)
+        count = len(payloads)
+        reset_at = -1 if self.reset_at is None else self.reset_at
+        reset_end = reset_at + self.reset_cycles if self.reset_at is not None else -1
+        patience, tail = self.patience, self.tail
+        trigger = ctx.tick().sample(i_ready, o_valid, o_payload)
+        k = 0                   # the next vector to offer
+        offering = False        # it is offered (valid stays up until it is accepted)
+        set_valid = set_ready = 0
+        set_k = -1
+        idle = waited = 0
+        cycle = 0
+        offer_draw = ready_draw = ()
+        while True:
+            block = cycle % _DRAW_BLOCK
+            if block == 0:
+                offer_draw = (rng.random(_DRAW_BLOCK) >= self.p_in).tolist()
+                ready_draw = (rng.random(_DRAW_BLOCK) >= self.p_out).tolist()
+            in_reset = reset_at <= cycle < reset_end
+            if in_reset:
+                if cycle == reset_at:
+                    ctx.set(rst, 1)
+                    flushed.extend(expected[len(outputs):])
+                    del expected[len(outputs):]
+                offering = False
+                valid = ready = 0
+            else:
+                if not offering and k < count:
+                    offering = offer_draw[block]
+                valid = 1 if offering else 0
+                ready = 1 if ready_draw[block] else 0
+            if valid != set_valid:
+                ctx.set(i_valid, valid)
+                set_valid = valid
+            if valid and k != set_k:
+                ctx.set(i_payload, payloads[k])
+                set_k = k
+            if ready != set_ready:
+                ctx.set(o_ready, ready)
+                set_ready = ready
+            _, _, in_ready, out_valid, out_payload = await trigger
+            moved = False
+            if valid and in_ready:
+                accepted.append(k)
+                expected.append(k)
+                k += 1
+                offering = False
+                moved = True
+            if ready and out_valid:
+                outputs.append(out_payload)
+                moved = True
+            cycle += 1
+            if cycle == reset_end:
+                ctx.set(rst, 0)
+            if k == count and len(outputs) >= len(expected) and cycle >= reset_end:
+                waited += ready
+                if waited >= tail:
+                    break
+            elif moved or in_reset:
+                idle = 0
+            else:
+                idle += ready
+                if idle > patience:
+                    break
+        self.cycles = cycle

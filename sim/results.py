@@ -1,0 +1,96 @@
+"""What a simulation returns: the outputs, the timing and every mismatch found."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Mismatch", "SimResult", "MISMATCH_KINDS"]
+
+#: ``"bits"``: an output differs from the model; ``"missing"``: a vector's output never came;
+#: ``"extra"``: an output came with no vector left to explain it; ``"budget"``: an output is
+#: bit-exact but outside the error budget against the float reference.
+MISMATCH_KINDS = ("bits", "missing", "extra", "budget")
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    """One output that is wrong, missing or unexplained.
+
+    Attributes
+    ----------
+    kind : one of :data:`MISMATCH_KINDS`
+    index : int, the input vector it belongs to (-1 for an extra output)
+    position : int, its place in the output stream (-1 for a missing output)
+    a, n : tuple of 3 ints, the input codes (empty for an extra output)
+    expected, got : tuple (x, y, z, flags) of ints, or None where there is none
+    note : str, what else is known (the vector an output really belongs to, the error)
+    """
+
+    kind: str
+    index: int
+    position: int
+    a: tuple
+    n: tuple
+    expected: tuple
+    got: tuple
+    note: str = ""
+
+    def __str__(self):
+        where = f"vector {self.index}" if self.index >= 0 else "no vector"
+        pos = f" at output {self.position}" if self.position >= 0 else ""
+        text = (f"{self.kind}: {where}{pos}, a={self.a} n={self.n}, expected {self.expected}, "
+                f"got {self.got}")
+        return f"{text} ({self.note})" if self.note else text
+
+
+@dataclass(frozen=True)
+class SimResult:
+    """What came out of a simulation.
+
+    Attributes
+    ----------
+    codes : (m, 3) int64, ``config.out_format``, every output in order of arrival
+    flags : (m,) int64, the RTL's flag bits of each output
+    indices : (m,) int64, the input vector each output should belong to (-1: none)
+    accepted : (k,) int64, input vectors in the order the unit accepted them
+    flushed : (j,) int64, accepted vectors whose outputs a reset discarded
+    cycles : int, clock cycles simulated
+    elapsed_s : float, wall time of the simulation run
+    mismatches : tuple of Mismatch
+    max_error : float, largest float error of a checked output (nan if none was checked)
+    error_bound : float, largest bound it was checked against (nan if none)
+    """
+
+    codes: np.ndarray
+    flags: np.ndarray
+    indices: np.ndarray
+    accepted: np.ndarray
+    flushed: np.ndarray
+    cycles: int
+    elapsed_s: float
+    mismatches: tuple
+    max_error: float
+    error_bound: float
+
+    @property
+    def cycles_per_s(self):
+        return self.cycles / self.elapsed_s if self.elapsed_s > 0 else float("inf")
+
+    @property
+    def ok(self):
+        """No mismatch of any kind."""
+        return not self.mismatches
+
+    def count(self, kind):
+        """Mismatches of one kind."""
+        return sum(1 for m in self.mismatches if m.kind == kind)
+
+    def summary(self, *, limit=5):
+        """A few lines: the counts, then the first ``limit`` mismatches."""
+        lines = [f"{len(self.codes)} outputs, {len(self.accepted)} accepted, "
+                 f"{len(self.flushed)} flushed, {self.cycles} cycles in {self.elapsed_s:.2f} s "
+                 f"({self.cycles_per_s:.0f} cycles/s), {len(self.mismatches)} mismatches"]
+        lines += [f"  {m}" for m in self.mismatches[:limit]]
+        if len(self.mismatches) > limit:
+            lines.append(f"  ... and {len(self.mismatches) - limit} more")
+        return "\n".join(lines)

@@ -1,0 +1,74 @@
+import json
+
+import numpy as np
+import pytest
+
+from models.config import preset
+from models.fixed_model import transform_floats
+from tangent_unit.cli import main
+
+
+def test_model_round_trip(tmp_path, capsys):
+    rng = np.random.default_rng(3)
+    vectors = rng.normal(size=(500, 6)) * 0.5
+    np.save(tmp_path / "in.npy", vectors)
+    assert main(["model", "--config", "accurate", str(tmp_path / "in.npy"),
+                 str(tmp_path / "out.npz")]) == 0
+    data = np.load(tmp_path / "out.npz")
+    out, result = transform_floats(vectors, preset("accurate"))
+    np.testing.assert_array_equal(data["out"], out)
+    np.testing.assert_array_equal(data["codes"], result.codes)
+    np.testing.assert_array_equal(data["flags"], result.flags)
+    assert data["codes"].dtype == np.int64 and data["out"].dtype == np.float64
+    assert "500 vectors through accurate" in capsys.readouterr().out
+    assert [p.name for p in tmp_path.iterdir()] != [] and \
+        not any(p.name.startswith(".tmp-") for p in tmp_path.iterdir())
+
+
+def test_model_config_file(tmp_path):
+    path = tmp_path / "mine.json"
+    path.write_text(preset("paper").replace(name="mine", out_rounding="nearest").to_json())
+    np.save(tmp_path / "in.npy", np.zeros((3, 6)))
+    assert main(["model", "--config", str(path), str(tmp_path / "in.npy"),
+                 str(tmp_path / "o.npz")]) == 0
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["model", "--config", "nope", "IN", "OUT.npz"],
+     "tangent-unit model: error: unknown configuration 'nope'; expected one of paper, "
+     "paper-ii2, paper-pipelined, accurate"),
+    (["model", "IN", "OUT.np"], "tangent-unit model: error: OUT must end in .npz, not 'OUT.np'"),
+    (["model", "--config", "missing.json", "IN", "OUT.npz"],
+     "tangent-unit model: error: cannot read configuration file 'missing.json': "
+     "No such file or directory"),
+])
+def test_usage_errors_exit_2(argv, message, capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1] == message
+
+
+def test_bad_values_fail_in_one_line(tmp_path, capsys):
+    np.save(tmp_path / "nan.npy", np.array([[0.0, np.inf, 0, 0, 1, 0]]))
+    assert main(["model", str(tmp_path / "nan.npy"), str(tmp_path / "o.npz")]) == 1
+    assert capsys.readouterr().err == ("tangent-unit model: error: input values must be finite, "
+                                       "not inf (at index (0, 1))\n")
+    np.save(tmp_path / "shape.npy", np.zeros((4, 5)))
+    assert main(["model", str(tmp_path / "shape.npy"), str(tmp_path / "o.npz")]) == 1
+    assert "must have shape (n, 6)" in capsys.readouterr().err
+    assert not (tmp_path / "o.npz").exists()
+
+
+def test_config_prints_json(capsys):
+    assert main(["config", "--config", "accurate"]) == 0
+    assert json.loads(capsys.readouterr().out)["rom_index"] == "segmented"
+
+
+def test_model_bench_writes_json(tmp_path, capsys):
+    assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs", "paper",
+                 "--json", str(tmp_path / "b.json")]) == 0
+    data = json.loads((tmp_path / "b.json").read_text())
+    assert {r["variant"] for r in data["rows"]} >= {"reference closed_form (9)"}
+    assert all(r["vectors_per_s"] > 0 for r in data["rows"])
+    assert "Mvec/s" in capsys.readouterr().out

@@ -1,0 +1,16 @@
+from dataclasses import fields
+from pathlib import Path
+
+from models.config import Config
+from tangent_unit.commands.config import FIELD_HELP, render_markdown
+
+DOC = Path(__file__).resolve().parents[2] / "docs" / "config.md"
+
+
+def test_every_field_is_described():
+    assert set(FIELD_HELP) == {f.name for f in fields(Config)}
+
+
+def test_doc_matches_code():
+    assert DOC.read_text(encoding="utf-8") == render_markdown(), \
+        "docs/config.md is stale: run `tangent-unit config --markdown > docs/config.md`"
