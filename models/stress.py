@@ -1,232 +1,224 @@
-"""The stress cases for numerical stability: the vectors that find a unit's weak spots.
+"""The stress suite for numerical stability: the vectors that find a unit's weak spots.
 
-:func:`stress_cases` builds them for a configuration (deterministic, seeded per case), so the
-bit-exact model, the RTL simulation and the tests all run the same vectors.
-:func:`run_stress` runs them through the model and measures each against the float64
-reference (:mod:`models.stress_report`).
+:func:`stress_cases` builds the cases for a configuration (deterministic, seeded per case), so
+the bit-exact model, the RTL simulation and the tests all run the same vectors.
+:func:`run_stress` runs them through the bit-exact model and measures each against the float64
+reference :func:`~models.reference.polar_rotation` of the intended A and the normalized
+intended N (equal to formula (9) to 1e-12 where that is defined, and defined at the pole too,
+where it is taken to be the frame of azimuth 0).
 """
-
-from dataclasses import dataclass
-import zlib
 
 import numpy as np
 
-from .reference import normalize
+from ._stress_cases import CASE_NAMES, DEFAULT_COUNT, StressCase, stress_cases
+from .budget import error_bound
+from .fixed_model import transform_codes
+from .flags import Flag
+from .reference import polar_rotation
 
-__all__ = ["StressCase", "CASE_NAMES", "DEFAULT_COUNT", "stress_cases", "run_stress",
-           "format_report"]
+__all__ = ["StressCase", "CASE_NAMES", "DEFAULT_COUNT", "OFF_POLE_NY", "LENGTH_TOLERANCE",
+           "POLE_EXAMPLE_A", "REFERENCE", "UNIT_INPUT_TOLERANCE", "stress_cases", "run_case",
+           "run_stress", "format_report"]
 
-#: Random vectors in each randomly drawn case (the structured cases have their own sizes).
-DEFAULT_COUNT = 1024
+#: "Away from the pole" means |Ny| <= this (of the normalized intended N). The scenes we know
+#: stay below it (the barrel's normals have |Ny| <= 0.88).
+OFF_POLE_NY = 0.9
+#: The output "stayed unit length" when | |out| - |A| | is at most this: half a step of an
+#: 8-bit display (1/512), what a lit 8-bit pixel can show.
+LENGTH_TOLERANCE = 2.0 ** -9
+#: The A of the report's example outputs at N = (0, +-1, 0): a unit vector with no zero
+#: component, so every output component shows what the pole policy did.
+POLE_EXAMPLE_A = (0.48, 0.6, 0.64)
+#: Intended vectors whose lengths are within this of 1 count as unit vectors (float64 noise).
+UNIT_INPUT_TOLERANCE = 1e-12
+#: What the errors are measured against.
+REFERENCE = "polar_rotation(a_float, normalize(n_float))"
 
-#: The cases, in the order :func:`stress_cases` returns them.
-CASE_NAMES = ("pole-band", "pole-exact", "non-unit-a", "non-unit-n", "a-equals-n",
-              "a-minus-n", "a-perp-n", "axes", "extreme-codes", "zero", "signs",
-              "out-of-range")
+
+def _flag_names(value):
+    return [flag.name for flag in Flag if int(value) & flag]
 
 
-@dataclass(frozen=True, eq=False)
-class StressCase:
-    """One stress case.
+def _reference(a_float, n_float):
+    """polar_rotation of the intended A and normalized N; NaN rows where N = 0.
 
-    Attributes
-    ----------
-    name : str
-    description : str
-    a, n : (k, 3) int64, codes of ``config.in_format`` (always in range: the RTL can run them)
-    a_float, n_float : (k, 3) float64, the intended vectors before quantization
-    clipped : (k,) bool, True where encoding ``a_float`` or ``n_float`` saturated a component
-        (the model's input conversion flags those :data:`~models.flags.Flag.CLIP`)
+    Adding 0.0 turns -0.0 into +0.0, so that at |Ny| = 1 (where the frame is not defined)
+    the reference always takes azimuth atan2(+0, +0) = 0, the frame of the "axis" policy.
     """
-
-    name: str
-    description: str
-    a: np.ndarray
-    n: np.ndarray
-    a_float: np.ndarray
-    n_float: np.ndarray
-    clipped: np.ndarray
-
-    def __len__(self):
-        return len(self.a)
+    norm = np.linalg.norm(n_float, axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        unit_n = n_float / norm + 0.0
+    ref = polar_rotation(a_float, np.where(norm > 0, unit_n, 0.0))
+    ref[norm[:, 0] == 0] = np.nan
+    return ref, np.where(norm > 0, unit_n, np.nan)
 
 
-def _rng(name):
-    return np.random.default_rng(zlib.crc32(name.encode()))
+def run_case(case, config):
+    """Run one :class:`StressCase` through the bit-exact model.
+
+    Returns
+    -------
+    out : (k, 3) float64, decoded outputs
+    codes : (k, 3) int64
+    flags : (k,) int64, with :data:`~models.flags.Flag.CLIP` where encoding clipped
+    """
+    result = transform_codes(case.a, case.n, config)
+    flags = result.flags | np.where(case.clipped, int(Flag.CLIP), 0)
+    return config.out_format.decode(result.codes), result.codes, flags
 
 
-def _sphere(rng, count):
-    return normalize(rng.normal(size=(count, 3)))
+def _worst(err, mask):
+    if not mask.any():
+        return None, None
+    masked = np.where(mask, err, -1.0)
+    k = int(np.argmax(masked))
+    return float(masked[k]), k
 
 
-def _make(config, name, description, a_float, n_float):
-    a_float = np.ascontiguousarray(a_float, dtype=np.float64)
-    n_float = np.ascontiguousarray(n_float, dtype=np.float64)
-    a, clip_a = config.in_format.encode(a_float)
-    n, clip_n = config.in_format.encode(n_float)
-    clipped = clip_a.any(axis=1) | clip_n.any(axis=1)
-    return StressCase(name, description, a, n, a_float, n_float, clipped)
+def _is_unit(v):
+    return bool(np.all(np.abs(np.linalg.norm(v, axis=1) - 1.0) <= UNIT_INPUT_TOLERANCE))
 
 
-def _pole_band(config, count):
-    rng = _rng("pole-band")
-    ny = rng.uniform(0.99, 1.0, count) * rng.choice([-1.0, 1.0], count)
-    # The last codes below the pole and the pole itself, both signs, always.
-    one = 1 << config.in_format.frac_bits
-    edge = np.array([one - 2, one - 1, one], dtype=np.float64) * config.in_format.ulp
-    ny = np.concatenate([ny, edge, -edge])
-    beta = rng.uniform(-np.pi, np.pi, len(ny))
-    rho = np.sqrt(1.0 - ny * ny)
-    n = np.stack([rho * np.sin(beta), ny, rho * np.cos(beta)], axis=1)
-    return _make(config, "pole-band", "unit N with |Ny| in [0.99, 1] (the last ROM cells "
-                 "and the pole), random unit A", _sphere(rng, len(ny)), n)
+def _measure(case, config, bound):
+    out, codes, flags = run_case(case, config)
+    ref, unit_n = _reference(case.a_float, case.n_float)
+    has_ref = np.isfinite(ref).all(axis=1)
+    off_pole = has_ref & (np.abs(unit_n[:, 1]) <= OFF_POLE_NY)
+    err = np.where(has_ref, np.abs(out - np.where(has_ref[:, None], ref, 0.0)).max(axis=1),
+                   0.0)
+    length = np.abs(np.linalg.norm(out, axis=1) - np.linalg.norm(case.a_float, axis=1))
+    worst, k = _worst(err, has_ref)
+    worst_off, _ = _worst(err, off_pole)
+    worst_unflagged, _ = _worst(err, has_ref & (flags == 0))
+    length_all, _ = _worst(length, has_ref)
+    length_off, _ = _worst(length, off_pole)
+    ulp = config.out_format.ulp
+    unit = _is_unit(case.a_float) and _is_unit(case.n_float)
+    within_bound = (None if not unit or worst_off is None or bound is None
+                    else worst_off <= bound)
+    entry = {
+        "name": case.name,
+        "description": case.description,
+        "vectors": len(case),
+        "unit_inputs": unit,
+        "no_reference": int(np.count_nonzero(~has_ref)),
+        "off_pole_vectors": int(np.count_nonzero(off_pole)),
+        "error": {
+            "max": worst,
+            "max_ulps": None if worst is None else worst / ulp,
+            "off_pole_max": worst_off,
+            "off_pole_max_ulps": None if worst_off is None else worst_off / ulp,
+            "unflagged_max": worst_unflagged,
+            "off_pole_within_bound": within_bound,
+            "at": None if k is None else {
+                "a": case.a_float[k].tolist(), "n": case.n_float[k].tolist(),
+                "out": out[k].tolist(), "reference": ref[k].tolist(),
+                "flags": _flag_names(flags[k])},
+        },
+        "length": {
+            "max": length_all,
+            "off_pole_max": length_off,
+            "within": None if length_all is None else length_all <= LENGTH_TOLERANCE,
+            "off_pole_within": None if length_off is None else length_off <= LENGTH_TOLERANCE,
+        },
+        "flags": {name: int(np.count_nonzero(flags & flag))
+                  for name, flag in (("POLE", Flag.POLE), ("SAT", Flag.SAT),
+                                     ("CLIP", Flag.CLIP))},
+    }
+    return entry
 
 
-def _pole_exact(config, count):
-    rng = _rng("pole-exact")
-    half = count // 2
-    axes = np.concatenate([np.eye(3), -np.eye(3)])
-    a = np.concatenate([_sphere(rng, half), axes, _sphere(rng, half), axes])
-    ny = np.r_[np.ones(half + 6), -np.ones(half + 6)]
-    n = np.zeros((len(a), 3))
-    n[:, 1] = ny
-    return _make(config, "pole-exact", "N = (0, +1, 0) and (0, -1, 0) exactly, random unit A "
-                 "and the six axes", a, n)
+def _pole_examples(config):
+    a = np.array([POLE_EXAMPLE_A, POLE_EXAMPLE_A])
+    n = np.array([[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])
+    a_codes = config.in_format.encode(a)[0]
+    n_codes = config.in_format.encode(n)[0]
+    result = transform_codes(a_codes, n_codes, config)
+    out = config.out_format.decode(result.codes)
+    ref = polar_rotation(a, n)
+    return [{"a": a[k].tolist(), "n": n[k].tolist(), "out": out[k].tolist(),
+             "codes": result.codes[k].tolist(), "flags": _flag_names(result.flags[k]),
+             "reference": np.round(ref[k], 15).tolist()} for k in range(2)]
 
 
-def _non_unit(config, count, which):
-    name = f"non-unit-{which}"
-    rng = _rng(name)
-    a, n = _sphere(rng, count), _sphere(rng, count)
-    scale = rng.uniform(0.9, 1.1, (count, 1))
-    if which == "a":
-        a = a * scale
-        text = "|A| from 0.9 to 1.1 (an unnormalized light or view vector), unit N"
-    else:
-        n = n * scale
-        text = ("|N| from 0.9 to 1.1 (an interpolated vertex normal that was not "
-                "normalized), unit A")
-    return _make(config, name, text, a, n)
-
-
-def _relation(config, count, name):
-    rng = _rng(name)
-    n = _sphere(rng, count)
-    if name == "a-equals-n":
-        a, text = n.copy(), "A = N, random unit N (exact result (0, 0, 1))"
-    elif name == "a-minus-n":
-        a, text = -n, "A = -N, random unit N (exact result (0, 0, -1))"
-    else:
-        a = normalize(np.cross(n, _sphere(rng, count)))
-        text = "A perpendicular to N, both unit (exact result has z = 0)"
-    return _make(config, name, text, a, n)
-
-
-def _axes(config):
-    axes = np.concatenate([np.eye(3), -np.eye(3)])
-    a = np.repeat(axes, 6, axis=0)
-    n = np.tile(axes, (6, 1))
-    return _make(config, "axes", "A and N each one of the six axis vectors: components at "
-                 "+-1 and 0 (36 pairs; N along y is the pole)", a, n)
-
-
-def _extreme_codes(config, count):
-    fmt = config.in_format
-    values = np.array([fmt.min_code, -1, 0, 1, fmt.max_code], dtype=np.int64)
-    grid = np.stack(np.meshgrid(values, values, values, indexing="ij"), axis=-1).reshape(-1, 3)
-    rng = _rng("extreme-codes")
-    pairs = rng.integers(0, len(grid), size=(count, 2))
-    corners = [0, len(grid) - 1]                  # all at the most negative, all at the largest
-    pairs = np.concatenate([[[i, j] for i in corners for j in corners], pairs])
-    a = fmt.decode(grid[pairs[:, 0]])
-    n = fmt.decode(grid[pairs[:, 1]])
-    return _make(config, "extreme-codes", f"components at the largest and smallest codes "
-                 f"({fmt.min_code}, -1, 0, 1, {fmt.max_code} of {fmt}), any mix: internal "
-                 f"saturation", a, n)
-
-
-def _zero(config, count):
-    rng = _rng("zero")
-    half = count // 2
-    zeros = np.zeros((half, 3))
-    a = np.concatenate([zeros, _sphere(rng, half), np.zeros((1, 3))])
-    n = np.concatenate([_sphere(rng, half), zeros, np.zeros((1, 3))])
-    return _make(config, "zero", "A = 0 with unit N (exact result 0), N = 0 with unit A "
-                 "(no reference), and both 0", a, n)
-
-
-def _signs(config, count):
-    rng = _rng("signs")
-    bases = max(1, count // 64)
-
-    def away_from_axes(k):
-        v = np.abs(_sphere(rng, 4 * k))
-        return v[(v >= 0.2).all(axis=1)][:k]
-
-    base_a, base_n = away_from_axes(bases), away_from_axes(bases)
-    signs = np.array([[sx, sy, sz] for sx in (1, -1) for sy in (1, -1) for sz in (1, -1)],
-                     dtype=np.float64)
-    # Each base pair under all 8 x 8 sign patterns of A and N.
-    a = (base_a[:, None, None, :] * signs[None, :, None, :]).repeat(1, axis=0)
-    n = (base_n[:, None, None, :] * signs[None, None, :, :])
-    a, n = np.broadcast_arrays(a, n)
-    return _make(config, "signs", f"{bases} pairs of unit A, N with every component at least "
-                 f"0.2 in size, under all 64 sign combinations", a.reshape(-1, 3),
-                 n.reshape(-1, 3))
-
-
-def _out_of_range(config, count):
-    rng = _rng("out-of-range")
-    limit = config.in_format.max_code * config.in_format.ulp
-    a, n = _sphere(rng, count), _sphere(rng, count)
-    factor = rng.uniform(1.5, 3.0, (count, 1)) * limit
-    which = rng.integers(0, 3, count)
-    a = np.where((which == 0)[:, None] | (which == 2)[:, None], a * factor, a)
-    n = np.where((which == 1)[:, None] | (which == 2)[:, None], n * factor, n)
-    return _make(config, "out-of-range", f"float A, N or both scaled 1.5 to 3 times past "
-                 f"the range of {config.in_format} (+-{limit:.4f}): clipped on input, "
-                 f"flagged CLIP", a, n)
-
-
-def stress_cases(config, *, count=DEFAULT_COUNT):
-    """The stress cases for ``config``, in the order of :data:`CASE_NAMES`.
+def run_stress(config, *, count=DEFAULT_COUNT):
+    """Run every stress case through the bit-exact model and measure it.
 
     Parameters
     ----------
     config : Config
     count : int
-        Random vectors in each randomly drawn case (the structured ones keep their sizes).
+        Random vectors per randomly drawn case (see :func:`stress_cases`).
 
     Returns
     -------
-    list of StressCase
-        Deterministic: the same configuration and ``count`` give the same vectors.
+    dict
+        JSON-able: ``config``, ``reference`` (:data:`REFERENCE`), ``off_pole_ny``,
+        ``length_tolerance``, ``out_ulp``, ``off_pole_bound`` (the error budget's
+        :func:`~models.budget.error_bound` for unit inputs with |Ny| <= ``off_pole_ny``; None
+        where the budget cannot bound the configuration), ``cases`` (per case: ``vectors``,
+        ``unit_inputs`` (every intended A and N a unit vector), ``error``
+        (``max``, ``off_pole_max`` and ``unflagged_max`` (over the vectors with no flag): the
+        absolute error of any output component, also in output ulps, with the worst vector;
+        ``off_pole_within_bound`` for unit-input cases), ``length`` (max | |out| - |A| |, all
+        and off the pole, and whether within ``length_tolerance``), ``flags`` (vectors flagged POLE, SAT,
+        CLIP)), and ``pole_policy`` (the policy and the outputs at N = (0, +-1, 0) for
+        A = :data:`POLE_EXAMPLE_A`). Vectors with N = 0 have no reference and are left out
+        of the error and length.
     """
-    if not isinstance(count, int) or isinstance(count, bool) or not 64 <= count <= 1 << 20:
-        raise ValueError(f"`count` must be an integer between 64 and 1048576, not {count!r}")
-    return [
-        _pole_band(config, count),
-        _pole_exact(config, count),
-        _non_unit(config, count, "a"),
-        _non_unit(config, count, "n"),
-        _relation(config, count, "a-equals-n"),
-        _relation(config, count, "a-minus-n"),
-        _relation(config, count, "a-perp-n"),
-        _axes(config),
-        _extreme_codes(config, count),
-        _zero(config, count),
-        _signs(config, count),
-        _out_of_range(config, count // 4),
-    ]
+    cases = stress_cases(config, count=count)
+    try:
+        bound = error_bound(config, OFF_POLE_NY)
+    except ValueError:          # a configuration whose formats the budget cannot bound
+        bound = None
+    return {
+        "config": config.to_dict(),
+        "reference": REFERENCE,
+        "off_pole_ny": OFF_POLE_NY,
+        "length_tolerance": LENGTH_TOLERANCE,
+        "out_ulp": config.out_format.ulp,
+        "off_pole_bound": bound,
+        "cases": [_measure(case, config, bound) for case in cases],
+        "pole_policy": {"policy": config.pole_policy, "examples": _pole_examples(config)},
+    }
 
 
-def run_stress(config, *, count=DEFAULT_COUNT):
-    """Run every stress case through the bit-exact model; see :mod:`models.stress_report`."""
-    from .stress_report import stress_report
-    return stress_report(config, stress_cases(config, count=count))
+def _num(value, spec=".2e"):
+    return "-" if value is None else format(value, spec)
+
+
+def _yes(value):
+    return "-" if value is None else ("yes" if value else "no")
 
 
 def format_report(report):
-    """The report of :func:`run_stress` as a text table."""
-    from .stress_report import format_table
-    return format_table(report)
+    """The report of :func:`run_stress` as a text table (one row per case)."""
+    off = report["off_pole_ny"]
+    head = ("case", "vectors", "unit in", "max error", "ulps", f"|Ny|<={off}", "<=bound",
+            "no flag",
+            "max ||out|-|A||",
+            "unit?", "unit? off-pole", "POLE", "SAT", "CLIP")
+    rows = []
+    for case in report["cases"]:
+        e, n, f = case["error"], case["length"], case["flags"]
+        rows.append((case["name"], str(case["vectors"]), _yes(case["unit_inputs"]),
+                     _num(e["max"]), _num(e["max_ulps"], ".1f"), _num(e["off_pole_max"]),
+                     _yes(e["off_pole_within_bound"]),
+                     _num(e["unflagged_max"]), _num(n["max"]),
+                     _yes(n["within"]), _yes(n["off_pole_within"]), str(f["POLE"]),
+                     str(f["SAT"]), str(f["CLIP"])))
+    widths = [max(len(row[i]) for row in rows + [head]) for i in range(len(head))]
+    lines = [f"stress: {report['config']['name']}, errors against {report['reference']}, "
+             f"unit length within {report['length_tolerance']:.3g}, error bound at "
+             f"|Ny| <= {off}: {_num(report['off_pole_bound'])}",
+             "  ".join(h.ljust(w) for h, w in zip(head, widths)).rstrip(),
+             "  ".join("-" * w for w in widths)]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
+    pole = report["pole_policy"]
+    lines.append(f"pole policy {pole['policy']!r}:")
+    for ex in pole["examples"]:
+        out = ", ".join(f"{v:+.5f}" for v in ex["out"])
+        ref = ", ".join(f"{v:+.5f}" for v in ex["reference"])
+        lines.append(f"  A = {tuple(ex['a'])}, N = {tuple(ex['n'])} -> ({out}) "
+                     f"flags {'|'.join(ex['flags']) or '-'}; frame of azimuth 0: ({ref})")
+    return "\n".join(lines)

@@ -76,8 +76,11 @@ class Plan:
     ready : dict, value -> the first cycle it exists in (a product: one after its slot)
     registered : dict, value -> True where it first exists as a register output
         (a multiplier's output register or the ROM's read port)
+    last_use : dict, value -> the last cycle that reads it
     registers : tuple of Register
     latency : int, cycles from the input transfer to the output being valid
+    rom_hold : bool, the ROM read port itself holds R until its last use (it reads only
+        when a vector enters; no two vectors are ever in those cycles at once)
     """
 
     schedule: object
@@ -85,8 +88,10 @@ class Plan:
     cycle: dict
     ready: dict
     registered: dict
+    last_use: dict
     registers: tuple
     latency: int
+    rom_hold: bool
 
     @property
     def ii(self):
@@ -133,9 +138,14 @@ def plan(config):
         uses[name] = latency
     registers = []
     forbidden = schedule.forbidden
+
+    def alone(first, last):         # no two vectors are ever in cycles first..last at once
+        return all(d in forbidden for d in range(1, last - first + 1))
+
+    rom_hold = uses["R"] > ready["R"] and alone(ready["R"], uses["R"])
     for name, last in uses.items():
         first = ready[name] + 1
-        if last >= first:
-            shared = all(d in forbidden for d in range(1, last - first + 1)) and last > first
-            registers.append(Register(name, first, last, shared))
-    return Plan(schedule, graph, cycle, ready, registered, tuple(registers), latency)
+        if last >= first and not (name == "R" and rom_hold):
+            registers.append(Register(name, first, last, last > first and alone(first, last)))
+    return Plan(schedule, graph, cycle, ready, registered, uses, tuple(registers), latency,
+                rom_hold)

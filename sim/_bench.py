@@ -1,7 +1,7 @@
 """The simulated top level around a unit, and payload packing between NumPy codes and ints."""
 
 import numpy as np
-from amaranth.hdl import ClockDomain, Elaboratable, Module, Shape, Signal
+from amaranth.hdl import Cat, ClockDomain, Elaboratable, Module, Shape, Signal, Value
 
 __all__ = ["Bench", "pack_fields", "unpack_fields", "IN_FIELDS", "OUT_FIELDS"]
 
@@ -11,24 +11,40 @@ OUT_FIELDS = ("x", "y", "z", "flags")
 
 
 class Bench(Elaboratable):
-    """The unit with its own ``sync`` domain, so the harness can drive its reset.
+    """The unit with its own ``sync`` domain, and two wide signals for the testbench.
+
+    The testbench drives ``drive`` = Cat(i.payload, i.valid, o.ready, rst) and samples
+    ``sense`` = Cat(o.payload, o.valid, i.ready): one plain signal each way, so a cycle costs
+    one set and one sample (the design splits and joins them in compiled logic).
 
     Attributes
     ----------
-    domain : ClockDomain, synchronous reset ``domain.rst``
+    domain : ClockDomain, synchronous reset
     unit : the unit under test
+    drive, sense : Signal
+    valid_bit, ready_bit, rst_bit : int, the control bits of ``drive``
+    out_valid_bit, in_ready_bit : int, the control bits of ``sense``
     """
 
     def __init__(self, unit):
         self.unit = unit
         self.domain = ClockDomain("sync")
-        self.rst = Signal()
+        w_in, w_out = len(Value.cast(unit.i.payload)), len(Value.cast(unit.o.payload))
+        self.drive = Signal(w_in + 3)
+        self.sense = Signal(w_out + 2)
+        self.valid_bit, self.ready_bit, self.rst_bit = (1 << w_in, 1 << (w_in + 1),
+                                                        1 << (w_in + 2))
+        self.out_valid_bit, self.in_ready_bit = 1 << w_out, 1 << (w_out + 1)
+        self.out_mask = (1 << w_out) - 1
 
     def elaborate(self, platform):
         m = Module()
         m.domains.sync = self.domain
-        m.d.comb += self.domain.rst.eq(self.rst)
-        m.submodules.unit = self.unit
+        unit = self.unit
+        m.submodules.unit = unit
+        m.d.comb += [Cat(unit.i.payload, unit.i.valid, unit.o.ready, self.domain.rst)
+                     .eq(self.drive),
+                     self.sense.eq(Cat(unit.o.payload, unit.o.valid, unit.i.ready))]
         return m
 
 

@@ -18,7 +18,6 @@ import tempfile
 import time
 
 import numpy as np
-from amaranth.hdl import Value
 from amaranth.sim import Simulator
 
 from models.fixed_model import transform_codes
@@ -226,10 +225,11 @@ class _Run:
         return elapsed
 
     async def _testbench(self, ctx):
-        unit, payloads = self.unit, self.payloads
-        i_valid, i_ready, i_payload = unit.i.valid, unit.i.ready, Value.cast(unit.i.payload)
-        o_valid, o_ready, o_payload = unit.o.valid, unit.o.ready, Value.cast(unit.o.payload)
-        rst = self.bench.rst
+        payloads, bench = self.payloads, self.bench
+        drive, sense = bench.drive, bench.sense
+        valid_bit, ready_bit, rst_bit = bench.valid_bit, bench.ready_bit, bench.rst_bit
+        out_valid_bit, in_ready_bit, out_mask = (bench.out_valid_bit, bench.in_ready_bit,
+                                                 bench.out_mask)
         outputs, accepted, expected, flushed = (self.outputs, self.accepted, self.expected,
                                                 self.flushed)
         rng = np.random.default_rng(self.seed)
@@ -237,11 +237,11 @@ class _Run:
         reset_at = -1 if self.reset_at is None else self.reset_at
         reset_end = reset_at + self.reset_cycles if self.reset_at is not None else -1
         patience, tail = self.patience, self.tail
-        trigger = ctx.tick().sample(i_ready, o_valid, o_payload)
+        trigger = ctx.tick().sample(sense)
         k = 0                   # the next vector to offer
         offering = False        # it is offered (valid stays up until it is accepted)
-        set_valid = set_ready = 0
-        set_k = -1
+        payload = 0             # the payload bits last driven (kept while valid is low)
+        driven = 0
         idle = waited = 0
         cycle = 0
         offer_draw = ready_draw = ()
@@ -253,44 +253,40 @@ class _Run:
             in_reset = reset_at <= cycle < reset_end
             if in_reset:
                 if cycle == reset_at:
-                    ctx.set(rst, 1)
                     flushed.extend(expected[len(outputs):])
                     del expected[len(outputs):]
                 offering = False
-                valid = ready = 0
+                valid = ready = False
+                word = payload | rst_bit
             else:
                 if not offering and k < count:
                     offering = offer_draw[block]
-                valid = 1 if offering else 0
-                ready = 1 if ready_draw[block] else 0
-            if valid != set_valid:
-                ctx.set(i_valid, valid)
-                set_valid = valid
-            if valid and k != set_k:
-                ctx.set(i_payload, payloads[k])
-                set_k = k
-            if ready != set_ready:
-                ctx.set(o_ready, ready)
-                set_ready = ready
-            _, _, in_ready, out_valid, out_payload = await trigger
+                valid = offering
+                ready = ready_draw[block]
+                if valid:
+                    payload = payloads[k]
+                word = payload | (valid_bit if valid else 0) | (ready_bit if ready else 0)
+            if word != driven:
+                ctx.set(drive, word)
+                driven = word
+            _, _, sensed = await trigger
             moved = False
-            if valid and in_ready:
+            if valid and sensed & in_ready_bit:
                 accepted.append(k)
                 expected.append(k)
                 k += 1
                 offering = False
                 moved = True
-            if ready and out_valid:
-                outputs.append(out_payload)
+            if ready and sensed & out_valid_bit:
+                outputs.append(sensed & out_mask)
                 moved = True
             cycle += 1
-            if cycle == reset_end:
-                ctx.set(rst, 0)
-            if k == count and len(outputs) >= len(expected) and cycle >= reset_end:
+            done = k == count and len(outputs) >= len(expected)
+            if done and cycle >= reset_end:
                 waited += ready
                 if waited >= tail:
                     break
-            elif moved or in_reset:
+            elif moved or in_reset or done:
                 idle = 0
             else:
                 idle += ready

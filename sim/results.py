@@ -7,8 +7,8 @@ import numpy as np
 __all__ = ["Mismatch", "SimResult", "MISMATCH_KINDS"]
 
 #: ``"bits"``: an output differs from the model; ``"missing"``: a vector's output never came;
-#: ``"extra"``: an output came with no vector left to explain it; ``"budget"``: an output is
-#: bit-exact but outside the error budget against the float reference.
+#: ``"extra"``: an output came with no vector left to explain it; ``"budget"``: an output's float
+#: error against the float64 reference is above the error budget.
 MISMATCH_KINDS = ("bits", "missing", "extra", "budget")
 
 

@@ -1,0 +1,99 @@
+"""Amaranth versions of the model's integer steps: shift_round, saturate, the ROM address.
+
+Each mirrors its NumPy twin in :mod:`models.fixed` or :mod:`models.rom` bit for bit; Amaranth
+arithmetic widens exactly, so only the explicit saturations lose information.
+"""
+
+from amaranth.hdl import Const, Module, Mux, Signal, signed, unsigned
+
+__all__ = ["Shifts", "shift_round", "saturate", "rom_address"]
+
+
+class Shifts:
+    """The fraction bits each quantization point drops (as in :mod:`models.fixed_model`)."""
+
+    def __init__(self, config):
+        fin, fdot = config.in_format.frac_bits, config.dot_format.frac_bits
+        fnum, from_ = config.num_format.frac_bits, config.rom_format.frac_bits
+        fout = config.out_format.frac_bits
+        self.dot_shift = 2 * fin - fdot                 # S  (2 fin)     -> D
+        self.xnum_shift = 2 * fin - fnum                # Xn (2 fin)     -> num
+        self.ay_shift = fdot                            # ay (fin) aligned with ny*D
+        self.ynum_shift = fin + fdot - fnum             # Yn (fin+fdot)  -> num
+        self.out_shift = fnum + from_ - fout            # Xn*R           -> out
+        self.z_shift = 2 * fin - fout                   # S              -> out
+        self.axis_shift = fin - fout                    # ax             -> out (pole "axis")
+
+
+def shift_round(x, shift, rounding):
+    """Drop ``shift`` fraction bits of ``x`` (floor, or round half up for ``"nearest"``);
+    a negative ``shift`` appends zero bits. Mirrors :func:`models.fixed.shift_round`."""
+    if shift <= 0:
+        return x << -shift
+    if rounding == "nearest":
+        x = x + (1 << (shift - 1))
+    return x >> shift
+
+
+def saturate(m, x, fmt, *, name):
+    """Clip ``x`` to ``fmt``. Returns the clipped value (``fmt.width`` bits) and a 1-bit flag
+    that is set where it clipped. Mirrors :func:`models.fixed.saturate`."""
+    lo, hi = fmt.min_code, fmt.max_code
+    shape = signed(fmt.width) if fmt.signed else unsigned(fmt.width)
+    out = Signal(shape, name=name)
+    low = Signal(name=f"{name}_low")
+    high = Signal(name=f"{name}_high")
+    m.d.comb += [
+        low.eq(x < lo),
+        high.eq(x > hi),
+        out.eq(Mux(low, Const(lo, shape), Mux(high, Const(hi, shape), x))),
+    ]
+    return out, low | high
+
+
+def _leading_one(m, u, width, *, name):
+    """Position of the highest set bit of ``u`` (0 where ``u`` is 0 or 1)."""
+    position = Signal(range(max(width, 2)), name=name)
+    for k in range(width):
+        with m.If(u[k]):
+            m.d.comb += position.eq(k)
+    return position
+
+
+def rom_address(m, ny, config):
+    """ROM address and pole flag of the signed input ``ny``. Mirrors
+    :func:`models.rom.rom_address` for both index schemes."""
+    fmt = config.in_format
+    frac = fmt.frac_bits
+    entries = config.rom_entries
+    bits = config.rom_index_bits
+    mag = Signal(unsigned(fmt.width), name="ny_mag")
+    m.d.comb += mag.eq(Mux(ny < 0, -ny, ny))
+    address = Signal(unsigned(bits), name="rom_addr")
+    pole = Signal(name="pole")
+    if config.rom_index == "uniform":
+        shift = frac - bits
+        if config.index_rounding == "nearest" and shift > 0:
+            index = (mag + (1 << (shift - 1))) >> shift
+        else:
+            index = mag >> shift
+        m.d.comb += [
+            pole.eq(index >= entries),
+            address.eq(Mux(pole, entries - 1, index)),
+        ]
+        return address, pole
+    # Segmented: u = 2**frac - |ny| in floating-point style, exponent = leading-one position
+    # of u, mantissa = the mbits below it (zero-filled when u is short).
+    mbits = config.rom_mantissa_bits
+    diff = Signal(signed(fmt.width + 2), name="rom_u_diff")
+    m.d.comb += diff.eq((1 << frac) - mag)
+    u = Signal(unsigned(frac + 1), name="rom_u")
+    m.d.comb += [
+        pole.eq(diff <= 0),
+        u.eq(Mux(pole, 1, diff)),
+    ]
+    exponent = _leading_one(m, u, frac + 1, name="rom_exponent")
+    mantissa = Signal(unsigned(mbits), name="rom_mantissa")
+    m.d.comb += mantissa.eq((u << mbits) >> exponent)
+    m.d.comb += address.eq(Mux(pole, entries - 1, (exponent << mbits) | mantissa))
+    return address, pole

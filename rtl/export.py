@@ -1,0 +1,140 @@
+"""Verilog export: ``tangent_unit.v``, the ROM contents file and ``tangent_unit.json``.
+
+The top module ``tangent_unit`` has flat ports for integration in any FPGA design: ``clk``,
+``rst`` (synchronous, active high), the input stream ``in_valid``, ``in_ready``,
+``in_ax`` .. ``in_nz`` and the output stream ``out_valid``, ``out_ready``, ``out_x``,
+``out_y``, ``out_z``, ``out_flags``; data are signed two's complement.
+"""
+
+import json
+import os
+import tempfile
+
+import amaranth
+from amaranth.back import verilog
+from amaranth.hdl import Module, signed, unsigned
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+from models.flags import RTL_FLAG_BITS
+from models.romfile import rom_contents
+from tangent_unit.commands._common import atomic_write
+from ._dataflow import INPUTS
+from .tangent_unit import TangentUnit
+
+__all__ = ["TOP_NAME", "VERILOG_FILE", "ROM_FILE", "JSON_FILE", "TangentUnitTop", "port_table",
+           "export_files", "write_export"]
+
+TOP_NAME = "tangent_unit"
+VERILOG_FILE = "tangent_unit.v"
+ROM_FILE = "tangent_unit_rom.hex"
+JSON_FILE = "tangent_unit.json"
+
+_OUTPUTS = ("x", "y", "z")
+
+
+def port_table(config):
+    """Every port of the top module: name -> {"direction", "width", "signed", "frac_bits"}, in
+    port order (``clk`` and ``rst`` first)."""
+    def port(direction, width, is_signed=False, frac=0):
+        return {"direction": direction, "width": width, "signed": is_signed, "frac_bits": frac}
+
+    fin, fout = config.in_format, config.out_format
+    table = {"clk": port("in", 1), "rst": port("in", 1),
+             "in_valid": port("in", 1), "in_ready": port("out", 1)}
+    for name in INPUTS:
+        table[f"in_{name}"] = port("in", fin.width, True, fin.frac_bits)
+    table["out_valid"] = port("out", 1)
+    table["out_ready"] = port("in", 1)
+    for name in _OUTPUTS:
+        table[f"out_{name}"] = port("out", fout.width, True, fout.frac_bits)
+    table["out_flags"] = port("out", RTL_FLAG_BITS)
+    return table
+
+
+class TangentUnitTop(wiring.Component):
+    """A thin top that maps the unit's stream members to flat port names."""
+
+    def __init__(self, config):
+        self.config = config
+        self.unit = TangentUnit(config)
+        members = {}
+        for name, info in port_table(config).items():
+            if name in ("clk", "rst"):
+                continue
+            shape = signed(info["width"]) if info["signed"] else unsigned(info["width"])
+            members[name] = (In if info["direction"] == "in" else Out)(shape)
+        super().__init__(members)
+
+    def elaborate(self, platform):
+        m = Module()
+        m.submodules.unit = unit = self.unit
+        m.d.comb += [
+            unit.i.valid.eq(self.in_valid),
+            self.in_ready.eq(unit.i.ready),
+            self.out_valid.eq(unit.o.valid),
+            unit.o.ready.eq(self.out_ready),
+            self.out_flags.eq(unit.o.payload.flags),
+        ]
+        m.d.comb += [unit.i.payload[name].eq(getattr(self, f"in_{name}")) for name in INPUTS]
+        m.d.comb += [getattr(self, f"out_{name}").eq(unit.o.payload[name]) for name in _OUTPUTS]
+        return m
+
+
+def export_files(config):
+    """The exported files of ``config`` as ``{file name: text}``, nothing written."""
+    top = TangentUnitTop(config)
+    text = verilog.convert(top, name=TOP_NAME, emit_src=False)
+    meta = {
+        "top": TOP_NAME,
+        "config": config.to_dict(),
+        "ports": port_table(config),
+        "latency": top.unit.latency,
+        "ii": top.unit.ii,
+        "multipliers": top.unit.plan.schedule.multipliers,
+        "reset": "rst: synchronous, active high; clears the valid state only",
+        "rom_file": ROM_FILE,
+        "rom": {"entries": config.rom_entries, "width": config.rom_format.width,
+                "format": str(config.rom_format), "file_format": "$readmemh, one word a line"},
+        "amaranth": amaranth.__version__,
+    }
+    return {VERILOG_FILE: text, ROM_FILE: rom_contents(config, "hex"),
+            JSON_FILE: json.dumps(meta, indent=2) + "\n"}
+
+
+def _check_directory(directory):
+    if os.path.exists(directory) and not os.path.isdir(directory):
+        raise ValueError(f"`directory` must be a writable directory, not {directory!r} "
+                         f"(not a directory)")
+    try:
+        os.makedirs(directory, exist_ok=True)
+        with tempfile.TemporaryFile(dir=directory):
+            pass
+    except OSError as error:
+        raise ValueError(f"`directory` must be a writable directory, not {directory!r} "
+                         f"({error.strerror.lower()})") from None
+
+
+def write_export(config, directory):
+    """Write the exported files of ``config`` into ``directory`` (created if missing).
+
+    The directory is checked before anything is generated; each file is written to a
+    temporary name and renamed into place.
+
+    Returns
+    -------
+    paths : list of str, the files written
+
+    Raises
+    ------
+    ValueError
+        ``directory`` is not a directory or cannot be written.
+    """
+    _check_directory(directory)
+    files = export_files(config)
+    paths = []
+    for name, text in files.items():
+        path = os.path.join(directory, name)
+        atomic_write(path, text)
+        paths.append(path)
+    return paths

@@ -1,0 +1,152 @@
+"""Render ``docs/schedule.md`` from the schedule data and the timing plan.
+
+``python -m rtl.schedule_doc > docs/schedule.md`` regenerates it; a test checks that the file
+matches :func:`render_schedule_doc`.
+"""
+
+import sys
+
+from models.config import preset
+from ._dataflow import plan
+from .schedule import PRODUCTS
+
+__all__ = ["render_schedule_doc", "DOC_PRESETS"]
+
+#: The preset each schedule is documented with (the same arithmetic, the paper's formats).
+DOC_PRESETS = ("paper", "paper-ii2", "paper-pipelined")
+
+_STEPS = {
+    "addr": "addr, pole = index(\\|ny\\|)",
+    "S": "S = ax\\*nx + ay\\*ny + az\\*nz",
+    "D": "D = q(S)",
+    "Xn": "Xn = q(ax\\*nz - az\\*nx)",
+    "Yn": "Yn = q(ay - ny\\*D)",
+    "out": "x = q(Xn\\*R), y = q(Yn\\*R), z = q(S); pole policy; saturate",
+}
+
+_REASONING = {
+    "figure2": """\
+The paper gives 5 multipliers, 4 registers for intermediate values and 2 multiplexers in front
+of MUL5. Axyz = ax\\*nx + ay\\*ny + az\\*nz needs three products at once (MUL1..MUL3), and
+ny\\*Axyz can only start once Axyz exists (MUL4, one cycle later). That leaves four products for
+MUL5: ax\\*nz and az\\*nx (one after the other, the first held in a register until the second
+is done), then Xn\\*R and Yn\\*R. MUL5 is busy four cycles per vector, so a new vector can
+enter only every **4 cycles** (II = 4): MUL5 is the bottleneck and MUL1..MUL4 idle 3 cycles
+in 4. The two multiplexers pick MUL5's operands: (ax, nz), (az, nx), (Xn, R), (Yn, R).
+The four intermediate registers are exactly the four multi-bit values the plan below holds
+besides the inputs: Axyz (S, until the output), ax\\*nz (until az\\*nx is done), Yn (until
+MUL5 is free) and Xn\\*R (until Yn\\*R is done). The ROM's read port holds R, since it reads
+only when a vector enters. The other registers hold the input operands that MUL5 still needs,
+the one-bit flags and the registered outputs.""",
+    "ii2": """\
+Eight products on five multipliers need at least 8 / 5 -> **2 cycles** per vector: a
+modulo-2 reservation table has 10 slots. The five products of the inputs all start in cycle 0
+(one per multiplier, the even slots). In cycle 1 the odd slots take ny\\*D (MUL1) and Xn\\*R
+(MUL4): Xn comes straight from MUL4 and MUL5's output registers. Yn\\*R needs Yn, which exists
+only from cycle 2, an even cycle with no free multiplier, so it waits for the next odd slot,
+cycle 3 on MUL5. Each shared multiplier's two products are an odd number of cycles apart, so
+vectors that enter 2 cycles apart never collide (forbidden distances 1 and 3): II = 2 with the
+same five multipliers, twice the throughput of Figure 2 at the same latency.""",
+    "pipelined": """\
+One multiplier per product, no multiplexers: a new vector every cycle (II = 1). The
+critical path of the dependences sets the latency: the input products, then ny\\*D and Xn\\*R,
+then Yn\\*R, then the output stage.""",
+}
+
+
+def _cycles(count):
+    return f"{count} cycle" + ("s" if count != 1 else "")
+
+
+def _section(name):
+    config = preset(name)
+    p = plan(config)
+    s = p.schedule
+    lines = [f"## `{s.name}` (preset `{name}`)", "", f"{s.summary[0].upper()}{s.summary[1:]}.", ""]
+    forbidden = ", ".join(map(str, sorted(s.forbidden))) or "none"
+    lines += [f"- initiation interval: **{_cycles(p.ii)}**",
+              f"- latency: **{_cycles(p.latency)}** (input transfer in cycle 0, output valid in "
+              f"cycle {p.latency})",
+              f"- multipliers: {s.multipliers}; forbidden distances: {forbidden}",
+              f"- data registers: {p.register_count()} (besides the {s.multipliers} "
+              f"multiplier output registers and the ROM read port)", ""]
+    lines += [_REASONING[s.name], ""]
+    # Per-vector table.
+    mults = range(1, s.multipliers + 1)
+    head = ["cycle", *(f"MUL{k}" for k in mults), "ROM", "combinational", "held into the next cycle"]
+    lines += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for cycle in range(p.latency + 1):
+        row = [str(cycle)]
+        for k in mults:
+            row.append(" ".join(x.product.replace("*", "\\*") for x in s.on(k) if x.cycle == cycle))
+        row.append("read R" if p.cycle["rom"] == cycle else "")
+        row.append("; ".join(_STEPS[n.name] for n in p.nodes
+                             if n.kind == "comb" and p.cycle[n.name] == cycle))
+        held = [f"MUL{x.multiplier}: {x.product}" for x in s.slots if x.cycle == cycle]
+        if p.cycle["rom"] == cycle or (p.rom_hold and p.ready["R"] <= cycle < p.last_use["R"]):
+            held.append("ROM port: R")
+        held += [r.value for r in p.registers if r.first <= cycle + 1 <= r.last]
+        if cycle == p.latency:
+            row[-1] = "output valid: x, y, z, flags"
+            held = []
+        row.append(", ".join(held).replace("*", "\\*"))
+        lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    # Multiplexers.
+    shared = [k for k in mults if len(s.on(k)) > 1]
+    if shared:
+        lines += ["Operand multiplexers (each selects the product of the cycle that holds a "
+                  "valid vector):", ""]
+        lines += ["| multiplier | cycle | mux A | mux B |", "| --- | --- | --- | --- |"]
+        for k in shared:
+            for x in s.on(k):
+                left, right = PRODUCTS[x.product]
+                lines.append(f"| MUL{k} | {x.cycle} | {left} | {right} |")
+        lines.append("")
+    # Modulo reservation table.
+    if p.ii > 1:
+        lines += [f"Reservation table modulo {p.ii} (steady state: the product each multiplier "
+                  f"does in each phase, with the cycle of the vector it belongs to):", ""]
+        lines += ["| multiplier | " + " | ".join(f"phase {t}" for t in range(p.ii)) + " |",
+                  "| --- |" + " --- |" * p.ii]
+        for k in mults:
+            cells = ["idle"] * p.ii
+            for x in s.on(k):
+                cells[x.cycle % p.ii] = f"{x.product} (c{x.cycle})".replace("*", "\\*")
+            lines.append(f"| MUL{k} | " + " | ".join(cells) + " |")
+        lines.append("")
+    # Registers.
+    lines += ["| value | cycles held | registers |", "| --- | --- | --- |"]
+    for r in p.registers:
+        kind = "1 (loaded once per vector)" if r.shared else f"{r.count} (pipeline)"
+        lines.append(f"| {r.value.replace('*', chr(92) + '*')} | {r.first}..{r.last} | {kind} |")
+    lines.append("")
+    return lines
+
+
+def render_schedule_doc():
+    """The markdown of ``docs/schedule.md``."""
+    lines = [
+        "# Schedules of the tangent unit",
+        "",
+        "Generated by `python -m rtl.schedule_doc` from `rtl/schedule.py` (which product on "
+        "which multiplier in which cycle) and the timing plan of `rtl/_dataflow.py`; "
+        "`tests/rtl/test_schedule_doc.py` fails when this file and the code disagree.",
+        "",
+        "All schedules compute the same arithmetic (formula (9), `models/fixed_model.py` bit "
+        "for bit). Cycle 0 is the cycle of the input transfer. A product started in cycle c "
+        "is in its multiplier's output register in cycle c + 1; additions, quantization, "
+        "saturation and the ROM address are combinational in the first cycle their inputs "
+        "exist; the ROM is read synchronously (R exists one cycle after its address). The "
+        "pipeline moves in lockstep and stalls as a whole under back-pressure; a vector is "
+        "accepted when no vector in flight sits at a forbidden distance (two products of one "
+        "multiplier that many cycles apart).",
+        "",
+    ]
+    for name in DOC_PRESETS:
+        lines += _section(name)
+    return "\n".join(lines).rstrip() + "\n"
+
+
+if __name__ == "__main__":
+    sys.stdout.write(render_schedule_doc())

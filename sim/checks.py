@@ -1,0 +1,79 @@
+"""The float check: every output against the float64 reference, within the error budget."""
+
+import numpy as np
+
+from models.budget import error_bound
+from models.flags import Flag
+from models.reference import closed_form
+from .results import Mismatch
+
+__all__ = ["float_errors", "budget_violations", "BOUND_BINS"]
+
+#: |Ny| is split into this many bins; a vector is held to the bound of the largest |Ny| in its
+#: bin (the bound grows with |Ny|), so the bound is computed at most this many times.
+BOUND_BINS = 256
+
+
+def float_errors(a, n, codes, config, *, floats=None):
+    """Largest absolute error of any component of each output against formula (9) in float64.
+
+    Parameters
+    ----------
+    a, n : (m, 3) int64, ``config.in_format``, the inputs of each output
+    codes : (m, 3) int64, ``config.out_format``
+    floats : (m, 6) float64, the inputs before quantization (default: the decoded codes)
+
+    Returns
+    -------
+    error : (m,) float64
+    ny : (m,) float64, |Ny| of the input the reference used
+    """
+    if floats is None:
+        af, nf = config.in_format.decode(a), config.in_format.decode(n)
+    else:
+        af, nf = floats[:, :3], floats[:, 3:]
+    ref = closed_form(af, nf)
+    got = config.out_format.decode(codes)
+    return np.abs(got - ref).max(axis=1), np.abs(nf[:, 1])
+
+
+def _bounds(config, ny):
+    """The error bound for each |Ny| (that of the largest |Ny| in its bin)."""
+    bins, inverse = np.unique(np.ceil(ny * BOUND_BINS), return_inverse=True)
+    top = np.zeros(len(bins))
+    np.maximum.at(top, inverse, ny)
+    return np.array([error_bound(config, float(t)) for t in top])[inverse]
+
+
+def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=None):
+    """Mismatches of kind ``"budget"``: outputs whose float error is above the bound.
+
+    Outputs that belong to no vector (``indices`` -1) and pole-flagged vectors (by the model
+    or the unit) are not checked.
+
+    Returns
+    -------
+    mismatches : list of Mismatch
+    max_error : float, the largest error checked (nan if none)
+    bound : float, the largest bound used (nan if none)
+    """
+    pole = int(Flag.POLE)
+    valid = indices >= 0
+    check = valid.copy()
+    check[valid] = (exp_flags[indices[valid]] & pole) == 0
+    check &= (flags & pole) == 0
+    positions = np.flatnonzero(check)
+    if positions.size == 0:
+        return [], float("nan"), float("nan")
+    idx = indices[positions]
+    error, ny = float_errors(a[idx], n[idx], codes[positions], config,
+                             floats=None if floats is None else floats[idx])
+    bound = _bounds(config, ny)
+    mismatches = []
+    for j in np.flatnonzero(~(error <= bound)).tolist():
+        pos, i = int(positions[j]), int(idx[j])
+        got = (*(int(v) for v in codes[pos]), int(flags[pos]))
+        mismatches.append(Mismatch("budget", i, pos, tuple(a[i].tolist()), tuple(n[i].tolist()),
+                                   None, got, f"error {error[j]:.3g} > bound {bound[j]:.3g} "
+                                   f"at |Ny| = {ny[j]:.6f}"))
+    return mismatches, float(error.max()), float(bound.max())

@@ -1,0 +1,56 @@
+"""Input streams for the simulation: random unit vectors and every ROM cell at both ends."""
+
+import numpy as np
+
+from models.reference import normalize
+from models.rom import rom_cells
+
+__all__ = ["random_vectors", "rom_cell_vectors"]
+
+
+def _check_count(count):
+    if not isinstance(count, int) or isinstance(count, bool) or count < 0:
+        raise ValueError(f"`count` must be an int >= 0, not {count!r}")
+
+
+def random_vectors(count, config, *, seed=0):
+    """Random unit A and N, uniform on the sphere, encoded to ``config.in_format``.
+
+    Returns
+    -------
+    a, n : (count, 3) int64 codes
+    floats : (count, 6) float64, the unit vectors before encoding
+    """
+    _check_count(count)
+    rng = np.random.default_rng(seed)
+    floats = np.concatenate([normalize(rng.normal(size=(count, 3))),
+                             normalize(rng.normal(size=(count, 3)))], axis=1)
+    codes, _ = config.in_format.encode(floats)
+    return codes[:, :3], codes[:, 3:], floats
+
+
+def rom_cell_vectors(config, *, seed=0):
+    """Two vectors per used ROM cell: one with |Ny| at the cell's smallest code, one at its
+    largest, the sign of Ny, the azimuth and a unit A random.
+
+    Nx, Nz are the unit normal's rounded to codes, Ny its exact code.
+
+    Returns
+    -------
+    a, n : (2 * used cells, 3) int64 codes
+    address : (2 * used cells,) int64, the ROM entry each vector reads
+    """
+    lo, hi, used = rom_cells(config)
+    address = np.repeat(np.flatnonzero(used), 2)
+    mag = np.stack([lo[used], hi[used]], axis=1).reshape(-1)
+    rng = np.random.default_rng(seed)
+    count = len(mag)
+    fmt = config.in_format
+    ny_code = mag * rng.choice(np.array([-1, 1]), count)
+    ny = fmt.decode(ny_code)
+    beta = rng.uniform(-np.pi, np.pi, count)
+    rho = np.sqrt(1.0 - ny * ny)
+    n, _ = fmt.encode(np.stack([rho * np.sin(beta), ny, rho * np.cos(beta)], axis=1))
+    n[:, 1] = ny_code
+    a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
+    return a, n, address

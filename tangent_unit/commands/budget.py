@@ -1,0 +1,90 @@
+"""``tangent-unit budget``: the analytic error bound per |Ny| band beside the measured error,
+and the operation count per vector."""
+
+import time
+
+from models.budget import BANDS, TERMS, budget_table
+from models.opcount import count_classic_ops, count_model_ops
+from ._common import add_config_argument, config_from_args, print_json
+
+HELP = ("the error bound per |Ny| band, term by term, beside the bit-exact model's measured "
+        "error, and the operations per vector")
+
+
+def add_arguments(parser):
+    add_config_argument(parser)
+    parser.add_argument("--random", type=int, default=1_000_000, metavar="N",
+                        help="random unit vector pairs to measure (default: 1000000)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S",
+                        help="seed of the random and adversarial vectors (default: 0)")
+    parser.add_argument("--bands", default=",".join(map(str, BANDS)), metavar="B,B,...",
+                        help="the bands |Ny| <= B, each in [0, 1) (default: "
+                             f"{','.join(map(str, BANDS))})")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of tables")
+
+
+def _bands(args):
+    try:
+        bands = tuple(float(b) for b in args.bands.split(","))
+    except ValueError:
+        args._parser.error(f"--bands must be numbers separated by commas, not {args.bands!r}")
+    for b in bands:
+        if not 0.0 <= b < 1.0:
+            args._parser.error(f"--bands must each be in [0, 1), not {b!r}")
+    return bands
+
+
+def run(args):
+    config = config_from_args(args)
+    if args.random < 0:
+        args._parser.error(f"--random must be a non-negative integer, not {args.random}")
+    if args.seed < 0:
+        args._parser.error(f"--seed must be a non-negative integer, not {args.seed}")
+    bands = _bands(args)
+    start = time.perf_counter()
+    rows, pole = budget_table(config, bands, random=args.random, seed=args.seed)
+    seconds = time.perf_counter() - start
+    ops = {"model": count_model_ops(config), "classic": count_classic_ops()}
+    if args.json:
+        print_json({"config": config.to_dict(), "bands": rows, "pole": pole,
+                    "random": args.random, "seed": args.seed,
+                    "out_ulp": config.out_format.ulp, "ops": ops, "seconds": seconds})
+        return 0
+    _print_tables(config, rows, pole, ops, args, seconds)
+    return 0
+
+
+def _print_tables(config, rows, pole, ops, args, seconds):
+    ulp = config.out_format.ulp
+    print(f"error budget of {config.name}: largest absolute error of an output component; "
+          f"ulp = {ulp:.3g} ({config.out_format})")
+    print(f"{'|Ny| <=':>8} {'bound':>10} {'cells':>10} {'random':>10} {'ratio':>6} "
+          f"{'bound ulp':>10} {'meas. ulp':>10}  on")
+    for r in rows:
+        print(f"{r['ny_max']:>8} {r['bound']:>10.4g} {r['measured_cells']:>10.4g} "
+              f"{r['measured_random']:>10.4g} {r['ratio']:>6.3f} {r['bound_ulps']:>10.1f} "
+              f"{r['measured_ulps']:>10.1f}  {r['component']} (cell {r['cell']})")
+    print()
+    print("terms of the bound (at the cell and component that reach it):")
+    print(f"{'|Ny| <=':>8} " + " ".join(f"{t:>10}" for t in TERMS))
+    for r in rows:
+        print(f"{r['ny_max']:>8} " + " ".join(f"{r['terms'][t]:>10.3g}" for t in TERMS))
+    print()
+    print(f"measured: ratio = measured / bound, measured = the larger of 'cells' (every ROM "
+          f"cell, adversarial A and N at both ends, then a local search) and 'random' "
+          f"({args.random} random unit pairs, seed {args.seed}); {pole['random']} random and "
+          f"{pole['cells']} adversarial vectors fell in the pole (POLE, outside every band); "
+          f"{seconds:.1f} s")
+    m, c = ops["model"], ops["classic"]
+    print()
+    print(f"operations per vector, counted from an instrumented run of the model "
+          f"({'matches the model' if m['matches_model'] else 'DIFFERS FROM THE MODEL'}):")
+    print(f"  {config.name}: {m['multiplications']:g} multiplications, {m['additions']:g} "
+          f"additions ({m['rounding_additions']:g} of them rounding adders), "
+          f"{m['rom_reads']:g} ROM read; shifts are free wiring; ROM index logic "
+          f"{m['index']:g} ops")
+    t, n = c["transform"], c["normalization"]
+    print(f"  classic TBN: {t['multiplications']:g} multiplications + {t['additions']:g} "
+          f"additions, then normalization {n['multiplications']:g} multiplications, "
+          f"{n['additions']:g} additions, {n['square_roots']:g} square root, "
+          f"{n['divisions']:g} division")

@@ -1,0 +1,66 @@
+"""``tangent-unit rom``: the ROM contents file for FPGA tools, and its metadata."""
+
+from models.config import PRESETS
+from models.romfile import METADATA_BANDS, ROM_FORMATS, rom_contents, rom_metadata
+from ..cli import CommandError
+from ._common import add_config_argument, atomic_write, config_from_args, print_json
+
+__all__ = ["HELP", "add_arguments", "run", "render_table"]
+
+HELP = "write the R ROM as a contents file (hex for $readmemh, Intel mif, Xilinx coe)"
+
+
+def add_arguments(parser):
+    add_config_argument(parser)
+    parser.add_argument("--format", choices=ROM_FORMATS, default="hex",
+                        help="contents-file format (default: hex)")
+    parser.add_argument("-o", "--output", metavar="FILE",
+                        help="write the contents file here (default: stdout, unless --json)")
+    parser.add_argument("--json", action="store_true",
+                        help="print the ROM's metadata as JSON on stdout")
+    parser.add_argument("--markdown", action="store_true",
+                        help="print every preset's ROM metadata as the Markdown table of "
+                             "docs/rom.md")
+
+
+def render_table():
+    """The presets' ROM metadata as a Markdown table (docs/rom.md holds it; a test checks)."""
+    bands = " | ".join(f"\\|Ny\\| <= {b}" for b in METADATA_BANDS)
+    lines = ["| preset | entries | used | address bits | values | worst \\|rom/R - 1\\| | at "
+             "\\|Ny\\| | rounding only | " + bands + " |",
+             "|---|---|---|---|---|---|---|---|" + "---|" * len(METADATA_BANDS)]
+    for name in PRESETS:
+        m = rom_metadata(PRESETS[name])
+        w = m["worst_relative_error"]
+        by_band = " | ".join(f"{b['value']:.3e}" for b in m["worst_relative_error_by_band"])
+        lines.append(f"| `{name}` | {m['entries']} | {m['used_entries']} | "
+                     f"{m['address_bits']} | {m['value_format']} | {w['value']:.3e} | "
+                     f"{w['ny']:.6f} | {m['worst_rounding_error']['value']:.3e} | "
+                     f"{by_band} |")
+    return "\n".join(lines) + "\n"
+
+
+def run(args):
+    if args.markdown:
+        print(render_table(), end="")
+        return 0
+    config = config_from_args(args)
+    text = rom_contents(config, args.format)
+    if args.output is not None:
+        try:
+            atomic_write(args.output, text)
+        except OSError as error:
+            raise CommandError(f"cannot write {args.output!r}: {error.strerror}") from None
+    if args.json:
+        metadata = rom_metadata(config)
+        metadata["format"] = args.format
+        metadata["output"] = args.output
+        print_json(metadata)
+    elif args.output is None:
+        print(text, end="")
+    else:
+        worst = rom_metadata(config)["worst_relative_error"]
+        print(f"{config.rom_entries} entries of {config.rom_format} ({args.format}) -> "
+              f"{args.output}; worst relative error {worst['value']:.3e} at |Ny| = "
+              f"{worst['ny']:.6f}")
+    return 0

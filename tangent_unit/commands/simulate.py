@@ -1,0 +1,58 @@
+"""``tangent-unit simulate``: random unit vectors through the RTL, cycle by cycle, checked bit
+for bit against the model and within the error budget against the float reference."""
+
+import sys
+
+from sim.harness import simulate
+from sim.results import MISMATCH_KINDS
+from sim.vectors import random_vectors
+from ._common import add_config_argument, config_from_args, print_json
+
+HELP = ("simulate the RTL on random unit vectors under random stalls and check every output "
+        "against the bit-exact model and the error budget")
+
+#: Mismatches printed on stderr when a run fails.
+SHOWN_MISMATCHES = 5
+
+
+def add_arguments(parser):
+    add_config_argument(parser)
+    parser.add_argument("--vectors", type=int, default=1000, metavar="N",
+                        help="random unit vectors to run (default: 1000)")
+    parser.add_argument("--seed", type=int, default=0, help="seeds vectors and stalls")
+    parser.add_argument("--stall", type=float, default=0.0, metavar="P",
+                        help="chance that input valid and output ready are each withheld in a "
+                             "cycle, in [0, 1) (default: 0)")
+    parser.add_argument("--vcd", metavar="FILE", help="write the waveforms to FILE (slower)")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def run(args):
+    config = config_from_args(args)
+    if args.vectors < 1:
+        args._parser.error(f"--vectors must be at least 1, not {args.vectors}")
+    if not 0 <= args.stall < 1:
+        args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
+    a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
+    result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
+                      seed=args.seed, vcd=args.vcd)
+    report = {
+        "config": config.name, "schedule": config.schedule, "vectors": args.vectors,
+        "stall": args.stall, "seed": args.seed, "cycles": result.cycles,
+        "elapsed_s": round(result.elapsed_s, 3), "cycles_per_s": round(result.cycles_per_s),
+        "cycles_per_vector": round(result.cycles / args.vectors, 3),
+        "mismatches": len(result.mismatches),
+        "mismatches_by_kind": {kind: result.count(kind) for kind in MISMATCH_KINDS},
+        "max_error": result.max_error, "error_bound": result.error_bound,
+        "vcd": args.vcd,
+    }
+    if args.json:
+        print_json(report)
+    else:
+        print(f"{config.name} ({config.schedule}): {args.vectors} vectors, stall {args.stall}, "
+              f"{result.cycles} cycles in {result.elapsed_s:.2f} s "
+              f"({result.cycles_per_s:.0f} cycles/s), {len(result.mismatches)} mismatches; "
+              f"max error {result.max_error:.3g} (bound {result.error_bound:.3g})")
+    for mismatch in result.mismatches[:SHOWN_MISMATCHES]:
+        print(f"  {mismatch}", file=sys.stderr)
+    return 1 if result.mismatches else 0

@@ -1,0 +1,84 @@
+import pytest
+from amaranth.hdl import Fragment
+
+from models.config import preset, Config
+from rtl._dataflow import plan
+from rtl.schedule import SCHEDULE_TABLE, Schedule, Slot, schedule_for
+from rtl.tangent_unit import TangentUnit
+
+EXPECTED = {  # preset: (multipliers, ii, latency)
+    "paper": (5, 4, 5),
+    "paper-ii2": (5, 2, 5),
+    "paper-pipelined": (8, 1, 4),
+}
+
+
+@pytest.mark.parametrize("name", EXPECTED)
+def test_ii_and_latency(name):
+    unit = TangentUnit(preset(name))
+    Fragment.get(unit, None)
+    assert (unit.plan.schedule.multipliers, unit.ii, unit.latency) == EXPECTED[name]
+
+
+def test_figure2_shape():
+    s = SCHEDULE_TABLE["figure2"]
+    counts = [len(s.on(k)) for k in range(1, 6)]
+    assert counts == [1, 1, 1, 1, 4]
+    assert s.forbidden == {1, 2, 3}
+
+
+def test_figure2_four_intermediate_registers():
+    # The multi-bit intermediates held in registers (not the inputs, flags or outputs).
+    p = plan(preset("paper"))
+    held = {r.value for r in p.registers} - set("ax ay az nx ny nz x y z flags".split())
+    held -= {"pole", "sat_d", "sat_xn", "sat_yn"}
+    assert held == {"S", "ax*nz", "Yn", "Xn*R"}
+    assert p.rom_hold
+
+
+def test_ii2_every_multiplier_shared_on_opposite_parity():
+    s = SCHEDULE_TABLE["ii2"]
+    assert s.multipliers == 5 and s.ii == 2
+    assert all(d % 2 for d in s.forbidden)
+
+
+def test_too_few_multipliers():
+    config = Config(schedule="pipelined", multipliers=5)
+    with pytest.raises(ValueError, match=r"^schedule 'pipelined' needs 8 multipliers, but "
+                                         r"`multipliers` is 5$"):
+        TangentUnit(config)
+    with pytest.raises(ValueError, match=r"^schedule 'figure2' needs 5 multipliers, but "
+                                         r"`multipliers` is 4$"):
+        schedule_for(Config(multipliers=4))
+
+
+def test_more_multipliers_than_needed_use_the_schedule():
+    assert plan(Config(multipliers=16)).schedule.multipliers == 5
+
+
+def test_bad_schedules():
+    good = SCHEDULE_TABLE["figure2"].slots
+    with pytest.raises(ValueError, match=r"^schedule 'x' must place each of .* exactly once, "
+                                         r"not .*$"):
+        Schedule("x", good[:-1], "")
+    moved = tuple(Slot(s.product, 6 if s.multiplier == 5 else s.multiplier, s.cycle)
+                  for s in good)
+    with pytest.raises(ValueError, match=r"^schedule 'x' must use multipliers 1\.\.N without "
+                                         r"gaps, not \[1, 2, 3, 4, 6\]$"):
+        Schedule("x", moved, "")
+    clash = tuple(Slot(s.product, s.multiplier, 4 if s.product == "Yn*R" else s.cycle)
+                  for s in good)
+    with pytest.raises(ValueError, match=r"^schedule 'x' uses MUL5 twice in the same cycle "
+                                         r"modulo its initiation interval 4$"):
+        Schedule("x", clash, "")
+
+
+def test_product_before_its_operands(monkeypatch):
+    early = tuple(Slot(s.product, s.multiplier, 1 if s.product == "Yn*R" else s.cycle)
+                  for s in SCHEDULE_TABLE["ii2"].slots)
+    early = tuple(Slot(s.product, 2 if s.product == "Yn*R" else s.multiplier, s.cycle)
+                  for s in early)
+    monkeypatch.setitem(SCHEDULE_TABLE, "ii2", Schedule("ii2", early, ""))
+    with pytest.raises(ValueError, match=r"^schedule 'ii2' starts Yn\*R in cycle 1, but Yn "
+                                         r"exists only from cycle 2$"):
+        plan(preset("paper-ii2"))

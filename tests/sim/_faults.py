@@ -1,0 +1,119 @@
+"""Planted bugs: wrappers with a unit's ports around a working unit, each wrong in one way the
+harness must notice (a value, a lost, duplicated or reordered output, a reset that does not
+flush)."""
+
+from amaranth.hdl import ClockDomain, ClockSignal, DomainRenamer, Module, Signal
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+__all__ = ["FAULTS", "make_fault"]
+
+
+class _Wrap(wiring.Component):
+    """Same ports, latency and ii as ``inner``; ``elaborate`` wires them through."""
+
+    def __init__(self, inner):
+        self.inner = inner
+        self.latency, self.ii = inner.latency, inner.ii
+        super().__init__(inner.signature)
+
+    def _through(self, m, *, output=True):
+        m.submodules.inner = self.inner
+        wiring.connect(m, wiring.flipped(self.i), self.inner.i)
+        if output:
+            wiring.connect(m, self.inner.o, wiring.flipped(self.o))
+
+
+class FlipBit(_Wrap):
+    """The LSB of z is wrong whenever x is odd."""
+
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m, output=False)
+        inner = self.inner.o
+        m.d.comb += [self.o.valid.eq(inner.valid), inner.ready.eq(self.o.ready),
+                     self.o.payload.eq(inner.payload)]
+        m.d.comb += self.o.payload.z.eq(inner.payload.z ^ inner.payload.x[0])
+        return m
+
+
+class DropUnderStall(_Wrap):
+    """Ignores the output's ready: what comes out while it is low is lost."""
+
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m, output=False)
+        inner = self.inner.o
+        m.d.comb += [self.o.valid.eq(inner.valid), inner.ready.eq(1),
+                     self.o.payload.eq(inner.payload)]
+        return m
+
+
+class Duplicate(_Wrap):
+    """Sends every output whose x is odd twice."""
+
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m, output=False)
+        inner = self.inner.o
+        held = Signal.like(inner.payload)
+        again = Signal()
+        with m.If(again):
+            m.d.comb += [self.o.valid.eq(1), self.o.payload.eq(held), inner.ready.eq(0)]
+            with m.If(self.o.ready):
+                m.d.sync += again.eq(0)
+        with m.Else():
+            m.d.comb += [self.o.valid.eq(inner.valid), self.o.payload.eq(inner.payload),
+                         inner.ready.eq(self.o.ready)]
+            with m.If(inner.valid & self.o.ready & inner.payload.x[0]):
+                m.d.sync += [again.eq(1), held.eq(inner.payload)]
+        return m
+
+
+class SwapPairs(_Wrap):
+    """Swaps each pair of outputs (the first waits in a register for the second)."""
+
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m, output=False)
+        inner = self.inner.o
+        held = Signal.like(inner.payload)
+        have = Signal()
+        send_held = Signal()
+        with m.If(send_held):
+            m.d.comb += [self.o.valid.eq(1), self.o.payload.eq(held), inner.ready.eq(0)]
+            with m.If(self.o.ready):
+                m.d.sync += [send_held.eq(0), have.eq(0)]
+        with m.Elif(~have):
+            m.d.comb += inner.ready.eq(1)
+            with m.If(inner.valid):
+                m.d.sync += [held.eq(inner.payload), have.eq(1)]
+        with m.Else():
+            m.d.comb += [self.o.valid.eq(inner.valid), self.o.payload.eq(inner.payload),
+                         inner.ready.eq(self.o.ready)]
+            with m.If(inner.valid & self.o.ready):
+                m.d.sync += send_held.eq(1)
+        return m
+
+
+class NoReset(_Wrap):
+    """The unit runs in a domain on the same clock without a reset: a reset flushes nothing."""
+
+    def elaborate(self, platform):
+        m = Module()
+        m.domains.noreset = ClockDomain("noreset", reset_less=True, local=True)
+        m.d.comb += ClockSignal("noreset").eq(ClockSignal("sync"))
+        m.submodules.inner = DomainRenamer("noreset")(self.inner)
+        wiring.connect(m, wiring.flipped(self.i), self.inner.i)
+        wiring.connect(m, self.inner.o, wiring.flipped(self.o))
+        return m
+
+
+#: name -> wrapper class
+FAULTS = {"flip-bit": FlipBit, "drop-under-stall": DropUnderStall, "duplicate": Duplicate,
+          "swap-pairs": SwapPairs, "no-reset": NoReset}
+
+
+def make_fault(name, inner):
+    """``inner`` wrapped in the planted bug ``name``."""
+    return FAULTS[name](inner)

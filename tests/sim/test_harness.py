@@ -1,0 +1,154 @@
+"""The harness itself: it must report every kind of wrong unit, and refuse bad arguments."""
+
+import os
+
+import numpy as np
+import pytest
+
+from models.config import preset
+from models.fixed_model import FixedResult, transform_codes
+from rtl.tangent_unit import TangentUnit
+from sim import random_vectors, simulate
+from ._faults import make_fault
+
+pytestmark = pytest.mark.sim
+
+#: The fastest schedule: the harness's own checks do not depend on which one runs.
+CONFIG = preset("paper-pipelined")
+#: Vectors of each run here.
+VECTORS = 300
+STALL = 0.5
+
+
+@pytest.fixture(scope="module")
+def stream():
+    return random_vectors(VECTORS, CONFIG, seed=11)
+
+
+def _run(stream, **options):
+    a, n, floats = stream
+    options.setdefault("p_in", STALL)
+    options.setdefault("p_out", STALL)
+    return simulate(a, n, CONFIG, floats=floats, seed=12, **options)
+
+
+def test_a_working_unit_passes(stream):
+    result = _run(stream)
+    assert result.ok, result.summary()
+    assert result.cycles >= VECTORS and result.cycles_per_s > 0
+    assert result.summary().startswith(f"{VECTORS} outputs, {VECTORS} accepted, 0 flushed, ")
+
+
+def test_a_wrong_model_is_reported_at_the_vector(stream):
+    a, n, _ = stream
+
+    def off_by_one(a, n, config):
+        right = transform_codes(a, n, config)
+        codes = right.codes.copy()
+        codes[7, 2] += 1
+        return FixedResult(codes=codes, flags=right.flags)
+
+    result = _run(stream, model=off_by_one)
+    assert [(m.kind, m.index, m.position) for m in result.mismatches] == [("bits", 7, 7)]
+    m = result.mismatches[0]
+    right = transform_codes(a[7:8], n[7:8], CONFIG)
+    assert m.got == (*right.codes[0].tolist(), int(right.flags[0]))
+    assert m.expected == (m.got[0], m.got[1], m.got[2] + 1, m.got[3])
+    assert m.a == tuple(a[7].tolist()) and m.n == tuple(n[7].tolist())
+    assert m.note == "matches no vector's output"
+    assert str(m).startswith("bits: vector 7 at output 7, a=(")
+
+
+def test_a_wrong_bit_is_reported(stream):
+    result = _run(stream, unit=make_fault("flip-bit", TangentUnit(CONFIG)))
+    odd = np.flatnonzero(transform_codes(stream[0], stream[1], CONFIG).codes[:, 0] & 1)
+    assert {m.kind for m in result.mismatches} == {"bits"}
+    assert [m.index for m in result.mismatches] == odd.tolist()
+
+
+def test_outputs_lost_under_back_pressure_are_reported(stream):
+    result = _run(stream, unit=make_fault("drop-under-stall", TangentUnit(CONFIG)))
+    assert result.count("missing") == VECTORS - len(result.codes) > 0
+    notes = [m.note for m in result.mismatches if m.kind == "bits"]
+    assert notes and all(note.startswith("the output of vector ") for note in notes)
+
+
+def test_duplicated_outputs_are_reported(stream):
+    result = _run(stream, unit=make_fault("duplicate", TangentUnit(CONFIG)))
+    assert len(result.codes) > VECTORS
+    assert result.count("extra") == len(result.codes) - VECTORS
+    first = result.mismatches[0]
+    assert first.kind == "bits" and first.note == f"the output of vector {first.index - 1}"
+
+
+def test_reordered_outputs_are_reported(stream):
+    result = _run(stream, unit=make_fault("swap-pairs", TangentUnit(CONFIG)))
+    first, second = result.mismatches[:2]
+    assert (first.index, second.index) == (0, 1)
+    assert first.note == "the output of vector 1" and second.note == "the output of vector 0"
+
+
+def test_outputs_surviving_a_reset_are_reported(stream):
+    result = _run(stream, unit=make_fault("no-reset", TangentUnit(CONFIG)), p_out=0.9,
+                  reset_at=200)
+    assert len(result.flushed) > 0
+    survivors = [m for m in result.mismatches if m.note.endswith("flushed by the reset")]
+    assert survivors and survivors[0].note == (f"the output of vector {result.flushed[0]}, "
+                                               f"flushed by the reset")
+
+
+def test_an_output_outside_the_budget_is_reported(stream):
+    a, n, floats = stream
+    moved = floats.copy()
+    moved[5, 0] += 0.1          # the "true" input is far from the one the unit saw
+    result = simulate(a, n, CONFIG, floats=moved, seed=12)
+    assert [(m.kind, m.index) for m in result.mismatches] == [("budget", 5)]
+    assert result.mismatches[0].note.startswith("error ")
+    assert result.max_error > result.error_bound
+
+
+def test_reset_before_the_first_vector(stream):
+    result = _run(stream, reset_at=0, reset_cycles=3)
+    assert result.ok, result.summary()
+    assert len(result.flushed) == 0 and len(result.codes) == VECTORS
+
+
+def test_vcd_is_written_whole(stream, tmp_path):
+    a, n, floats = stream
+    path = tmp_path / "run.vcd"
+    result = simulate(a[:20], n[:20], CONFIG, floats=floats[:20], vcd=str(path))
+    assert result.ok, result.summary()
+    text = path.read_text()
+    assert "$enddefinitions" in text and "ready" in text
+    assert os.listdir(tmp_path) == ["run.vcd"]
+
+
+@pytest.mark.parametrize("options, message", [
+    (dict(p_in=1.0), r"^`p_in` must be a probability in \[0, 1\), not 1\.0$"),
+    (dict(p_out=-0.1), r"^`p_out` must be a probability in \[0, 1\), not -0\.1$"),
+    (dict(reset_at=-1), r"^`reset_at` must be a cycle number \(an int >= 0\) or None, "
+                        r"not -1$"),
+    (dict(reset_cycles=0), r"^`reset_cycles` must be an int >= 1, not 0$"),
+    (dict(floats=np.zeros((2, 6))), r"^`floats` must be a float array of shape \(300, 6\), "
+                                    r"not float64 \(2, 6\)$"),
+])
+def test_bad_options(stream, options, message):
+    a, n, _ = stream
+    with pytest.raises(ValueError, match=message):
+        simulate(a, n, CONFIG, **options)
+
+
+def test_bad_codes(stream):
+    a, n, _ = stream
+    with pytest.raises(ValueError, match=r"^`a` must have shape \(n, 3\), not \(300, 2\)$"):
+        simulate(a[:, :2], n, CONFIG)
+    with pytest.raises(ValueError, match=r"^`n` must hold integer codes, not float64$"):
+        simulate(a, n.astype(float), CONFIG)
+    big = n.copy()
+    big[4, 1] = 40000
+    with pytest.raises(ValueError, match=r"^`n` must hold codes of s1\.14 \(-32768\.\.32767\), "
+                                         r"not 40000 \(at row 4\)$"):
+        simulate(a, big, CONFIG)
+    with pytest.raises(ValueError, match=r"^`a` and `n` must have the same shape, "
+                                         r"not \(300, 3\) and \(299, 3\)$"):
+        simulate(a, n[1:], CONFIG)

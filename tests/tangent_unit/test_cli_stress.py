@@ -1,0 +1,66 @@
+import json
+from pathlib import Path
+import re
+
+import numpy as np
+import pytest
+
+from models.config import preset
+from models.stress import CASE_NAMES, format_report, run_stress, stress_cases
+from tangent_unit.cli import main
+
+
+def test_stress_json_is_the_report(capsys):
+    assert main(["stress", "--config", "accurate", "--count", "128", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data == json.loads(json.dumps(run_stress(preset("accurate"), count=128)))
+    assert [case["name"] for case in data["cases"]] == list(CASE_NAMES)
+
+
+def test_stress_table(capsys):
+    assert main(["stress", "--count", "128"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("stress: paper, errors against polar_rotation(a_float, "
+                               "normalize(n_float)), unit length within 0.00195, error bound")
+    assert lines[1].split()[:4] == ["case", "vectors", "unit", "in"]
+    rows = {line.split()[0]: line.split() for line in lines[3:3 + len(CASE_NAMES)]}
+    assert list(rows) == list(CASE_NAMES)
+    report = run_stress(preset("paper"), count=128)
+    for case in report["cases"]:
+        row = rows[case["name"]]
+        assert int(row[1]) == case["vectors"]
+        assert row[-3:] == [str(case["flags"][k]) for k in ("POLE", "SAT", "CLIP")]
+    assert lines[3 + len(CASE_NAMES)] == "pole policy 'clamp':"
+    assert lines[-1].startswith("  A = (0.48, 0.6, 0.64), N = (0.0, -1.0, 0.0) -> "
+                                "(+0.00000, +0.00000, -0.59998) flags POLE")
+
+
+def test_stress_bad_count_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["stress", "--count", "3"])
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+        "tangent-unit stress: error: --count must be between 64 and 1048576, not 3")
+
+
+@pytest.mark.parametrize("bad, text", [(np.nan, "nan"), (-np.inf, "-inf")])
+def test_non_finite_input_fails_in_one_line(bad, text, tmp_path, capsys):
+    vectors = np.zeros((2, 6))
+    vectors[1, 3] = bad
+    np.save(tmp_path / "in.npy", vectors)
+    assert main(["model", str(tmp_path / "in.npy"), str(tmp_path / "out.npz")]) == 1
+    assert capsys.readouterr().err == (f"tangent-unit model: error: input values must be "
+                                       f"finite, not {text} (at index (1, 3))\n")
+    assert not (tmp_path / "out.npz").exists()
+
+
+DOC = Path(__file__).resolve().parents[2] / "docs" / "stress.md"
+
+
+def test_doc_results_match_the_code():
+    text = DOC.read_text(encoding="utf-8")
+    blocks = re.findall(r"```\n(.*?)\n```", text, re.S)
+    assert blocks == [format_report(run_stress(preset(name))) for name in ("paper", "accurate")], \
+        "docs/stress.md is stale: paste `tangent-unit stress --config paper` (and accurate)"
+    for case in stress_cases(preset("paper")):
+        assert f"| `{case.name}` | {len(case)} | {case.description} |" in text, case.name
