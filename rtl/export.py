@@ -18,7 +18,7 @@ from amaranth.lib.wiring import In, Out
 
 from models.flags import RTL_FLAG_BITS
 from models.romfile import rom_contents
-from tangent_unit.commands._common import atomic_write
+from models.files import atomic_write
 from ._dataflow import INPUTS
 from .tangent_unit import TangentUnit
 
@@ -57,7 +57,11 @@ class TangentUnitTop(wiring.Component):
 
     def __init__(self, config):
         self.config = config
-        self.unit = TangentUnit(config)
+        try:
+            self.unit = TangentUnit(config)
+        except ValueError:
+            self._MustUse__silence = True   # never built: no "created but never used" warning
+            raise
         members = {}
         for name, info in port_table(config).items():
             if name in ("clk", "rst"):

@@ -6,12 +6,13 @@ random valid/ready stalls, collects every output in order, and compares each one
 (x, y, z and the RTL's flag bits) with :func:`models.fixed_model.transform_codes` and within
 :func:`models.budget.error_bound` with :func:`models.reference.closed_form`.
 
-One testbench drives and collects on every cycle: it sets the inputs, then waits for the clock
-edge sampling ``i.ready``, ``o.valid`` and the raw output payload at that edge, which is one
-await per cycle. Payloads travel as packed integers, unpacked with NumPy at the end.
+One testbench drives and collects on every cycle: it sets one wide signal (input payload and
+valid, output ready, reset) where it changed, then awaits the clock edge sampling one wide
+signal (output payload and valid, input ready) at that edge: at most one set and one await per
+cycle, so the design's own evaluation is most of the time. Payloads travel as packed integers,
+unpacked with NumPy at the end.
 """
 
-from dataclasses import dataclass
 import operator
 import os
 import tempfile
@@ -21,7 +22,8 @@ import numpy as np
 from amaranth.sim import Simulator
 
 from models.fixed_model import transform_codes
-from models.flags import Flag, RTL_FLAG_BITS
+from models.flags import RTL_FLAG_BITS
+from rtl.tangent_unit import TangentUnit
 from ._bench import Bench, IN_FIELDS, OUT_FIELDS, pack_fields, unpack_fields
 from .checks import budget_violations
 from .results import Mismatch, SimResult
@@ -77,12 +79,6 @@ def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles):
     return a, n, floats, p_in, p_out
 
 
-def _default_unit(config):
-    # Imported here so that the harness can be pointed at any unit with the same ports.
-    from rtl.tangent_unit import TangentUnit
-    return TangentUnit(config)
-
-
 def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=0, vcd=None,
              reset_at=None, reset_cycles=1, model=transform_codes, check_budget=True):
     """Run a stream of vectors through the unit, cycle by cycle, and check every output.
@@ -112,7 +108,7 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
     """
     a, n, floats, p_in, p_out = _check_args(a, n, config, floats, p_in, p_out, reset_at,
                                             reset_cycles)
-    unit = _default_unit(config) if unit is None else unit
+    unit = TangentUnit(config) if unit is None else unit
     i_layout, o_layout = unit.i.payload.shape(), unit.o.payload.shape()
     payloads = pack_fields([*a.T, *n.T], i_layout, IN_FIELDS)
     run = _Run(unit, payloads, p_in=p_in, p_out=p_out, seed=seed, reset_at=reset_at,
@@ -125,8 +121,8 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
     seq = np.array(run.expected, dtype=np.int64)
     indices = np.full(len(codes), -1, dtype=np.int64)
     indices[:min(len(seq), len(codes))] = seq[:len(codes)]
-    mismatches = _compare(a, n, codes, flags, expected.codes, exp_flags, indices, seq,
-                          np.array(run.flushed, dtype=np.int64))
+    mismatches = _compare(a, n, codes, flags, expected.codes, exp_flags, seq,
+                          np.array(run.flushed, dtype=np.int64), len(run.accepted))
     max_error = bound = float("nan")
     if check_budget:
         budget, max_error, bound = budget_violations(
@@ -143,8 +139,12 @@ def _row(codes, flags, i):
     return (*(int(v) for v in codes[i]), int(flags[i]))
 
 
-def _compare(a, n, codes, flags, exp_codes, exp_flags, indices, seq, flushed):
-    """Bit-exact comparison of the outputs with the model, in order."""
+def _compare(a, n, codes, flags, exp_codes, exp_flags, seq, flushed, accepted):
+    """Bit-exact comparison of the outputs with the model, in order.
+
+    ``seq`` are the vectors whose outputs are due, in order; vectors from ``accepted`` on were
+    never taken by the unit.
+    """
     mismatches = []
     m = min(len(codes), len(seq))
     ok = np.ones(len(codes), dtype=bool)
@@ -153,18 +153,16 @@ def _compare(a, n, codes, flags, exp_codes, exp_flags, indices, seq, flushed):
         ok[:m] = (codes[:m] == exp_codes[idx]).all(axis=1) & (flags[:m] == exp_flags[idx])
     ok[m:] = False
     bad = np.flatnonzero(~ok)
-    owner = None
+    owner = {}
     if bad.size:
         # Tag every output by the vector whose expected output it is, to tell a lost,
         # duplicated or reordered vector from a wrong value.
-        owner = {}
         for i in range(len(exp_codes)):
             owner.setdefault(_row(exp_codes, exp_flags, i), []).append(i)
     flushed_set = set(flushed.tolist())
     for pos in bad.tolist():
         got = _row(codes, flags, pos)
         owners = owner.get(got, [])
-        note = ""
         if owners:
             late = [o for o in owners if o in flushed_set]
             note = (f"the output of vector {late[0]}, flushed by the reset" if late else
@@ -178,10 +176,12 @@ def _compare(a, n, codes, flags, exp_codes, exp_flags, indices, seq, flushed):
                                        _row(exp_codes, exp_flags, i), got, note))
         else:
             mismatches.append(Mismatch("extra", -1, pos, (), (), None, got, note))
-    for pos in range(len(codes), len(seq)):
-        i = int(seq[pos])
+    missing = [(int(i), "never came out") for i in seq[len(codes):]]
+    missing += [(i, "never accepted: the unit stopped taking input")
+                for i in range(accepted, len(a))]
+    for i, note in missing:
         mismatches.append(Mismatch("missing", i, -1, tuple(a[i].tolist()), tuple(n[i].tolist()),
-                                   _row(exp_codes, exp_flags, i), None))
+                                   _row(exp_codes, exp_flags, i), None, note))
     return mismatches
 
 

@@ -12,7 +12,7 @@ import sys
 __all__ = ["main", "COMMANDS", "CommandError"]
 
 #: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
-COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog")
+COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate")
 
 
 class CommandError(Exception):

@@ -1,10 +1,8 @@
 """Arguments and output helpers shared by the subcommands."""
 
 import json
-import os
-import tempfile
-
 from models.config import Config, PRESETS, preset
+from models.files import atomic_write
 
 __all__ = ["add_config_argument", "config_from_args", "atomic_write", "print_json"]
 
@@ -29,21 +27,6 @@ def config_from_args(args):
         return preset(name)
     except ValueError as error:
         args._parser.error(str(error))
-
-
-def atomic_write(path, data):
-    """Write ``data`` (str or bytes) to ``path`` through a temporary file and a rename, so an
-    interrupted run never leaves a half-written file."""
-    directory = os.path.dirname(os.path.abspath(path))
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=directory)
-    try:
-        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8"})) as file:
-            file.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 def print_json(data):

@@ -50,11 +50,11 @@ def run(args):
                     "random": args.random, "seed": args.seed,
                     "out_ulp": config.out_format.ulp, "ops": ops, "seconds": seconds})
         return 0
-    _print_tables(config, rows, pole, ops, args, seconds)
+    _print_tables(config, rows, pole, ops, args)
     return 0
 
 
-def _print_tables(config, rows, pole, ops, args, seconds):
+def _print_tables(config, rows, pole, ops, args):
     ulp = config.out_format.ulp
     print(f"error budget of {config.name}: largest absolute error of an output component; "
           f"ulp = {ulp:.3g} ({config.out_format})")
@@ -73,16 +73,15 @@ def _print_tables(config, rows, pole, ops, args, seconds):
     print(f"measured: ratio = measured / bound, measured = the larger of 'cells' (every ROM "
           f"cell, adversarial A and N at both ends, then a local search) and 'random' "
           f"({args.random} random unit pairs, seed {args.seed}); {pole['random']} random and "
-          f"{pole['cells']} adversarial vectors fell in the pole (POLE, outside every band); "
-          f"{seconds:.1f} s")
+          f"{pole['cells']} adversarial vectors fell in the pole (POLE, outside every band)")
     m, c = ops["model"], ops["classic"]
     print()
     print(f"operations per vector, counted from an instrumented run of the model "
           f"({'matches the model' if m['matches_model'] else 'DIFFERS FROM THE MODEL'}):")
     print(f"  {config.name}: {m['multiplications']:g} multiplications, {m['additions']:g} "
           f"additions ({m['rounding_additions']:g} of them rounding adders), "
-          f"{m['rom_reads']:g} ROM read; shifts are free wiring; ROM index logic "
-          f"{m['index']:g} ops")
+          f"{m['rom_reads']:g} ROM read; shifts by constants are free wiring; the ROM index "
+          f"(|Ny| and the address: {m['index']:g} NumPy ops in the model) is not counted")
     t, n = c["transform"], c["normalization"]
     print(f"  classic TBN: {t['multiplications']:g} multiplications + {t['additions']:g} "
           f"additions, then normalization {n['multiplications']:g} multiplications, "

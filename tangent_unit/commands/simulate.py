@@ -1,17 +1,16 @@
 """``tangent-unit simulate``: random unit vectors through the RTL, cycle by cycle, checked bit
 for bit against the model and within the error budget against the float reference."""
 
-import sys
-
 from sim.harness import simulate
 from sim.results import MISMATCH_KINDS
 from sim.vectors import random_vectors
+from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 
 HELP = ("simulate the RTL on random unit vectors under random stalls and check every output "
         "against the bit-exact model and the error budget")
 
-#: Mismatches printed on stderr when a run fails.
+#: Mismatches listed in the JSON report.
 SHOWN_MISMATCHES = 5
 
 
@@ -25,6 +24,11 @@ def add_arguments(parser):
                              "cycle, in [0, 1) (default: 0)")
     parser.add_argument("--vcd", metavar="FILE", help="write the waveforms to FILE (slower)")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def _finite(value):
+    """``value``, or None where it is nan (nothing was checked): JSON has no nan."""
+    return None if value != value else value
 
 
 def run(args):
@@ -43,7 +47,8 @@ def run(args):
         "cycles_per_vector": round(result.cycles / args.vectors, 3),
         "mismatches": len(result.mismatches),
         "mismatches_by_kind": {kind: result.count(kind) for kind in MISMATCH_KINDS},
-        "max_error": result.max_error, "error_bound": result.error_bound,
+        "first_mismatches": [str(m) for m in result.mismatches[:SHOWN_MISMATCHES]],
+        "max_error": _finite(result.max_error), "error_bound": _finite(result.error_bound),
         "vcd": args.vcd,
     }
     if args.json:
@@ -53,6 +58,8 @@ def run(args):
               f"{result.cycles} cycles in {result.elapsed_s:.2f} s "
               f"({result.cycles_per_s:.0f} cycles/s), {len(result.mismatches)} mismatches; "
               f"max error {result.max_error:.3g} (bound {result.error_bound:.3g})")
-    for mismatch in result.mismatches[:SHOWN_MISMATCHES]:
-        print(f"  {mismatch}", file=sys.stderr)
-    return 1 if result.mismatches else 0
+    if result.mismatches:
+        counts = ", ".join(f"{k} {v}" for k, v in report["mismatches_by_kind"].items() if v)
+        raise CommandError(f"{len(result.mismatches)} mismatches ({counts}); first: "
+                           f"{result.mismatches[0]}")
+    return 0

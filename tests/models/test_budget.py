@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings, strategies as st
 
 from models.adversary import errors_of, measure_bands, random_inputs
 from models.budget import (BANDS, TERMS, TIGHTNESS, bound_terms, budget_table, error_bound,
@@ -48,9 +49,11 @@ def test_terms_are_non_negative_and_add_up_to_the_bound(c):
         assert set(b.terms) == set(TERMS)
         assert all(v >= 0 for v in b.terms.values())
         assert math.isclose(sum(b.terms.values()), b.bound, rel_tol=1e-12)
-        # input_ny is 0 where the band's edge cuts the cell that reaches the bound.
-        for name in ("input_a", "input_n", "rom_index", "round_out"):
+        for name in ("input_a", "input_n", "round_out"):
             assert b.terms[name] > 0, (name, b)
+        # input_ny is 0 where the band's edge cuts the binding cell, rom_index where the
+        # cell is a single code; R(Ny) never matches the stored value exactly.
+        assert b.terms["rom_index"] + b.terms["input_ny"] > 0, b
         assert b.component in ("x", "y", "z")
         assert b.bound == error_bound(c, ny_max)
 
@@ -117,3 +120,35 @@ def test_pole_vectors_are_outside_every_band():
 def test_errors(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def _config(fin, dot, num, out, roundings, index, entries, value):
+    for rom_format in ("u5.11", "u7.10", "u9.8"):
+        try:
+            return Config(name="drawn", in_format=f"s1.{fin}", dot_format=f"s1.{fin + dot}",
+                          num_format=f"s1.{fin + num}", out_format=f"s1.{fin + out}",
+                          dot_rounding=roundings[0], num_rounding=roundings[1],
+                          out_rounding=roundings[2], index_rounding=roundings[3],
+                          rom_index=index, rom_entries=entries, rom_format=rom_format,
+                          rom_value=value)
+        except ValueError:
+            continue
+    return None
+
+
+_ROUND = st.sampled_from(["truncate", "nearest"])
+
+
+@settings(max_examples=12, deadline=None)
+@given(fin=st.sampled_from([8, 10, 12, 14, 16]), dot=st.integers(-2, 4), num=st.integers(-2, 2),
+       out=st.integers(-4, 1), roundings=st.tuples(_ROUND, _ROUND, _ROUND, _ROUND),
+       index=st.sampled_from(["uniform", "segmented"]),
+       entries=st.sampled_from([64, 256, 1024, 4096]), value=st.sampled_from(["grid", "minimax"]),
+       seed=st.integers(0, 2 ** 16))
+def test_bound_holds_for_drawn_configurations(fin, dot, num, out, roundings, index, entries,
+                                              value, seed):
+    c = _config(fin, dot, num, out, roundings, index, entries, value)
+    assume(c is not None)
+    rows, _ = budget_table(c, (0.3, 0.9, 0.999), random=20_000, per_point=8, search=2, seed=seed)
+    for row in rows:
+        assert row["measured"] <= row["bound"], (c, row)

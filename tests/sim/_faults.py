@@ -1,6 +1,6 @@
 """Planted bugs: wrappers with a unit's ports around a working unit, each wrong in one way the
-harness must notice (a value, a lost, duplicated or reordered output, a reset that does not
-flush)."""
+harness must notice (a value, a lost, duplicated or reordered output, input no longer taken,
+a reset that does not flush)."""
 
 from amaranth.hdl import ClockDomain, ClockSignal, DomainRenamer, Module, Signal
 from amaranth.lib import wiring
@@ -96,6 +96,20 @@ class SwapPairs(_Wrap):
         return m
 
 
+class Stuck(_Wrap):
+    """Stops taking input after its first vector."""
+
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m)
+        taken = Signal()
+        with m.If(self.i.valid & self.i.ready):
+            m.d.sync += taken.eq(1)
+        with m.If(taken):
+            m.d.comb += [self.i.ready.eq(0), self.inner.i.valid.eq(0)]
+        return m
+
+
 class NoReset(_Wrap):
     """The unit runs in a domain on the same clock without a reset: a reset flushes nothing."""
 
@@ -111,7 +125,7 @@ class NoReset(_Wrap):
 
 #: name -> wrapper class
 FAULTS = {"flip-bit": FlipBit, "drop-under-stall": DropUnderStall, "duplicate": Duplicate,
-          "swap-pairs": SwapPairs, "no-reset": NoReset}
+          "swap-pairs": SwapPairs, "stuck": Stuck, "no-reset": NoReset}
 
 
 def make_fault(name, inner):

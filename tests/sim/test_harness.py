@@ -69,6 +69,7 @@ def test_a_wrong_bit_is_reported(stream):
 def test_outputs_lost_under_back_pressure_are_reported(stream):
     result = _run(stream, unit=make_fault("drop-under-stall", TangentUnit(CONFIG)))
     assert result.count("missing") == VECTORS - len(result.codes) > 0
+    assert {m.note for m in result.mismatches if m.kind == "missing"} == {"never came out"}
     notes = [m.note for m in result.mismatches if m.kind == "bits"]
     assert notes and all(note.startswith("the output of vector ") for note in notes)
 
@@ -86,6 +87,14 @@ def test_reordered_outputs_are_reported(stream):
     first, second = result.mismatches[:2]
     assert (first.index, second.index) == (0, 1)
     assert first.note == "the output of vector 1" and second.note == "the output of vector 0"
+
+
+def test_a_unit_that_stops_taking_input_is_reported(stream):
+    result = _run(stream, unit=make_fault("stuck", TangentUnit(CONFIG)))
+    assert len(result.accepted) == len(result.codes) == 1
+    assert [m.kind for m in result.mismatches] == ["missing"] * (VECTORS - 1)
+    assert [m.index for m in result.mismatches] == list(range(1, VECTORS))
+    assert result.mismatches[0].note == "never accepted: the unit stopped taking input"
 
 
 def test_outputs_surviving_a_reset_are_reported(stream):
@@ -111,6 +120,13 @@ def test_reset_before_the_first_vector(stream):
     result = _run(stream, reset_at=0, reset_cycles=3)
     assert result.ok, result.summary()
     assert len(result.flushed) == 0 and len(result.codes) == VECTORS
+
+
+def test_an_empty_stream(stream):
+    a, n, _ = stream
+    result = simulate(a[:0], n[:0], CONFIG, p_out=STALL)
+    assert result.ok and result.codes.shape == (0, 3) and np.isnan(result.max_error)
+    assert result.cycles > 0
 
 
 def test_vcd_is_written_whole(stream, tmp_path):

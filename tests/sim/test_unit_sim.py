@@ -14,8 +14,8 @@ pytestmark = pytest.mark.sim
 
 #: Random unit vectors per configuration: 10,000 for the paper's schedule and the pipelined
 #: one (required), fewer for the other two (the same arithmetic as one of them).
-RANDOM_VECTORS = {"paper": 10_000, "paper-pipelined": 10_000, "paper-ii2": 3_000,
-                  "accurate": 3_000}
+RANDOM_VECTORS = {"paper": 10_000, "paper-pipelined": 10_000, "paper-ii2": 5_000,
+                  "accurate": 5_000}
 #: Chance that input valid or output ready is withheld in a cycle, in the ordinary runs ...
 STALL = 0.25
 #: ... and in the back-pressure runs.

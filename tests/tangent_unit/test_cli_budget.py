@@ -55,3 +55,16 @@ def test_budget_saturating_config_fails_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("tangent-unit budget: error: `out_format` s0.10 of configuration "
                           "'narrow' cannot hold") and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("name", ["paper", "accurate"])
+def test_docs_tables_are_current(name, capsys):
+    from pathlib import Path
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "budget.md").read_text(
+        encoding="utf-8")
+    marker = f"<!-- tangent-unit budget --config {name} -->\n```\n"
+    assert marker in doc
+    block = doc.split(marker, 1)[1].split("```", 1)[0]
+    assert main(["budget", "--config", name]) == 0
+    assert capsys.readouterr().out == block, \
+        f"docs/budget.md is stale: paste `tangent-unit budget --config {name}` into its block"

@@ -1,0 +1,25 @@
+import os
+import stat
+
+import pytest
+
+from models.files import atomic_write
+
+
+def test_writes_text_and_bytes_with_normal_permissions(tmp_path):
+    atomic_write(tmp_path / "a.txt", "hello\n")
+    atomic_write(tmp_path / "b.bin", b"\x00\x01")
+    assert (tmp_path / "a.txt").read_text() == "hello\n"
+    assert (tmp_path / "b.bin").read_bytes() == b"\x00\x01"
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o666 & ~umask
+
+
+def test_failure_leaves_old_file_and_no_temporary(tmp_path):
+    target = tmp_path / "keep.txt"
+    target.write_text("old")
+    with pytest.raises(TypeError):
+        atomic_write(target, 12345)
+    assert target.read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt"]
