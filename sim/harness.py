@@ -218,6 +218,9 @@ class _Run:
             with sim.write_vcd(tmp):
                 sim.run()
             elapsed = time.perf_counter() - start
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)       # as models.files.atomic_write does
             os.replace(tmp, vcd)
         except BaseException:
             os.unlink(tmp)

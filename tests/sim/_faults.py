@@ -4,7 +4,6 @@ a reset that does not flush)."""
 
 from amaranth.hdl import ClockDomain, ClockSignal, DomainRenamer, Module, Signal
 from amaranth.lib import wiring
-from amaranth.lib.wiring import In, Out
 
 __all__ = ["FAULTS", "make_fault"]
 
