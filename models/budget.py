@@ -33,6 +33,7 @@ import math
 
 import numpy as np
 
+from .datapath import datapath_shifts
 from .rom import r_exact, rom_cells, rom_codes, rom_real_values
 
 __all__ = ["TERMS", "TERM_HELP", "BANDS", "Bound", "bound_terms", "error_bound",
@@ -134,14 +135,14 @@ def _rom_terms(cells):
 def _component_terms(config, cells):
     """Per cell, per component: the term arrays."""
     c = config
-    fin, fdot, fnum, from_, fout = (c.in_format.frac_bits, c.dot_format.frac_bits,
-                                   c.num_format.frac_bits, c.rom_format.frac_bits,
-                                   c.out_format.frac_bits)
-    e_d = rounding_error(2 * fin, 2 * fin - fdot, c.dot_rounding)
-    e_xn = rounding_error(2 * fin, 2 * fin - fnum, c.num_rounding)
-    e_yn = rounding_error(fin + fdot, fin + fdot - fnum, c.num_rounding)
-    e_out = rounding_error(fnum + from_, fnum + from_ - fout, c.out_rounding)
-    e_outz = rounding_error(2 * fin, 2 * fin - fout, c.out_rounding)
+    fin, fdot, fnum, from_ = (c.in_format.frac_bits, c.dot_format.frac_bits,
+                              c.num_format.frac_bits, c.rom_format.frac_bits)
+    sh = datapath_shifts(c)
+    e_d = rounding_error(2 * fin, sh.dot, c.dot_rounding)
+    e_xn = rounding_error(2 * fin, sh.xnum, c.num_rounding)
+    e_yn = rounding_error(fin + fdot, sh.ynum, c.num_rounding)
+    e_out = rounding_error(fnum + from_, sh.out, c.out_rounding)
+    e_outz = rounding_error(2 * fin, sh.z, c.out_rounding)
     h, a, b, by, r_c = cells["h"], cells["a"], cells["b"], cells["hi"], cells["r_c"]
     sqrt2 = math.sqrt(2.0)
     horiz = np.sqrt(1.0 - a * a)                    # |(Nx, Nz)| <= horiz

@@ -11,7 +11,7 @@ The datapath (formula (9) of the paper), with the quantization points named by t
     D  = q(S,            dot_format, dot_rounding)  Axyz as an operand
     Xn = q(ax*nz - az*nx, num_format, num_rounding)
     Yn = q(ay - ny*D,     num_format, num_rounding)
-    R  = rom[index(|ny|)]                           rom_format
+    R  = rom[index(|ny|)]                           rom_format, rom_rounding
     x  = q(Xn*R, out_format, out_rounding)
     y  = q(Yn*R, out_format, out_rounding)
     z  = q(S,    out_format, out_rounding)
@@ -24,6 +24,7 @@ import difflib
 import json
 import math
 
+from .datapath import MAX_INTERMEDIATE_BITS, datapath_widths
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["Config", "PRESETS", "preset", "ROM_INDEXES", "ROM_VALUES", "POLE_POLICIES",
@@ -39,8 +40,9 @@ ROM_INDEXES = ("uniform", "segmented")
 #: the value with the least worst relative error over the cell's input codes.
 ROM_VALUES = ("grid", "minimax")
 #: What happens when |Ny| is beyond the last ROM cell (always so at |Ny| = 1):
-#: ``"clamp"`` reads the last entry and computes as usual; ``"axis"`` outputs the limit of the
-#: frame with azimuth 0, (ax, -sign(ny) az, Axyz). Both set :data:`~models.flags.Flag.POLE`.
+#: ``"clamp"`` reads the entry of the cell nearest the pole and computes as usual; ``"axis"``
+#: outputs the limit of the frame with azimuth 0, (ax, -sign(ny) az, Axyz). Both set
+#: :data:`~models.flags.Flag.POLE`.
 POLE_POLICIES = ("clamp", "axis")
 #: How the RTL schedules the eight products: ``"figure2"`` (the paper's 5 multipliers, MUL5
 #: shared through two multiplexers), ``"ii2"`` (5 multipliers, a new vector every 2 cycles),
@@ -48,11 +50,14 @@ POLE_POLICIES = ("clamp", "axis")
 SCHEDULES = ("figure2", "ii2", "pipelined")
 #: Bumped whenever a field changes meaning; JSON of another version is refused.
 CONFIG_VERSION = 1
+#: The ROM generator and the error budget visit every |Ny| code below 1.0.
+MAX_IN_FRAC_BITS = 20
 
 _FORMAT_FIELDS = ("in_format", "out_format", "dot_format", "num_format", "rom_format")
 _CHOICE_FIELDS = {
     "dot_rounding": ROUNDINGS, "num_rounding": ROUNDINGS, "out_rounding": ROUNDINGS,
-    "index_rounding": ROUNDINGS, "rom_index": ROM_INDEXES, "rom_value": ROM_VALUES,
+    "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "rom_index": ROM_INDEXES,
+    "rom_value": ROM_VALUES,
     "pole_policy": POLE_POLICIES, "schedule": SCHEDULES,
 }
 
@@ -84,6 +89,7 @@ class Config:
     index_rounding: str = "truncate"
     rom_format: FixedFormat = _fmt("u5.11")
     rom_value: str = "grid"
+    rom_rounding: str = "nearest"
     pole_policy: str = "clamp"
     schedule: str = "figure2"
     multipliers: int = 5
@@ -94,7 +100,10 @@ class Config:
         for name in _FORMAT_FIELDS:
             value = getattr(self, name)
             if isinstance(value, str):
-                object.__setattr__(self, name, FixedFormat.parse(value))
+                try:
+                    object.__setattr__(self, name, FixedFormat.parse(value))
+                except ValueError as error:
+                    raise ValueError(f"`{name}`: {error}") from None
             elif not isinstance(value, FixedFormat):
                 raise ValueError(f"`{name}` must be a fixed-point format such as 's1.14', "
                                  f"not {value!r}")
@@ -103,9 +112,9 @@ class Config:
                 raise ValueError(f"`{name}` must be signed (sI.F), not {getattr(self, name)}")
         if self.rom_format.signed:
             raise ValueError(f"`rom_format` must be unsigned (uI.F), not {self.rom_format}")
-        if self.in_format.frac_bits < 4:
-            raise ValueError(f"`in_format` must have at least 4 fraction bits, "
-                             f"not {self.in_format}")
+        if not 4 <= self.in_format.frac_bits <= MAX_IN_FRAC_BITS:
+            raise ValueError(f"`in_format` must have between 4 and {MAX_IN_FRAC_BITS} fraction "
+                             f"bits, not {self.in_format}")
         for name, choices in _CHOICE_FIELDS.items():
             value = getattr(self, name)
             if value not in choices:
@@ -126,6 +135,11 @@ class Config:
         mults = self.multipliers
         if not isinstance(mults, int) or isinstance(mults, bool) or not 1 <= mults <= 16:
             raise ValueError(f"`multipliers` must be an integer between 1 and 16, not {mults!r}")
+        for what, bits in datapath_widths(self).items():
+            if bits > MAX_INTERMEDIATE_BITS:
+                raise ValueError(f"the formats make the intermediate {what} {bits} bits wide; "
+                                 f"at most {MAX_INTERMEDIATE_BITS} are supported (the model "
+                                 f"computes in 64-bit integers)")
         self._check_rom_range()
 
     # -- derived quantities ------------------------------------------------------------
@@ -149,10 +163,10 @@ class Config:
 
     def _check_rom_range(self):
         # Imported here: rom.py builds on this module.
-        from .rom import rom_real_values
-        largest = float(rom_real_values(self).max())
-        limit = self.rom_format.max_code * self.rom_format.ulp
-        if largest > limit:
+        from .rom import rom_codes, rom_real_values
+        if rom_codes(self).max() > self.rom_format.max_code:
+            largest = float(rom_real_values(self).max())
+            limit = self.rom_format.max_code * self.rom_format.ulp
             need = max(1, math.ceil(math.log2(largest + self.rom_format.ulp)))
             raise ValueError(f"`rom_format` {self.rom_format} cannot hold the largest ROM value "
                              f"{largest:.4f} (max {limit:.4f}); it needs at least {need} "

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .datapath import datapath_shifts
 from .fixed import shift_round, saturate
 from .flags import Flag
 from .rom import rom_address, rom_codes
@@ -49,20 +50,9 @@ class _Plan:
     """Everything about a configuration that the inner loop needs, computed once."""
 
     def __init__(self, config):
-        c = config
-        self.config = c
-        fin, fdot, fnum, from_, fout = (c.in_format.frac_bits, c.dot_format.frac_bits,
-                                        c.num_format.frac_bits, c.rom_format.frac_bits,
-                                        c.out_format.frac_bits)
-        self.fin = fin
-        self.dot_shift = 2 * fin - fdot                 # S  (2 fin)     -> D
-        self.xnum_shift = 2 * fin - fnum                # Xn (2 fin)     -> num
-        self.ay_shift = fdot                            # ay (fin) aligned with ny*D (fin+fdot)
-        self.ynum_shift = fin + fdot - fnum             # Yn (fin+fdot)  -> num
-        self.out_shift = fnum + from_ - fout            # Xn*R           -> out
-        self.z_shift = 2 * fin - fout                   # S              -> out
-        self.axis_shift = fin - fout                    # ax             -> out (pole "axis")
-        self.rom = rom_codes(c)
+        self.config = config
+        self.shifts = datapath_shifts(config)
+        self.rom = rom_codes(config)
 
 
 def _transform_chunk(plan, ax, ay, az, nx, ny, nz, out_x, out_y, out_z, flags, work):
@@ -70,7 +60,7 @@ def _transform_chunk(plan, ax, ay, az, nx, ny, nz, out_x, out_y, out_z, flags, w
 
     ``work`` holds four scratch columns of the chunk's length.
     """
-    c = plan.config
+    c, sh = plan.config, plan.shifts
     sat = int(Flag.SAT)
     s, t, xn, d = work
     # S = ax*nx + ay*ny + az*nz, exact.
@@ -83,15 +73,15 @@ def _transform_chunk(plan, ax, ay, az, nx, ny, nz, out_x, out_y, out_z, flags, w
     np.multiply(ax, nz, out=xn)
     np.multiply(az, nx, out=t)
     xn -= t
-    shift_round(xn, plan.xnum_shift, c.num_rounding, out=xn)
+    shift_round(xn, sh.xnum, c.num_rounding, out=xn)
     saturate(xn, c.num_format, flags, sat)
     # D = q(S); Yn = q(ay - ny*D)
-    shift_round(s, plan.dot_shift, c.dot_rounding, out=d)
+    shift_round(s, sh.dot, c.dot_rounding, out=d)
     saturate(d, c.dot_format, flags, sat)
     d *= ny
-    yn = np.left_shift(ay, plan.ay_shift, out=t)
+    yn = np.left_shift(ay, sh.ay, out=t)
     yn -= d
-    shift_round(yn, plan.ynum_shift, c.num_rounding, out=yn)
+    shift_round(yn, sh.ynum, c.num_rounding, out=yn)
     saturate(yn, c.num_format, flags, sat)
     # R = rom[index(|ny|)]
     mag = np.abs(ny, out=d)
@@ -99,16 +89,16 @@ def _transform_chunk(plan, ax, ay, az, nx, ny, nz, out_x, out_y, out_z, flags, w
     r = np.take(plan.rom, address, out=address)
     # x, y, z
     np.multiply(xn, r, out=out_x)
-    shift_round(out_x, plan.out_shift, c.out_rounding, out=out_x)
+    shift_round(out_x, sh.out, c.out_rounding, out=out_x)
     np.multiply(yn, r, out=out_y)
-    shift_round(out_y, plan.out_shift, c.out_rounding, out=out_y)
-    shift_round(s, plan.z_shift, c.out_rounding, out=out_z)
+    shift_round(out_y, sh.out, c.out_rounding, out=out_y)
+    shift_round(s, sh.z, c.out_rounding, out=out_z)
     if pole is not None:
         flags[pole] |= int(Flag.POLE)
         if c.pole_policy == "axis":
             sign = np.where(ny[pole] < 0, 1, -1)
-            out_x[pole] = shift_round(ax[pole].copy(), plan.axis_shift, c.out_rounding)
-            out_y[pole] = shift_round(sign * az[pole], plan.axis_shift, c.out_rounding)
+            out_x[pole] = shift_round(ax[pole].copy(), sh.axis, c.out_rounding)
+            out_y[pole] = shift_round(sign * az[pole], sh.axis, c.out_rounding)
     for column in (out_x, out_y, out_z):
         saturate(column, c.out_format, flags, sat)
 

@@ -6,7 +6,7 @@ Everything here is a function of a :class:`~models.config.Config`, so the model,
 
 import numpy as np
 
-__all__ = ["r_exact", "rom_address", "rom_cells", "rom_real_values", "rom_codes"]
+__all__ = ["r_exact", "rom_address", "rom_cells", "rom_real_values", "rom_codes", "pole_address"]
 
 
 def r_exact(ny):
@@ -26,7 +26,7 @@ def rom_address(mag, config, *, out=None):
 
     Returns
     -------
-    address : int64 array, in ``[0, rom_entries)``; the last entry where ``pole``
+    address : int64 array, in ``[0, rom_entries)``; :func:`pole_address` where ``pole``
     pole : bool array, True where |Ny| is beyond the last cell; None where no element is
     """
     frac = config.in_format.frac_bits
@@ -53,7 +53,7 @@ def rom_address(mag, config, *, out=None):
         address = np.bitwise_or(exponent << mbits, mantissa, out=out)
         if not pole.any():
             return address, None
-    address[pole] = entries - 1
+    address[pole] = pole_address(config)
     return address, pole
 
 
@@ -101,7 +101,15 @@ def rom_real_values(config):
 
 
 def rom_codes(config):
-    """The ROM contents: (rom_entries,) int64 codes of ``config.rom_format``, rounded to
-    nearest. The configuration has already checked that they fit."""
-    values = rom_real_values(config)
-    return np.floor(values * (1 << config.rom_format.frac_bits) + 0.5).astype(np.int64)
+    """The ROM contents: (rom_entries,) int64 codes of ``config.rom_format``, rounded as
+    ``config.rom_rounding`` says (not saturated: the configuration checks that they fit)."""
+    values = rom_real_values(config) * (1 << config.rom_format.frac_bits)
+    if config.rom_rounding == "nearest":
+        values += 0.5
+    return np.floor(values).astype(np.int64)
+
+
+def pole_address(config):
+    """The entry the ``clamp`` pole policy reads: the cell nearest |Ny| = 1 (the last entry of
+    a uniform index; address 0, u = 1 - |Ny| = one code, of a segmented one)."""
+    return config.rom_entries - 1 if config.rom_index == "uniform" else 0

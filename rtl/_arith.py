@@ -4,25 +4,11 @@ Each mirrors its NumPy twin in :mod:`models.fixed` or :mod:`models.rom` bit for 
 arithmetic widens exactly, so only the explicit saturations lose information.
 """
 
-from amaranth.hdl import Const, Module, Mux, Signal, signed, unsigned
+from amaranth.hdl import Const, Mux, Signal, signed, unsigned
 
-__all__ = ["Shifts", "shift_round", "saturate", "rom_address"]
+from models.rom import pole_address
 
-
-class Shifts:
-    """The fraction bits each quantization point drops (as in :mod:`models.fixed_model`)."""
-
-    def __init__(self, config):
-        fin, fdot = config.in_format.frac_bits, config.dot_format.frac_bits
-        fnum, from_ = config.num_format.frac_bits, config.rom_format.frac_bits
-        fout = config.out_format.frac_bits
-        self.dot_shift = 2 * fin - fdot                 # S  (2 fin)     -> D
-        self.xnum_shift = 2 * fin - fnum                # Xn (2 fin)     -> num
-        self.ay_shift = fdot                            # ay (fin) aligned with ny*D
-        self.ynum_shift = fin + fdot - fnum             # Yn (fin+fdot)  -> num
-        self.out_shift = fnum + from_ - fout            # Xn*R           -> out
-        self.z_shift = 2 * fin - fout                   # S              -> out
-        self.axis_shift = fin - fout                    # ax             -> out (pole "axis")
+__all__ = ["shift_round", "saturate", "rom_address"]
 
 
 def shift_round(x, shift, rounding):
@@ -79,7 +65,7 @@ def rom_address(m, ny, config):
             index = mag >> shift
         m.d.comb += [
             pole.eq(index >= entries),
-            address.eq(Mux(pole, entries - 1, index)),
+            address.eq(Mux(pole, pole_address(config), index)),
         ]
         return address, pole
     # Segmented: u = 2**frac - |ny| in floating-point style, exponent = leading-one position
@@ -95,5 +81,5 @@ def rom_address(m, ny, config):
     exponent = _leading_one(m, u, frac + 1, name="rom_exponent")
     mantissa = Signal(unsigned(mbits), name="rom_mantissa")
     m.d.comb += mantissa.eq((u << mbits) >> exponent)
-    m.d.comb += address.eq(Mux(pole, entries - 1, (exponent << mbits) | mantissa))
+    m.d.comb += address.eq(Mux(pole, pole_address(config), (exponent << mbits) | mantissa))
     return address, pole

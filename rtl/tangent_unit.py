@@ -15,7 +15,8 @@ from amaranth.lib.wiring import In, Out
 
 from models.flags import RTL_FLAG_BITS
 from models.rom import rom_codes
-from ._arith import Shifts, rom_address, saturate, shift_round
+from models.datapath import datapath_shifts
+from ._arith import rom_address, saturate, shift_round
 from ._dataflow import INPUTS, plan
 from .schedule import PRODUCTS
 
@@ -82,7 +83,7 @@ class _Builder:
         self.unit = unit
         self.config = c = unit.config
         self.plan = unit.plan
-        self.steps = Shifts(c)
+        self.steps = datapath_shifts(c)
         self.m = m = Module()
         latency = self.plan.latency
         self.advance = Signal()
@@ -226,29 +227,29 @@ class _Builder:
 
     def _step_D(self, s):
         c = self.config
-        return saturate(self.m, shift_round(s, self.steps.dot_shift, c.dot_rounding),
+        return saturate(self.m, shift_round(s, self.steps.dot, c.dot_rounding),
                         c.dot_format, name="D")
 
     def _step_Xn(self, p4, p5):
         c = self.config
-        return saturate(self.m, shift_round(p4 - p5, self.steps.xnum_shift, c.num_rounding),
+        return saturate(self.m, shift_round(p4 - p5, self.steps.xnum, c.num_rounding),
                         c.num_format, name="Xn")
 
     def _step_Yn(self, ay, p6):
         c = self.config
-        numerator = (ay << self.steps.ay_shift) - p6
-        return saturate(self.m, shift_round(numerator, self.steps.ynum_shift, c.num_rounding),
+        numerator = (ay << self.steps.ay) - p6
+        return saturate(self.m, shift_round(numerator, self.steps.ynum, c.num_rounding),
                         c.num_format, name="Yn")
 
     def _step_out(self, xr, yr, s, pole, sat_d, sat_xn, sat_yn, *axis):
         c, steps = self.config, self.steps
-        x = shift_round(xr, steps.out_shift, c.out_rounding)
-        y = shift_round(yr, steps.out_shift, c.out_rounding)
-        z = shift_round(s, steps.z_shift, c.out_rounding)
+        x = shift_round(xr, steps.out, c.out_rounding)
+        y = shift_round(yr, steps.out, c.out_rounding)
+        z = shift_round(s, steps.z, c.out_rounding)
         if axis:
             ax, az, ny = axis
-            x = Mux(pole, shift_round(ax, steps.axis_shift, c.out_rounding), x)
-            y = Mux(pole, shift_round(Mux(ny < 0, az, -az), steps.axis_shift, c.out_rounding), y)
+            x = Mux(pole, shift_round(ax, steps.axis, c.out_rounding), x)
+            y = Mux(pole, shift_round(Mux(ny < 0, az, -az), steps.axis, c.out_rounding), y)
         x, sat_x = saturate(self.m, x, c.out_format, name="out_x")
         y, sat_y = saturate(self.m, y, c.out_format, name="out_y")
         z, sat_z = saturate(self.m, z, c.out_format, name="out_z")

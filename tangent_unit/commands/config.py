@@ -26,6 +26,7 @@ FIELD_HELP = {
     "index_rounding": "uniform index: |Ny| truncated or rounded to the entry grid",
     "rom_format": "the stored R values",
     "rom_value": "which R a cell stores",
+    "rom_rounding": "rounding of the stored R to rom_format",
     "pole_policy": "what happens past the last ROM cell (always at |Ny| = 1)",
     "schedule": "how the RTL spreads the 8 products over multipliers and cycles",
     "multipliers": "multiplier blocks the RTL is given",

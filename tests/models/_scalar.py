@@ -28,7 +28,7 @@ def _address(mag, c):
         return (k, False) if k < c.rom_entries else (c.rom_entries - 1, True)
     u = (1 << frac) - mag
     if u <= 0:
-        return c.rom_entries - 1, True
+        return 0, True          # the cell of u = 1, nearest the pole
     e = u.bit_length() - 1
     m = c.rom_mantissa_bits
     mantissa = (u << (m - e)) if e < m else (u >> (e - m))

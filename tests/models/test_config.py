@@ -1,9 +1,12 @@
 import json
 
+import numpy as np
 import pytest
 
 from models.config import CONFIG_VERSION, Config, PRESETS, preset
+from models.datapath import datapath_widths
 from models.fixed import FixedFormat
+from models.rom import rom_codes, rom_real_values
 
 
 def test_paper_is_the_paper():
@@ -56,14 +59,27 @@ def test_formats_from_strings():
     (dict(pole_policy="zero"), r"^`pole_policy` must be one of 'clamp', 'axis', not 'zero'$"),
     (dict(in_format="u1.14"), r"^`in_format` must be signed \(sI\.F\), not u1\.14$"),
     (dict(rom_format="s5.11"), r"^`rom_format` must be unsigned \(uI\.F\), not s5\.11$"),
-    (dict(in_format="s1.2"), r"^`in_format` must have at least 4 fraction bits, not s1\.2$"),
+    (dict(in_format="s1.2"),
+     r"^`in_format` must have between 4 and 20 fraction bits, not s1\.2$"),
+    (dict(in_format="s1.22"),
+     r"^`in_format` must have between 4 and 20 fraction bits, not s1\.22$"),
+    (dict(in_format="s41.1"),
+     r"^`in_format`: `int_bits` must be an integer between 0 and 40, not 41$"),
+    (dict(in_format="x1.14"),
+     r"^`in_format`: a fixed-point format must look like 's1\.14' or 'u5\.11', not 'x1\.14'$"),
+    (dict(num_format="s7.40", rom_format="u7.20"),
+     r"^the formats make the intermediate Xn\*R, Yn\*R 77 bits wide; at most 62 are "
+     r"supported \(the model computes in 64-bit integers\)$"),
+    (dict(rom_rounding="floor"),
+     r"^`rom_rounding` must be one of 'truncate', 'nearest', not 'floor'$"),
     (dict(rom_format="u4.11"),
      r"^`rom_format` u4\.11 cannot hold the largest ROM value 22\.6329 \(max 15\.9995\); "
      r"it needs at least 5 integer bits$"),
     (dict(multipliers=0), r"^`multipliers` must be an integer between 1 and 16, not 0$"),
     (dict(name=""), r"^`name` must be a non-empty string, not ''$"),
     (dict(dot_format="s1,14"),
-     r"^a fixed-point format must look like 's1\.14' or 'u5\.11', not 's1,14'$"),
+     r"^`dot_format`: a fixed-point format must look like 's1\.14' or 'u5\.11', "
+     r"not 's1,14'$"),
     (dict(num_format=16), r"^`num_format` must be a fixed-point format such as 's1\.14', "
                           r"not 16$"),
 ])
@@ -104,3 +120,16 @@ def test_segmented_geometry():
     c = preset("accurate")
     assert c.rom_segments == 16
     assert c.rom_mantissa_bits == c.rom_index_bits - 4
+
+
+def test_widest_supported_configuration_builds():
+    c = Config(in_format="s1.20", dot_format="s1.20", num_format="s1.20", out_format="s1.20",
+               rom_entries=16384, rom_format="u10.18")
+    assert max(datapath_widths(c).values()) <= 62
+
+
+def test_rom_rounding_truncates():
+    nearest, truncate = preset("paper"), preset("paper").replace(rom_rounding="truncate")
+    exact = rom_real_values(nearest) * 2 ** 11
+    assert (rom_codes(truncate) == np.floor(exact)).all()
+    assert (rom_codes(nearest) == np.floor(exact + 0.5)).all()

@@ -2,12 +2,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
+from models.budget import error_bound
 from models.config import Config, PRESETS, preset
 from models.fixed_model import (transform_codes, transform_columns, transform_floats,
                                 encode_inputs)
 from models.flags import Flag
 from models.reference import closed_form, normalize
-from models.rom import rom_codes
+from models.rom import r_exact, rom_codes
 from tests.models._scalar import scalar_transform
 
 CONFIGS = [preset(name) for name in PRESETS] + [
@@ -17,6 +18,8 @@ CONFIGS = [preset(name) for name in PRESETS] + [
     Config(name="narrow-out", out_format="s0.10", pole_policy="axis", num_rounding="nearest"),
     Config(name="seg-small", rom_index="segmented", rom_entries=64, rom_format="u7.9",
            rom_value="minimax", pole_policy="axis"),
+    Config(name="seg-clamp", rom_index="segmented", rom_entries=1024, rom_format="u7.9",
+           rom_rounding="truncate", pole_policy="clamp"),
 ]
 IDS = [c.name for c in CONFIGS]
 
@@ -110,6 +113,18 @@ def test_pole_policies():
     assert axis.codes.tolist() == [[3000, 7000, 5000], [3000, -7000, -5000]]
 
 
+def test_segmented_clamp_reads_the_cell_nearest_the_pole():
+    c = Config(rom_index="segmented", rom_entries=4096, rom_format="u7.10")
+    a = np.array([[5000, 0, 3000], [5000, 0, 3000]])
+    n = np.array([[200, 16384, 100], [200, 16383, 100]])
+    result = transform_codes(a, n, c)
+    assert result.flags.tolist() == [Flag.POLE, 0]
+    # x = q(ax nz - az nx) R does not depend on ny: the same R (address 0, u = one code) gives
+    # the same x; an unused entry (0) would give x = 0.
+    assert rom_codes(c)[0] == np.floor(r_exact(16383 / 16384) * 1024 + 0.5)
+    assert result.codes[0, 0] == result.codes[1, 0] != 0
+
+
 def test_floats_and_errors():
     c = preset("paper")
     rng = np.random.default_rng(14)
@@ -119,8 +134,7 @@ def test_floats_and_errors():
     a = a[:len(n)]
     out, result = transform_floats(np.concatenate([a, n], axis=1), c)
     assert out.shape == (len(n), 3) and (result.flags == 0).all()
-    # Away from the pole the paper is within a few thousandths (the budget says exactly).
-    assert np.abs(out - closed_form(a, n)).max() < 0.01
+    assert np.abs(out - closed_form(a, n)).max() <= error_bound(c, 0.5)
     with pytest.raises(ValueError, match=r"^input vectors must have shape \(n, 6\) "
                                          r"\(ax, ay, az, nx, ny, nz\), not \(3, 5\)$"):
         encode_inputs(np.zeros((3, 5)), c)
