@@ -19,7 +19,7 @@ from amaranth.lib.wiring import In, Out
 from models.flags import RTL_FLAG_BITS
 from models.romfile import rom_contents
 from models.files import atomic_write
-from ._dataflow import INPUTS
+from ._dataflow import INPUTS, plan
 from .tangent_unit import TangentUnit
 
 __all__ = ["TOP_NAME", "VERILOG_FILE", "ROM_FILE", "JSON_FILE", "TangentUnitTop", "port_table",
@@ -55,13 +55,13 @@ def port_table(config):
 class TangentUnitTop(wiring.Component):
     """A thin top that maps the unit's stream members to flat port names."""
 
+    def __new__(cls, config, *args, **kwargs):
+        plan(config)        # refuse before the Elaboratable exists (see TangentUnit.__new__)
+        return super().__new__(cls, config, *args, **kwargs)
+
     def __init__(self, config):
         self.config = config
-        try:
-            self.unit = TangentUnit(config)
-        except ValueError:
-            self._MustUse__silence = True   # never built: no "created but never used" warning
-            raise
+        self.unit = TangentUnit(config)
         members = {}
         for name, info in port_table(config).items():
             if name in ("clk", "rst"):
@@ -96,10 +96,13 @@ def export_files(config):
         "latency": top.unit.latency,
         "ii": top.unit.ii,
         "multipliers": top.unit.plan.schedule.multipliers,
-        "reset": "rst: synchronous, active high; clears the valid state only",
+        "reset": "rst: synchronous, active high; clears the valid state only; in_ready is low "
+                 "while rst is high",
         "rom_file": ROM_FILE,
         "rom": {"entries": config.rom_entries, "width": config.rom_format.width,
-                "format": str(config.rom_format), "file_format": "$readmemh, one word a line"},
+                "format": str(config.rom_format), "file_format": "$readmemh, one word a line",
+                "note": "tangent_unit.v initializes its ROM inline; the file is the same table "
+                        "for designs that instantiate their own"},
         "amaranth": amaranth.__version__,
     }
     return {VERILOG_FILE: text, ROM_FILE: rom_contents(config, "hex"),

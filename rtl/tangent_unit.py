@@ -9,7 +9,7 @@ every ``ii`` cycles. The shared multipliers' operand multiplexers select the pro
 cycle that holds a valid vector.
 """
 
-from amaranth.hdl import Cat, Module, Mux, Signal, signed, unsigned
+from amaranth.hdl import Cat, Module, Mux, ResetSignal, Signal, signed, unsigned
 from amaranth.lib import data, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
@@ -60,13 +60,15 @@ class TangentUnit(wiring.Component):
         The schedule needs more multipliers than ``config.multipliers``.
     """
 
+    def __new__(cls, config, *args, **kwargs):
+        # Refuse a configuration before the Elaboratable exists: Amaranth warns about one that
+        # was created and never used.
+        plan(config)
+        return super().__new__(cls, config, *args, **kwargs)
+
     def __init__(self, config):
         self.config = config
-        try:
-            self.plan = plan(config)
-        except ValueError:
-            self._MustUse__silence = True   # never built: no "created but never used" warning
-            raise
+        self.plan = plan(config)
         self.latency = self.plan.latency
         self.ii = self.plan.ii
         super().__init__({"i": In(stream.Signature(input_layout(config))),
@@ -92,7 +94,8 @@ class _Builder:
         blocked = Cat(self.valid[d] for d in sorted(self.plan.schedule.forbidden)).any()
         m.d.comb += [
             self.advance.eq(~self.valid[latency] | unit.o.ready),
-            unit.i.ready.eq(self.advance & ~blocked),
+            # Nothing is accepted while reset is held (it would be dropped).
+            unit.i.ready.eq(self.advance & ~blocked & ~ResetSignal("sync", allow_reset_less=True)),
             self.transfer.eq(unit.i.valid & unit.i.ready),
             unit.o.valid.eq(self.valid[latency]),
         ]
