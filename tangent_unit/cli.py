@@ -9,7 +9,7 @@ import argparse
 import importlib
 import sys
 
-__all__ = ["main", "COMMANDS", "CommandError"]
+__all__ = ["main", "COMMANDS", "CommandError", "command_table"]
 
 #: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
 COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate")
@@ -19,13 +19,25 @@ class CommandError(Exception):
     """A failure the user can fix; printed as one line on stderr, exit status 1."""
 
 
+def _module(name):
+    return importlib.import_module(f"tangent_unit.commands.{name.replace('-', '_')}")
+
+
+def command_table():
+    """The README's table of subcommands, from COMMANDS and each module's HELP."""
+    rows = ["| command | what it does |", "|---|---|"]
+    rows += [f"| `{name}` | {_module(name).HELP.replace('|', chr(92) + '|')} |"
+             for name in COMMANDS]
+    return "\n".join(rows) + "\n"
+
+
 def build_parser():
     parser = argparse.ArgumentParser(
         prog="tangent-unit",
         description="Tangent-space transform unit: models, ROM, error budget, RTL.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in COMMANDS:
-        module = importlib.import_module(f"tangent_unit.commands.{name.replace('-', '_')}")
+        module = _module(name)
         command = sub.add_parser(name, help=module.HELP, description=module.HELP)
         module.add_arguments(command)
         command.set_defaults(_run=module.run, _parser=command)

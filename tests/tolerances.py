@@ -7,3 +7,6 @@ FLOAT_FRAME = 1e-12
 #: Normals are kept at least this far from the pole where a float64 formula divides by
 #: sqrt(1 - Ny^2), so that FLOAT_IDENTITY is not lost to cancellation (R <= 1/sqrt(2e-4)).
 POLE_MARGIN = 1e-4
+#: The same float64 quantity computed two ways (a brute force against a vectorized formula,
+#: a sum of terms against their total): relative.
+FLOAT_RELATIVE = 1e-12

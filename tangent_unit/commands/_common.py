@@ -4,7 +4,8 @@ import json
 from models.config import Config, PRESETS, preset
 from models.files import atomic_write
 
-__all__ = ["add_config_argument", "config_from_args", "atomic_write", "print_json"]
+__all__ = ["add_config_argument", "config_from_args", "resolve_config", "atomic_write",
+           "print_json"]
 
 
 def add_config_argument(parser, *, default="paper"):
@@ -15,18 +16,22 @@ def add_config_argument(parser, *, default="paper"):
 
 def config_from_args(args):
     """The Config named by ``--config``: a preset name, or a path to a JSON file."""
-    name = args.config
+    return resolve_config(args.config, args._parser)
+
+
+def resolve_config(name, parser):
+    """A preset name or a JSON file's path to a Config; a bad one is a usage error (exit 2)."""
     if name.endswith(".json"):
         try:
             with open(name, encoding="utf-8") as file:
                 text = file.read()
         except OSError as error:
-            args._parser.error(f"cannot read configuration file {name!r}: {error.strerror}")
+            parser.error(f"cannot read configuration file {name!r}: {error.strerror}")
         return Config.from_json(text)
     try:
         return preset(name)
     except ValueError as error:
-        args._parser.error(str(error))
+        parser.error(str(error))
 
 
 def print_json(data):

@@ -7,6 +7,8 @@ from models.budget import BANDS, TERMS, budget_table
 from models.opcount import count_classic_ops, count_model_ops
 from ._common import add_config_argument, config_from_args, print_json
 
+__all__ = ["HELP", "add_arguments", "run"]
+
 HELP = ("the error bound per |Ny| band, term by term, beside the bit-exact model's measured "
         "error, and the operations per vector")
 

@@ -9,6 +9,8 @@ from dataclasses import fields
 from models.config import Config, PRESETS
 from ._common import add_config_argument, config_from_args, print_json
 
+__all__ = ["HELP", "add_arguments", "run"]
+
 HELP = "print a configuration as JSON (a starting point for a custom one) or the preset table"
 
 #: What each field means, for the table (a test checks every field has a line).

@@ -7,6 +7,8 @@ import numpy as np
 from models.fixed_model import transform_floats
 from ._common import add_config_argument, atomic_write, config_from_args
 
+__all__ = ["HELP", "add_arguments", "run"]
+
 HELP = "run the bit-exact model on IN.npy (n, 6: ax ay az nx ny nz) and write OUT.npz"
 
 

@@ -4,17 +4,17 @@ Every variant runs on the same vectors in the same process; the best of ``--repe
 reported, with ratios to the first row and the machine and library versions that made them.
 """
 
-import json
 import os
 import platform
 import time
 
 import numpy as np
 
-from models.config import preset
 from models.fixed_model import CHUNK, transform_codes, transform_columns
 from models.reference import closed_form, normalize
-from ._common import atomic_write
+from ._common import print_json, resolve_config
+
+__all__ = ["HELP", "add_arguments", "run"]
 
 HELP = "measure the bit-exact model's speed (vectors per second) for several variants"
 
@@ -25,8 +25,10 @@ def add_arguments(parser):
     parser.add_argument("--repeat", type=int, default=3, metavar="K",
                         help="runs per variant; the best is reported (default 3)")
     parser.add_argument("--configs", default="paper,accurate", metavar="A,B",
-                        help="presets to measure (default paper,accurate)")
-    parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+                        help="presets or configuration JSON files to measure, comma-separated "
+                             "(default paper,accurate)")
+    parser.add_argument("--json", action="store_true",
+                        help="print the results as JSON instead of the table")
 
 
 def _machine():
@@ -40,7 +42,8 @@ def _machine():
     except OSError:
         pass
     return {"cpu": model, "cores": os.cpu_count(), "python": platform.python_version(),
-            "numpy": np.__version__, "threads": 1}
+            "numpy": np.__version__,
+            "note": "one process; NumPy's element-wise ufuncs run on one thread"}
 
 
 def _best(function, repeat):
@@ -57,18 +60,15 @@ def run(args):
         args._parser.error(f"--vectors must be at least 1000, not {args.vectors}")
     if args.repeat < 1:
         args._parser.error(f"--repeat must be at least 1, not {args.repeat}")
-    names = [name for name in args.configs.split(",") if name]
-    for name in names:
-        try:
-            preset(name)
-        except ValueError as error:
-            args._parser.error(str(error))
+    configs = [resolve_config(name, args._parser) for name in args.configs.split(",") if name]
+    if not configs:
+        args._parser.error(f"--configs must name at least one configuration, not {args.configs!r}")
     rng = np.random.default_rng(0)
     a_f = normalize(rng.normal(size=(args.vectors, 3)))
     n_f = normalize(rng.normal(size=(args.vectors, 3)))
     rows = []
-    for name in names:
-        config = preset(name)
+    for config in configs:
+        name = config.name
         a, _ = config.in_format.encode(a_f)
         n, _ = config.in_format.encode(n_f)
         columns = np.ascontiguousarray(np.concatenate([a, n], axis=1).T)
@@ -87,15 +87,16 @@ def run(args):
     rows.append({"config": "float64", "variant": "reference closed_form (9)", "seconds": seconds,
                  "vectors_per_s": args.vectors / seconds})
     base = rows[0]["vectors_per_s"]
+    for row in rows:
+        row["ratio"] = row["vectors_per_s"] / base
+    if args.json:
+        print_json({"machine": _machine(), "vectors": args.vectors, "repeat": args.repeat,
+                    "rows": rows})
+        return 0
     print(f"{args.vectors:,} unit vectors, best of {args.repeat}, one core "
           f"({_machine()['cpu']}, numpy {np.__version__})")
     print(f"{'config':16} {'variant':36} {'Mvec/s':>8} {'ratio':>6}")
     for row in rows:
-        row["ratio"] = row["vectors_per_s"] / base
         print(f"{row['config']:16} {row['variant']:36} {row['vectors_per_s'] / 1e6:8.1f} "
               f"{row['ratio']:6.2f}")
-    if args.json:
-        atomic_write(args.json, json.dumps({"machine": _machine(), "vectors": args.vectors,
-                                            "repeat": args.repeat, "rows": rows}, indent=2))
     return 0
-

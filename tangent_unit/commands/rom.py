@@ -2,7 +2,6 @@
 
 from models.config import PRESETS
 from models.romfile import METADATA_BANDS, ROM_FORMATS, rom_contents, rom_metadata
-from ..cli import CommandError
 from ._common import add_config_argument, atomic_write, config_from_args, print_json
 
 __all__ = ["HELP", "add_arguments", "run", "render_table"]
@@ -47,10 +46,7 @@ def run(args):
     config = config_from_args(args)
     text = rom_contents(config, args.format)
     if args.output is not None:
-        try:
-            atomic_write(args.output, text)
-        except OSError as error:
-            raise CommandError(f"cannot write {args.output!r}: {error.strerror}") from None
+        atomic_write(args.output, text)
     if args.json:
         metadata = rom_metadata(config)
         metadata["format"] = args.format

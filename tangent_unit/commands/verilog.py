@@ -3,6 +3,8 @@
 from rtl.export import write_export
 from ._common import add_config_argument, config_from_args
 
+__all__ = ["HELP", "add_arguments", "run"]
+
 HELP = ("export the unit as DIR/tangent_unit.v, DIR/tangent_unit_rom.hex and "
         "DIR/tangent_unit.json (ports, formats, latency, initiation interval)")
 

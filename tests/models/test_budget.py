@@ -8,6 +8,7 @@ from models.budget import (BANDS, TERMS, TIGHTNESS, bound_terms, budget_table, e
                            rounding_error)
 from models.config import Config, PRESETS, preset
 from models.flags import Flag
+from tests.tolerances import FLOAT_RELATIVE
 
 #: Configurations beside the presets that exercise other roundings, formats and indexes.
 EXTRA = [
@@ -47,7 +48,7 @@ def test_terms_are_non_negative_and_add_up_to_the_bound(c):
         b = bound_terms(c, ny_max)
         assert set(b.terms) == set(TERMS)
         assert all(v >= 0 for v in b.terms.values())
-        assert math.isclose(sum(b.terms.values()), b.bound, rel_tol=1e-12)
+        assert math.isclose(sum(b.terms.values()), b.bound, rel_tol=FLOAT_RELATIVE)
         for name in ("input_a", "input_n", "round_out"):
             assert b.terms[name] > 0, (name, b)
         # input_ny is 0 where the band's edge cuts the binding cell, rom_index where the

@@ -3,7 +3,7 @@ import stat
 
 import pytest
 
-from models.files import atomic_write
+from models.files import WriteError, atomic_write
 
 
 def test_writes_text_and_bytes_with_normal_permissions(tmp_path):
@@ -23,3 +23,17 @@ def test_failure_leaves_old_file_and_no_temporary(tmp_path):
         atomic_write(target, 12345)
     assert target.read_text() == "old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt"]
+
+
+def test_missing_folder_names_the_target(tmp_path):
+    target = tmp_path / "no" / "such" / "file.txt"
+    with pytest.raises(WriteError, match=r"^cannot write '.*/no/such/file\.txt': "
+                                         r"No such file or directory$"):
+        atomic_write(target, "x")
+
+
+def test_target_is_a_directory(tmp_path):
+    (tmp_path / "d").mkdir()
+    with pytest.raises(WriteError, match=r"^cannot write '.*/d': Is a directory$"):
+        atomic_write(tmp_path / "d", "x")
+    assert [p.name for p in tmp_path.iterdir()] == ["d"]

@@ -8,6 +8,7 @@ from models.config import Config, PRESETS, preset
 from models.romfile import METADATA_BANDS, ROM_FORMATS, rom_contents, rom_metadata
 from models.rom import rom_codes
 from tests.models._scalar import _address
+from tests.tolerances import FLOAT_RELATIVE
 
 CONFIGS = [preset(name) for name in PRESETS] + [
     Config(name="seg-small", rom_index="segmented", rom_entries=64, rom_format="u7.9",
@@ -102,14 +103,14 @@ def test_metadata_worst_error_is_the_brute_force_worst(c):
     errors = _brute_force_errors(c)
     worst, code, address = max(errors)
     w = meta["worst_relative_error"]
-    assert w["value"] == pytest.approx(worst, rel=1e-12)
+    assert w["value"] == pytest.approx(worst, rel=FLOAT_RELATIVE)
     assert (w["ny_code"], w["entry"]) == (code, address)
     lo, hi = w["cell_ny_codes"]
     assert lo <= code <= hi
     for band in meta["worst_relative_error_by_band"]:
         limit = band["ny_max"] * (1 << c.in_format.frac_bits)
         expected = max(e for e, k, _ in errors if k <= limit)
-        assert band["value"] == pytest.approx(expected, rel=1e-12), band
+        assert band["value"] == pytest.approx(expected, rel=FLOAT_RELATIVE), band
     assert [b["ny_max"] for b in meta["worst_relative_error_by_band"]] == list(METADATA_BANDS)
 
 
@@ -126,13 +127,13 @@ def test_paper_metadata():
     w = meta["worst_relative_error"]
     assert (w["entry"], w["ny_code"]) == (1023, 16383)
     r_last = 1.0 / math.sqrt(1.0 - (16383 / 16384) ** 2)
-    assert w["value"] == pytest.approx(1.0 - 0xb510 / 2048 / r_last, rel=1e-12)
+    assert w["value"] == pytest.approx(1.0 - 0xb510 / 2048 / r_last, rel=FLOAT_RELATIVE)
     # Rounding to u5.11 alone: at most half an ulp (2**-12) over the smallest R (1.0).
     q = meta["worst_rounding_error"]
     assert 0.0 < q["value"] <= 2.0 ** -12
     reals = np.array([1.0 / math.sqrt(1.0 - (k / 1024) ** 2) for k in range(1024)])
     stored = np.floor(reals * 2048 + 0.5) / 2048
-    assert q["value"] == pytest.approx(np.abs(stored / reals - 1).max(), rel=1e-12)
+    assert q["value"] == pytest.approx(np.abs(stored / reals - 1).max(), rel=FLOAT_RELATIVE)
     assert q["entry"] == int(np.argmax(np.abs(stored / reals - 1)))
 
 

@@ -12,6 +12,7 @@ from models.stress import (CASE_NAMES, LENGTH_TOLERANCE, OFF_POLE_NY, run_case, 
                            stress_cases)
 from tests.models._scalar import scalar_transform
 from tests.tolerances import FLOAT_IDENTITY
+from tests.tolerances import FLOAT_RELATIVE
 
 CONFIGS = [preset("paper"), preset("accurate"),
            Config(name="nearest-axis", dot_rounding="nearest", num_rounding="nearest",
@@ -178,7 +179,7 @@ def test_report_matches_the_cases():
                                   "CLIP": int(np.count_nonzero(flags & 4))}
         err = _error(case, out)
         assert entry["no_reference"] == np.count_nonzero(np.isnan(err))
-        assert entry["error"]["max"] == pytest.approx(np.nanmax(err), rel=1e-12)
+        assert entry["error"]["max"] == pytest.approx(np.nanmax(err), rel=FLOAT_RELATIVE)
     assert by_name["pole-exact"]["flags"]["POLE"] == len(cases["pole-exact"])
     assert by_name["out-of-range"]["flags"]["CLIP"] == len(cases["out-of-range"])
     assert by_name["extreme-codes"]["flags"]["SAT"] > 0

@@ -65,10 +65,21 @@ def test_config_prints_json(capsys):
     assert json.loads(capsys.readouterr().out)["rom_index"] == "segmented"
 
 
-def test_model_bench_writes_json(tmp_path, capsys):
-    assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs", "paper",
-                 "--json", str(tmp_path / "b.json")]) == 0
-    data = json.loads((tmp_path / "b.json").read_text())
-    assert {r["variant"] for r in data["rows"]} >= {"reference closed_form (9)"}
-    assert all(r["vectors_per_s"] > 0 for r in data["rows"])
+def test_model_bench_json(tmp_path, capsys):
+    path = tmp_path / "mine.json"
+    path.write_text(preset("paper").replace(name="mine", out_rounding="nearest").to_json())
+    assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs",
+                 f"paper,{path}", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [r["config"] for r in data["rows"]] == ["paper"] * 4 + ["mine"] * 4 + ["float64"]
+    assert all(r["vectors_per_s"] > 0 for r in data["rows"]) and data["rows"][0]["ratio"] == 1
+    assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs",
+                 "paper"]) == 0
     assert "Mvec/s" in capsys.readouterr().out
+
+
+def test_model_bench_usage_errors(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["model-bench", "--configs", "paper,nope"])
+    assert stop.value.code == 2
+    assert "unknown configuration 'nope'" in capsys.readouterr().err

@@ -56,3 +56,19 @@ def test_usage_errors_exit_2(argv, message, capsys):
     assert stop.value.code == 2
     assert capsys.readouterr().err.strip().splitlines()[-1] == (
         f"tangent-unit simulate: error: {message}")
+
+
+def test_simulate_without_a_budget(tmp_path, capsys):
+    path = tmp_path / "narrow.json"
+    path.write_text(json.dumps({"version": 1, "name": "narrow", "out_format": "s0.8",
+                                "rom_index": "segmented", "rom_entries": 512,
+                                "rom_format": "u8.8"}))
+    assert main(["simulate", "--config", str(path), "--vectors", "40"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].endswith(" 0 mismatches; bit-exact check only")
+    assert lines[1] == ("float check skipped: no error budget (`out_format` s0.8 of "
+                        "configuration 'narrow' cannot hold 1.00405; the error bound assumes "
+                        "nothing saturates)")
+    assert main(["simulate", "--vectors", "20", "--no-budget", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["budget_checked"] is False and data["max_error"] is None
