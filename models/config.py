@@ -32,8 +32,8 @@ __all__ = ["Config", "PRESETS", "preset", "ROM_INDEXES", "ROM_VALUES", "POLE_POL
 
 #: ``"uniform"``: index = |Ny| with its low bits dropped (``index_rounding``), entries at
 #: Ny = k / rom_entries. ``"segmented"``: index on u = 1 - |Ny| in floating-point style,
-#: the position of its leading one (the segment) and the bits below it (the mantissa), so the
-#: cells shrink towards the pole where R grows.
+#: the position of its leading one (the segment) and the bits below it (the mantissa), small
+#: u directly (like subnormals), so the cells shrink towards the pole where R grows.
 ROM_INDEXES = ("uniform", "segmented")
 #: ``"grid"``: a cell stores R at its grid point (uniform: Ny = k / rom_entries, the paper;
 #: segmented: the smallest |Ny| of the cell). ``"minimax"``:
@@ -129,9 +129,8 @@ class Config:
             raise ValueError(f"`rom_entries` must be at most 2**{self.in_format.frac_bits} "
                              f"for a uniform index on {self.in_format} inputs, not {entries}")
         if self.rom_index == "segmented" and self.rom_mantissa_bits < 1:
-            raise ValueError(f"`rom_entries` must be at least {2 * self.rom_segments} for a "
-                             f"segmented index on {self.in_format} inputs "
-                             f"({self.rom_segments} segments), not {entries}")
+            raise ValueError(f"`rom_entries` must be at least {_segmented_minimum(self)} for a "
+                             f"segmented index on {self.in_format} inputs, not {entries}")
         mults = self.multipliers
         if not isinstance(mults, int) or isinstance(mults, bool) or not 1 <= mults <= 16:
             raise ValueError(f"`multipliers` must be an integer between 1 and 16, not {mults!r}")
@@ -150,16 +149,17 @@ class Config:
         return self.rom_entries.bit_length() - 1
 
     @property
-    def rom_segments(self):
-        """Segments of a segmented index: one per leading-one position of u = 1 - |Ny|,
-        rounded up to a power of two."""
-        needed = self.in_format.frac_bits + 1
-        return 1 << (needed - 1).bit_length()
-
-    @property
     def rom_mantissa_bits(self):
-        """Bits of u below its leading one that a segmented index keeps."""
-        return self.rom_index_bits - (self.rom_segments.bit_length() - 1)
+        """Segmented index: the bits of u below its leading one that pick a cell.
+
+        u = 1 - ulp - |Ny| is the ones' complement of the F-bit |Ny| code (free in hardware);
+        u codes below ``2**M`` address the ROM directly (like a float's subnormals), and above
+        them each leading-one position ``e >= M`` is a segment of ``2**M`` cells. The table
+        needs ``(F - M + 1) * 2**M`` entries; M is the largest that fits (0 if none does).
+        """
+        frac = self.in_format.frac_bits
+        fits = [mb for mb in range(1, frac + 1) if (frac - mb + 1) << mb <= self.rom_entries]
+        return max(fits, default=0)
 
     def _check_rom_range(self):
         # Imported here: rom.py builds on this module.
@@ -211,6 +211,12 @@ class Config:
     def replace(self, **changes):
         """A copy with some fields changed (validated again)."""
         return replace(self, **changes)
+
+
+def _segmented_minimum(config):
+    """The fewest entries (a power of two) a segmented index with M = 1 needs."""
+    need = config.in_format.frac_bits * 2
+    return 1 << (need - 1).bit_length()
 
 
 def _did_you_mean(value, choices):

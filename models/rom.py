@@ -42,15 +42,16 @@ def rom_address(mag, config, *, out=None):
             return address, None
         pole = address >= entries
     else:
-        u = (1 << frac) - mag
-        pole = u <= 0
-        u[pole] = 1
-        exponent = np.frexp(u.astype(np.float64))[1].astype(np.int64) - 1
+        # u = the ones' complement of the F-bit |Ny| code, 1 - ulp - |Ny|: 0 next to the pole.
+        u = ((1 << frac) - 1) - mag
+        pole = u < 0
+        u[pole] = 0
         mbits = config.rom_mantissa_bits
-        mask = (1 << mbits) - 1
-        up = np.left_shift(u, np.maximum(mbits - exponent, 0))
-        mantissa = np.right_shift(up, np.maximum(exponent - mbits, 0)) & mask
-        address = np.bitwise_or(exponent << mbits, mantissa, out=out)
+        exponent = np.frexp(u.astype(np.float64))[1].astype(np.int64) - 1
+        mantissa = np.right_shift(u, np.maximum(exponent - mbits, 0)) & ((1 << mbits) - 1)
+        segment = np.maximum(exponent - mbits + 1, 0)
+        # u below 2**mbits is its own address (segment 0); above, segment e - mbits + 1.
+        address = np.bitwise_or(segment << mbits, mantissa, out=out)
         if not pole.any():
             return address, None
     address[pole] = pole_address(config)
@@ -111,5 +112,5 @@ def rom_codes(config):
 
 def pole_address(config):
     """The entry the ``clamp`` pole policy reads: the cell nearest |Ny| = 1 (the last entry of
-    a uniform index; address 0, u = 1 - |Ny| = one code, of a segmented one)."""
+    a uniform index; address 0, u = 0, of a segmented one)."""
     return config.rom_entries - 1 if config.rom_index == "uniform" else 0

@@ -80,9 +80,10 @@ def index_scheme(config):
         how = "rounded to nearest" if config.index_rounding == "nearest" else "truncated"
         return (f"uniform: address = |Ny| {how} to {config.rom_index_bits} fraction bits "
                 f"(the {config.in_format} code >> {shift})")
-    return (f"segmented: on u = 1 - |Ny|, address = leading-one position of u "
-            f"({config.rom_segments} segments) then the {config.rom_mantissa_bits} bits "
-            f"below it")
+    mbits = config.rom_mantissa_bits
+    return (f"segmented: on u = 1 - 2^-{frac} - |Ny| (the ones' complement of the code), "
+            f"address = u below 2^{mbits}, else (leading-one position of u - {mbits - 1}) "
+            f"then the {mbits} bits below the leading one")
 
 
 def _cell_errors(config):

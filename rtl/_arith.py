@@ -4,7 +4,7 @@ Each mirrors its NumPy twin in :mod:`models.fixed` or :mod:`models.rom` bit for 
 arithmetic widens exactly, so only the explicit saturations lose information.
 """
 
-from amaranth.hdl import Const, Mux, Signal, signed, unsigned
+from amaranth.hdl import Cat, Const, Mux, Signal, signed, unsigned
 
 from models.rom import pole_address
 
@@ -68,18 +68,25 @@ def rom_address(m, ny, config):
             address.eq(Mux(pole, pole_address(config), index)),
         ]
         return address, pole
-    # Segmented: u = 2**frac - |ny| in floating-point style, exponent = leading-one position
-    # of u, mantissa = the mbits below it (zero-filled when u is short).
+    # Segmented: u = the ones' complement of the F-bit |ny| (1 - ulp - |Ny|, 0 next to the
+    # pole); u below 2**mbits is its own address, above it the segment is the leading-one
+    # position e (minus mbits - 1) and the cell the mbits below the leading one.
     mbits = config.rom_mantissa_bits
-    diff = Signal(signed(fmt.width + 2), name="rom_u_diff")
-    m.d.comb += diff.eq((1 << frac) - mag)
-    u = Signal(unsigned(frac + 1), name="rom_u")
+    u = Signal(unsigned(frac), name="rom_u")
     m.d.comb += [
-        pole.eq(diff <= 0),
-        u.eq(Mux(pole, 1, diff)),
+        pole.eq(mag >= (1 << frac)),
+        u.eq(Mux(pole, 0, ~mag[:frac])),
     ]
-    exponent = _leading_one(m, u, frac + 1, name="rom_exponent")
+    exponent = _leading_one(m, u, frac, name="rom_exponent")
+    normal = Signal(name="rom_normal")
+    shift = Signal(range(max(frac, 2)), name="rom_shift")
+    segment = Signal(unsigned(max(bits - mbits, 1)), name="rom_segment")
     mantissa = Signal(unsigned(mbits), name="rom_mantissa")
-    m.d.comb += mantissa.eq((u << mbits) >> exponent)
-    m.d.comb += address.eq(Mux(pole, pole_address(config), (exponent << mbits) | mantissa))
+    m.d.comb += [
+        normal.eq(exponent >= mbits),
+        shift.eq(Mux(normal, exponent - mbits, 0)),
+        segment.eq(Mux(normal, exponent - (mbits - 1), 0)),
+        mantissa.eq(u >> shift),
+        address.eq(Mux(pole, pole_address(config), Cat(mantissa, segment))),
+    ]
     return address, pole

@@ -26,13 +26,14 @@ def _address(mag, c):
         k = (mag + (1 << (shift - 1))) >> shift if c.index_rounding == "nearest" and shift else \
             mag >> shift
         return (k, False) if k < c.rom_entries else (c.rom_entries - 1, True)
-    u = (1 << frac) - mag
-    if u <= 0:
-        return 0, True          # the cell of u = 1, nearest the pole
-    e = u.bit_length() - 1
+    if mag >= 1 << frac:
+        return 0, True          # the cell of u = 0, nearest the pole
+    u = (1 << frac) - 1 - mag
     m = c.rom_mantissa_bits
-    mantissa = (u << (m - e)) if e < m else (u >> (e - m))
-    return (e << m) | (mantissa & ((1 << m) - 1)), False
+    if u < 1 << m:
+        return u, False
+    e = u.bit_length() - 1
+    return ((e - m + 1) << m) | ((u >> (e - m)) & ((1 << m) - 1)), False
 
 
 def scalar_transform(a, n, c, rom=None):

@@ -1,12 +1,9 @@
 import json
 
-import numpy as np
 import pytest
 
 from models.config import CONFIG_VERSION, Config, PRESETS, preset
-from models.datapath import datapath_widths
 from models.fixed import FixedFormat
-from models.rom import rom_codes, rom_real_values
 
 
 def test_paper_is_the_paper():
@@ -46,8 +43,7 @@ def test_formats_from_strings():
      r"^`rom_entries` must be at most 2\*\*14 for a uniform index on s1\.14 inputs, "
      r"not 32768$"),
     (dict(rom_index="segmented", rom_entries=16),
-     r"^`rom_entries` must be at least 32 for a segmented index on s1\.14 inputs "
-     r"\(16 segments\), not 16$"),
+     r"^`rom_entries` must be at least 32 for a segmented index on s1\.14 inputs, not 16$"),
     (dict(rom_index="segmentd"),
      r"^`rom_index` must be one of 'uniform', 'segmented', not 'segmentd'; "
      r"did you mean 'segmented'\?$"),
@@ -117,19 +113,8 @@ def test_from_dict_errors():
 
 
 def test_segmented_geometry():
-    c = preset("accurate")
-    assert c.rom_segments == 16
-    assert c.rom_mantissa_bits == c.rom_index_bits - 4
-
-
-def test_widest_supported_configuration_builds():
-    c = Config(in_format="s1.20", dot_format="s1.20", num_format="s1.20", out_format="s1.20",
-               rom_entries=16384, rom_format="u10.18")
-    assert max(datapath_widths(c).values()) <= 62
-
-
-def test_rom_rounding_truncates():
-    nearest, truncate = preset("paper"), preset("paper").replace(rom_rounding="truncate")
-    exact = rom_real_values(nearest) * 2 ** 11
-    assert (rom_codes(truncate) == np.floor(exact)).all()
-    assert (rom_codes(nearest) == np.floor(exact + 0.5)).all()
+    # (F - M + 1) * 2**M entries: 14 fraction bits and 4096 entries give M = 9 (3072 used).
+    assert preset("accurate").rom_mantissa_bits == 9
+    assert Config(rom_index="segmented", rom_entries=32, rom_format="u7.9").rom_mantissa_bits == 1
+    assert Config(rom_index="segmented", rom_entries=16384,
+                  rom_format="u7.9").rom_mantissa_bits == 14

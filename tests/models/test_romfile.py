@@ -143,4 +143,6 @@ def test_segmented_metadata_counts_unused_entries():
     assert meta["entries"] == 4096 and meta["address_bits"] == 12
     assert meta["used_entries"] == int(np.count_nonzero(rom_codes(c)))
     assert meta["used_entries"] < meta["entries"]
-    assert meta["index_scheme"]["description"].startswith("segmented: on u = 1 - |Ny|")
+    assert meta["index_scheme"]["description"] == (
+        "segmented: on u = 1 - 2^-14 - |Ny| (the ones' complement of the code), address = u "
+        "below 2^9, else (leading-one position of u - 8) then the 9 bits below the leading one")

@@ -1,0 +1,66 @@
+"""Rewrite the generated parts of docs/ from the code: ``python docs/regenerate.py``.
+
+The tests fail when any of these parts is stale; this puts them back in step. Each part is
+the output of a command, so a reader can run the same command and see the same text.
+"""
+
+import contextlib
+import io
+from pathlib import Path
+import re
+import sys
+
+DOCS = Path(__file__).resolve().parent
+sys.path.insert(0, str(DOCS.parent))
+
+from models.config import preset                                        # noqa: E402
+from models.files import atomic_write                                  # noqa: E402
+from models.stress import format_report, run_stress                    # noqa: E402
+from rtl.schedule_doc import render_schedule_doc                        # noqa: E402
+from tangent_unit.cli import main                                      # noqa: E402
+from tangent_unit.commands.config import render_markdown               # noqa: E402
+from tangent_unit.commands.rom import render_table                     # noqa: E402
+
+STRESS_PRESETS = ("paper", "accurate")
+BUDGET_PRESETS = ("paper", "accurate")
+
+
+def _command(argv):
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        main(argv)
+    return out.getvalue()
+
+
+def _budget(text):
+    for name in BUDGET_PRESETS:
+        marker = f"<!-- tangent-unit budget --config {name} -->\n```\n"
+        head, tail = text.split(marker, 1)
+        text = head + marker + _command(["budget", "--config", name]) + "```" + \
+            tail.split("```", 1)[1]
+    return text
+
+
+def _rom(text):
+    start = text.index("| preset | entries")
+    end = text.index("\n\n", start)
+    return text[:start] + render_table().rstrip("\n") + text[end:]
+
+
+def _stress(text):
+    blocks = iter(format_report(run_stress(preset(name))) for name in STRESS_PRESETS)
+    return re.sub(r"```\n(.*?)\n```", lambda _: f"```\n{next(blocks)}\n```", text,
+                  flags=re.S)
+
+
+def main_():
+    parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress}
+    for name, rewrite in parts.items():
+        path = DOCS / name
+        atomic_write(path, rewrite(path.read_text(encoding="utf-8")))
+    atomic_write(DOCS / "config.md", render_markdown())
+    atomic_write(DOCS / "schedule.md", render_schedule_doc())
+
+
+if __name__ == "__main__":
+    main_()
