@@ -1,9 +1,12 @@
 import json
 
+import numpy as np
 import pytest
 
 from models.config import CONFIG_VERSION, Config, PRESETS, preset
+from models.datapath import datapath_widths
 from models.fixed import FixedFormat
+from models.rom import rom_codes, rom_real_values
 
 
 def test_paper_is_the_paper():
@@ -118,3 +121,16 @@ def test_segmented_geometry():
     assert Config(rom_index="segmented", rom_entries=32, rom_format="u7.9").rom_mantissa_bits == 1
     assert Config(rom_index="segmented", rom_entries=16384,
                   rom_format="u7.9").rom_mantissa_bits == 14
+
+
+def test_widest_supported_configuration_builds():
+    c = Config(in_format="s1.20", dot_format="s1.20", num_format="s1.20", out_format="s1.20",
+               rom_entries=16384, rom_format="u10.18")
+    assert max(datapath_widths(c).values()) <= 62
+
+
+def test_rom_rounding_truncates():
+    nearest, truncate = preset("paper"), preset("paper").replace(rom_rounding="truncate")
+    exact = rom_real_values(nearest) * 2 ** 11
+    assert (rom_codes(truncate) == np.floor(exact)).all()
+    assert (rom_codes(nearest) == np.floor(exact + 0.5)).all()
