@@ -7,6 +7,7 @@ Each command module has ``HELP`` (one line), ``add_arguments(parser)`` and ``run
 
 import argparse
 import importlib
+import os
 import sys
 
 __all__ = ["main", "COMMANDS", "CommandError", "command_table"]
@@ -49,6 +50,11 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args._run(args)
+    except BrokenPipeError:
+        # The reader went away (``| head``): stop quietly, as other command-line tools do.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
     except (CommandError, ValueError, OSError) as error:
         print(f"tangent-unit {args.command}: error: {error}", file=sys.stderr)
         return 1
