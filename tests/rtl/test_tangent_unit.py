@@ -133,14 +133,26 @@ def test_rom_address_exhaustive(config):
     np.testing.assert_array_equal(np.array(got)[:, 1], want_pole)
 
 
-@pytest.mark.sim
-def test_reset_clears_valid_state():
-    config = preset("paper-ii2")
+def _with_reset(config):
+    """The unit in a module whose sync reset is a signal the test drives."""
     unit = TangentUnit(config)
     m = Module()
     m.submodules.unit = unit
     reset = Signal()
     m.d.comb += ResetSignal().eq(reset)
+    return m, unit, reset
+
+
+def _run(m, bench):
+    sim = Simulator(m)
+    sim.add_clock(1e-6)
+    sim.add_testbench(bench)
+    sim.run()
+
+
+@pytest.mark.sim
+def test_reset_clears_valid_state():
+    m, unit, reset = _with_reset(preset("paper-ii2"))
     seen = []
 
     async def bench(ctx):
@@ -158,21 +170,14 @@ def test_reset_clears_valid_state():
             seen.append(ctx.get(unit.o.valid))
             await ctx.tick()
 
-    sim = Simulator(m)
-    sim.add_clock(1e-6)
-    sim.add_testbench(bench)
-    sim.run()
+    _run(m, bench)
     assert seen[0] == 1 and not any(seen[1:])
 
 
 @pytest.mark.sim
 @pytest.mark.parametrize("name", ["paper", "paper-pipelined"])
 def test_nothing_is_accepted_during_reset(name):
-    unit = TangentUnit(preset(name))
-    m = Module()
-    m.submodules.unit = unit
-    reset = Signal()
-    m.d.comb += ResetSignal().eq(reset)
+    m, unit, reset = _with_reset(preset(name))
     ready = []
 
     async def bench(ctx):
@@ -183,8 +188,5 @@ def test_nothing_is_accepted_during_reset(name):
             ready.append(ctx.get(unit.i.ready))
             await ctx.tick()
 
-    sim = Simulator(m)
-    sim.add_clock(1e-6)
-    sim.add_testbench(bench)
-    sim.run()
+    _run(m, bench)
     assert ready == [0, 0, 1]
