@@ -5,7 +5,7 @@ import zlib
 
 import numpy as np
 
-from .reference import normalize
+from .reference import normalize, unit_normal
 
 __all__ = ["StressCase", "CASE_NAMES", "DEFAULT_COUNT", "stress_cases"]
 
@@ -68,9 +68,7 @@ def _pole_band(config, count):
     one = 1 << config.in_format.frac_bits
     edge = np.array([one - 2, one - 1, one], dtype=np.float64) * config.in_format.ulp
     ny = np.concatenate([ny, edge, -edge])
-    beta = rng.uniform(-np.pi, np.pi, len(ny))
-    rho = np.sqrt(1.0 - ny * ny)
-    n = np.stack([rho * np.sin(beta), ny, rho * np.cos(beta)], axis=1)
+    n = unit_normal(ny, rng.uniform(-np.pi, np.pi, len(ny)))
     return _make(config, "pole-band", "unit N with |Ny| in [0.99, 1] (the last ROM cells "
                  "and the pole), random unit A", _sphere(rng, len(ny)), n)
 

@@ -16,11 +16,10 @@ import numpy as np
 
 from .fixed_model import transform_codes
 from .flags import Flag
-from .reference import closed_form, normalize
+from .reference import closed_form, implicit_frame, normalize, unit_normal
 from .rom import rom_cells
 
-__all__ = ["Measured", "errors_of", "adversarial_inputs", "random_inputs", "measure_bands",
-           "local_search"]
+__all__ = ["Measured", "errors_of", "adversarial_inputs", "measure_bands", "local_search"]
 
 
 @dataclass(frozen=True)
@@ -61,15 +60,6 @@ def errors_of(a, n, config):
     return error, result.flags
 
 
-def _frame(ny, beta):
-    """N at |Ny| = ny, azimuth beta, and its implicit T, B (arrays of one shape)."""
-    horiz = np.sqrt(1.0 - ny * ny)
-    n = np.stack([horiz * np.sin(beta), ny, horiz * np.cos(beta)], axis=-1)
-    t = np.stack([np.cos(beta), np.zeros_like(beta), -np.sin(beta)], axis=-1)
-    b = np.stack([-ny * np.sin(beta), horiz, -ny * np.cos(beta)], axis=-1)
-    return n, t, b
-
-
 def _candidates(ny, per_point, rng):
     """``per_point`` adversarial (a, n) pairs at each true Ny of ``ny`` (both signs)."""
     q = len(ny)
@@ -77,7 +67,8 @@ def _candidates(ny, per_point, rng):
     count = len(ny)
     beta = (np.pi / 4 + np.pi / 2 * rng.integers(0, 4, size=count)
             + rng.uniform(-0.05, 0.05, size=count))
-    n, t, b = _frame(ny, beta)
+    n = unit_normal(ny, beta)
+    t, b = implicit_frame(n)
     target = np.where((rng.integers(0, 2, size=count) == 0)[:, None], t, b)
     target *= rng.choice([-1.0, 1.0], size=count)[:, None]
     return target, n
@@ -87,11 +78,8 @@ def _turn(a, n, scale, rng):
     """Turn a and n by about ``scale`` (radians), keeping n's Ny (its place in the cell)."""
     count = len(a)
     a = normalize(a + rng.normal(size=(count, 3)) * rng.uniform(0, scale, size=(count, 1)))
-    ny = n[:, 1]
     beta = np.arctan2(n[:, 0], n[:, 2]) + rng.normal(size=count) * scale
-    horiz = np.sqrt(1.0 - ny * ny)
-    n = np.stack([horiz * np.sin(beta), ny, horiz * np.cos(beta)], axis=-1)
-    return a, n
+    return a, unit_normal(n[:, 1], beta)
 
 
 def adversarial_inputs(config, bands, *, per_point=64, seed=0):
@@ -113,12 +101,6 @@ def adversarial_inputs(config, bands, *, per_point=64, seed=0):
     a, n = _candidates(ends, per_point, rng)
     a, n = _turn(a, n, 3 * q, rng)
     return a, n
-
-
-def random_inputs(count, *, seed=0):
-    """``count`` pairs of independent uniformly random unit vectors (seeded)."""
-    rng = np.random.default_rng(seed)
-    return normalize(rng.normal(size=(count, 3))), normalize(rng.normal(size=(count, 3)))
 
 
 def measure_bands(error, flags, ny, bands):

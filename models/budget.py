@@ -34,6 +34,8 @@ import math
 import numpy as np
 
 from .datapath import datapath_shifts
+from .flags import Flag
+from .reference import random_unit_pairs
 from .rom import r_exact, rom_cells, rom_codes, rom_real_values
 
 __all__ = ["TERMS", "TERM_HELP", "BANDS", "Bound", "bound_terms", "error_bound",
@@ -247,7 +249,7 @@ def budget_table(config, bands=BANDS, *, random=1_000_000, seed=0, per_point=64,
     a, n = adversary.adversarial_inputs(config, bands, per_point=max(per_point, 1), seed=seed)
     error, flags = adversary.errors_of(a, n, config)
     cells = adversary.measure_bands(error, flags, n[:, 1], bands)
-    ra, rn = adversary.random_inputs(random, seed=seed)
+    ra, rn = random_unit_pairs(random, seed=seed)
     r_error, r_flags = adversary.errors_of(ra, rn, config)
     rand = adversary.measure_bands(r_error, r_flags, rn[:, 1], bands)
     rows = []
@@ -256,7 +258,7 @@ def budget_table(config, bands=BANDS, *, random=1_000_000, seed=0, per_point=64,
         worst = float(cells.worst[k])
         wa, wn = (a[cells.where[k]], n[cells.where[k]]) if cells.where[k] >= 0 else (None, None)
         if search and cells.where[k] >= 0:
-            inside = (np.abs(n[:, 1]) <= ny_max) & ((flags & 2) == 0)
+            inside = (np.abs(n[:, 1]) <= ny_max) & ((flags & Flag.POLE) == 0)
             top = np.argsort(np.where(inside, error, -1.0))[-search:]
             top = top[inside[top]]
             found, sa, sn = adversary.local_search(a[top], n[top], config, ny_max,

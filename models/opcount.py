@@ -25,7 +25,7 @@ import sys
 import numpy as np
 
 from . import fixed_model
-from .reference import implicit_frame, normalize
+from .reference import implicit_frame, normalize, random_unit_pairs
 from .classic import classic_transform
 
 __all__ = ["CountedArray", "OpCounter", "count_model_ops", "count_classic_ops"]
@@ -164,9 +164,7 @@ def _classify_model(op, method, site):
 
 
 def _unit_pairs(count, seed):
-    rng = np.random.default_rng(seed)
-    a = normalize(rng.normal(size=(count, 3)))
-    n = normalize(rng.normal(size=(count, 3)))
+    a, n = random_unit_pairs(count, seed=seed)
     n[:, 1] = np.clip(n[:, 1], -0.99, 0.99)          # keep clear of the pole branch
     return a, normalize(n)
 

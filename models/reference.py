@@ -9,7 +9,7 @@ tangent space back to object space. :func:`implicit_frame` is the T, B that (a) 
 import numpy as np
 
 __all__ = ["polar_angles", "polar_rotation", "closed_form", "implicit_frame", "tbn_transform",
-           "inverse_transform", "normalize"]
+           "inverse_transform", "normalize", "unit_normal", "random_unit_pairs"]
 
 
 def _vec(x, name):
@@ -23,6 +23,25 @@ def normalize(v):
     """``v / |v|`` along the last axis."""
     v = _vec(v, "v")
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def unit_normal(ny, beta):
+    """The unit normal with y component ``ny`` and azimuth ``beta`` (equation (1) with
+    sin(alpha) = ny): ``(..., 3)`` from arrays of one shape."""
+    ny = np.asarray(ny, dtype=np.float64)
+    horiz = np.sqrt(1.0 - ny * ny)
+    return np.stack([horiz * np.sin(beta), ny, horiz * np.cos(beta)], axis=-1)
+
+
+def random_unit_pairs(count, *, seed=0):
+    """``count`` pairs of independent unit vectors A, N, uniform on the sphere (seeded).
+
+    Returns
+    -------
+    a, n : (count, 3) float64
+    """
+    rng = np.random.default_rng(seed)
+    return normalize(rng.normal(size=(count, 3))), normalize(rng.normal(size=(count, 3)))
 
 
 def polar_angles(n):

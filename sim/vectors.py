@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from models.reference import normalize
+from models.reference import normalize, random_unit_pairs, unit_normal
 from models.rom import rom_cells
 
 __all__ = ["random_vectors", "rom_cell_vectors"]
@@ -22,9 +22,7 @@ def random_vectors(count, config, *, seed=0):
     floats : (count, 6) float64, the unit vectors before encoding
     """
     _check_count(count)
-    rng = np.random.default_rng(seed)
-    floats = np.concatenate([normalize(rng.normal(size=(count, 3))),
-                             normalize(rng.normal(size=(count, 3)))], axis=1)
+    floats = np.concatenate(random_unit_pairs(count, seed=seed), axis=1)
     codes, _ = config.in_format.encode(floats)
     return codes[:, :3], codes[:, 3:], floats
 
@@ -47,10 +45,7 @@ def rom_cell_vectors(config, *, seed=0):
     count = len(mag)
     fmt = config.in_format
     ny_code = mag * rng.choice(np.array([-1, 1]), count)
-    ny = fmt.decode(ny_code)
-    beta = rng.uniform(-np.pi, np.pi, count)
-    rho = np.sqrt(1.0 - ny * ny)
-    n, _ = fmt.encode(np.stack([rho * np.sin(beta), ny, rho * np.cos(beta)], axis=1))
+    n, _ = fmt.encode(unit_normal(fmt.decode(ny_code), rng.uniform(-np.pi, np.pi, count)))
     n[:, 1] = ny_code
     a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
     return a, n, address

@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from models.fixed_model import CHUNK, transform_codes, transform_columns
-from models.reference import closed_form, normalize
+from models.reference import closed_form, random_unit_pairs
 from ._common import print_json, resolve_config
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -63,9 +63,7 @@ def run(args):
     configs = [resolve_config(name, args._parser) for name in args.configs.split(",") if name]
     if not configs:
         args._parser.error(f"--configs must name at least one configuration, not {args.configs!r}")
-    rng = np.random.default_rng(0)
-    a_f = normalize(rng.normal(size=(args.vectors, 3)))
-    n_f = normalize(rng.normal(size=(args.vectors, 3)))
+    a_f, n_f = random_unit_pairs(args.vectors, seed=0)
     rows = []
     for config in configs:
         name = config.name

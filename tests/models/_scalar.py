@@ -1,8 +1,6 @@
 """A second, independent implementation of the datapath in plain Python integers, written from
 the Config docstring, one vector at a time. Slow; it exists to check the fast model."""
 
-import math
-
 from models.rom import rom_codes
 
 
@@ -67,6 +65,3 @@ def scalar_transform(a, n, c, rom=None):
         out.append(v)
     return tuple(out), int(sat) | (2 if pole else 0)
 
-
-def exact_r(ny):
-    return 1.0 / math.sqrt(1.0 - ny * ny)

@@ -3,11 +3,12 @@ import math
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
-from models.adversary import errors_of, measure_bands, random_inputs
+from models.adversary import errors_of, measure_bands
 from models.budget import (BANDS, TERMS, TIGHTNESS, bound_terms, budget_table, error_bound,
                            rounding_error)
 from models.config import Config, PRESETS, preset
 from models.flags import Flag
+from models.reference import random_unit_pairs
 from tests.tolerances import FLOAT_RELATIVE
 
 #: Configurations beside the presets that exercise other roundings, formats and indexes.
@@ -94,7 +95,7 @@ def test_rom_term_of_paper_is_the_table_step():
 
 def test_pole_vectors_are_outside_every_band():
     c = preset("paper")
-    a, n = random_inputs(8, seed=1)
+    a, n = random_unit_pairs(8, seed=1)
     n[0] = (0.0, 1.0, 0.0)
     n[1] = (0.0, -1.0, 0.0)
     error, flags = errors_of(a, n, c)

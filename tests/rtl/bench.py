@@ -3,6 +3,7 @@
 import numpy as np
 from amaranth.sim import Simulator
 
+from models.reference import normalize, unit_normal
 from rtl.tangent_unit import TangentUnit
 
 __all__ = ["run_unit", "mixed_inputs"]
@@ -13,18 +14,12 @@ def mixed_inputs(config, count, rng):
     fmt = config.in_format
     one = 1 << fmt.frac_bits
 
-    def unit(k):
-        v = rng.normal(size=(k, 3))
-        return v / np.linalg.norm(v, axis=1, keepdims=True)
-
-    a = fmt.encode(unit(count))[0]
-    n = unit(count)
+    a = fmt.encode(normalize(rng.normal(size=(count, 3))))[0]
+    n = normalize(rng.normal(size=(count, 3)))
     quarter = count // 4
     # Near the pole: |ny| in [0.99, 1], both signs.
     ny = rng.uniform(0.99, 1.0, quarter) * rng.choice([-1, 1], quarter)
-    rest = np.sqrt(1 - ny * ny)
-    phi = rng.uniform(0, 2 * np.pi, quarter)
-    n[:quarter] = np.stack([rest * np.sin(phi), ny, rest * np.cos(phi)], axis=1)
+    n[:quarter] = unit_normal(ny, rng.uniform(0, 2 * np.pi, quarter))
     n = fmt.encode(n)[0]
     n[:8, 1] = [one, -one, fmt.max_code, fmt.min_code, one - 1, -(one - 1), 0, one // 2]
     n[:8, [0, 2]] = 0
