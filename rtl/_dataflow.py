@@ -74,8 +74,6 @@ class Plan:
     nodes : tuple of Node
     cycle : dict, node name -> the cycle it runs in
     ready : dict, value -> the first cycle it exists in (a product: one after its slot)
-    registered : dict, value -> True where it first exists as a register output
-        (a multiplier's output register or the ROM's read port)
     last_use : dict, value -> the last cycle that reads it
     registers : tuple of Register
     latency : int, cycles from the input transfer to the output being valid
@@ -87,7 +85,6 @@ class Plan:
     nodes: tuple
     cycle: dict
     ready: dict
-    registered: dict
     last_use: dict
     registers: tuple
     latency: int
@@ -114,7 +111,6 @@ def plan(config):
     schedule = schedule_for(config)
     graph = nodes(config)
     ready = {name: 0 for name in INPUTS}
-    registered = {name: False for name in INPUTS}
     cycle = {}
     for node in graph:
         start = max(ready[name] for name in node.inputs)
@@ -128,7 +124,6 @@ def plan(config):
         cycle[node.name] = start
         for name in node.outputs:
             ready[name] = start + (node.kind != "comb")
-            registered[name] = node.kind != "comb"
     latency = ready["x"] + 1        # the outputs leave from registers
     uses = {}
     for node in graph:
@@ -147,5 +142,4 @@ def plan(config):
         first = ready[name] + 1
         if last >= first and not (name == "R" and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
-    return Plan(schedule, graph, cycle, ready, registered, uses, tuple(registers), latency,
-                rom_hold)
+    return Plan(schedule, graph, cycle, ready, uses, tuple(registers), latency, rom_hold)

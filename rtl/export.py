@@ -12,15 +12,14 @@ import tempfile
 
 import amaranth
 from amaranth.back import verilog
-from amaranth.hdl import Module, signed, unsigned
+from amaranth.hdl import Module, Shape, signed, unsigned
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from models.flags import RTL_FLAG_BITS
 from models.romfile import rom_contents
 from models.files import atomic_write
-from ._dataflow import INPUTS, plan
-from .tangent_unit import TangentUnit
+from ._dataflow import plan
+from .tangent_unit import INPUTS, OUTPUTS, TangentUnit, input_layout, output_layout
 
 __all__ = ["TOP_NAME", "VERILOG_FILE", "ROM_FILE", "JSON_FILE", "TangentUnitTop", "port_table",
            "export_files", "write_export"]
@@ -30,25 +29,24 @@ VERILOG_FILE = "tangent_unit.v"
 ROM_FILE = "tangent_unit_rom.hex"
 JSON_FILE = "tangent_unit.json"
 
-_OUTPUTS = ("x", "y", "z")
-
-
 def port_table(config):
     """Every port of the top module: name -> {"direction", "width", "signed", "frac_bits"}, in
-    port order (``clk`` and ``rst`` first)."""
-    def port(direction, width, is_signed=False, frac=0):
-        return {"direction": direction, "width": width, "signed": is_signed, "frac_bits": frac}
+    port order (``clk`` and ``rst`` first). Widths and signedness are the unit's own payload
+    layouts', so the sheet cannot disagree with the Verilog."""
+    def port(direction, shape=unsigned(1), frac=0):
+        shape = Shape.cast(shape)
+        return {"direction": direction, "width": shape.width, "signed": shape.signed,
+                "frac_bits": frac}
 
-    fin, fout = config.in_format, config.out_format
-    table = {"clk": port("in", 1), "rst": port("in", 1),
-             "in_valid": port("in", 1), "in_ready": port("out", 1)}
-    for name in INPUTS:
-        table[f"in_{name}"] = port("in", fin.width, True, fin.frac_bits)
-    table["out_valid"] = port("out", 1)
-    table["out_ready"] = port("in", 1)
-    for name in _OUTPUTS:
-        table[f"out_{name}"] = port("out", fout.width, True, fout.frac_bits)
-    table["out_flags"] = port("out", RTL_FLAG_BITS)
+    table = {"clk": port("in"), "rst": port("in"), "in_valid": port("in"),
+             "in_ready": port("out")}
+    for name, field in input_layout(config):
+        table[f"in_{name}"] = port("in", field.shape, config.in_format.frac_bits)
+    table["out_valid"] = port("out")
+    table["out_ready"] = port("in")
+    for name, field in output_layout(config):
+        frac = 0 if name == "flags" else config.out_format.frac_bits
+        table[f"out_{name}"] = port("out", field.shape, frac)
     return table
 
 
@@ -78,10 +76,9 @@ class TangentUnitTop(wiring.Component):
             self.in_ready.eq(unit.i.ready),
             self.out_valid.eq(unit.o.valid),
             unit.o.ready.eq(self.out_ready),
-            self.out_flags.eq(unit.o.payload.flags),
         ]
         m.d.comb += [unit.i.payload[name].eq(getattr(self, f"in_{name}")) for name in INPUTS]
-        m.d.comb += [getattr(self, f"out_{name}").eq(unit.o.payload[name]) for name in _OUTPUTS]
+        m.d.comb += [getattr(self, f"out_{name}").eq(unit.o.payload[name]) for name in OUTPUTS]
         return m
 
 

@@ -20,7 +20,10 @@ from ._arith import rom_address, saturate, shift_round
 from ._dataflow import INPUTS, plan
 from .schedule import PRODUCTS
 
-__all__ = ["TangentUnit", "input_layout", "output_layout"]
+__all__ = ["TangentUnit", "input_layout", "output_layout", "INPUTS", "OUTPUTS"]
+
+#: Fields of the output payload, in order (the input's are :data:`INPUTS`).
+OUTPUTS = ("x", "y", "z", "flags")
 
 
 def input_layout(config):
@@ -31,8 +34,8 @@ def input_layout(config):
 def output_layout(config):
     """Payload of the output stream: x, y, z in ``config.out_format`` and the flags."""
     width = config.out_format.width
-    return data.StructLayout({"x": signed(width), "y": signed(width), "z": signed(width),
-                              "flags": unsigned(RTL_FLAG_BITS)})
+    return data.StructLayout({name: unsigned(RTL_FLAG_BITS) if name == "flags" else signed(width)
+                              for name in OUTPUTS})
 
 
 def _unify(shapes):

@@ -3,11 +3,7 @@
 import numpy as np
 from amaranth.hdl import Cat, ClockDomain, Elaboratable, Module, Shape, Signal, Value
 
-__all__ = ["Bench", "pack_fields", "unpack_fields", "IN_FIELDS", "OUT_FIELDS"]
-
-#: Payload fields of the unit's input and output streams, in the order of the columns.
-IN_FIELDS = ("ax", "ay", "az", "nx", "ny", "nz")
-OUT_FIELDS = ("x", "y", "z", "flags")
+__all__ = ["Bench", "pack_fields", "unpack_fields"]
 
 
 class Bench(Elaboratable):

@@ -23,8 +23,8 @@ from amaranth.sim import Simulator
 
 from models.fixed_model import transform_codes
 from models.flags import RTL_FLAG_BITS
-from rtl.tangent_unit import TangentUnit
-from ._bench import Bench, IN_FIELDS, OUT_FIELDS, pack_fields, unpack_fields
+from rtl.tangent_unit import INPUTS, OUTPUTS, TangentUnit
+from ._bench import Bench, pack_fields, unpack_fields
 from .checks import budget_violations
 from .results import Mismatch, SimResult
 
@@ -110,11 +110,11 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
                                             reset_cycles)
     unit = TangentUnit(config) if unit is None else unit
     i_layout, o_layout = unit.i.payload.shape(), unit.o.payload.shape()
-    payloads = pack_fields([*a.T, *n.T], i_layout, IN_FIELDS)
+    payloads = pack_fields([*a.T, *n.T], i_layout, INPUTS)
     run = _Run(unit, payloads, p_in=p_in, p_out=p_out, seed=seed, reset_at=reset_at,
                reset_cycles=reset_cycles)
     elapsed = run.simulate(vcd)
-    got = unpack_fields(run.outputs, o_layout, OUT_FIELDS)
+    got = unpack_fields(run.outputs, o_layout, OUTPUTS)
     codes, flags = np.ascontiguousarray(got[:3].T), got[3]
     expected = model(a, n, config)
     exp_flags = expected.flags & _RTL_FLAG_MASK

@@ -6,13 +6,14 @@ from amaranth.hdl import signed, unsigned
 from amaranth.lib import data
 from hypothesis import given, strategies as st
 
-from sim._bench import IN_FIELDS, OUT_FIELDS, pack_fields, unpack_fields
+from rtl.tangent_unit import INPUTS, OUTPUTS
+from sim._bench import pack_fields, unpack_fields
 
 pytestmark = pytest.mark.sim
 
 NARROW = data.StructLayout({"x": signed(16), "y": signed(16), "z": signed(16),
                             "flags": unsigned(2)})        # 50 bits: the NumPy path
-WIDE = data.StructLayout({name: signed(24) for name in IN_FIELDS})   # 144 bits: plain ints
+WIDE = data.StructLayout({name: signed(24) for name in INPUTS})   # 144 bits: plain ints
 
 
 def _columns(draw, layout, names, count):
@@ -26,7 +27,7 @@ def _columns(draw, layout, names, count):
     return cols
 
 
-@pytest.mark.parametrize("layout, names", [(NARROW, OUT_FIELDS), (WIDE, IN_FIELDS)])
+@pytest.mark.parametrize("layout, names", [(NARROW, OUTPUTS), (WIDE, INPUTS)])
 @given(data_=st.data())
 def test_round_trip(layout, names, data_):
     count = data_.draw(st.integers(0, 20))
@@ -41,5 +42,5 @@ def test_round_trip(layout, names, data_):
 
 def test_packing_matches_the_layout():
     bits = NARROW.const({"x": -1, "y": 2, "z": -32768, "flags": 3}).as_bits()
-    packed = pack_fields([np.array([v]) for v in (-1, 2, -32768, 3)], NARROW, OUT_FIELDS)
+    packed = pack_fields([np.array([v]) for v in (-1, 2, -32768, 3)], NARROW, OUTPUTS)
     assert packed == [bits]
