@@ -1,9 +1,10 @@
 """Writing files so that an interrupted run never leaves a half-written one."""
 
+import contextlib
 import os
 import tempfile
 
-__all__ = ["atomic_write", "WriteError"]
+__all__ = ["atomic_write", "atomic_output", "WriteError"]
 
 
 class WriteError(OSError):
@@ -13,9 +14,11 @@ class WriteError(OSError):
         return f"cannot write {self.filename!r}: {self.strerror}"
 
 
-def atomic_write(path, data):
-    """Write ``data`` (str or bytes) to ``path`` through a temporary file in the same folder,
-    flushed to disk, and a rename. The file gets the usual permissions (0666 less the umask).
+@contextlib.contextmanager
+def atomic_output(path, *, suffix=""):
+    """Yield a temporary path in ``path``'s folder for a writer (one that wants a file name,
+    such as a simulator's VCD writer); on success it is flushed to disk, given the usual
+    permissions (0666 less the umask) and renamed to ``path``; on failure removed.
 
     Raises
     ------
@@ -23,17 +26,15 @@ def atomic_write(path, data):
         The folder is missing or not writable, or the disk is full; ``path`` is untouched.
     """
     path = os.fspath(path)
-    directory = os.path.dirname(os.path.abspath(path))
-    binary = isinstance(data, bytes)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=directory)
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=suffix,
+                                   dir=os.path.dirname(os.path.abspath(path)))
+        os.close(fd)
     except OSError as error:
         raise WriteError(error.errno, error.strerror, path) from None
     try:
-        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) \
-                as file:
-            file.write(data)
-            file.flush()
+        yield tmp
+        with open(tmp, "rb") as file:
             os.fsync(file.fileno())
         umask = os.umask(0)
         os.umask(umask)
@@ -45,3 +46,12 @@ def atomic_write(path, data):
     except BaseException:
         os.unlink(tmp)
         raise
+
+
+def atomic_write(path, data):
+    """Write ``data`` (str or bytes) to ``path`` through :func:`atomic_output`."""
+    binary = isinstance(data, bytes)
+    with atomic_output(path) as tmp:
+        with open(tmp, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) \
+                as file:
+            file.write(data)

@@ -14,13 +14,12 @@ unpacked with NumPy at the end.
 """
 
 import operator
-import os
-import tempfile
 import time
 
 import numpy as np
 from amaranth.sim import Simulator
 
+from models.files import atomic_output
 from models.fixed_model import transform_codes
 from models.flags import RTL_FLAG_BITS
 from rtl.tangent_unit import INPUTS, OUTPUTS, TangentUnit
@@ -210,22 +209,11 @@ class _Run:
             start = time.perf_counter()
             sim.run()
             return time.perf_counter() - start
-        directory = os.path.dirname(os.path.abspath(vcd))
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".vcd", dir=directory)
-        os.close(fd)
-        try:
+        with atomic_output(vcd, suffix=".vcd") as tmp:
             start = time.perf_counter()
             with sim.write_vcd(tmp):
                 sim.run()
-            elapsed = time.perf_counter() - start
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)       # as models.files.atomic_write does
-            os.replace(tmp, vcd)
-        except BaseException:
-            os.unlink(tmp)
-            raise
-        return elapsed
+            return time.perf_counter() - start
 
     async def _testbench(self, ctx):
         payloads, bench = self.payloads, self.bench

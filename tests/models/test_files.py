@@ -3,7 +3,7 @@ import stat
 
 import pytest
 
-from models.files import WriteError, atomic_write
+from models.files import WriteError, atomic_output, atomic_write
 
 
 def test_writes_text_and_bytes_with_normal_permissions(tmp_path):
@@ -37,3 +37,15 @@ def test_target_is_a_directory(tmp_path):
     with pytest.raises(WriteError, match=r"^cannot write '.*/d': Is a directory$"):
         atomic_write(tmp_path / "d", "x")
     assert [p.name for p in tmp_path.iterdir()] == ["d"]
+
+
+def test_atomic_output_renames_on_success_and_cleans_up_on_failure(tmp_path):
+    with atomic_output(tmp_path / "w.vcd", suffix=".vcd") as tmp:
+        assert tmp.endswith(".vcd") and not (tmp_path / "w.vcd").exists()
+        with open(tmp, "w") as file:
+            file.write("$end\n")
+    assert (tmp_path / "w.vcd").read_text() == "$end\n"
+    with pytest.raises(RuntimeError):
+        with atomic_output(tmp_path / "x.vcd") as tmp:
+            raise RuntimeError("simulation failed")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["w.vcd"]
