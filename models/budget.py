@@ -38,7 +38,7 @@ from .flags import Flag
 from .reference import random_unit_pairs
 from .rom import r_exact, rom_cells, rom_codes, rom_real_values
 
-__all__ = ["TERMS", "TERM_HELP", "BANDS", "Bound", "bound_terms", "error_bound",
+__all__ = ["TERMS", "TERM_HELP", "BANDS", "Bound", "NoBound", "bound_terms", "error_bound",
            "rounding_error", "budget_table", "TIGHTNESS"]
 
 #: The budget's promise besides holding: in every band the measured worst case is at least
@@ -66,6 +66,14 @@ TERM_HELP = {
 }
 
 _COMPONENTS = ("x", "y", "z")
+
+
+class NoBound(ValueError):
+    """The budget cannot bound this configuration in this band: a format could saturate.
+
+    Callers that check against the budget where one exists (the stress report, the
+    simulation's float check) catch this and say so; other ValueErrors are real mistakes.
+    """
 
 
 @dataclass(frozen=True)
@@ -177,6 +185,11 @@ def bound_terms(config, ny_max):
     Returns
     -------
     Bound
+
+    Raises
+    ------
+    NoBound
+        A format of ``config`` could saturate for a band vector.
     """
     ny_max = _check_ny_max(ny_max)
     cells = _cells(config, ny_max)
@@ -211,7 +224,7 @@ def _check_no_saturation(config, bound):
     for name in ("dot_format", "num_format", "out_format"):
         fmt = getattr(config, name)
         if fmt.max_code * fmt.ulp < need:
-            raise ValueError(f"`{name}` {fmt} of configuration {config.name!r} cannot hold "
+            raise NoBound(f"`{name}` {fmt} of configuration {config.name!r} cannot hold "
                              f"{need:.6g}; the error bound assumes nothing saturates")
 
 

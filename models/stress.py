@@ -11,7 +11,7 @@ where it is taken to be the frame of azimuth 0).
 import numpy as np
 
 from ._stress_cases import CASE_NAMES, DEFAULT_COUNT, StressCase, stress_cases
-from .budget import error_bound
+from .budget import NoBound, error_bound
 from .fixed_model import transform_codes
 from .flags import Flag
 from .reference import polar_rotation
@@ -169,7 +169,7 @@ def run_stress(config, *, count=DEFAULT_COUNT):
     cases = stress_cases(config, count=count)
     try:
         bound = error_bound(config, OFF_POLE_NY)
-    except ValueError:          # a configuration whose formats the budget cannot bound
+    except NoBound:
         bound = None
     return {
         "config": config.to_dict(),

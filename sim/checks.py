@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from models.budget import error_bound
+from models.budget import NoBound, error_bound
 from models.flags import Flag
 from models.reference import closed_form
 from .results import Mismatch
@@ -38,11 +38,18 @@ def float_errors(a, n, codes, config, *, floats=None):
 
 
 def _bounds(config, ny):
-    """The error bound for each |Ny| (that of the largest |Ny| in its bin)."""
+    """The error bound for each |Ny| (that of the largest |Ny| in its bin); infinite, with the
+    budget's reason, where it has none."""
     bins, inverse = np.unique(np.ceil(ny * BOUND_BINS), return_inverse=True)
     top = np.zeros(len(bins))
     np.maximum.at(top, inverse, ny)
-    return np.array([error_bound(config, float(t)) for t in top])[inverse]
+    bounds, reason = np.empty(len(bins)), ""
+    for k, t in enumerate(top):
+        try:
+            bounds[k] = error_bound(config, float(t))
+        except NoBound as error:        # bins ascend: keep the reason at the lowest |Ny|
+            bounds[k], reason = np.inf, reason or str(error)
+    return bounds[inverse], reason
 
 
 def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=None):
@@ -56,6 +63,7 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
     mismatches : list of Mismatch
     max_error : float, the largest error checked (nan if none)
     bound : float, the largest bound used (nan if none)
+    note : str, which outputs went unchecked because the budget has no bound there, or ""
     """
     pole = int(Flag.POLE)
     valid = indices >= 0
@@ -64,11 +72,19 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
     check &= (flags & pole) == 0
     positions = np.flatnonzero(check)
     if positions.size == 0:
-        return [], float("nan"), float("nan")
+        return [], float("nan"), float("nan"), ""
     idx = indices[positions]
     error, ny = float_errors(a[idx], n[idx], codes[positions], config,
                              floats=None if floats is None else floats[idx])
-    bound = _bounds(config, ny)
+    bound, reason = _bounds(config, ny)
+    bounded = np.isfinite(bound)
+    note = ""
+    if not bounded.all():
+        note = (f"float check skipped: no error budget ({reason})" if not bounded.any() else
+                f"float check skipped for {np.count_nonzero(~bounded)} outputs: no error "
+                f"budget there ({reason})")
+    if not bounded.any():
+        return [], float("nan"), float("nan"), note
     mismatches = []
     for j in np.flatnonzero(~(error <= bound)).tolist():
         pos, i = int(positions[j]), int(idx[j])
@@ -76,4 +92,4 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
         mismatches.append(Mismatch("budget", i, pos, tuple(a[i].tolist()), tuple(n[i].tolist()),
                                    None, got, f"error {error[j]:.3g} > bound {bound[j]:.3g} "
                                    f"at |Ny| = {ny[j]:.6f}"))
-    return mismatches, float(error.max()), float(bound.max())
+    return mismatches, float(error[bounded].max()), float(bound[bounded].max()), note

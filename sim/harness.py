@@ -99,7 +99,8 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
         ``reset_cycles`` cycles, with no transfer on either side; every vector accepted before
         it and not yet out must never come out, and those fed after it must come out right.
     model : the function ``(a, n, config) -> FixedResult`` the outputs must match
-    check_budget : bool, check the float error of every non-pole output against the budget
+    check_budget : bool, check the float error of every non-pole output against the budget,
+        where the budget has a bound (``SimResult.budget_note`` says what went unchecked)
 
     Returns
     -------
@@ -123,15 +124,16 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
     mismatches = _compare(a, n, codes, flags, expected.codes, exp_flags, seq,
                           np.array(run.flushed, dtype=np.int64), len(run.accepted))
     max_error = bound = float("nan")
+    note = ""
     if check_budget:
-        budget, max_error, bound = budget_violations(
+        budget, max_error, bound, note = budget_violations(
             a, n, config, codes, flags, indices, exp_flags, floats)
         mismatches += budget
     return SimResult(codes=codes, flags=flags, indices=indices,
                      accepted=np.array(run.accepted, dtype=np.int64),
                      flushed=np.array(run.flushed, dtype=np.int64), cycles=run.cycles,
                      elapsed_s=elapsed, mismatches=tuple(mismatches), max_error=max_error,
-                     error_bound=bound)
+                     error_bound=bound, budget_note=note)
 
 
 def _row(codes, flags, i):

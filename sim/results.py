@@ -59,6 +59,8 @@ class SimResult:
     mismatches : tuple of Mismatch
     max_error : float, largest float error of a checked output (nan if none was checked)
     error_bound : float, largest bound it was checked against (nan if none)
+    budget_note : str, outputs left out of the float check because the budget has no bound
+        there (a format that could saturate), or ""
     """
 
     codes: np.ndarray
@@ -71,6 +73,7 @@ class SimResult:
     mismatches: tuple
     max_error: float
     error_bound: float
+    budget_note: str = ""
 
     @property
     def cycles_per_s(self):

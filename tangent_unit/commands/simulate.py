@@ -1,7 +1,8 @@
 """``tangent-unit simulate``: random unit vectors through the RTL, cycle by cycle, checked bit
 for bit against the model and within the error budget against the float reference."""
 
-from models.budget import error_bound
+import math
+
 from sim.harness import simulate
 from sim.results import MISMATCH_KINDS
 from sim.vectors import random_vectors
@@ -44,15 +45,10 @@ def run(args):
         args._parser.error(f"--vectors must be at least 1, not {args.vectors}")
     if not 0 <= args.stall < 1:
         args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
-    check_budget, budget_note = not args.no_budget, ""
-    if check_budget:
-        try:
-            error_bound(config, 0.0)
-        except ValueError as error:
-            check_budget, budget_note = False, f"float check skipped: no error budget ({error})"
     a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
     result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
-                      seed=args.seed, vcd=args.vcd, check_budget=check_budget)
+                      seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)
+    budget_note = result.budget_note
     report = {
         "config": config.name, "schedule": config.schedule, "vectors": args.vectors,
         "stall": args.stall, "seed": args.seed, "cycles": result.cycles,
@@ -62,13 +58,13 @@ def run(args):
         "mismatches_by_kind": {kind: result.count(kind) for kind in MISMATCH_KINDS},
         "first_mismatches": [str(m) for m in result.mismatches[:SHOWN_MISMATCHES]],
         "max_error": _finite(result.max_error), "error_bound": _finite(result.error_bound),
-        "budget_checked": check_budget, "budget_note": budget_note, "vcd": args.vcd,
+        "budget_checked": not args.no_budget, "budget_note": budget_note, "vcd": args.vcd,
     }
     if args.json:
         print_json(report)
     else:
         checked = (f"max error {result.max_error:.3g} (bound {result.error_bound:.3g})"
-                   if check_budget else "bit-exact check only")
+                   if not math.isnan(result.max_error) else "bit-exact check only")
         print(f"{config.name} ({config.schedule}): {args.vectors} vectors, stall {args.stall}, "
               f"{result.cycles} cycles in {result.elapsed_s:.2f} s "
               f"({result.cycles_per_s:.0f} cycles/s), {len(result.mismatches)} mismatches; "

@@ -1,5 +1,6 @@
 """The float check on its own: which outputs it checks and which bound each one gets."""
 
+import re
 import numpy as np
 import pytest
 
@@ -24,8 +25,9 @@ def _model_outputs(count, seed):
 def test_model_outputs_are_within_the_budget():
     a, n, floats, codes, flags = _model_outputs(2000, 1)
     indices = np.arange(len(a))
-    found, worst, bound = budget_violations(a, n, CONFIG, codes, flags, indices, flags, floats)
-    assert found == [] and 0 < worst <= bound
+    found, worst, bound, note = budget_violations(a, n, CONFIG, codes, flags, indices, flags,
+                                                  floats)
+    assert found == [] and 0 < worst <= bound and note == ""
     error, ny = float_errors(a, n, codes, CONFIG, floats=floats)
     np.testing.assert_array_equal(ny, np.abs(floats[:, 4]))
     off_pole = (flags & int(Flag.POLE)) == 0
@@ -46,7 +48,7 @@ def test_each_output_gets_the_bound_of_its_bin():
     step = int(np.ceil(error_bound(CONFIG, top) / CONFIG.out_format.ulp)) + 1
     codes[low, 2] += step
     indices = np.arange(len(a))
-    found, _, _ = budget_violations(a, n, CONFIG, codes, flags, indices, flags, floats)
+    found, _, _, _ = budget_violations(a, n, CONFIG, codes, flags, indices, flags, floats)
     assert [m.index for m in found] == [low]
 
 
@@ -59,5 +61,18 @@ def test_pole_and_unowned_outputs_are_not_checked():
     assert budget_violations(a, n, CONFIG, codes, flags, indices, pole, floats)[0] == []
     assert budget_violations(a, n, CONFIG, codes, pole, indices, flags, floats)[0] == []
     unowned = np.full(len(a), -1)
-    found, worst, bound = budget_violations(a, n, CONFIG, codes, flags, unowned, flags, floats)
+    found, worst, bound, _ = budget_violations(a, n, CONFIG, codes, flags, unowned, flags, floats)
     assert found == [] and np.isnan(worst) and np.isnan(bound)
+
+
+def test_outputs_with_no_budget_are_left_out_and_said():
+    narrow = CONFIG.replace(name="narrow", out_format="s0.8")
+    a, n, floats = random_vectors(50, narrow, seed=2)
+    result = transform_codes(a, n, narrow)
+    flags = result.flags & 3
+    found, worst, bound, note = budget_violations(a, n, narrow, result.codes, flags,
+                                                  np.arange(len(a)), flags, floats)
+    assert found == [] and np.isnan(worst) and np.isnan(bound)
+    assert re.fullmatch(r"float check skipped: no error budget \(`out_format` s0\.8 of "
+                        r"configuration 'narrow' cannot hold 1\.0\d+; the error bound assumes "
+                        r"nothing saturates\)", note), note

@@ -1,5 +1,6 @@
 import functools
 import json
+import re
 
 import pytest
 
@@ -66,9 +67,9 @@ def test_simulate_without_a_budget(tmp_path, capsys):
     assert main(["simulate", "--config", str(path), "--vectors", "40"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert lines[0].endswith(" 0 mismatches; bit-exact check only")
-    assert lines[1] == ("float check skipped: no error budget (`out_format` s0.8 of "
-                        "configuration 'narrow' cannot hold 1.00405; the error bound assumes "
-                        "nothing saturates)")
+    assert re.fullmatch(r"float check skipped: no error budget \(`out_format` s0\.8 of "
+                        r"configuration 'narrow' cannot hold 1\.0\d+; the error bound "
+                        r"assumes nothing saturates\)", lines[1]), lines[1]
     assert main(["simulate", "--vectors", "20", "--no-budget", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["budget_checked"] is False and data["max_error"] is None
