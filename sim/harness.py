@@ -123,6 +123,9 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
     indices[:min(len(seq), len(codes))] = seq[:len(codes)]
     mismatches = _compare(a, n, codes, flags, expected.codes, exp_flags, seq,
                           np.array(run.flushed, dtype=np.int64), len(run.accepted))
+    mismatches += [Mismatch("protocol", -1, position, (), (), None, None,
+                            f"cycle {cycle}: a stalled output dropped valid or changed")
+                   for cycle, position in run.unheld]
     max_error = bound = float("nan")
     note = ""
     if check_budget:
@@ -131,6 +134,8 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
         mismatches += budget
     return SimResult(codes=codes, flags=flags, indices=indices,
                      accepted=np.array(run.accepted, dtype=np.int64),
+                     accepted_at=np.array(run.accepted_at, dtype=np.int64),
+                     delivered_at=np.array(run.delivered_at, dtype=np.int64),
                      flushed=np.array(run.flushed, dtype=np.int64), cycles=run.cycles,
                      elapsed_s=elapsed, mismatches=tuple(mismatches), max_error=max_error,
                      error_bound=bound, budget_note=note)
@@ -201,6 +206,9 @@ class _Run:
         #: Cycles with the output ready after the last expected output, to catch extra ones.
         self.tail = latency + 2 * ii + 8
         self.outputs, self.accepted, self.expected, self.flushed = [], [], [], []
+        #: Cycles of each input and output transfer, and (cycle, output position) wherever a
+        #: stalled output dropped valid or changed its payload.
+        self.accepted_at, self.delivered_at, self.unheld = [], [], []
         self.cycles = 0
 
     def simulate(self, vcd):
@@ -225,6 +233,8 @@ class _Run:
                                                  bench.out_mask)
         outputs, accepted, expected, flushed = (self.outputs, self.accepted, self.expected,
                                                 self.flushed)
+        accepted_at, delivered_at, unheld = self.accepted_at, self.delivered_at, self.unheld
+        stalled = None          # the output word held back by ready low in the last cycle
         rng = np.random.default_rng(self.seed)
         count = len(payloads)
         reset_at = -1 if self.reset_at is None else self.reset_at
@@ -264,14 +274,22 @@ class _Run:
                 driven = word
             _, _, sensed = await trigger
             moved = False
+            # A stream output must keep valid and its payload until it is taken.
+            if stalled is not None and not in_reset and \
+                    (not sensed & out_valid_bit or sensed & out_mask != stalled):
+                unheld.append((cycle, len(outputs)))
+            stalled = (sensed & out_mask if sensed & out_valid_bit and not ready and not in_reset
+                       else None)
             if valid and sensed & in_ready_bit:
                 accepted.append(k)
+                accepted_at.append(cycle)
                 expected.append(k)
                 k += 1
                 offering = False
                 moved = True
             if ready and sensed & out_valid_bit:
                 outputs.append(sensed & out_mask)
+                delivered_at.append(cycle)
                 moved = True
             cycle += 1
             done = k == count and len(outputs) >= len(expected)

@@ -8,8 +8,9 @@ __all__ = ["Mismatch", "SimResult", "MISMATCH_KINDS"]
 
 #: ``"bits"``: an output differs from the model; ``"missing"``: a vector's output never came;
 #: ``"extra"``: an output came with no vector left to explain it; ``"budget"``: an output's float
-#: error against the float64 reference is above the error budget.
-MISMATCH_KINDS = ("bits", "missing", "extra", "budget")
+#: error against the float64 reference is above the error budget; ``"protocol"``: an output
+#: dropped valid or changed its payload while the consumer held ready low.
+MISMATCH_KINDS = ("bits", "missing", "extra", "budget", "protocol")
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,8 @@ class SimResult:
     flags : (m,) int64, the RTL's flag bits of each output
     indices : (m,) int64, the input vector each output should belong to (-1: none)
     accepted : (k,) int64, input vectors in the order the unit accepted them
+    accepted_at, delivered_at : (k,) and (m,) int64, the cycle of each input and output
+        transfer
     flushed : (j,) int64, accepted vectors whose outputs a reset discarded
     cycles : int, clock cycles simulated
     elapsed_s : float, wall time of the simulation run
@@ -67,6 +70,8 @@ class SimResult:
     flags: np.ndarray
     indices: np.ndarray
     accepted: np.ndarray
+    accepted_at: np.ndarray
+    delivered_at: np.ndarray
     flushed: np.ndarray
     cycles: int
     elapsed_s: float

@@ -11,7 +11,7 @@ from models.fixed_model import transform_codes
 from models.romfile import rom_contents
 from rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, port_table, write_export
 from tangent_unit.cli import main
-from .bench import mixed_inputs
+from .inputs import mixed_inputs
 from .yosys import YOSYS, run_yosys
 
 PORTS = ["clk", "rst", "in_valid", "in_ready", "in_ax", "in_ay", "in_az", "in_nx", "in_ny",

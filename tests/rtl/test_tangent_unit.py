@@ -7,13 +7,13 @@ from amaranth.hdl import Module, ResetSignal, Signal, signed
 from amaranth.sim import Simulator
 
 from models.config import Config, preset
-from models.fixed_model import transform_codes
 from models.rom import rom_address as model_rom_address
 from rtl._arith import rom_address
 from rtl._dataflow import plan
 from rtl.export import write_export
 from rtl.tangent_unit import TangentUnit
-from .bench import mixed_inputs, run_unit
+from sim.harness import simulate
+from .inputs import mixed_inputs
 from .yosys import YOSYS, run_yosys
 
 MUL_CELLS = {"paper": 5, "paper-ii2": 5, "paper-pipelined": 8, "accurate": 5}
@@ -72,15 +72,13 @@ def test_multiplier_count(name, tmp_path):
 
 
 def _check(config, count, seed, *, stall_in, stall_out):
-    rng = np.random.default_rng(seed)
-    a, n = mixed_inputs(config, count, rng)
-    codes, flags, accepted, delivered, holds = run_unit(config, a, n, rng=rng,
-                                                        stall_in=stall_in, stall_out=stall_out)
-    want = transform_codes(a, n, config)
-    np.testing.assert_array_equal(codes, want.codes)
-    np.testing.assert_array_equal(flags, want.flags)
-    assert holds, "a stalled output changed or dropped valid"
-    return accepted, delivered
+    """Bit for bit against the model under stalls, every stalled output held (the harness's
+    checks; the inputs include arbitrary codes, so no float budget)."""
+    a, n = mixed_inputs(config, count, np.random.default_rng(seed))
+    result = simulate(a, n, config, p_in=stall_in, p_out=stall_out, seed=seed,
+                      check_budget=False)
+    assert result.ok, result.summary()
+    return result.accepted_at, result.delivered_at
 
 
 @pytest.mark.sim

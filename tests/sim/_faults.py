@@ -1,6 +1,6 @@
 """Planted bugs: wrappers with a unit's ports around a working unit, each wrong in one way the
 harness must notice (a value, a lost, duplicated or reordered output, input no longer taken,
-a reset that does not flush)."""
+a reset that does not flush, a stalled output that does not hold)."""
 
 from amaranth.hdl import ClockDomain, ClockSignal, DomainRenamer, Module, Signal
 from amaranth.lib import wiring
@@ -95,6 +95,21 @@ class SwapPairs(_Wrap):
         return m
 
 
+class ChangeUnderStall(_Wrap):
+    """While the output is stalled its x flickers; what is finally taken is right."""
+
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m, output=False)
+        inner = self.inner.o
+        toggle = Signal()
+        m.d.sync += toggle.eq(~toggle)
+        m.d.comb += [self.o.valid.eq(inner.valid), inner.ready.eq(self.o.ready),
+                     self.o.payload.eq(inner.payload),
+                     self.o.payload.x.eq(inner.payload.x ^ (toggle & ~self.o.ready))]
+        return m
+
+
 class Stuck(_Wrap):
     """Stops taking input after its first vector."""
 
@@ -124,7 +139,8 @@ class NoReset(_Wrap):
 
 #: name -> wrapper class
 FAULTS = {"flip-bit": FlipBit, "drop-under-stall": DropUnderStall, "duplicate": Duplicate,
-          "swap-pairs": SwapPairs, "stuck": Stuck, "no-reset": NoReset}
+          "swap-pairs": SwapPairs, "stuck": Stuck, "no-reset": NoReset,
+          "change-under-stall": ChangeUnderStall}
 
 
 def make_fault(name, inner):

@@ -1,6 +1,7 @@
 """The float check on its own: which outputs it checks and which bound each one gets."""
 
 import re
+
 import numpy as np
 import pytest
 

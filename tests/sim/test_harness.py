@@ -7,6 +7,7 @@ import pytest
 
 from models.config import preset
 from models.fixed_model import FixedResult, transform_codes
+from rtl._dataflow import plan
 from rtl.tangent_unit import TangentUnit
 from sim import random_vectors, simulate
 from ._faults import make_fault
@@ -87,6 +88,21 @@ def test_reordered_outputs_are_reported(stream):
     first, second = result.mismatches[:2]
     assert (first.index, second.index) == (0, 1)
     assert first.note == "the output of vector 1" and second.note == "the output of vector 0"
+
+
+def test_a_stalled_output_that_does_not_hold_is_reported(stream):
+    result = _run(stream, unit=make_fault("change-under-stall", TangentUnit(CONFIG)))
+    assert {m.kind for m in result.mismatches} == {"protocol"}
+    assert result.count("bits") == 0 and len(result.codes) == VECTORS
+    assert result.mismatches[0].note.endswith(": a stalled output dropped valid or changed")
+
+
+def test_transfer_cycles_are_recorded(stream):
+    result = _run(stream, p_in=0.0, p_out=0.0)
+    timing = plan(CONFIG)
+    assert len(result.accepted_at) == len(result.delivered_at) == VECTORS
+    assert (np.diff(result.accepted_at) == timing.ii).all()
+    assert (result.delivered_at - result.accepted_at == timing.latency).all()
 
 
 def test_a_unit_that_stops_taking_input_is_reported(stream):
