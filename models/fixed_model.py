@@ -15,8 +15,8 @@ from .fixed import shift_round, saturate
 from .flags import Flag
 from .rom import rom_address, rom_codes
 
-__all__ = ["FixedResult", "transform_columns", "transform_codes", "transform_floats", "encode_inputs",
-           "CHUNK"]
+__all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "transform_floats",
+           "encode_inputs", "CHUNK"]
 
 #: Vectors per chunk: the dozen int64 columns of one chunk stay in a 2 MiB cache
 #: (measured fastest on this machine among 1024..16384).
@@ -37,7 +37,8 @@ class FixedResult:
     flags: np.ndarray
 
 
-def _as_codes(array, name):
+def as_codes(array, name):
+    """``array`` as (n, 3) int64 codes, or a ValueError naming ``name``."""
     array = np.asarray(array)
     if array.ndim != 2 or array.shape[1] != 3:
         raise ValueError(f"`{name}` must have shape (n, 3), not {array.shape}")
@@ -143,8 +144,8 @@ def transform_codes(a, n, config, *, chunk=CHUNK):
     -------
     FixedResult
     """
-    a = _as_codes(a, "a")
-    n = _as_codes(n, "n")
+    a = as_codes(a, "a")
+    n = as_codes(n, "n")
     if a.shape != n.shape:
         raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
     plan = _Plan(config)

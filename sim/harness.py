@@ -20,7 +20,7 @@ import numpy as np
 from amaranth.sim import Simulator
 
 from models.files import atomic_output
-from models.fixed_model import transform_codes
+from models.fixed_model import as_codes, transform_codes
 from models.flags import RTL_FLAG_BITS
 from rtl.tangent_unit import INPUTS, OUTPUTS, TangentUnit
 from ._bench import Bench, pack_fields, unpack_fields
@@ -37,12 +37,9 @@ _DRAW_BLOCK = 4096
 
 
 def _check_codes(array, name, fmt):
-    array = np.asarray(array)
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise ValueError(f"`{name}` must have shape (n, 3), not {array.shape}")
-    if not np.issubdtype(array.dtype, np.integer):
-        raise ValueError(f"`{name}` must hold integer codes, not {array.dtype}")
-    array = array.astype(np.int64, copy=False)
+    """As the model's :func:`~models.fixed_model.as_codes`, and in the range of ``fmt`` (the
+    unit's ports cannot carry other codes)."""
+    array = as_codes(array, name)
     bad = (array < fmt.min_code) | (array > fmt.max_code)
     if bad.any():
         row, col = (int(i) for i in np.argwhere(bad)[0])
