@@ -11,6 +11,7 @@ from models.fixed_model import transform_codes
 from models.romfile import rom_contents
 from rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, port_table, write_export
 from tangent_unit.cli import main
+from tests.tangent_unit._cli import usage_error
 from .inputs import mixed_inputs
 from .yosys import YOSYS, run_yosys
 
@@ -163,10 +164,6 @@ def test_config_the_rtl_cannot_build(tmp_path, capsys):
 
 
 def test_usage_errors(tmp_path, capsys):
-    with pytest.raises(SystemExit) as exit_info:
-        main(["verilog", "--config", "paper"])
-    assert exit_info.value.code == 2
-    with pytest.raises(SystemExit) as exit_info:
-        main(["verilog", "--config", "papr", "-o", str(tmp_path)])
-    assert exit_info.value.code == 2
-    assert "did you mean 'paper'?" in capsys.readouterr().err
+    usage_error(["verilog", "--config", "paper"], capsys)
+    assert "did you mean 'paper'?" in usage_error(["verilog", "--config", "papr", "-o",
+                                                   str(tmp_path)], capsys)

@@ -4,6 +4,7 @@ import pytest
 
 from models.budget import BANDS, TERMS
 from tangent_unit.cli import main
+from tests.tangent_unit._cli import usage_error
 
 
 def test_budget_json(capsys):
@@ -41,10 +42,7 @@ def test_budget_table(capsys):
      "paper-ii2, paper-pipelined, accurate"),
 ])
 def test_budget_usage_errors(argv, message, capsys):
-    with pytest.raises(SystemExit) as exit_info:
-        main(argv)
-    assert exit_info.value.code == 2
-    assert capsys.readouterr().err.strip().endswith(message)
+    assert usage_error(argv, capsys).endswith(message)
 
 
 def test_budget_saturating_config_fails_in_one_line(tmp_path, capsys):

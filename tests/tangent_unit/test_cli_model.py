@@ -6,6 +6,7 @@ import pytest
 from models.config import preset
 from models.fixed_model import transform_floats
 from tangent_unit.cli import main
+from tests.tangent_unit._cli import usage_error
 
 
 def test_model_round_trip(tmp_path, capsys):
@@ -43,10 +44,7 @@ def test_model_config_file(tmp_path):
      "No such file or directory"),
 ])
 def test_usage_errors_exit_2(argv, message, capsys):
-    with pytest.raises(SystemExit) as stop:
-        main(argv)
-    assert stop.value.code == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1] == message
+    assert usage_error(argv, capsys) == message
 
 
 def test_bad_values_fail_in_one_line(tmp_path, capsys):
@@ -79,7 +77,5 @@ def test_model_bench_json(tmp_path, capsys):
 
 
 def test_model_bench_usage_errors(capsys):
-    with pytest.raises(SystemExit) as stop:
-        main(["model-bench", "--configs", "paper,nope"])
-    assert stop.value.code == 2
-    assert "unknown configuration 'nope'" in capsys.readouterr().err
+    assert "unknown configuration 'nope'" in usage_error(["model-bench", "--configs",
+                                                          "paper,nope"], capsys)

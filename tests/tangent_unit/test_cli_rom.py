@@ -7,6 +7,7 @@ import pytest
 from models.config import PRESETS, preset
 from models.romfile import rom_contents, rom_metadata
 from tangent_unit.cli import main
+from tests.tangent_unit._cli import usage_error
 from tangent_unit.commands.rom import render_table
 
 
@@ -49,10 +50,7 @@ def test_rom_json_metadata(with_output, tmp_path, capsys):
 
 
 def test_rom_unknown_format_is_a_usage_error(capsys):
-    with pytest.raises(SystemExit) as stop:
-        main(["rom", "--format", "bin"])
-    assert stop.value.code == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+    assert usage_error(["rom", "--format", "bin"], capsys) == (
         "tangent-unit rom: error: argument --format: invalid choice: 'bin' "
         "(choose from 'hex', 'mif', 'coe')")
 
@@ -69,10 +67,7 @@ def test_rom_unwritable_output_fails_in_one_line(tmp_path, capsys):
 
 
 def test_rom_unknown_config_is_a_usage_error(capsys):
-    with pytest.raises(SystemExit) as stop:
-        main(["rom", "--config", "papr"])
-    assert stop.value.code == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+    assert usage_error(["rom", "--config", "papr"], capsys) == (
         f"tangent-unit rom: error: unknown configuration 'papr'; expected one of "
         f"{', '.join(PRESETS)}; did you mean 'paper'?")
 

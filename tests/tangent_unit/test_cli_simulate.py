@@ -7,6 +7,7 @@ import pytest
 from models.fixed_model import FixedResult, transform_codes
 from sim.results import MISMATCH_KINDS
 from tangent_unit.cli import main
+from tests.tangent_unit._cli import usage_error
 import tangent_unit.commands.simulate as command
 
 pytestmark = pytest.mark.sim
@@ -52,10 +53,7 @@ def test_a_failing_run_says_why_in_one_line(monkeypatch, capsys):
                            "paper-pipelined, accurate; did you mean 'paper'?"),
 ])
 def test_usage_errors_exit_2(argv, message, capsys):
-    with pytest.raises(SystemExit) as stop:
-        main(["simulate", *argv])
-    assert stop.value.code == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+    assert usage_error(["simulate", *argv], capsys) == (
         f"tangent-unit simulate: error: {message}")
 
 

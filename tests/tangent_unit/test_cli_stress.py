@@ -8,6 +8,7 @@ import pytest
 from models.config import preset
 from models.stress import CASE_NAMES, format_report, run_stress, stress_cases
 from tangent_unit.cli import main
+from tests.tangent_unit._cli import usage_error
 
 
 def test_stress_json_is_the_report(capsys):
@@ -36,10 +37,7 @@ def test_stress_table(capsys):
 
 
 def test_stress_bad_count_is_a_usage_error(capsys):
-    with pytest.raises(SystemExit) as stop:
-        main(["stress", "--count", "3"])
-    assert stop.value.code == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+    assert usage_error(["stress", "--count", "3"], capsys) == (
         "tangent-unit stress: error: --count must be between 64 and 1048576, not 3")
 
 
