@@ -9,7 +9,8 @@ __all__ = ["FAULTS", "make_fault"]
 
 
 class _Wrap(wiring.Component):
-    """Same ports, latency and ii as ``inner``; ``elaborate`` wires them through."""
+    """Same ports, latency and ii as ``inner``; the input goes straight through, and
+    :meth:`_output` drives the output from the inner unit's (straight through by default)."""
 
     def __init__(self, inner):
         self.inner = inner
@@ -22,39 +23,40 @@ class _Wrap(wiring.Component):
         if output:
             wiring.connect(m, self.inner.o, wiring.flipped(self.o))
 
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m, output=False)
+        self._output(m, self.inner.o)
+        return m
+
+    def _output(self, m, inner):
+        wiring.connect(m, inner, wiring.flipped(self.o))
+
+    def _copy(self, m, inner, *, ready):
+        """The inner output as it is, the inner unit seeing ``ready``."""
+        m.d.comb += [self.o.valid.eq(inner.valid), inner.ready.eq(ready),
+                     self.o.payload.eq(inner.payload)]
+
 
 class FlipBit(_Wrap):
     """The LSB of z is wrong whenever x is odd."""
 
-    def elaborate(self, platform):
-        m = Module()
-        self._through(m, output=False)
-        inner = self.inner.o
-        m.d.comb += [self.o.valid.eq(inner.valid), inner.ready.eq(self.o.ready),
-                     self.o.payload.eq(inner.payload)]
+    def _output(self, m, inner):
+        self._copy(m, inner, ready=self.o.ready)
         m.d.comb += self.o.payload.z.eq(inner.payload.z ^ inner.payload.x[0])
-        return m
 
 
 class DropUnderStall(_Wrap):
     """Ignores the output's ready: what comes out while it is low is lost."""
 
-    def elaborate(self, platform):
-        m = Module()
-        self._through(m, output=False)
-        inner = self.inner.o
-        m.d.comb += [self.o.valid.eq(inner.valid), inner.ready.eq(1),
-                     self.o.payload.eq(inner.payload)]
-        return m
+    def _output(self, m, inner):
+        self._copy(m, inner, ready=1)
 
 
 class Duplicate(_Wrap):
     """Sends every output whose x is odd twice."""
 
-    def elaborate(self, platform):
-        m = Module()
-        self._through(m, output=False)
-        inner = self.inner.o
+    def _output(self, m, inner):
         held = Signal.like(inner.payload)
         again = Signal()
         with m.If(again):
@@ -62,20 +64,15 @@ class Duplicate(_Wrap):
             with m.If(self.o.ready):
                 m.d.sync += again.eq(0)
         with m.Else():
-            m.d.comb += [self.o.valid.eq(inner.valid), self.o.payload.eq(inner.payload),
-                         inner.ready.eq(self.o.ready)]
+            self._copy(m, inner, ready=self.o.ready)
             with m.If(inner.valid & self.o.ready & inner.payload.x[0]):
                 m.d.sync += [again.eq(1), held.eq(inner.payload)]
-        return m
 
 
 class SwapPairs(_Wrap):
     """Swaps each pair of outputs (the first waits in a register for the second)."""
 
-    def elaborate(self, platform):
-        m = Module()
-        self._through(m, output=False)
-        inner = self.inner.o
+    def _output(self, m, inner):
         held = Signal.like(inner.payload)
         have = Signal()
         send_held = Signal()
@@ -88,26 +85,19 @@ class SwapPairs(_Wrap):
             with m.If(inner.valid):
                 m.d.sync += [held.eq(inner.payload), have.eq(1)]
         with m.Else():
-            m.d.comb += [self.o.valid.eq(inner.valid), self.o.payload.eq(inner.payload),
-                         inner.ready.eq(self.o.ready)]
+            self._copy(m, inner, ready=self.o.ready)
             with m.If(inner.valid & self.o.ready):
                 m.d.sync += send_held.eq(1)
-        return m
 
 
 class ChangeUnderStall(_Wrap):
     """While the output is stalled its x flickers; what is finally taken is right."""
 
-    def elaborate(self, platform):
-        m = Module()
-        self._through(m, output=False)
-        inner = self.inner.o
+    def _output(self, m, inner):
         toggle = Signal()
         m.d.sync += toggle.eq(~toggle)
-        m.d.comb += [self.o.valid.eq(inner.valid), inner.ready.eq(self.o.ready),
-                     self.o.payload.eq(inner.payload),
-                     self.o.payload.x.eq(inner.payload.x ^ (toggle & ~self.o.ready))]
-        return m
+        self._copy(m, inner, ready=self.o.ready)
+        m.d.comb += self.o.payload.x.eq(inner.payload.x ^ (toggle & ~self.o.ready))
 
 
 class Stuck(_Wrap):
