@@ -17,7 +17,7 @@ import numpy as np
 from .fixed_model import transform_codes
 from .flags import Flag
 from .reference import closed_form, implicit_frame, normalize, unit_normal
-from .rom import rom_cells
+from .rom import rom_ny_cells
 
 __all__ = ["Measured", "errors_of", "adversarial_inputs", "measure_bands", "local_search"]
 
@@ -91,7 +91,7 @@ def adversarial_inputs(config, bands, *, per_point=64, seed=0):
     a, n : (m, 3) float64 unit vectors
     """
     q = config.in_format.ulp
-    lo, hi, used = rom_cells(config)
+    lo, hi, used = rom_ny_cells(config)
     lo, hi = lo[used] * q, hi[used] * q
     # Half a code beyond each end: the rounding to nearest still lands in the cell (exact
     # halves round up, so the low end is exact and the high end stays a hair below).

@@ -33,10 +33,11 @@ import math
 
 import numpy as np
 
-from .datapath import datapath_shifts
+from .datapaths import datapath
 from .flags import Flag
+from .graph import rounding_error
 from .reference import random_unit_pairs
-from .rom import r_exact, rom_cells, rom_codes, rom_real_values
+from .rom import cell_key_range, r_exact, r_of_key, rom_cells, rom_codes, rom_real_values
 
 __all__ = ["TERMS", "TERM_HELP", "BANDS", "Bound", "NoBound", "bound_terms", "error_bound",
            "rounding_error", "budget_table", "TIGHTNESS"]
@@ -94,16 +95,6 @@ class Bound:
     cell: int
 
 
-def rounding_error(src_frac, shift, rounding):
-    """Largest |e| when ``shift`` fraction bits are dropped from a value with ``src_frac``
-    fraction bits: truncate loses up to ``2**shift - 1`` source ulps, nearest half an ulp."""
-    if shift <= 0:
-        return 0.0
-    if rounding == "nearest":
-        return 2.0 ** (shift - 1 - src_frac)
-    return (2.0 ** shift - 1.0) * 2.0 ** -src_frac
-
-
 def _check_ny_max(ny_max):
     if (isinstance(ny_max, bool) or not isinstance(ny_max, (int, float, np.floating))
             or not 0.0 <= float(ny_max) < 1.0):
@@ -112,31 +103,47 @@ def _check_ny_max(ny_max):
 
 
 def _cells(config, ny_max):
-    """Per ROM cell reached by a band vector: code range, true |Ny| range, R values."""
-    fin = config.in_format.frac_bits
-    q = 2.0 ** -fin
+    """Per ROM cell reached by a band vector: its key range as the band sees it, the true
+    |Ny| range of its vectors (``a``..``b``), the largest |Ny| code (``by``), R values."""
+    q = config.in_format.ulp
     h = q / 2
     lo, hi, used = rom_cells(config)
-    top = math.floor(ny_max / q + 0.5)              # largest |Ny| code of a band vector
-    keep = used & (lo <= top)
+    k_lo, k_hi = cell_key_range(config)
+    if config.r_from == "ny":
+        top = math.floor(ny_max / q + 0.5)          # largest |Ny| code of a band vector
+        keep = used & (lo <= top)
+        k_hi = np.minimum(k_hi, top * q)
+        a = np.maximum(k_lo - h, 0.0)               # true |Ny| of the cell's vectors
+        b = np.minimum(k_hi + h, ny_max)
+        by = k_hi
+    else:
+        # The key is h-hat = nx-hat^2 + nz-hat^2 of the rounded normal; a unit normal's
+        # own h = 1 - Ny^2 differs from it by at most 2 h_q |(nx, nz)|_1 + 2 h_q^2.
+        with np.errstate(invalid="ignore"):
+            delta = 2 * h * np.sqrt(2 * np.clip(k_hi + 4 * h, 0.0, 1.0)) + 2 * h * h
+            a = np.sqrt(1.0 - np.clip(k_hi + delta, 0.0, 1.0))
+            b = np.sqrt(1.0 - np.clip(k_lo - delta, 0.0, 1.0))
+        keep = used & (a <= ny_max) & (k_lo < 1.0 + delta)
+        b = np.minimum(b, ny_max)
+        k_lo = np.maximum(k_lo, 1.0 - ny_max * ny_max - delta)
+        by = np.minimum(b + h, 1.0)
     address = np.flatnonzero(keep)
-    lo, hi = lo[keep], np.minimum(hi[keep], top)
     r_g = rom_real_values(config)[keep]
     r_c = rom_codes(config)[keep] * config.rom_format.ulp
-    a = np.maximum(lo * q - h, 0.0)                 # true |Ny| of the cell's vectors
-    b = np.minimum(hi * q + h, ny_max)
-    return dict(address=address, lo=lo * q, hi=hi * q, a=a, b=b, r_g=r_g, r_c=r_c, h=h)
+    return dict(address=address, k_lo=k_lo[keep], k_hi=k_hi[keep], a=a[keep], b=b[keep],
+                by=by[keep], r_g=r_g, r_c=r_c, h=h)
 
 
-def _rom_terms(cells):
-    """|R_c / R(Ny) - 1| over the cell, split into index, Ny rounding and value rounding."""
+def _rom_terms(config, cells):
+    """|R_c / R(Ny) - 1| over the cell, split into index, input rounding and value rounding."""
     r_g, r_c = cells["r_g"], cells["r_c"]
-    at_codes = np.maximum(abs(r_g / r_exact(cells["lo"]) - 1), abs(r_g / r_exact(cells["hi"]) - 1))
+    at_codes = np.maximum(abs(r_g / r_of_key(cells["k_lo"], config) - 1),
+                          abs(r_g / r_of_key(cells["k_hi"], config) - 1))
     at_true = np.maximum(abs(r_g / r_exact(cells["a"]) - 1), abs(r_g / r_exact(cells["b"]) - 1))
-    # R grows with |Ny|, so |R_g / R - 1| over an interval is largest at one of its ends. The
-    # true range [a, b] reaches half a code beyond the codes' range, except at a band's edge,
-    # where the top code can lie above ny_max: there the index term is what the true range
-    # allows.
+    # R is monotonic in the key and in |Ny|, so |R_g / R - 1| over an interval is largest at
+    # one of its ends. The true range [a, b] reaches beyond the key's range (half a code of
+    # |Ny|, or the rounding of N in h), except at a band's edge, where the top code can lie
+    # above ny_max: there the index term is what the true range allows.
     index = np.minimum(at_codes, at_true)
     value = abs(r_c - r_g) / r_exact(cells["a"])
     return index, at_true - index, value
@@ -144,21 +151,16 @@ def _rom_terms(cells):
 
 def _component_terms(config, cells):
     """Per cell, per component: the term arrays."""
-    c = config
-    fin, fdot, fnum, from_ = (c.in_format.frac_bits, c.dot_format.frac_bits,
-                              c.num_format.frac_bits, c.rom_format.frac_bits)
-    sh = datapath_shifts(c)
-    e_d = rounding_error(2 * fin, sh.dot, c.dot_rounding)
-    e_xn = rounding_error(2 * fin, sh.xnum, c.num_rounding)
-    e_yn = rounding_error(fin + fdot, sh.ynum, c.num_rounding)
-    e_out = rounding_error(fnum + from_, sh.out, c.out_rounding)
-    e_outz = rounding_error(2 * fin, sh.z, c.out_rounding)
-    h, a, b, by, r_c = cells["h"], cells["a"], cells["b"], cells["hi"], cells["r_c"]
+    # Each rounding of the datapath, from the graph's rounding nodes (each names its term).
+    graph = datapath(config)
+    e_d, e_xn, e_yn, e_out, e_outz = (graph.rounding_error(name) for name in
+                                      ("D.q", "Xn.q", "Yn.q", "x.q", "z.q"))
+    h, a, b, by, r_c = cells["h"], cells["a"], cells["b"], cells["by"], cells["r_c"]
     sqrt2 = math.sqrt(2.0)
     horiz = np.sqrt(1.0 - a * a)                    # |(Nx, Nz)| <= horiz
     l1 = sqrt2 * horiz + 2 * h                      # |nx-hat| + |nz-hat|
     norm = horiz + sqrt2 * h                        # |(nx-hat, nz-hat)|
-    index, input_ny, value = _rom_terms(cells)
+    index, input_ny, value = _rom_terms(config, cells)
     zero = np.zeros_like(a)
     rom = dict(input_ny=input_ny, rom_index=index, rom_value=value)
     x = dict(rom, input_a=r_c * h * l1, input_n=r_c * h * sqrt2, round_xn=r_c * e_xn,

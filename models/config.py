@@ -24,12 +24,15 @@ import difflib
 import json
 import math
 
-from .datapath import MAX_INTERMEDIATE_BITS, datapath_widths
 from .fixed import FixedFormat, ROUNDINGS
 
-__all__ = ["Config", "PRESETS", "preset", "ROM_INDEXES", "ROM_VALUES", "POLE_POLICIES",
-           "SCHEDULES", "CONFIG_VERSION"]
+__all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUES",
+           "POLE_POLICIES", "SCHEDULES", "CONFIG_VERSION"]
 
+#: Where R comes from (:mod:`models.rom`): ``"ny"``, a ROM indexed by |Ny| (the paper,
+#: R = 1 / sqrt(1 - Ny^2)); ``"nxz"``, a ROM indexed by h = Nx^2 + Nz^2 of the rounded normal
+#: (R = 1 / sqrt(h); two more products, no R^2 growth of the input rounding near the pole).
+R_SOURCES = ("ny", "nxz")
 #: ``"uniform"``: index = |Ny| with its low bits dropped (``index_rounding``), entries at
 #: Ny = k / rom_entries. ``"segmented"``: index on u = 1 - |Ny| in floating-point style,
 #: the position of its leading one (the segment) and the bits below it (the mantissa), small
@@ -56,7 +59,8 @@ MAX_IN_FRAC_BITS = 20
 _FORMAT_FIELDS = ("in_format", "out_format", "dot_format", "num_format", "rom_format")
 _CHOICE_FIELDS = {
     "dot_rounding": ROUNDINGS, "num_rounding": ROUNDINGS, "out_rounding": ROUNDINGS,
-    "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "rom_index": ROM_INDEXES,
+    "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "r_from": R_SOURCES,
+    "rom_index": ROM_INDEXES,
     "rom_value": ROM_VALUES,
     "pole_policy": POLE_POLICIES, "schedule": SCHEDULES,
 }
@@ -84,6 +88,7 @@ class Config:
     dot_rounding: str = "truncate"
     num_rounding: str = "truncate"
     out_rounding: str = "truncate"
+    r_from: str = "ny"
     rom_index: str = "uniform"
     rom_entries: int = 1024
     index_rounding: str = "truncate"
@@ -125,7 +130,11 @@ class Config:
                 or entries > 65536 or entries & (entries - 1)):
             raise ValueError(f"`rom_entries` must be a power of two between 16 and 65536, "
                              f"not {entries!r}")
-        if self.rom_index == "uniform" and self.rom_index_bits > self.in_format.frac_bits:
+        if self.r_from == "nxz" and self.rom_index != "segmented":
+            raise ValueError(f"`rom_index` must be 'segmented' when `r_from` is 'nxz' (R = "
+                             f"1 / sqrt(h) needs cells that shrink as h goes to 0), not "
+                             f"{self.rom_index!r}")
+        if self.r_from == "ny" and self.rom_index == "uniform" and self.rom_index_bits > self.in_format.frac_bits:
             raise ValueError(f"`rom_entries` must be at most 2**{self.in_format.frac_bits} "
                              f"for a uniform index on {self.in_format} inputs, not {entries}")
         if self.rom_index == "segmented" and self.rom_mantissa_bits < 1:
@@ -134,12 +143,11 @@ class Config:
         mults = self.multipliers
         if not isinstance(mults, int) or isinstance(mults, bool) or not 1 <= mults <= 16:
             raise ValueError(f"`multipliers` must be an integer between 1 and 16, not {mults!r}")
-        for what, bits in datapath_widths(self).items():
-            if bits > MAX_INTERMEDIATE_BITS:
-                raise ValueError(f"the formats make the intermediate {what} {bits} bits wide; "
-                                 f"at most {MAX_INTERMEDIATE_BITS} are supported (the model "
-                                 f"computes in 64-bit integers)")
         self._check_rom_range()
+        # Imported here: the datapath builds on this module. Building it checks every
+        # intermediate's width (GraphError names the node).
+        from .datapaths import datapath
+        datapath(self)
 
     # -- derived quantities ------------------------------------------------------------
 
@@ -152,12 +160,15 @@ class Config:
     def rom_mantissa_bits(self):
         """Segmented index: the bits of u below its leading one that pick a cell.
 
-        u = 1 - ulp - |Ny| is the ones' complement of the F-bit |Ny| code (free in hardware);
-        u codes below ``2**M`` address the ROM directly (like a float's subnormals), and above
-        them each leading-one position ``e >= M`` is a segment of ``2**M`` cells. The table
-        needs ``(F - M + 1) * 2**M`` entries; M is the largest that fits (0 if none does).
+        The index runs on a K-bit code u: for ``r_from="ny"``, u = 1 - ulp - |Ny|, the ones'
+        complement of the F-bit |Ny| code (free in hardware, K = F); for ``"nxz"``,
+        u = (Nx^2 + Nz^2) >> F. u codes below ``2**M`` address the ROM directly (like a
+        float's subnormals), and above them each leading-one position ``e >= M`` is a segment
+        of ``2**M`` cells. The table needs ``(K - M + 1) * 2**M`` entries; M is the largest
+        that fits (0 if none does).
         """
-        frac = self.in_format.frac_bits
+        from .rom import rom_key_bits
+        frac = rom_key_bits(self)
         fits = [mb for mb in range(1, frac + 1) if (frac - mb + 1) << mb <= self.rom_entries]
         return max(fits, default=0)
 
@@ -215,7 +226,8 @@ class Config:
 
 def _segmented_minimum(config):
     """The fewest entries (a power of two) a segmented index with M = 1 needs."""
-    need = config.in_format.frac_bits * 2
+    from .rom import rom_key_bits
+    need = rom_key_bits(config) * 2
     return 1 << (need - 1).bit_length()
 
 
@@ -242,6 +254,14 @@ PRESETS = {
         dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
         rom_index="segmented", rom_entries=4096, rom_format="u7.10", rom_value="minimax",
         pole_policy="axis", schedule="ii2"),
+    # R from a ROM on h = Nx^2 + Nz^2 of the rounded normal (two more products), segmented
+    # in floating-point style: the datapath that only the graph describes (no code of its
+    # own in the model or the RTL), one multiplier per product.
+    "nxz": Config(
+        name="nxz", dot_format="s1.16", num_format="s1.16", dot_rounding="nearest",
+        num_rounding="nearest", out_rounding="nearest", r_from="nxz", rom_index="segmented",
+        rom_entries=1024, rom_format="u7.10", rom_value="minimax", pole_policy="axis",
+        schedule="pipelined", multipliers=10),
 }
 
 

@@ -1,19 +1,18 @@
 """The bit-exact fixed-point model: the contract the RTL matches bit for bit.
 
-Integer codes in, integer codes and flags out, with exactly the arithmetic of the datapath in
-:mod:`models.config` (every product exact, every dropped bit rounded as configured, every
-quantization point saturating). It is written for speed: columns, in-place operations and
-chunks that stay in cache.
+Integer codes in, integer codes and flags out, with exactly the arithmetic of the
+configuration's datapath graph (:mod:`models.datapaths`: every product exact, every dropped
+bit rounded as configured, every quantization point saturating), run by the evaluator of
+:mod:`models.evaluate`: columns, in-place operations and chunks that stay in cache.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from .datapath import datapath_shifts
-from .fixed import shift_round, saturate
+from .datapaths import datapath
+from .evaluate import compile_graph
 from .flags import Flag
-from .rom import rom_address, rom_codes
 
 __all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "transform_floats",
            "encode_inputs", "CHUNK"]
@@ -47,61 +46,8 @@ def as_codes(array, name):
     return array.astype(np.int64, copy=False)
 
 
-class _Plan:
-    """Everything about a configuration that the inner loop needs, computed once."""
-
-    def __init__(self, config):
-        self.config = config
-        self.shifts = datapath_shifts(config)
-        self.rom = rom_codes(config)
-
-
-def _transform_chunk(plan, ax, ay, az, nx, ny, nz, out_x, out_y, out_z, flags, work):
-    """One chunk; every argument is a contiguous int64 column. Results go to out_*, flags.
-
-    ``work`` holds four scratch columns of the chunk's length.
-    """
-    c, sh = plan.config, plan.shifts
-    sat = int(Flag.SAT)
-    s, t, xn, d = work
-    # S = ax*nx + ay*ny + az*nz, exact.
-    np.multiply(ax, nx, out=s)
-    np.multiply(ay, ny, out=t)
-    s += t
-    np.multiply(az, nz, out=t)
-    s += t
-    # Xn = q(ax*nz - az*nx)
-    np.multiply(ax, nz, out=xn)
-    np.multiply(az, nx, out=t)
-    xn -= t
-    shift_round(xn, sh.xnum, c.num_rounding, out=xn)
-    saturate(xn, c.num_format, flags, sat)
-    # D = q(S); Yn = q(ay - ny*D)
-    shift_round(s, sh.dot, c.dot_rounding, out=d)
-    saturate(d, c.dot_format, flags, sat)
-    d *= ny
-    yn = np.left_shift(ay, sh.ay, out=t)
-    yn -= d
-    shift_round(yn, sh.ynum, c.num_rounding, out=yn)
-    saturate(yn, c.num_format, flags, sat)
-    # R = rom[index(|ny|)]
-    mag = np.abs(ny, out=d)
-    address, pole = rom_address(mag, c, out=mag)
-    r = np.take(plan.rom, address, out=address)
-    # x, y, z
-    np.multiply(xn, r, out=out_x)
-    shift_round(out_x, sh.out, c.out_rounding, out=out_x)
-    np.multiply(yn, r, out=out_y)
-    shift_round(out_y, sh.out, c.out_rounding, out=out_y)
-    shift_round(s, sh.z, c.out_rounding, out=out_z)
-    if pole is not None:
-        flags[pole] |= int(Flag.POLE)
-        if c.pole_policy == "axis":
-            sign = np.where(ny[pole] < 0, 1, -1)
-            out_x[pole] = shift_round(ax[pole].copy(), sh.axis, c.out_rounding)
-            out_y[pole] = shift_round(sign * az[pole], sh.axis, c.out_rounding)
-    for column in (out_x, out_y, out_z):
-        saturate(column, c.out_format, flags, sat)
+def _program(config):
+    return compile_graph(datapath(config))
 
 
 def transform_columns(columns, config, *, chunk=CHUNK):
@@ -118,16 +64,15 @@ def transform_columns(columns, config, *, chunk=CHUNK):
     flags : (n,) int64
     """
     columns = np.ascontiguousarray(columns, dtype=np.int64)
-    plan = _Plan(config)
+    program = _program(config)
     count = columns.shape[1]
     flags = np.zeros(count, dtype=np.int64)
     out = np.empty((3, count), dtype=np.int64)
-    work = np.empty((4, min(chunk, count)), dtype=np.int64)
+    work = np.empty((program.columns, min(chunk, count)), dtype=np.int64)
     for start in range(0, count, chunk):
         stop = min(start + chunk, count)
-        w = work[:, :stop - start]
-        _transform_chunk(plan, *columns[:, start:stop], *out[:, start:stop], flags[start:stop],
-                         w)
+        program.run(columns[:, start:stop], out[:, start:stop], flags[start:stop],
+                    work[:, :stop - start])
     return out, flags
 
 
@@ -148,7 +93,7 @@ def transform_codes(a, n, config, *, chunk=CHUNK):
     n = as_codes(n, "n")
     if a.shape != n.shape:
         raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
-    plan = _Plan(config)
+    program = _program(config)
     count = a.shape[0]
     fmt = config.in_format
     flags = np.zeros(count, dtype=np.int64)
@@ -156,7 +101,7 @@ def transform_codes(a, n, config, *, chunk=CHUNK):
     size = min(chunk, count)
     cols = np.empty((6, size), dtype=np.int64)
     outs = np.empty((3, size), dtype=np.int64)
-    work = np.empty((4, size), dtype=np.int64)
+    work = np.empty((program.columns, size), dtype=np.int64)
     for start in range(0, count, chunk):
         stop = min(start + chunk, count)
         k = stop - start
@@ -168,7 +113,7 @@ def transform_codes(a, n, config, *, chunk=CHUNK):
             over = ((c6 < fmt.min_code) | (c6 > fmt.max_code)).any(axis=0)
             f[over] |= int(Flag.CLIP)
             np.clip(c6, fmt.min_code, fmt.max_code, out=c6)
-        _transform_chunk(plan, *c6, *o3, f, work[:, :k])
+        program.run(c6, o3, f, work[:, :k])
         codes[start:stop] = o3.T
     return FixedResult(codes=codes, flags=flags)
 

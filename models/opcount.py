@@ -1,17 +1,18 @@
-"""Operation counts per vector, from an instrumented run.
+"""Operation counts per vector: from the datapath graph, checked by an instrumented run.
 
-The model's own per-chunk datapath (:func:`models.fixed_model._transform_chunk`, the code
-that :func:`~models.fixed_model.transform_codes` runs) and the classic transform
-(:func:`models.classic.classic_transform`) are run on arrays of :class:`CountedArray`, an
-``ndarray`` subclass that records every NumPy ufunc and array function called on it
-(``__array_ufunc__``, ``__array_function__``), with its element count and the model function
-that issued it, and then computes as usual. The code path is the model's, unchanged.
+The count of a configuration is its graph's (:meth:`models.graph.Graph.op_count`). The
+model's own compiled chunk function (the code that :func:`~models.fixed_model.transform_codes`
+runs) and the classic transform (:func:`models.classic.classic_transform`) are also run on
+arrays of :class:`CountedArray`, an ``ndarray`` subclass that records every NumPy ufunc and
+array function called on it (``__array_ufunc__``, ``__array_function__``), with its element
+count and the function that issued it, and then computes as usual: the model's counts must
+be the graph's.
 
 What counts as what:
 
 - a multiplication is an elementwise ``multiply``; an addition is an elementwise ``add`` or
   ``subtract`` of the datapath, and the rounding adder of a ``"nearest"`` rounding (the half
-  ulp that :func:`~models.fixed.shift_round` adds) is an addition too;
+  ulp added before the shift: an ``add`` of a constant) is an addition too;
 - shifts by constants are free wiring (``right_shift``, ``left_shift``);
 - a ROM read is a ``take`` from the ROM;
 - the ROM index (|Ny| and, for a segmented index, the leading-one position and mantissa
@@ -25,6 +26,8 @@ import sys
 import numpy as np
 
 from . import fixed_model
+from .datapaths import datapath
+from .evaluate import compile_graph
 from .reference import implicit_frame, normalize, random_unit_pairs
 from .classic import classic_transform
 
@@ -42,9 +45,11 @@ class OpCounter:
 
     def __init__(self):
         self.calls = []
+        self.constant = []      # per call: an operand was a Python or NumPy scalar
 
-    def record(self, op, method, site, elements):
+    def record(self, op, method, site, elements, constant=False):
         self.calls.append((op, method, site, int(elements)))
+        self.constant.append(bool(constant))
 
     def wrap(self, array):
         """``array`` as a :class:`CountedArray` that reports to this counter."""
@@ -110,7 +115,8 @@ class CountedArray(np.ndarray):
         counter = _counter_of(inputs + (out or ()))
         site = _site()
         if counter is not None:
-            counter.record(ufunc.__name__, method, site, _elements(inputs))
+            constant = any(isinstance(x, (int, np.integer)) for x in inputs)
+            counter.record(ufunc.__name__, method, site, _elements(inputs), constant)
         if out is not None:
             kwargs["out"] = tuple(_plain(o) for o in out)
         result = getattr(ufunc, method)(*_plain(inputs), **kwargs)
@@ -133,10 +139,10 @@ class CountedArray(np.ndarray):
         return self._rewrap(result, counter)
 
 
-def _per_vector(calls, count, keep):
+def _per_vector(counter, count, keep):
     total, detail = {}, {}
-    for op, method, site, elements in calls:
-        name = keep(op, method, site)
+    for (op, method, site, elements), constant in zip(counter.calls, counter.constant):
+        name = keep(op, method, site, constant)
         if name is not None:
             total[name] = total.get(name, 0) + elements / count
             key = f"{site}: {op}" + ("" if method in ("__call__", "function") else f".{method}")
@@ -144,22 +150,19 @@ def _per_vector(calls, count, keep):
     return total, detail
 
 
-def _classify_model(op, method, site):
-    if site == "saturate":
-        return "saturation_checks"
+def _classify_model(op, method, site, constant):
     if op == "take":
         return "rom_reads"
-    if site == "rom_address" or op == "absolute":
+    if site in ("rom_address", "_segmented") or op == "absolute":
         return "index"
+    if method == "reduce" or op in ("clip", "less", "greater", "bitwise_or"):
+        return "saturation_checks"
     if op in _SHIFT:
         return "shifts"
-    if site == "shift_round" and op in _ADD:
-        return "rounding_additions"
-    if site == "_transform_chunk":
-        if op == "multiply":
-            return "multiplications"
-        if op in _ADD:
-            return "additions"
+    if op == "multiply":
+        return "multiplications"
+    if op in _ADD:
+        return "rounding_additions" if constant else "additions"
     return "other"
 
 
@@ -178,36 +181,41 @@ def count_model_ops(config, *, count=256, seed=0):
     ops : dict with ``multiplications``, ``additions`` (rounding adders included),
         ``rounding_additions``, ``rom_reads``, ``shifts`` (free wiring), ``index``
         (operations of the ROM index), ``saturation_checks`` (per-chunk reductions, per
-        vector), ``other``, all per vector, ``detail`` (per vector, by model function and
-        operation) and ``matches_model`` (the instrumented run gave
-        the model's codes)
+        vector), ``other``, all per vector and measured on the instrumented run, ``detail``
+        (per vector, by function and operation), ``graph`` (the graph's own count,
+        :meth:`models.graph.Graph.op_count`) and ``matches_model`` (the instrumented run gave
+        the model's codes, and the graph's multiplications, additions and ROM reads)
     """
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise ValueError(f"`count` must be a positive integer, not {count!r}")
     a, n = _unit_pairs(count, seed)
     a_codes, n_codes = config.in_format.encode(a)[0], config.in_format.encode(n)[0]
+    program = compile_graph(datapath(config))
     counter = OpCounter()
     columns = [counter.wrap(np.ascontiguousarray(col)) for col in
                np.concatenate([a_codes, n_codes], axis=1).T]
     outs = [counter.wrap(np.empty(count, dtype=np.int64)) for _ in range(3)]
-    work = [counter.wrap(np.empty(count, dtype=np.int64)) for _ in range(4)]
+    work = [counter.wrap(np.empty(count, dtype=np.int64)) for _ in range(program.columns)]
     flags = np.zeros(count, dtype=np.int64)
-    plan = fixed_model._Plan(config)
-    fixed_model._transform_chunk(plan, *columns, *outs, flags, work)
+    program.run(columns, outs, flags, work)
     ops = dict.fromkeys(("multiplications", "additions", "rounding_additions", "rom_reads",
                          "shifts", "index", "saturation_checks", "other"), 0.0)
-    total, detail = _per_vector(counter.calls, count, _classify_model)
+    total, detail = _per_vector(counter, count, _classify_model)
     ops.update(total)
     ops["additions"] += ops["rounding_additions"]
     ops["detail"] = detail
+    graph = datapath(config).op_count()
+    ops["graph"] = graph
     expected = fixed_model.transform_codes(a_codes, n_codes, config)
     got = np.stack([o.view(np.ndarray) for o in outs], axis=1)
-    ops["matches_model"] = bool(np.array_equal(got, expected.codes)
-                                and np.array_equal(flags, expected.flags))
+    ops["matches_model"] = bool(
+        np.array_equal(got, expected.codes) and np.array_equal(flags, expected.flags)
+        and all(ops[k] == graph[k] for k in ("multiplications", "additions",
+                                             "rounding_additions", "rom_reads")))
     return ops
 
 
-def _classify_classic(op, method, site):
+def _classify_classic(op, method, site, constant):
     names = {"multiply": "multiplications", "add": "additions", "subtract": "additions",
              "sqrt": "square_roots", "divide": "divisions"}
     if op == "stack":
@@ -235,7 +243,7 @@ def count_classic_ops(*, count=256, seed=0):
     t, b = implicit_frame(n)
     counter = OpCounter()
     out = classic_transform(*(counter.wrap(v) for v in (a, t, b, n)))
-    total, detail = _per_vector(counter.calls, count, _classify_classic)
+    total, detail = _per_vector(counter, count, _classify_classic)
     ops = {part: {name: total.get(f"{part}.{name}", 0.0) for name in names}
            for part, names in (("transform", ("multiplications", "additions")),
                                ("normalization", ("multiplications", "additions",

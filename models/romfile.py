@@ -8,7 +8,7 @@ stored values are from the exact R over the |Ny| codes each entry serves.
 
 import numpy as np
 
-from .rom import r_exact, rom_cells, rom_codes, rom_real_values
+from .rom import cell_key_range, r_of_key, rom_cells, rom_codes, rom_ny_cells, rom_real_values
 
 __all__ = ["ROM_FORMATS", "METADATA_BANDS", "rom_contents", "rom_metadata", "index_scheme"]
 
@@ -75,6 +75,11 @@ def rom_contents(config, fmt="hex"):
 def index_scheme(config):
     """One line saying how |Ny| picks the ROM address."""
     frac = config.in_format.frac_bits
+    if config.r_from == "nxz":
+        mbits = config.rom_mantissa_bits
+        return (f"segmented on h = Nx^2 + Nz^2: on hk = h >> {frac} (h to {frac} fraction "
+                f"bits), address = hk below 2^{mbits}, else (leading-one position of hk - "
+                f"{mbits - 1}) then the {mbits} bits below the leading one; hk = 0 is the pole")
     if config.rom_index == "uniform":
         shift = frac - config.rom_index_bits
         how = "rounded to nearest" if config.index_rounding == "nearest" else "truncated"
@@ -87,16 +92,22 @@ def index_scheme(config):
 
 
 def _cell_errors(config):
-    """Per entry: worst |rom/R - 1| over the |Ny| codes the entry serves, and the code."""
+    """Per entry: worst |rom/R - 1| over the key values the entry serves, and the key."""
     lo, hi, used = rom_cells(config)
-    scale = 2.0 ** -config.in_format.frac_bits
+    k_lo, k_hi = cell_key_range(config)
+    k_lo, k_hi = np.where(used, k_lo, 0.5), np.where(used, k_hi, 0.5)
     stored = rom_codes(config) * config.rom_format.ulp
-    # R grows with |Ny|, so stored/R is monotonic over a cell: its worst is at an end.
-    err_lo = np.abs(stored / r_exact(lo * scale) - 1.0)
-    err_hi = np.abs(stored / r_exact(hi * scale) - 1.0)
+    # R is monotonic in the key, so stored/R is monotonic over a cell: its worst is at an end.
+    err_lo = np.abs(stored / r_of_key(k_lo, config) - 1.0)
+    err_hi = np.abs(stored / r_of_key(k_hi, config) - 1.0)
     worst = np.where(used, np.maximum(err_lo, err_hi), 0.0)
-    where = np.where(err_hi >= err_lo, hi, lo)
+    where = np.where(err_hi >= err_lo, k_hi, k_lo)
     return worst, where, used
+
+
+def _ny_of_key(key, config):
+    """|Ny| of a unit normal whose ROM key is ``key``."""
+    return key if config.r_from == "ny" else float(np.sqrt(max(0.0, 1.0 - key)))
 
 
 def rom_metadata(config):
@@ -107,32 +118,37 @@ def rom_metadata(config):
     dict
         ``entries``, ``used_entries``, ``address_bits``, ``index_scheme`` (``rom_index`` and a
         sentence), ``value_format``, ``word_bits``, ``rom_value``; ``worst_relative_error``:
-        the largest ``|rom[k] / R(|Ny|) - 1|`` over every |Ny| code below the pole, with the
-        entry, the code and |Ny| where it occurs; ``worst_rounding_error``: the
+        the largest ``|rom[k] / R(key) - 1|`` over every key the entry serves below the pole
+        (|Ny| codes, or h = Nx^2 + Nz^2 for ``r_from="nxz"``), with the entry, the ``key``,
+        and the |Ny| (and its code) of a unit normal with that key; ``worst_rounding_error``: the
         quantization-only part, the largest ``|rounded / real - 1|`` of a stored value
         against the value before rounding; ``worst_relative_error_by_band``: the same worst
         over the codes with |Ny| <= ``ny_max`` for each of :data:`METADATA_BANDS`; ``config``.
     """
     worst, where, used = _cell_errors(config)
     k = int(np.argmax(worst))
-    code = int(where[k])
+    key = float(where[k])
     scale = 2.0 ** -config.in_format.frac_bits
     stored = rom_codes(config) * config.rom_format.ulp
     real = rom_real_values(config)
     with np.errstate(divide="ignore", invalid="ignore"):
         rounding = np.where(used, np.abs(stored / real - 1.0), 0.0)
     j = int(np.argmax(rounding))
-    lo, hi, _ = rom_cells(config)
+    lo, hi, ny_used = rom_ny_cells(config)
     bands = []
     for ny_max in METADATA_BANDS:
-        # A cell that reaches past ny_max still serves the codes below it: bound it there.
         limit = int(np.floor(ny_max / scale))
-        inside = used & (lo <= limit)
-        top = np.minimum(hi, limit)
-        stored_in = stored[inside]
-        band = np.maximum(np.abs(stored_in / r_exact(lo[inside] * scale) - 1.0),
-                          np.abs(stored_in / r_exact(top[inside] * scale) - 1.0))
+        if config.r_from == "ny":
+            # A cell that reaches past ny_max still serves the codes below it: bound it there.
+            inside = used & (lo <= limit)
+            top = np.minimum(hi, limit)
+            stored_in = stored[inside]
+            band = np.maximum(np.abs(stored_in / r_of_key(lo[inside] * scale, config) - 1.0),
+                              np.abs(stored_in / r_of_key(top[inside] * scale, config) - 1.0))
+        else:
+            band = worst[ny_used & (lo <= limit)]
         bands.append({"ny_max": ny_max, "value": float(band.max()) if band.size else 0.0})
+    ny = _ny_of_key(key, config)
     return {
         "entries": config.rom_entries,
         "used_entries": int(np.count_nonzero(used)),
@@ -144,10 +160,11 @@ def rom_metadata(config):
         "worst_relative_error": {
             "value": float(worst[k]),
             "entry": k,
-            "ny_code": code,
-            "ny": code * scale,
+            "key": key,
+            "ny_code": int(round(ny / scale)),
+            "ny": ny,
             "stored": float(stored[k]),
-            "exact": float(r_exact(code * scale)),
+            "exact": float(r_of_key(key, config)),
             "cell_ny_codes": [int(lo[k]), int(hi[k])],
         },
         "worst_rounding_error": {

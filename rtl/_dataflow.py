@@ -1,28 +1,25 @@
-"""The datapath as a dataflow graph, and its timing under a schedule (pure Python).
+"""The timing of a datapath graph under a schedule (pure Python).
 
-Every value of formula (9) is a node: the six inputs, the eight products (placed by the
-schedule), the ROM read and the combinational steps between them (quantize, saturate, the ROM
-address, the output stage). :func:`plan` gives each value the cycle it exists in and the
-registers that carry it to its last use; the RTL builder and the schedule docs both read it.
+The graph (:func:`models.datapaths.datapath`) says what is computed; the schedule
+(:mod:`rtl.schedule`) puts each product on a multiplier in a cycle. :func:`plan` gives every
+value the cycle it exists in and the registers that carry it to its last use; the RTL
+builder and the schedule docs both read it.
+
+Placement: a product runs in its slot's cycle and is read from its multiplier's output
+register one cycle later; the ROM is read synchronously (R exists one cycle after its
+address); the combinational nodes of one *step* (``Node.step``: a sum with its rounding and
+saturation, the ROM address, the output stage) run together, in the first cycle in which
+every value the step reads from outside exists. The outputs leave from registers, one cycle
+after the output step.
 """
 
 from dataclasses import dataclass
 
-from .schedule import PRODUCTS, schedule_for
+from models.datapaths import datapath
+from models.graph import COMBINATIONAL
+from .schedule import schedule_for
 
-__all__ = ["INPUTS", "Node", "Register", "Plan", "nodes", "plan"]
-
-INPUTS = ("ax", "ay", "az", "nx", "ny", "nz")
-
-
-@dataclass(frozen=True)
-class Node:
-    """A combinational step (``kind`` "comb"), a product ("mul") or the ROM read ("rom")."""
-
-    name: str
-    kind: str
-    inputs: tuple
-    outputs: tuple
+__all__ = ["Register", "Plan", "plan"]
 
 
 @dataclass(frozen=True)
@@ -43,35 +40,15 @@ class Register:
         return 1 if self.shared else self.last - self.first + 1
 
 
-def nodes(config):
-    """The dataflow graph of ``config``, in an order where every input comes first."""
-    out_inputs = ("Xn*R", "Yn*R", "S", "pole", "sat_d", "sat_xn", "sat_yn")
-    if config.pole_policy == "axis":
-        out_inputs += ("ax", "az", "ny")
-    return (
-        Node("addr", "comb", ("ny",), ("addr", "pole")),
-        Node("rom", "rom", ("addr",), ("R",)),
-        *(Node(p, "mul", PRODUCTS[p], (p,)) for p in ("ax*nx", "ay*ny", "az*nz", "ax*nz",
-                                                       "az*nx")),
-        Node("S", "comb", ("ax*nx", "ay*ny", "az*nz"), ("S",)),
-        Node("D", "comb", ("S",), ("D", "sat_d")),
-        Node("Xn", "comb", ("ax*nz", "az*nx"), ("Xn", "sat_xn")),
-        Node("ny*D", "mul", PRODUCTS["ny*D"], ("ny*D",)),
-        Node("Yn", "comb", ("ay", "ny*D"), ("Yn", "sat_yn")),
-        Node("Xn*R", "mul", PRODUCTS["Xn*R"], ("Xn*R",)),
-        Node("Yn*R", "mul", PRODUCTS["Yn*R"], ("Yn*R",)),
-        Node("out", "comb", out_inputs, ("x", "y", "z", "flags")),
-    )
-
-
 @dataclass(frozen=True)
 class Plan:
     """The timing of every value under a schedule.
 
     Attributes
     ----------
+    graph : models.graph.Graph
     schedule : Schedule
-    nodes : tuple of Node
+    nodes : tuple of Node, the graph's operations (inputs and output excluded)
     cycle : dict, node name -> the cycle it runs in
     ready : dict, value -> the first cycle it exists in (a product: one after its slot)
     last_use : dict, value -> the last cycle that reads it
@@ -81,6 +58,7 @@ class Plan:
         when a vector enters; no two vectors are ever in those cycles at once)
     """
 
+    graph: object
     schedule: object
     nodes: tuple
     cycle: dict
@@ -98,23 +76,48 @@ class Plan:
         """Data registers besides the multipliers' output registers and the ROM port."""
         return sum(r.count for r in self.registers)
 
+    def steps(self):
+        """The combinational steps: (step name, cycle), in graph order."""
+        seen = {}
+        for node in self.nodes:
+            if node.op in COMBINATIONAL and node.step not in seen:
+                seen[node.step] = self.cycle[node.name]
+        return list(seen.items())
+
 
 def plan(config):
-    """Time the dataflow graph of ``config`` under its schedule.
+    """Time the datapath graph of ``config`` under its schedule.
 
     Raises
     ------
     ValueError
-        The schedule needs more multipliers than ``config.multipliers``, or runs a product
-        before its operands exist.
+        The schedule cannot run the graph (a product it does not place, or more multipliers
+        than ``config.multipliers``), or runs a product before its operands exist.
     """
-    schedule = schedule_for(config)
-    graph = nodes(config)
-    ready = {name: 0 for name in INPUTS}
+    graph = datapath(config)
+    schedule = schedule_for(config, graph)
+    nodes = tuple(n for n in graph.nodes if n.op not in ("input", "output"))
+    ready = {n.outputs[0]: 0 for n in graph.inputs}
     cycle = {}
-    for node in graph:
+    k = 0
+    while k < len(nodes):
+        node = nodes[k]
+        if node.op in COMBINATIONAL:
+            # The step's nodes run together: in the first cycle all its outside inputs exist.
+            run = [node]
+            while k + len(run) < len(nodes) and nodes[k + len(run)].op in COMBINATIONAL \
+                    and nodes[k + len(run)].step == node.step:
+                run.append(nodes[k + len(run)])
+            made = {v for n in run for v in n.outputs}
+            start = max((ready[v] for n in run for v in n.inputs if v not in made), default=0)
+            for n in run:
+                cycle[n.name] = start
+                for value in n.outputs:
+                    ready[value] = start
+            k += len(run)
+            continue
         start = max(ready[name] for name in node.inputs)
-        if node.kind == "mul":
+        if node.op == "mul":
             slot = schedule.slot(node.name)
             if slot.cycle < start:
                 missing = max(node.inputs, key=ready.get)
@@ -123,23 +126,26 @@ def plan(config):
             start = slot.cycle
         cycle[node.name] = start
         for name in node.outputs:
-            ready[name] = start + (node.kind != "comb")
-    latency = ready["x"] + 1        # the outputs leave from registers
+            ready[name] = start + 1
+        k += 1
+    out = graph.output
+    latency = max(ready[v] for v in out.inputs) + 1     # the outputs leave from registers
     uses = {}
-    for node in graph:
+    for node in nodes:
         for name in node.inputs:
             uses[name] = max(uses.get(name, 0), cycle[node.name])
-    for name in ("x", "y", "z", "flags"):
+    for name in out.inputs:
         uses[name] = latency
-    registers = []
     forbidden = schedule.forbidden
 
     def alone(first, last):         # no two vectors are ever in cycles first..last at once
         return all(d in forbidden for d in range(1, last - first + 1))
 
-    rom_hold = uses["R"] > ready["R"] and alone(ready["R"], uses["R"])
+    roms = [n.outputs[0] for n in nodes if n.op == "rom"]
+    rom_hold = bool(roms) and all(uses[r] > ready[r] and alone(ready[r], uses[r]) for r in roms)
+    registers = []
     for name, last in uses.items():
         first = ready[name] + 1
-        if last >= first and not (name == "R" and rom_hold):
+        if last >= first and not (name in roms and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
-    return Plan(schedule, graph, cycle, ready, uses, tuple(registers), latency, rom_hold)
+    return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold)

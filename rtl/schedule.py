@@ -1,7 +1,10 @@
-"""The schedules as data: which of the eight products runs on which multiplier in which cycle.
+"""The schedules as data: which product runs on which multiplier in which cycle.
 
 A schedule is a list of :class:`Slot`; one generic datapath builder
-(:mod:`rtl.tangent_unit`) consumes it, so the three schedules share every line of arithmetic.
+(:mod:`rtl.tangent_unit`) consumes it, so the schedules share every line of arithmetic. The
+three named schedules of formula (9) are tables; for any other datapath graph (one with
+other products), ``"pipelined"`` is made from the graph itself: one multiplier per product,
+each in the first cycle its operands exist.
 Cycles count from the input transfer (cycle 0). A product started in cycle ``c`` is read from
 its multiplier's output register in cycle ``c + 1``.
 
@@ -12,22 +15,17 @@ busiest multiplier's product count; a schedule is refused unless a new vector ev
 cycles never collides (no two slots of a multiplier in the same cycle modulo ``ii``).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-__all__ = ["PRODUCTS", "Slot", "Schedule", "SCHEDULE_TABLE", "schedule_for"]
+from models.datapaths import FORMULA9_PRODUCTS, datapath
+from models.graph import COMBINATIONAL
+
+__all__ = ["PRODUCTS", "Slot", "Schedule", "SCHEDULE_TABLE", "schedule_for",
+           "asap_schedule"]
 
 #: The eight products of formula (9): name -> (left operand, right operand).
 #: ``D`` is Axyz quantized, ``Xn``/``Yn`` the quantized numerators, ``R`` the ROM value.
-PRODUCTS = {
-    "ax*nx": ("ax", "nx"),
-    "ay*ny": ("ay", "ny"),
-    "az*nz": ("az", "nz"),
-    "ax*nz": ("ax", "nz"),
-    "az*nx": ("az", "nx"),
-    "ny*D": ("ny", "D"),
-    "Xn*R": ("Xn", "R"),
-    "Yn*R": ("Yn", "R"),
-}
+PRODUCTS = FORMULA9_PRODUCTS
 
 
 @dataclass(frozen=True)
@@ -48,17 +46,19 @@ class Schedule:
     name : str, the value of ``Config.schedule``
     slots : tuple of Slot, one per product
     summary : str, one line for the docs
+    products : tuple of str, the products it must place (formula (9)'s by default)
     """
 
     name: str
     slots: tuple
     summary: str
+    products: tuple = field(default=tuple(PRODUCTS))
 
     def __post_init__(self):
         names = sorted(slot.product for slot in self.slots)
-        if names != sorted(PRODUCTS):
-            raise ValueError(f"schedule {self.name!r} must place each of {', '.join(PRODUCTS)} "
-                             f"exactly once, not {', '.join(names)}")
+        if names != sorted(self.products):
+            raise ValueError(f"schedule {self.name!r} must place each of "
+                             f"{', '.join(self.products)} exactly once, not {', '.join(names)}")
         used = sorted({slot.multiplier for slot in self.slots})
         if used != list(range(1, len(used) + 1)):
             raise ValueError(f"schedule {self.name!r} must use multipliers 1..N without gaps, "
@@ -124,9 +124,43 @@ SCHEDULE_TABLE = {
 }
 
 
-def schedule_for(config):
-    """The schedule of ``config``, checked against ``config.multipliers``."""
+def asap_schedule(graph, name="pipelined"):
+    """One multiplier per product of ``graph``, each product in the first cycle its operands
+    exist (a product is read one cycle after it starts, a ROM word one cycle after its
+    address; combinational steps take no cycle)."""
+    ready = {n.outputs[0]: 0 for n in graph.inputs}
+    slots = []
+    for node in graph.nodes:
+        if node.op in ("input", "output"):
+            continue
+        start = max((ready[v] for v in node.inputs), default=0)
+        if node.op == "mul":
+            slots.append(Slot(node.name, len(slots) + 1, start))
+        delay = 0 if node.op in COMBINATIONAL else 1
+        for value in node.outputs:
+            ready[value] = start + delay
+    return Schedule(name, tuple(slots), "one multiplier per product",
+                    tuple(p.product for p in slots))
+
+
+def schedule_for(config, graph=None):
+    """The schedule of ``config`` for its datapath ``graph`` (by default
+    :func:`models.datapaths.datapath` of ``config``), checked against the graph's products and
+    ``config.multipliers``."""
+    if graph is None:
+        graph = datapath(config)
+    if config.schedule not in SCHEDULE_TABLE:
+        raise ValueError(f"unknown schedule {config.schedule!r}; expected one of "
+                         f"{', '.join(SCHEDULE_TABLE)}")
     schedule = SCHEDULE_TABLE[config.schedule]
+    if set(graph.products) != set(schedule.products):
+        if config.schedule != "pipelined":
+            missing = sorted(set(graph.products) - set(schedule.products))
+            extra = sorted(set(schedule.products) - set(graph.products))
+            what = (f"it has no slot for product {missing[0]}" if missing
+                    else f"its slot for {extra[0]} has no product in the graph")
+            raise ValueError(f"schedule {config.schedule!r} cannot run {graph.name}: {what}")
+        schedule = asap_schedule(graph)
     if config.multipliers < schedule.multipliers:
         raise ValueError(f"schedule {schedule.name!r} needs {schedule.multipliers} multipliers, "
                          f"but `multipliers` is {config.multipliers}")

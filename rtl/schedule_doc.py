@@ -79,11 +79,10 @@ def _section(name):
         row = [str(cycle)]
         for k in mults:
             row.append(" ".join(x.product.replace("*", "\\*") for x in s.on(k) if x.cycle == cycle))
-        row.append("read R" if p.cycle["rom"] == cycle else "")
-        row.append("; ".join(_STEPS[n.name] for n in p.nodes
-                             if n.kind == "comb" and p.cycle[n.name] == cycle))
+        row.append("read R" if p.cycle["R"] == cycle else "")
+        row.append("; ".join(_STEPS[step] for step, at in p.steps() if at == cycle))
         held = [f"MUL{x.multiplier}: {x.product}" for x in s.slots if x.cycle == cycle]
-        if p.cycle["rom"] == cycle or (p.rom_hold and p.ready["R"] <= cycle < p.last_use["R"]):
+        if p.cycle["R"] == cycle or (p.rom_hold and p.ready["R"] <= cycle < p.last_use["R"]):
             held.append("ROM port: R")
         held += [r.value for r in p.registers if r.first <= cycle + 1 <= r.last]
         if cycle == p.latency:

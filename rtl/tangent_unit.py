@@ -1,4 +1,9 @@
-"""``TangentUnit``: formula (9) in Amaranth, built from a schedule by one generic builder.
+"""``TangentUnit``: the datapath graph in Amaranth, built from a schedule by one generic builder.
+
+The builder walks the graph of :func:`models.datapaths.datapath` once, in the cycles the
+timing plan (:mod:`rtl._dataflow`) gives each node, and makes each operation as Amaranth
+logic (one method per operation, the twin of :mod:`models.evaluate`'s), so any datapath the
+graph can describe becomes hardware with no code of its own.
 
 The pipeline moves in lockstep: every register (the stage valid bits, the data registers,
 the multipliers' output registers, the ROM read port) advances when the output stage is empty
@@ -9,16 +14,14 @@ every ``ii`` cycles. The shared multipliers' operand multiplexers select the pro
 cycle that holds a valid vector.
 """
 
-from amaranth.hdl import Cat, Module, Mux, ResetSignal, Signal, signed, unsigned
+from amaranth.hdl import Cat, Const, Module, Mux, ResetSignal, Signal, signed, unsigned
 from amaranth.lib import data, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
+from models.datapaths import INPUTS
 from models.flags import RTL_FLAG_BITS
-from models.rom import rom_codes
-from models.datapath import datapath_shifts
-from ._arith import rom_address, saturate, shift_round
-from ._dataflow import INPUTS, plan
-from .schedule import PRODUCTS
+from ._arith import rom_address, saturate
+from ._dataflow import plan
 
 __all__ = ["TangentUnit", "input_layout", "output_layout", "INPUTS", "OUTPUTS"]
 
@@ -40,9 +43,21 @@ def output_layout(config):
 
 def _unify(shapes):
     """The smallest shape that holds every shape of ``shapes``."""
-    if any(s.signed for s in shapes):
-        return signed(max(s.width + (not s.signed) for s in shapes))
-    return unsigned(max(s.width for s in shapes))
+    if any(sh.signed for sh in shapes):
+        return signed(max(sh.width + (not sh.signed) for sh in shapes))
+    return unsigned(max(sh.width for sh in shapes))
+
+
+def value_shape(value):
+    """The Amaranth shape of a graph value (:class:`models.graph.Value`)."""
+    return signed(value.width) if value.signed else unsigned(value.width)
+
+
+def _label(name):
+    """A Verilog-friendly signal name for a graph value."""
+    for old, new in (("*", "_"), (".", "_"), ("<0", "_neg"), ("-", "minus_")):
+        name = name.replace(old, new)
+    return name
 
 
 class TangentUnit(wiring.Component):
@@ -86,9 +101,9 @@ class _Builder:
 
     def __init__(self, unit):
         self.unit = unit
-        self.config = c = unit.config
+        self.config = unit.config
         self.plan = unit.plan
-        self.steps = datapath_shifts(c)
+        self.graph = graph = self.plan.graph
         self.m = m = Module()
         latency = self.plan.latency
         self.advance = Signal()
@@ -107,13 +122,15 @@ class _Builder:
         self.values = {}
         self.registers = {r.value: r for r in self.plan.registers}
         self._make_multipliers()
-        for name in INPUTS:
-            self._define(name, unit.i.payload[name])
+        for node in graph.inputs:
+            self._define(node.name, unit.i.payload[node.name])
         for node in self.plan.nodes:
-            getattr(self, "_node_" + node.kind)(node)
+            getattr(self, "_op_" + node.op)(node)
         self._drive_multipliers()
-        for name in ("x", "y", "z", "flags"):
-            m.d.comb += unit.o.payload[name].eq(self.values[name, latency])
+        out = graph.output
+        for name, value in zip(("x", "y", "z"), out.params["values"]):
+            m.d.comb += unit.o.payload[name].eq(self.values[value, latency])
+        m.d.comb += unit.o.payload.flags.eq(self.values[out.params["flags"], latency])
 
     # -- values and their registers ------------------------------------------------------
 
@@ -127,7 +144,7 @@ class _Builder:
         reg = self.registers.get(name)
         if reg is None:
             return
-        label = name.replace("*", "_")
+        label = _label(name)
         shape = value.shape()
         if reg.shared:
             held = Signal(shape, name=f"{label}_held", reset_less=True)
@@ -143,24 +160,30 @@ class _Builder:
                 self.m.d.sync += stage.eq(previous)
             self.values[name, k] = previous = stage
 
+    def _args(self, node):
+        cycle = self.plan.cycle[node.name]
+        return [self._get(name, cycle) for name in node.inputs]
+
+    def _result(self, node, expression, index=0):
+        """Name ``expression`` as the node's output ``index``, in the exact width of its
+        graph value (the range analysis guarantees that it fits), and define it."""
+        name = node.outputs[index]
+        signal = Signal(value_shape(self.graph.values[name]), name=_label(name))
+        self.m.d.comb += signal.eq(expression)
+        self._define(name, signal)
+
     # -- multipliers -----------------------------------------------------------------------
 
-    def _operand_shapes(self):
-        c = self.config
-        shapes = {name: signed(c.in_format.width) for name in INPUTS}
-        shapes["D"] = signed(c.dot_format.width)
-        shapes["Xn"] = shapes["Yn"] = signed(c.num_format.width)
-        shapes["R"] = unsigned(c.rom_format.width)
-        return shapes
-
     def _make_multipliers(self):
-        shapes = self._operand_shapes()
+        graph = self.graph
+        shapes = {name: value_shape(v) for name, v in graph.values.items()}
+        products = graph.products
         schedule = self.plan.schedule
         self.mults = {}
         for k in range(1, schedule.multipliers + 1):
             slots = schedule.on(k)
-            left = _unify([shapes[PRODUCTS[s.product][0]] for s in slots])
-            right = _unify([shapes[PRODUCTS[s.product][1]] for s in slots])
+            left = _unify([shapes[products[s.product][0]] for s in slots])
+            right = _unify([shapes[products[s.product][1]] for s in slots])
             a = Signal(left, name=f"mul{k}_a")
             b = Signal(right, name=f"mul{k}_b")
             product = a * b
@@ -169,7 +192,7 @@ class _Builder:
                 self.m.d.sync += out.eq(product)
             self.mults[k] = (a, b, out, [])
 
-    def _node_mul(self, node):
+    def _op_mul(self, node):
         slot = self.plan.schedule.slot(node.name)
         a, b, out, uses = self.mults[slot.multiplier]
         left, right = node.inputs
@@ -195,70 +218,69 @@ class _Builder:
 
     # -- the ROM ---------------------------------------------------------------------------
 
-    def _node_rom(self, node):
-        c = self.config
+    def _op_rom(self, node):
         cycle = self.plan.cycle[node.name]
-        rom = memory.Memory(shape=unsigned(c.rom_format.width), depth=c.rom_entries,
-                            init=[int(v) for v in rom_codes(c)])
-        self.m.submodules.rom = rom
+        table = node.params["table"]
+        width = self.graph.values[node.outputs[0]].width
+        rom = memory.Memory(shape=unsigned(width), depth=len(table), init=list(table))
+        self.m.submodules[_label(node.name).lower() if node.name != "R" else "rom"] = rom
         port = rom.read_port(domain="sync")
         enable = self.advance
         if self.plan.rom_hold:
             enable = self.advance & self.valid[cycle]
-        self.m.d.comb += [port.addr.eq(self._get("addr", cycle)), port.en.eq(enable)]
-        self._define("R", port.data)
+        self.m.d.comb += [port.addr.eq(self._get(node.inputs[0], cycle)), port.en.eq(enable)]
+        name = node.outputs[0]
+        self._define(name, port.data)
         if self.plan.rom_hold:
-            for k in range(self.plan.ready["R"] + 1, self.plan.last_use["R"] + 1):
-                self.values["R", k] = port.data
+            for k in range(self.plan.ready[name] + 1, self.plan.last_use[name] + 1):
+                self.values[name, k] = port.data
+
+    def _op_rom_index(self, node):
+        address, pole = rom_address(self.m, *self._args(node), self.config)
+        self._define(node.outputs[0], address)
+        self._define(node.outputs[1], pole)
 
     # -- combinational steps ---------------------------------------------------------------
 
-    def _node_comb(self, node):
-        cycle = self.plan.cycle[node.name]
-        args = [self._get(name, cycle) for name in node.inputs]
-        results = getattr(self, "_step_" + node.name)(*args)
-        for name, value in zip(node.outputs, results):
-            self._define(name, value)
+    def _op_add(self, node):
+        args = self._args(node)
+        total = None
+        for sign, term in zip(node.params["signs"], args):
+            if total is None:
+                total = term if sign > 0 else -term
+            else:
+                total = total + term if sign > 0 else total - term
+        self._result(node, total)
 
-    def _named(self, value, name):
-        signal = Signal(value.shape(), name=name)
-        self.m.d.comb += signal.eq(value)
-        return signal
+    def _op_shift(self, node):
+        (x,), k, rounding = self._args(node), node.params["shift"], node.params["rounding"]
+        if k <= 0:
+            self._result(node, x << -k)
+            return
+        if rounding == "nearest":
+            x = x + (1 << (k - 1))
+        self._result(node, x >> k)
 
-    def _step_addr(self, ny):
-        return rom_address(self.m, ny, self.config)
+    def _op_saturate(self, node):
+        (x,) = self._args(node)
+        value, flag = saturate(self.m, x, node.params["format"],
+                               self.graph.values[node.inputs[0]], name=_label(node.name))
+        self._define(node.outputs[0], value)
+        self._define(node.outputs[1], flag)
 
-    def _step_S(self, p1, p2, p3):
-        return (self._named(p1 + p2 + p3, "S"),)
+    def _op_negate(self, node):
+        self._result(node, -self._args(node)[0])
 
-    def _step_D(self, s):
-        c = self.config
-        return saturate(self.m, shift_round(s, self.steps.dot, c.dot_rounding),
-                        c.dot_format, name="D")
+    def _op_is_negative(self, node):
+        self._result(node, self._args(node)[0] < 0)
 
-    def _step_Xn(self, p4, p5):
-        c = self.config
-        return saturate(self.m, shift_round(p4 - p5, self.steps.xnum, c.num_rounding),
-                        c.num_format, name="Xn")
+    def _op_select(self, node):
+        self._result(node, Mux(*self._args(node)))
 
-    def _step_Yn(self, ay, p6):
-        c = self.config
-        numerator = (ay << self.steps.ay) - p6
-        return saturate(self.m, shift_round(numerator, self.steps.ynum, c.num_rounding),
-                        c.num_format, name="Yn")
-
-    def _step_out(self, xr, yr, s, pole, sat_d, sat_xn, sat_yn, *axis):
-        c, steps = self.config, self.steps
-        x = shift_round(xr, steps.out, c.out_rounding)
-        y = shift_round(yr, steps.out, c.out_rounding)
-        z = shift_round(s, steps.z, c.out_rounding)
-        if axis:
-            ax, az, ny = axis
-            x = Mux(pole, shift_round(ax, steps.axis, c.out_rounding), x)
-            y = Mux(pole, shift_round(Mux(ny < 0, az, -az), steps.axis, c.out_rounding), y)
-        x, sat_x = saturate(self.m, x, c.out_format, name="out_x")
-        y, sat_y = saturate(self.m, y, c.out_format, name="out_y")
-        z, sat_z = saturate(self.m, z, c.out_format, name="out_z")
-        sat = sat_d | sat_xn | sat_yn | sat_x | sat_y | sat_z
-        flags = self._named(Cat(sat, pole), "out_flags")
-        return x, y, z, flags
+    def _op_pack(self, node):
+        bits = {}
+        for bit, value in zip(node.params["bits"], self._args(node)):
+            bits.setdefault(int(bit), []).append(value)
+        word = Cat(*(Cat(*bits[1 << k]).any() if 1 << k in bits else Const(0, 1)
+                     for k in range(RTL_FLAG_BITS)))
+        self._result(node, word)

@@ -3,7 +3,7 @@
 import numpy as np
 
 from models.reference import normalize, random_unit_pairs, unit_normal
-from models.rom import rom_cells
+from models.rom import cell_key_range, rom_address, rom_cells, rom_key, rom_ny_cells
 
 __all__ = ["random_vectors", "rom_cell_vectors"]
 
@@ -28,24 +28,45 @@ def random_vectors(count, config, *, seed=0):
 
 
 def rom_cell_vectors(config, *, seed=0):
-    """Two vectors per used ROM cell: one with |Ny| at the cell's smallest code, one at its
-    largest, the sign of Ny, the azimuth and a unit A random.
+    """Two vectors per ROM cell that unit normals reach: one with the key at the cell's
+    smallest code, one at its largest; the sign of Ny, the azimuth and a unit A random.
 
-    Nx, Nz are the unit normal's rounded to codes, Ny its exact code.
+    For a |Ny| key, Nx, Nz are the unit normal's rounded to codes and Ny its exact code.
+    For the key h = Nx^2 + Nz^2, Nx is truncated from the azimuth, Nz is the code that puts h
+    nearest the cell's end inside the cell, and Ny the code that makes N nearest unit length.
 
     Returns
     -------
-    a, n : (2 * used cells, 3) int64 codes
-    address : (2 * used cells,) int64, the ROM entry each vector reads
+    a, n : (2 * cells, 3) int64 codes
+    address : (2 * cells,) int64, the ROM entry each vector reads
     """
-    lo, hi, used = rom_cells(config)
-    address = np.repeat(np.flatnonzero(used), 2)
-    mag = np.stack([lo[used], hi[used]], axis=1).reshape(-1)
+    lo, hi, used = rom_ny_cells(config)
     rng = np.random.default_rng(seed)
-    count = len(mag)
     fmt = config.in_format
-    ny_code = mag * rng.choice(np.array([-1, 1]), count)
-    n, _ = fmt.encode(unit_normal(fmt.decode(ny_code), rng.uniform(-np.pi, np.pi, count)))
-    n[:, 1] = ny_code
+    if config.r_from == "ny":
+        mag = np.stack([lo[used], hi[used]], axis=1).reshape(-1)
+        count = len(mag)
+        ny_code = mag * rng.choice(np.array([-1, 1]), count)
+        n, _ = fmt.encode(unit_normal(fmt.decode(ny_code), rng.uniform(-np.pi, np.pi, count)))
+        n[:, 1] = ny_code
+    else:
+        one = 1 << fmt.frac_bits
+        k_lo, k_hi = cell_key_range(config)
+        # The cell's h-hat codes (2F fraction bits) run from k_lo to just below k_hi.
+        ends = np.stack([k_lo[used] * one * one, k_hi[used] * one * one - 1], axis=1)
+        target = ends.reshape(-1)
+        count = len(target)
+        beta = rng.uniform(-np.pi, np.pi, count)
+        nx = np.trunc(np.sqrt(target) * np.sin(beta))
+        rest = target - nx * nx
+        # The low end: the smallest nz with h >= the end; the high end: the largest with
+        # h <= it (squares of nz are closer together than any cell is wide).
+        low = np.arange(count) % 2 == 0
+        nz = np.where(low, np.ceil(np.sqrt(rest)), np.floor(np.sqrt(rest)))
+        nz *= np.where(np.cos(beta) < 0, -1, 1)
+        ny = np.round(np.sqrt(np.maximum(one * one - target, 0.0)))
+        ny *= rng.choice(np.array([-1, 1]), count)
+        n = np.stack([nx, ny, nz], axis=1).astype(np.int64)
     a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
+    address, pole = rom_address(rom_key(n, config), config)
     return a, n, address

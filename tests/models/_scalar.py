@@ -17,6 +17,22 @@ def _sat(value, fmt):
     return min(max(value, lo), hi), not lo <= value <= hi
 
 
+def _float_style(u, m):
+    if u < 1 << m:
+        return u
+    e = u.bit_length() - 1
+    return ((e - m + 1) << m) | ((u >> (e - m)) & ((1 << m) - 1))
+
+
+def _address_nxz(h, c):
+    # R from a ROM on h = nx^2 + nz^2 (2F fraction bits): the index sees hk = h >> F,
+    # float-style, hk = 0 is the pole (its nearest cell is hk = 1).
+    hk = h >> c.in_format.frac_bits
+    if hk == 0:
+        return 1, True
+    return _float_style(hk, c.rom_mantissa_bits), False
+
+
 def _address(mag, c):
     frac = c.in_format.frac_bits
     if c.rom_index == "uniform":
@@ -26,12 +42,7 @@ def _address(mag, c):
         return (k, False) if k < c.rom_entries else (c.rom_entries - 1, True)
     if mag >= 1 << frac:
         return 0, True          # the cell of u = 0, nearest the pole
-    u = (1 << frac) - 1 - mag
-    m = c.rom_mantissa_bits
-    if u < 1 << m:
-        return u, False
-    e = u.bit_length() - 1
-    return ((e - m + 1) << m) | ((u >> (e - m)) & ((1 << m) - 1)), False
+    return _float_style((1 << frac) - 1 - mag, c.rom_mantissa_bits), False
 
 
 def scalar_transform(a, n, c, rom=None):
@@ -50,7 +61,10 @@ def scalar_transform(a, n, c, rom=None):
     sat |= f
     yn, f = _sat(_q((ay << fd) - ny * d, fi + fd - fn, c.num_rounding), c.num_format)
     sat |= f
-    address, pole = _address(abs(ny), c)
+    if c.r_from == "nxz":
+        address, pole = _address_nxz(nx * nx + nz * nz, c)
+    else:
+        address, pole = _address(abs(ny), c)
     r = int(rom[address])
     x = _q(xn * r, fn + fr - fo, c.out_rounding)
     y = _q(yn * r, fn + fr - fo, c.out_rounding)

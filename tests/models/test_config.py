@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from models.config import CONFIG_VERSION, Config, PRESETS, preset
-from models.datapath import datapath_widths
+from models.datapaths import datapath
 from models.fixed import FixedFormat
 from models.rom import rom_codes, rom_real_values
 
@@ -67,7 +67,7 @@ def test_formats_from_strings():
     (dict(in_format="x1.14"),
      r"^`in_format`: a fixed-point format must look like 's1\.14' or 'u5\.11', not 'x1\.14'$"),
     (dict(num_format="s7.40", rom_format="u7.20"),
-     r"^the formats make the intermediate Xn\*R, Yn\*R 77 bits wide; at most 62 are "
+     r"^the formats make the intermediate Xn\*R 69 bits wide; at most 62 are "
      r"supported \(the model computes in 64-bit integers\)$"),
     (dict(rom_rounding="floor"),
      r"^`rom_rounding` must be one of 'truncate', 'nearest', not 'floor'$"),
@@ -97,7 +97,7 @@ def test_minimax_last_cell_needs_more_integer_bits():
 
 def test_unknown_preset():
     with pytest.raises(ValueError, match=r"^unknown configuration 'papr'; expected one of "
-                                         r"paper, paper-ii2, paper-pipelined, accurate; "
+                                         r"paper, paper-ii2, paper-pipelined, accurate, nxz; "
                                          r"did you mean 'paper'\?$"):
         preset("papr")
 
@@ -126,7 +126,7 @@ def test_segmented_geometry():
 def test_widest_supported_configuration_builds():
     c = Config(in_format="s1.20", dot_format="s1.20", num_format="s1.20", out_format="s1.20",
                rom_entries=16384, rom_format="u10.18")
-    assert max(datapath_widths(c).values()) <= 62
+    assert max(v.width for v in datapath(c).values.values()) <= 62
 
 
 def test_rom_rounding_truncates():

@@ -14,7 +14,7 @@ def test_paper_does_8_multiplications_4_additions_1_rom_read(name):
     assert ops["matches_model"]
     assert (ops["multiplications"], ops["additions"], ops["rom_reads"]) == (8, 4, 1)
     assert ops["rounding_additions"] == 0 and ops["other"] == 0
-    assert ops["detail"]["_transform_chunk: multiply"] == 8
+    assert ops["detail"]["run: multiply"] == 8
 
 
 def test_rounding_adders_count_as_additions():

@@ -7,7 +7,7 @@ import pytest
 from models.config import Config, PRESETS, preset
 from models.romfile import METADATA_BANDS, ROM_FORMATS, rom_contents, rom_metadata
 from models.rom import rom_codes
-from tests.models._scalar import _address
+from tests.models._scalar import _address, _address_nxz
 from tests.tolerances import FLOAT_RELATIVE
 
 CONFIGS = [preset(name) for name in PRESETS] + [
@@ -97,7 +97,12 @@ def _brute_force_errors(c):
     return errors
 
 
-@pytest.mark.parametrize("c", CONFIGS[:1] + CONFIGS[3:5], ids=IDS[:1] + IDS[3:5])
+# paper-ii2 and paper-pipelined have paper's ROM.
+NY_KEYED = [c for c in CONFIGS if c.r_from == "ny" and c.name not in ("paper-ii2",
+                                                                       "paper-pipelined")]
+
+
+@pytest.mark.parametrize("c", NY_KEYED, ids=[c.name for c in NY_KEYED])
 def test_metadata_worst_error_is_the_brute_force_worst(c):
     meta = rom_metadata(c)
     errors = _brute_force_errors(c)
@@ -112,6 +117,25 @@ def test_metadata_worst_error_is_the_brute_force_worst(c):
         expected = max(e for e, k, _ in errors if k <= limit)
         assert band["value"] == pytest.approx(expected, rel=FLOAT_RELATIVE), band
     assert [b["ny_max"] for b in meta["worst_relative_error_by_band"]] == list(METADATA_BANDS)
+
+
+def test_nxz_metadata_worst_error_is_the_brute_force_worst():
+    # Every hk = h >> F code: the cell serves h from hk to hk + 1 codes, where R = 1/sqrt(h)
+    # is farthest from the stored value at one of the two ends.
+    c = preset("nxz")
+    frac = c.in_format.frac_bits
+    rom = rom_codes(c) * c.rom_format.ulp
+    worst = (0.0, 0, 0)
+    top = (2 * c.in_format.min_code ** 2) >> frac     # the largest hk of any two codes
+    for hk in range(1, top + 1):
+        address, pole = _address_nxz(hk << frac, c)
+        assert not pole
+        for h in (hk, hk + 1):
+            worst = max(worst, (abs(rom[address] * math.sqrt(h / (1 << frac)) - 1.0), h,
+                                address))
+    w = rom_metadata(c)["worst_relative_error"]
+    assert w["value"] == pytest.approx(worst[0], rel=FLOAT_RELATIVE)
+    assert (w["key"] * (1 << frac), w["entry"]) == worst[1:]
 
 
 def test_paper_metadata():

@@ -37,7 +37,7 @@ def test_model_config_file(tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["model", "--config", "nope", "IN", "OUT.npz"],
      "tangent-unit model: error: unknown configuration 'nope'; expected one of paper, "
-     "paper-ii2, paper-pipelined, accurate"),
+     "paper-ii2, paper-pipelined, accurate, nxz"),
     (["model", "IN", "OUT.np"], "tangent-unit model: error: OUT must end in .npz, not 'OUT.np'"),
     (["model", "--config", "missing.json", "IN", "OUT.npz"],
      "tangent-unit model: error: cannot read configuration file 'missing.json': "

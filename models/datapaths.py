@@ -1,0 +1,106 @@
+"""The datapaths, each a :class:`~models.graph.Graph` built from a configuration.
+
+Formula (9) of the paper, with the quantization points named by the configuration's fields::
+
+    S  = ax*nx + ay*ny + az*nz                      exact
+    D  = q(S,            dot_format, dot_rounding)  Axyz as an operand
+    Xn = q(ax*nz - az*nx, num_format, num_rounding)
+    Yn = q(ay - ny*D,     num_format, num_rounding)
+    R  = rom[index(key)]                            rom_format, rom_rounding
+    x  = q(Xn*R, out_format, out_rounding)
+    y  = q(Yn*R, out_format, out_rounding)
+    z  = q(S,    out_format, out_rounding)
+
+where the key is |Ny| (``r_from="ny"``, the paper) or h = nx*nx + nz*nz (``"nxz"``: two
+more products). Every ``q`` saturates and raises the SAT flag; the pole policy ``"axis"``
+replaces x, y by (ax, -sign(ny) az) where the key is beyond the last cell.
+"""
+
+from functools import lru_cache
+
+from .flags import Flag
+from .graph import GraphBuilder
+from .rom import rom_codes
+
+__all__ = ["datapath", "INPUTS", "OUTPUTS", "FORMULA9_PRODUCTS"]
+
+#: The input values, in port order, and the output values.
+INPUTS = ("ax", "ay", "az", "nx", "ny", "nz")
+OUTPUTS = ("x", "y", "z")
+#: The eight products of formula (9): name -> (left, right) operands.
+FORMULA9_PRODUCTS = {
+    "ax*nx": ("ax", "nx"), "ay*ny": ("ay", "ny"), "az*nz": ("az", "nz"),
+    "ax*nz": ("ax", "nz"), "az*nx": ("az", "nx"),
+    "ny*D": ("ny", "D"), "Xn*R": ("Xn", "R"), "Yn*R": ("Yn", "R"),
+}
+
+
+@lru_cache(maxsize=64)
+def datapath(config):
+    """The graph of ``config``'s datapath (cached: a Config is immutable).
+
+    Raises
+    ------
+    models.graph.GraphError
+        An intermediate would be wider than the model's 64-bit integers allow.
+    """
+    c = config
+    fin = c.in_format.frac_bits
+    g = GraphBuilder(f"the datapath of configuration {c.name!r}")
+    for name in INPUTS:
+        g.input(name, c.in_format)
+    # R: the key, its ROM address and the pole flag, the ROM read.
+    if c.r_from == "nxz":
+        g.step = "h"
+        g.mul("nx*nx", "nx", "nx")
+        g.mul("nz*nz", "nz", "nz")
+        key = g.add("h", [(1, "nx*nx"), (1, "nz*nz")])
+    else:
+        key = "ny"
+    g.step = "addr"
+    g.rom_index("addr", key, pole="pole", key=c.r_from, config=c, entries=c.rom_entries)
+    g.step = "rom"
+    g.rom("R", "addr", rom_codes(c), c.rom_format.frac_bits)
+    for name in ("ax*nx", "ay*ny", "az*nz", "ax*nz", "az*nx"):
+        g.step = name
+        g.mul(name, *FORMULA9_PRODUCTS[name])
+    g.step = "S"
+    g.add("S", [(1, "ax*nx"), (1, "ay*ny"), (1, "az*nz")])
+    g.step = "D"
+    g.quantize("D", "S", 2 * fin, c.dot_format, c.dot_rounding, term="round_d", flag="sat_d")
+    g.step = "Xn"
+    g.add("Xn.sum", [(1, "ax*nz"), (-1, "az*nx")])
+    g.quantize("Xn", "Xn.sum", 2 * fin, c.num_format, c.num_rounding, term="round_xn",
+               flag="sat_xn")
+    g.step = "ny*D"
+    g.mul("ny*D", "ny", "D")
+    g.step = "Yn"
+    fyn = fin + c.dot_format.frac_bits
+    g.shift("ay.aligned", "ay", -c.dot_format.frac_bits)
+    g.add("Yn.sum", [(1, "ay.aligned"), (-1, "ny*D")])
+    g.quantize("Yn", "Yn.sum", fyn, c.num_format, c.num_rounding, term="round_yn",
+               flag="sat_yn")
+    for name in ("Xn*R", "Yn*R"):
+        g.step = name
+        g.mul(name, *FORMULA9_PRODUCTS[name])
+    g.step = "out"
+    fprod = c.num_format.frac_bits + c.rom_format.frac_bits
+    fout = c.out_format.frac_bits
+    x = g.shift("x.q", "Xn*R", fprod - fout, c.out_rounding, term="round_out")
+    y = g.shift("y.q", "Yn*R", fprod - fout, c.out_rounding, term="round_out")
+    z = g.shift("z.q", "S", 2 * fin - fout, c.out_rounding, term="round_out")
+    if c.pole_policy == "axis":
+        # The limit of the frame with azimuth 0: (ax, -sign(ny) az, Axyz).
+        g.shift("x.axis", "ax", fin - fout, c.out_rounding)
+        g.is_negative("ny<0", "ny")
+        g.negate("-az", "az")
+        g.select("y.axis_src", "ny<0", "az", "-az")
+        g.shift("y.axis", "y.axis_src", fin - fout, c.out_rounding)
+        x = g.select("x.pole", "pole", "x.axis", x)
+        y = g.select("y.pole", "pole", "y.axis", y)
+    outs = []
+    for name, value in zip(OUTPUTS, (x, y, z)):
+        outs.append(g.saturate(name, value, c.out_format, flag=f"sat_{name}")[0])
+    sats = ["sat_d", "sat_xn", "sat_yn", "sat_x", "sat_y", "sat_z"]
+    g.output(outs, g.pack("flags", [(Flag.POLE, "pole"), *((Flag.SAT, s) for s in sats)]))
+    return g.build()

@@ -1,0 +1,249 @@
+"""The evaluator: runs a :class:`~models.graph.Graph` on NumPy int64 columns, chunk by chunk.
+
+A graph is compiled once into a list of steps, one NumPy operation (or two) per node, each
+writing into a scratch column chosen when the graph is compiled: a node's result reuses the
+column of an operand that dies there (so ``xn -= t`` happens in place), the outputs' chains
+are written straight into the caller's output columns, and the columns of one chunk stay in
+cache. One-bit values (flags, the pole, a sign) are boolean arrays, or ``None`` where a chunk
+has no set bit, so the common case costs nothing. The nodes that only feed the ``then`` side
+of a ``select`` (the pole policy's outputs) run only for the chunks whose condition is set.
+"""
+
+import numpy as np
+
+from .graph import COMBINATIONAL
+from .rom import rom_address
+
+__all__ = ["Program", "compile_graph"]
+
+
+
+def _emit(graph, node, var, buffer, consts):
+    """Python lines that run ``node``: ``var`` maps value names to variables, ``buffer`` is
+    the variable of the column its result goes to, ``consts`` collects the constants."""
+    op, p = node.op, node.params
+    args = [var[v] for v in node.inputs]
+    out = [var[v] for v in node.outputs]
+    r, o = out[0], buffer
+    if op == "mul":
+        return [f"{r} = np.multiply({args[0]}, {args[1]}, out={o})"]
+    if op == "add":
+        signs = p["signs"]
+        lines, first = [], args[0]
+        if signs[0] < 0:
+            lines.append(f"np.negative({first}, out={o})")
+            first = o
+        for k, (sign, term) in enumerate(zip(signs[1:], args[1:])):
+            fn = "np.add" if sign > 0 else "np.subtract"
+            lines.append(f"{fn}({first if k == 0 else o}, {term}, out={o})")
+        return lines + [f"{r} = {o}"]
+    if op == "shift":
+        k, rounding = p["shift"], p["rounding"]
+        if k < 0:
+            return [f"{r} = np.left_shift({args[0]}, {-k}, out={o})"]
+        if k == 0:
+            return ([] if args[0] == o else [f"np.copyto({o}, {args[0]})"]) + [f"{r} = {o}"]
+        if rounding == "nearest":
+            return [f"np.add({args[0]}, {1 << (k - 1)}, out={o})",
+                    f"{r} = np.right_shift({o}, {k}, out={o})"]
+        return [f"{r} = np.right_shift({args[0]}, {k}, out={o})"]
+    if op == "saturate":
+        fmt = p["format"]
+        lo, hi = fmt.min_code, fmt.max_code
+        src = graph.values[node.inputs[0]]
+        lines = [] if args[0] == o else [f"np.copyto({o}, {args[0]})"]
+        lines.append(f"{r} = {o}")
+        if lo <= src.lo and src.hi <= hi:
+            return lines + [f"{out[1]} = None"]
+        return lines + [f"if {o}.min() < {lo} or {o}.max() > {hi}:",
+                        f"    {out[1]} = ({o} < {lo}) | ({o} > {hi})",
+                        f"    np.clip({o}, {lo}, {hi}, out={o})",
+                        "else:",
+                        f"    {out[1]} = None"]
+    if op == "negate":
+        return [f"{r} = np.negative({args[0]}, out={o})"]
+    if op == "is_negative":
+        return [f"{r} = np.less({args[0]}, 0)"]
+    if op == "rom_index":
+        consts[f"config_{r}"] = p["config"]
+        key = f"np.abs({args[0]}, out={o})" if p["key"] == "ny" else args[0]
+        return [f"{r}, {out[1]} = rom_address({key}, config_{r}, out={o})"]
+    if op == "rom":
+        consts[f"table_{r}"] = np.asarray(p["table"], dtype=np.int64)
+        return [f"{r} = np.take(table_{r}, {args[0]}, out={o})"]
+    if op == "select":
+        lines = [] if args[2] == o else [f"np.copyto({o}, {args[2]})"]
+        return lines + [f"if {args[0]} is not None:",
+                        f"    np.copyto({o}, {args[1]}, where={args[0]})",
+                        f"{r} = {o}"]
+    if op == "pack":
+        # The flags column is the packed word: each set bit is OR-ed in where it is set.
+        lines = []
+        for bit, arg in zip(p["bits"], args):
+            lines += [f"if {arg} is not None:", f"    flags[{arg}] |= {int(bit)}"]
+        return lines
+    raise ValueError(f"node {node.name!r}: the evaluator cannot run a {op}")   # pragma: no cover
+
+
+#: Operand positions whose column a node's result may take over when the operand dies there
+#: (an add writes its first operand's column before reading the others; a select overwrites
+#: only where its condition holds, so it may take the ``otherwise`` column).
+_REUSE = {"mul": (0, 1), "add": (0,), "shift": (0,), "saturate": (0,), "negate": (0,),
+          "rom_index": (0,), "rom": (0,), "select": (2,)}
+
+
+class Program:
+    """A graph compiled for :meth:`run`.
+
+    Attributes
+    ----------
+    graph : Graph
+    columns : int, scratch columns the steps use (besides the inputs and outputs)
+    """
+
+    def __init__(self, graph):
+        self.graph = graph
+        nodes = [n for n in graph.nodes if n.op not in ("input", "output")]
+        self._lazy = self._lazy_groups(graph, nodes)
+        lazy_nodes = {name for group in self._lazy.values() for name in group}
+        main = [n for n in nodes if n.name not in lazy_nodes]
+        self._ids = {}
+        for node in graph.nodes:
+            for value in node.outputs:
+                self._ids[value] = len(self._ids)
+        self._inputs = [self._ids[n.outputs[0]] for n in graph.inputs]
+        out = graph.output
+        values = out.params["values"]
+        last = {}
+        for k, node in enumerate(main):
+            for value in node.inputs:
+                last[value] = k
+            if node.op == "select" and node.name in self._lazy:
+                for inner in self._lazy[node.name]:
+                    for value in graph[inner].inputs:
+                        last[value] = max(last.get(value, -1), k)
+        for value in out.inputs:
+            last[value] = len(main)
+        # Pin the outputs' chains to the output columns.
+        slot_of = {}
+        for j, value in enumerate(values):
+            slot_of[value] = -1 - j
+            v = value
+            while True:
+                node = graph.maker(v)
+                if node.op not in ("saturate", "shift", "select") or node.name in lazy_nodes:
+                    break
+                source = node.inputs[2 if node.op == "select" else 0]
+                if (graph.maker(source).op == "input" or source in slot_of
+                        or last.get(source) != main.index(node)):
+                    break
+                slot_of[source] = slot_of[v]
+                v = source
+        free, count = [], 0
+        inputs_of_graph = {n.outputs[0] for n in graph.inputs}
+        for k, node in enumerate(main):
+            result = node.outputs[0]
+            bit_only = node.op in ("is_negative", "pack")
+            if bit_only:
+                slot = None
+                slot_of[result] = None
+            elif result in slot_of:
+                slot = slot_of[result]
+            else:
+                slot = None
+                for pos in _REUSE[node.op]:
+                    source = node.inputs[pos]
+                    s = slot_of.get(source)
+                    if (source not in inputs_of_graph and s is not None and s >= 0
+                            and last.get(source) == k):
+                        slot = s
+                        break
+                if slot is None:
+                    slot = free.pop() if free else count
+                    count += slot == count
+                slot_of[result] = slot
+            for value in set(node.inputs):
+                s = slot_of.get(value)
+                if (last.get(value) == k and s is not None and s >= 0 and s != slot
+                        and value not in inputs_of_graph):
+                    free.append(s)
+            if bit_only:
+                del slot_of[result]
+        self.columns = count
+        self._run = self._generate(main, slot_of)
+
+    @staticmethod
+    def _lazy_groups(graph, nodes):
+        """select node -> the nodes (in order) that only feed its ``then`` operand."""
+        groups = {}
+        for node in nodes:
+            if node.op != "select":
+                continue
+            group, frontier = set(), [node.inputs[1]]
+            while frontier:
+                value = frontier.pop()
+                maker = graph.maker(value)
+                if maker.op not in COMBINATIONAL or maker.op == "rom_index":
+                    continue
+                users = graph.consumers(value)
+                if all(u.name in group or (u is node and value == node.inputs[1])
+                       for u in users) and maker.name not in group:
+                    group.add(maker.name)
+                    frontier.extend(maker.inputs)
+            if group:
+                groups[node.name] = [n.name for n in nodes if n.name in group]
+        return groups
+
+    def _generate(self, main, slot_of):
+        graph = self.graph
+        var = {value: f"v{k}" for value, k in self._ids.items()}
+        inputs = [n.outputs[0] for n in graph.inputs]
+        for k, value in enumerate(inputs):
+            var[value] = f"c{k}"
+
+        def column(slot):
+            return f"o{-1 - slot}" if slot < 0 else f"w{slot}"
+        # A value that lives in a column is named by its column, so that an operation in
+        # place reads and writes one name.
+        for value, slot in slot_of.items():
+            if slot is not None:
+                var[value] = column(slot)
+        consts = {"np": np, "rom_address": rom_address}
+        body = []
+        for node in main:
+            if node.op == "select" and node.name in self._lazy:
+                body.append(f"if {var[node.inputs[0]]} is not None:")
+                for inner in self._lazy[node.name]:
+                    inner = graph[inner]
+                    lines = _emit(graph, inner, var, f"np.empty_like(c0)", consts) \
+                        if inner.op in ("is_negative", "pack") else \
+                        [f"t = np.empty_like(c0)"] + _emit(graph, inner, var, "t", consts)
+                    body += ["    " + line for line in lines]
+            slot = slot_of.get(node.outputs[0])
+            body += _emit(graph, node, var, None if slot is None else column(slot), consts)
+        out = graph.output
+        for j, value in enumerate(out.params["values"]):
+            if var[value] != f"o{j}":
+                body.append(f"np.copyto(o{j}, {var[value]})")
+        head = ("def run(" + ", ".join([*(f"c{k}" for k in range(len(inputs))), "o0", "o1", "o2",
+                                        "flags", *(f"w{k}" for k in range(self.columns))])
+                + "):")
+        self.source = "\n".join([head, *("    " + line for line in body)]) + "\n"
+        scope = dict(consts)
+        exec(compile(self.source, f"<datapath {graph.name}>", "exec"), scope)
+        return scope["run"]
+
+    def run(self, columns, outs, flags, work):
+        """One chunk: ``columns`` the six int64 input columns, ``outs`` the three output
+        columns, ``flags`` the int64 flag column (bits are OR-ed in), ``work`` at least
+        :attr:`columns` scratch columns of the chunk's length."""
+        self._run(*columns, *outs, flags, *work[:self.columns])
+
+
+def compile_graph(graph):
+    """A :class:`Program` for ``graph`` (cached on the graph)."""
+    program = getattr(graph, "_program", None)
+    if program is None:
+        program = Program(graph)
+        graph._program = program
+    return program
