@@ -1,4 +1,5 @@
 import os
+import threading
 import stat
 
 import pytest
@@ -49,3 +50,101 @@ def test_atomic_output_renames_on_success_and_cleans_up_on_failure(tmp_path):
         with atomic_output(tmp_path / "x.vcd") as tmp:
             raise RuntimeError("simulation failed")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["w.vcd"]
+
+
+# -- what the target is: a symlink, a hard link, a special file, a file with its own mode ----
+
+def test_a_symlink_stays_a_link_and_its_target_is_written(tmp_path):
+    real = tmp_path / "real.hex"
+    real.write_text("old")
+    link = tmp_path / "link.hex"
+    link.symlink_to("real.hex")
+    atomic_write(link, "new")
+    assert link.is_symlink() and os.readlink(link) == "real.hex"
+    assert real.read_text() == "new"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.hex", "real.hex"]
+
+
+def test_a_dangling_symlink_creates_its_target(tmp_path):
+    link = tmp_path / "link.hex"
+    link.symlink_to("made.hex")
+    atomic_write(link, "new")
+    assert link.is_symlink() and (tmp_path / "made.hex").read_text() == "new"
+
+
+def test_a_hard_link_keeps_its_identity(tmp_path):
+    first = tmp_path / "a.hex"
+    first.write_text("old old old")
+    os.link(first, tmp_path / "b.hex")
+    inode = first.stat().st_ino
+    atomic_write(first, "new")
+    assert first.stat().st_ino == inode and first.stat().st_nlink == 2
+    assert (tmp_path / "b.hex").read_text() == "new"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.hex", "b.hex"]
+
+
+def test_a_hard_link_is_untouched_when_the_writer_fails(tmp_path):
+    first = tmp_path / "a.hex"
+    first.write_text("old")
+    os.link(first, tmp_path / "b.hex")
+    with pytest.raises(RuntimeError):
+        with atomic_output(first) as tmp:
+            with open(tmp, "w") as file:
+                file.write("half")
+            raise RuntimeError("generation failed")
+    assert (tmp_path / "b.hex").read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.hex", "b.hex"]
+
+
+def test_a_regular_file_keeps_its_mode(tmp_path):
+    target = tmp_path / "rom.hex"
+    target.write_text("old")
+    target.chmod(0o640)
+    atomic_write(target, "new")
+    assert stat.S_IMODE(target.stat().st_mode) == 0o640 and target.read_text() == "new"
+
+
+def test_a_character_device_is_written_through_not_replaced(tmp_path):
+    # Root makes its own null device: a faulty writer run as root would otherwise replace the
+    # machine's /dev/null with a file. Other users cannot replace /dev/null, so they use it.
+    if os.geteuid() == 0:
+        device = tmp_path / "null"
+        os.mknod(device, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    else:
+        device = os.devnull
+    before = os.stat(device)
+    atomic_write(device, "discarded")
+    after = os.stat(device)
+    assert stat.S_ISCHR(after.st_mode) and after.st_ino == before.st_ino
+    assert os.stat(os.devnull).st_rdev == os.makedev(1, 3)
+
+
+def test_a_fifo_is_written_through(tmp_path):
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_text()), daemon=True)
+    reader.start()
+    atomic_write(fifo, "through the pipe")
+    reader.join(timeout=10)
+    assert got == ["through the pipe"]
+    assert stat.S_ISFIFO(fifo.stat().st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
+
+
+def test_keyboard_interrupt_leaves_no_temporary(tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_output(tmp_path / "w.vcd", suffix=".vcd") as tmp:
+            with open(tmp, "w") as file:
+                file.write("$end\n")
+            raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_symlink_loop_fails_in_one_line(tmp_path):
+    loop = tmp_path / "loop"
+    loop.symlink_to("loop")
+    with pytest.raises(WriteError, match=r"^cannot write '.*/loop': Too many levels of "
+                                         r"symbolic links$"):
+        atomic_write(loop, "x")
+    assert loop.is_symlink()

@@ -78,3 +78,11 @@ def test_doc_table_matches_the_code(capsys):
         "docs/rom.md is stale: paste `tangent-unit rom --markdown` into it"
     assert main(["rom", "--markdown"]) == 0
     assert capsys.readouterr().out == render_table()
+
+
+def test_rom_onto_a_symlink_writes_its_target(tmp_path, capsys):
+    (tmp_path / "real.hex").write_text("old")
+    (tmp_path / "link.hex").symlink_to("real.hex")
+    assert main(["rom", "-o", str(tmp_path / "link.hex")]) == 0
+    assert (tmp_path / "link.hex").is_symlink()
+    assert (tmp_path / "real.hex").read_text() == rom_contents(preset("paper"), "hex")
