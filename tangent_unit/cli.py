@@ -8,7 +8,9 @@ Each command module has ``HELP`` (one line), ``add_arguments(parser)`` and ``run
 import argparse
 import importlib
 import os
+import signal
 import sys
+import threading
 
 __all__ = ["main", "COMMANDS", "CommandError", "command_table"]
 
@@ -18,6 +20,20 @@ COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilo
 
 class CommandError(Exception):
     """A failure the user can fix; printed as one line on stderr, exit status 1."""
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived. Raised by the command line's handler so that the run unwinds as it does
+    on Ctrl-C: every ``finally`` runs and no temporary file is left."""
+
+
+#: Exit status after Ctrl-C (SIGINT) and SIGTERM: 128 + the signal number, as shells report.
+EXIT_INTERRUPTED = 128 + signal.SIGINT
+EXIT_TERMINATED = 128 + signal.SIGTERM
+
+
+def _terminate(signum, frame):
+    raise Terminated
 
 
 def _module(name):
@@ -46,8 +62,29 @@ def build_parser():
 
 
 def main(argv=None):
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Run ``tangent-unit ARGV``; return the exit status (argparse exits 2 itself)."""
+    # SIGTERM unwinds like Ctrl-C while a command runs (only the main thread may set it).
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    prog = "tangent-unit"
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        prog = f"tangent-unit {args.command}"
+        return _run(args, prog)
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Terminated:
+        print(f"{prog}: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(args, prog):
     try:
         return args._run(args)
     except BrokenPipeError:
@@ -56,7 +93,7 @@ def main(argv=None):
         os.dup2(devnull, sys.stdout.fileno())
         return 1
     except (CommandError, ValueError, OSError) as error:
-        print(f"tangent-unit {args.command}: error: {error}", file=sys.stderr)
+        print(f"{prog}: error: {error}", file=sys.stderr)
         return 1
 
 

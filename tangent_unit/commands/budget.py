@@ -9,6 +9,10 @@ from ._common import add_config_argument, config_from_args, print_json
 
 __all__ = ["HELP", "add_arguments", "run"]
 
+#: The most random vectors one run measures: the measurement keeps about 150 bytes per vector
+#: (measured: 233 MB at 1,000,000, 840 MB at 5,000,000), so this is about 3 GB.
+MAX_RANDOM = 20_000_000
+
 HELP = ("the error bound per |Ny| band, term by term, beside the bit-exact model's measured "
         "error, and the operations per vector")
 
@@ -16,7 +20,8 @@ HELP = ("the error bound per |Ny| band, term by term, beside the bit-exact model
 def add_arguments(parser):
     add_config_argument(parser)
     parser.add_argument("--random", type=int, default=1_000_000, metavar="N",
-                        help="random unit vector pairs to measure (default: 1000000)")
+                        help=f"random unit vector pairs to measure (default: 1000000, at most "
+                             f"{MAX_RANDOM})")
     parser.add_argument("--seed", type=int, default=0, metavar="S",
                         help="seed of the random and adversarial vectors (default: 0)")
     parser.add_argument("--bands", default=",".join(map(str, BANDS)), metavar="B,B,...",
@@ -37,9 +42,12 @@ def _bands(args):
 
 
 def run(args):
-    config = config_from_args(args)
     if args.random < 0:
         args._parser.error(f"--random must be a non-negative integer, not {args.random}")
+    if args.random > MAX_RANDOM:
+        args._parser.error(f"--random must be at most {MAX_RANDOM} (the measurement keeps "
+                           f"about 150 bytes per vector), not {args.random}")
+    config = config_from_args(args)
     if args.seed < 0:
         args._parser.error(f"--seed must be a non-negative integer, not {args.seed}")
     bands = _bands(args)

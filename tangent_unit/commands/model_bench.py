@@ -16,12 +16,17 @@ from ._common import print_json, resolve_config
 
 __all__ = ["HELP", "add_arguments", "run"]
 
+#: The most vectors per run: the benchmark keeps about 230 bytes per vector (float and code
+#: copies, outputs; measured: 327 MB at 1,000,000, 1.25 GB at 5,000,000), so this is about
+#: 2.5 GB.
+MAX_VECTORS = 10_000_000
+
 HELP = "measure the bit-exact model's speed (vectors per second) for several variants"
 
 
 def add_arguments(parser):
     parser.add_argument("--vectors", type=int, default=4_000_000, metavar="N",
-                        help="vectors per run (default 4,000,000)")
+                        help=f"vectors per run (default 4,000,000, at most {MAX_VECTORS:,})")
     parser.add_argument("--repeat", type=int, default=3, metavar="K",
                         help="runs per variant; the best is reported (default 3)")
     parser.add_argument("--configs", default="paper,accurate", metavar="A,B",
@@ -58,6 +63,9 @@ def _best(function, repeat):
 def run(args):
     if args.vectors < 1000:
         args._parser.error(f"--vectors must be at least 1000, not {args.vectors}")
+    if args.vectors > MAX_VECTORS:
+        args._parser.error(f"--vectors must be at most {MAX_VECTORS} (the benchmark keeps "
+                           f"about 250 bytes per vector), not {args.vectors}")
     if args.repeat < 1:
         args._parser.error(f"--repeat must be at least 1, not {args.repeat}")
     configs = [resolve_config(name, args._parser) for name in args.configs.split(",") if name]

@@ -16,12 +16,16 @@ HELP = ("simulate the RTL on random unit vectors under random stalls and check e
 
 #: Mismatches listed in the JSON report.
 SHOWN_MISMATCHES = 5
+#: The most vectors one run takes: the harness keeps about 0.75 KB per vector in Python lists
+#: (measured: 48 MB at 2000 vectors, 54 MB at 10000) and runs about 2000 vectors a second, so
+#: this is under a gigabyte and about ten minutes.
+MAX_VECTORS = 1_000_000
 
 
 def add_arguments(parser):
     add_config_argument(parser)
     parser.add_argument("--vectors", type=int, default=1000, metavar="N",
-                        help="random unit vectors to run (default: 1000)")
+                        help=f"random unit vectors to run (default: 1000, at most {MAX_VECTORS})")
     parser.add_argument("--seed", type=int, default=0, help="seeds vectors and stalls")
     parser.add_argument("--stall", type=float, default=0.0, metavar="P",
                         help="chance that input valid and output ready are each withheld in a "
@@ -40,9 +44,13 @@ def _finite(value):
 
 
 def run(args):
-    config = config_from_args(args)
     if args.vectors < 1:
         args._parser.error(f"--vectors must be at least 1, not {args.vectors}")
+    if args.vectors > MAX_VECTORS:
+        args._parser.error(f"--vectors must be at most {MAX_VECTORS} (the simulation keeps "
+                           f"about 1 KB per vector and runs about 2000 vectors a second), "
+                           f"not {args.vectors}")
+    config = config_from_args(args)
     if not 0 <= args.stall < 1:
         args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
     a, n, floats = random_vectors(args.vectors, config, seed=args.seed)

@@ -1,0 +1,75 @@
+"""Ctrl-C and SIGTERM: one line, exit 130 or 143, no temporary file left; counts too large
+for memory are usage errors before any work."""
+
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from tangent_unit.cli import COMMANDS, main, _module
+from tests.tangent_unit._cli import usage_error
+
+# The child restores Python's own SIGINT handler: a shell that starts the tests in the
+# background has the child inherit SIGINT ignored, and Ctrl-C would not reach it.
+CHILD = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+         "from tangent_unit.cli import main; sys.exit(main(sys.argv[1:]))")
+
+
+@pytest.mark.parametrize("name", COMMANDS)
+def test_ctrl_c_in_any_command_is_one_line_and_130(name, monkeypatch, capsys):
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(_module(name), "run", interrupted)
+    argv = {"model": ["model", "in.npy", "out.npz"], "verilog": ["verilog", "-o", "d"]}
+    assert main(argv.get(name, [name])) == 130
+    captured = capsys.readouterr()
+    assert captured.err == f"tangent-unit {name}: interrupted\n" and captured.out == ""
+
+
+def _start_and_signal(tmp_path, argv, signum):
+    """Start ``tangent-unit ARGV`` in a child, wait until it has made its temporary VCD, send
+    ``signum``, and return (exit status, stderr)."""
+    child = subprocess.Popen([sys.executable, "-c", CHILD, *argv], cwd=tmp_path,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not list(tmp_path.glob(".tmp-*.vcd")):
+            assert child.poll() is None, child.stderr.read()
+            assert time.monotonic() < deadline, "the simulation never started its VCD"
+            time.sleep(0.05)
+        time.sleep(0.3)
+        child.send_signal(signum)
+        _, err = child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()
+    return child.returncode, err
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("signum, status, word", [(signal.SIGINT, 130, "interrupted"),
+                                                  (signal.SIGTERM, 143, "terminated")])
+def test_a_signal_during_simulate_vcd_leaves_no_temporary(signum, status, word, tmp_path):
+    code, err = _start_and_signal(tmp_path, ["simulate", "--vectors", "100000", "--vcd",
+                                             "w.vcd"], signum)
+    assert (code, err) == (status, f"tangent-unit simulate: {word}\n")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", "--vectors", "100000000000"],
+     "--vectors must be at most 1000000 (the simulation keeps about 1 KB per vector and runs "
+     "about 2000 vectors a second), not 100000000000"),
+    (["budget", "--random", "10000000000"],
+     "--random must be at most 20000000 (the measurement keeps about 150 bytes per vector), "
+     "not 10000000000"),
+    (["model-bench", "--vectors", "10000000000"],
+     "--vectors must be at most 10000000 (the benchmark keeps about 250 bytes per vector), "
+     "not 10000000000"),
+])
+def test_counts_too_large_for_memory_are_usage_errors(argv, message, capsys):
+    assert usage_error(argv, capsys) == f"tangent-unit {argv[0]}: error: {message}"
