@@ -14,6 +14,11 @@ What a write does depends on what the target is:
   through directly, as a shell's ``>`` does; it is never replaced by a file.
 
 On any failure, KeyboardInterrupt and other exits included, the temporary file is removed.
+
+:func:`atomic_write_many` writes a set of files that belong together (the Verilog export):
+every temporary file is complete before the first rename, so a failure while the data are
+made or written leaves the old set as it was. The renames that follow are one per file, not
+one atomic step: a crash between them (power loss, SIGKILL) can leave a mixed set.
 """
 
 import contextlib
@@ -23,7 +28,7 @@ import shutil
 import stat
 import tempfile
 
-__all__ = ["atomic_write", "atomic_output", "WriteError"]
+__all__ = ["atomic_write", "atomic_write_many", "atomic_output", "output_directory", "WriteError"]
 
 
 class WriteError(OSError):
@@ -165,3 +170,67 @@ def atomic_write(path, data):
     """Write ``data`` (str or bytes) to ``path`` through :func:`atomic_output`."""
     with atomic_output(path) as tmp:
         _write(tmp, data)
+
+
+def atomic_write_many(files):
+    """Write several files, each ``path -> data`` (str or bytes), all or nothing as far as a
+    file system allows: every temporary file is written and flushed first, then all are put
+    in place (see the module's docstring for what that does and does not promise).
+
+    Raises
+    ------
+    WriteError
+        Naming the first file that could not be written; where that happened before the
+        renames (a full disk, a missing folder), no file was changed.
+    """
+    targets = [(_Target(path, ""), data) for path, data in files.items()]
+    current = None
+    try:
+        for target, data in targets:
+            current = target
+            if target.mode != "through":        # written through only once all are made
+                _write(target.prepare(), data)
+                target.finish()
+        for target, data in targets:
+            current = target
+            if target.mode == "through":
+                _write(target.path, data)
+            else:
+                target.commit()
+    except WriteError:
+        raise
+    except OSError as error:
+        raise _write_error(error, current.path) from None
+    finally:
+        for target, _ in targets:
+            target.discard()
+
+
+@contextlib.contextmanager
+def output_directory(path):
+    """Make the folder ``path`` and its missing parents for the block's output; if the block
+    fails (KeyboardInterrupt included), remove again those it made that are still empty, so
+    a failed run leaves no empty folder behind. A folder that existed is left as it was.
+
+    Raises
+    ------
+    WriteError
+        A folder could not be made.
+    """
+    path = os.path.abspath(os.fspath(path))
+    missing = []
+    parent = path
+    while not os.path.lexists(parent):
+        missing.append(parent)
+        parent = os.path.dirname(parent)
+    try:
+        try:
+            os.makedirs(path, exist_ok=True)
+        except OSError as error:
+            raise _write_error(error, error.filename or path) from None
+        yield path
+    except BaseException:
+        for folder in missing:                  # innermost first
+            with contextlib.suppress(OSError):
+                os.rmdir(folder)
+        raise

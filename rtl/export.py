@@ -17,7 +17,8 @@ from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
 from models.romfile import rom_contents
-from models.files import atomic_write
+from models.errors import UserError
+from models.files import atomic_write_many, output_directory
 from ._dataflow import plan
 from .tangent_unit import INPUTS, OUTPUTS, TangentUnit, input_layout, output_layout
 
@@ -107,23 +108,33 @@ def export_files(config):
 
 
 def _check_directory(directory):
-    if os.path.exists(directory) and not os.path.isdir(directory):
-        raise ValueError(f"`directory` must be a writable directory, not {directory!r} "
-                         f"(not a directory)")
+    """Refuse a ``directory`` that cannot become the export's folder, creating nothing: it,
+    or the nearest of its parents that exists, must be a writable directory."""
+    existing = os.path.abspath(directory)
+    while not os.path.lexists(existing):
+        existing = os.path.dirname(existing)
+    if not os.path.isdir(existing):
+        raise UserError(f"`directory` must be a writable directory, not {directory!r} "
+                        f"(not a directory)")
     try:
-        os.makedirs(directory, exist_ok=True)
-        with tempfile.TemporaryFile(dir=directory):
+        with tempfile.TemporaryFile(dir=existing):
             pass
     except OSError as error:
-        raise ValueError(f"`directory` must be a writable directory, not {directory!r} "
-                         f"({error.strerror.lower()})") from None
+        raise UserError(f"`directory` must be a writable directory, not {directory!r} "
+                        f"({error.strerror.lower()})") from None
 
 
 def write_export(config, directory):
-    """Write the exported files of ``config`` into ``directory`` (created if missing).
+    """Write the exported files of ``config`` into ``directory`` (created if missing), all or
+    nothing as far as a file system allows.
 
-    The directory is checked before anything is generated; each file is written to a
-    temporary name and renamed into place.
+    The directory is checked before anything is generated, and created only once the files
+    are: a configuration the RTL refuses, or Ctrl-C while the Verilog is generated, leaves
+    no new folder. The three files are each written to a temporary name in ``directory``
+    and only then renamed into place (:func:`models.files.atomic_write_many`): a failure
+    before the renames (a full disk, Ctrl-C) leaves the old set of files, or no folder where
+    this call made it. The renames are three steps, not one: a crash between them (power
+    loss, SIGKILL) can leave a mixed set; the JSON sheet's ``config`` says which it holds.
 
     Returns
     -------
@@ -131,14 +142,14 @@ def write_export(config, directory):
 
     Raises
     ------
-    ValueError
+    models.errors.UserError
         ``directory`` is not a directory or cannot be written.
+    models.files.WriteError
+        A file could not be written.
     """
     _check_directory(directory)
     files = export_files(config)
-    paths = []
-    for name, text in files.items():
-        path = os.path.join(directory, name)
-        atomic_write(path, text)
-        paths.append(path)
+    paths = [os.path.join(directory, name) for name in files]
+    with output_directory(directory):
+        atomic_write_many(dict(zip(paths, files.values())))
     return paths

@@ -4,7 +4,7 @@ import stat
 
 import pytest
 
-from models.files import WriteError, atomic_output, atomic_write
+from models.files import WriteError, atomic_output, atomic_write, atomic_write_many, output_directory
 
 
 def test_writes_text_and_bytes_with_normal_permissions(tmp_path):
@@ -148,3 +148,41 @@ def test_a_symlink_loop_fails_in_one_line(tmp_path):
                                          r"symbolic links$"):
         atomic_write(loop, "x")
     assert loop.is_symlink()
+
+
+def test_atomic_write_many_writes_every_file(tmp_path):
+    atomic_write_many({tmp_path / "a.v": "module", tmp_path / "b.hex": b"\x01"})
+    assert (tmp_path / "a.v").read_text() == "module" and (tmp_path / "b.hex").read_bytes() == b"\x01"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.v", "b.hex"]
+
+
+def test_atomic_write_many_is_all_or_nothing_before_the_renames(tmp_path):
+    (tmp_path / "a.v").write_text("old a")
+    (tmp_path / "b.hex").write_text("old b")
+    with pytest.raises(TypeError):
+        atomic_write_many({tmp_path / "a.v": "new a", tmp_path / "b.hex": 12345})
+    assert (tmp_path / "a.v").read_text() == "old a" and (tmp_path / "b.hex").read_text() == "old b"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.v", "b.hex"]
+
+
+def test_atomic_write_many_refuses_a_directory_before_writing(tmp_path):
+    (tmp_path / "d").mkdir()
+    with pytest.raises(WriteError, match=r"^cannot write '.*/d': Is a directory$"):
+        atomic_write_many({tmp_path / "a.v": "new", tmp_path / "d": "x"})
+    assert [p.name for p in tmp_path.iterdir()] == ["d"]
+
+
+def test_output_directory_removes_what_it_made_on_failure(tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        with output_directory(tmp_path / "a" / "b"):
+            assert (tmp_path / "a" / "b").is_dir()
+            raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+    (tmp_path / "a").mkdir()
+    with pytest.raises(RuntimeError):
+        with output_directory(tmp_path / "a" / "b"):
+            raise RuntimeError
+    assert [p.name for p in tmp_path.iterdir()] == ["a"] and not any((tmp_path / "a").iterdir())
+    with output_directory(tmp_path / "a" / "b"):
+        pass
+    assert (tmp_path / "a" / "b").is_dir()

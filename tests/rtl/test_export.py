@@ -160,7 +160,7 @@ def test_config_the_rtl_cannot_build(tmp_path, capsys):
     assert main(["verilog", "--config", str(path), "-o", str(tmp_path / "out")]) == 1
     assert capsys.readouterr().err == ("tangent-unit verilog: error: schedule 'pipelined' needs "
                                        "8 multipliers, but `multipliers` is 5\n")
-    assert os.listdir(tmp_path / "out") == []
+    assert not (tmp_path / "out").exists()      # no empty folder left (issue 11)
 
 
 def test_usage_errors(tmp_path, capsys):

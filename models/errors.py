@@ -1,0 +1,13 @@
+"""The project's own error for a mistake the user can fix."""
+
+__all__ = ["UserError"]
+
+
+class UserError(ValueError):
+    """A value the user gave is not what it must be: a configuration, an input file, an
+    output folder. The message names the value and what was expected, in one line.
+
+    A :class:`ValueError`, so that callers (and tests) that catch ValueError still do; the
+    command line catches this class, not every ValueError, so a ValueError raised by a bug
+    is not reported as the user's mistake.
+    """
