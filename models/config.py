@@ -184,18 +184,37 @@ class Config:
 
     @classmethod
     def from_dict(cls, data):
+        """The Config a dict such as :meth:`to_dict`'s describes: every field and the
+        ``version``, nothing else (a missing field is refused, not taken from a default, so
+        a file means what it says).
+
+        Raises
+        ------
+        models.errors.UserError
+            Not a dict, another version, an unknown or missing field, or a value the
+            constructor refuses (its message).
+        """
+        from .errors import UserError
+
         if not isinstance(data, dict):
-            raise ValueError(f"a configuration must be a JSON object, not {type(data).__name__}")
+            raise UserError(f"a configuration must be a JSON object, not {type(data).__name__}")
         data = dict(data)
         version = data.pop("version", None)
         if version != CONFIG_VERSION:
-            raise ValueError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
-        known = {f.name for f in fields(cls)}
+            raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
+        names = [f.name for f in fields(cls)]
         for key in data:
-            if key not in known:
-                raise ValueError(f"unknown configuration field {key!r}"
-                                 + _did_you_mean(key, sorted(known)))
-        return cls(**data)
+            if key not in names:
+                raise UserError(f"unknown configuration field {key!r}"
+                                + _did_you_mean(key, sorted(names)))
+        missing = [name for name in names if name not in data]
+        if missing:
+            raise UserError(f"configuration lacks field{'s' if len(missing) > 1 else ''} "
+                            + ", ".join(map(repr, missing)))
+        try:
+            return cls(**data)
+        except ValueError as error:     # the constructor's checks of the values
+            raise UserError(str(error)) from None
 
     def to_json(self):
         return json.dumps(self.to_dict(), indent=2)

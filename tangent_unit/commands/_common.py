@@ -1,17 +1,29 @@
 """Arguments and output helpers shared by the subcommands."""
 
+import argparse
 import json
+
 from models.config import Config, PRESETS, preset
+from models.errors import UserError
 from models.files import atomic_write
 
-__all__ = ["add_config_argument", "config_from_args", "resolve_config", "atomic_write",
-           "print_json"]
+__all__ = ["add_config_argument", "config_from_args", "resolve_config", "refuse_together",
+           "atomic_write", "print_json"]
+
+
+class _ConfigAction(argparse.Action):
+    """Stores ``--config`` and notes that it was given (its default cannot tell)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        namespace._config_given = True
 
 
 def add_config_argument(parser, *, default="paper"):
     parser.add_argument(
-        "--config", default=default, metavar="NAME|FILE.json",
+        "--config", default=default, metavar="NAME|FILE.json", action=_ConfigAction,
         help=f"a preset ({', '.join(PRESETS)}) or a configuration JSON file (default: {default})")
+    parser.set_defaults(_config_given=False)
 
 
 def config_from_args(args):
@@ -20,18 +32,34 @@ def config_from_args(args):
 
 
 def resolve_config(name, parser):
-    """A preset name or a JSON file's path to a Config; a bad one is a usage error (exit 2)."""
+    """A preset name or a JSON file's path to a Config.
+
+    An unknown preset name is a usage error (exit 2); a file that cannot be read or does not
+    hold a valid configuration raises :class:`~models.errors.UserError` naming the file.
+    """
     if name.endswith(".json"):
         try:
             with open(name, encoding="utf-8") as file:
                 text = file.read()
         except OSError as error:
             parser.error(f"cannot read configuration file {name!r}: {error.strerror}")
-        return Config.from_json(text)
+        try:
+            return Config.from_json(text)
+        except ValueError as error:     # from_json's JSON check, from_dict's UserErrors
+            raise UserError(f"{name}: {error}") from None
     try:
         return preset(name)
     except ValueError as error:
         parser.error(str(error))
+
+
+def refuse_together(args, option, given, others):
+    """A usage error where ``option`` is ``given`` with any of ``others``, each
+    ``(option string, given)``; argparse's own wording for exclusive options."""
+    if given:
+        for other, other_given in others:
+            if other_given:
+                args._parser.error(f"argument {option}: not allowed with argument {other}")
 
 
 def print_json(data):

@@ -7,7 +7,7 @@ file is what this command prints).
 from dataclasses import fields
 
 from models.config import Config, PRESETS
-from ._common import add_config_argument, config_from_args, print_json
+from ._common import add_config_argument, config_from_args, print_json, refuse_together
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -57,6 +57,7 @@ def render_markdown():
 
 
 def run(args):
+    refuse_together(args, "--markdown", args.markdown, [("--config", args._config_given)])
     if args.markdown:
         print(render_markdown(), end="")
     else:

@@ -2,7 +2,10 @@
 
 from models.config import PRESETS
 from models.romfile import METADATA_BANDS, ROM_FORMATS, rom_contents, rom_metadata
-from ._common import add_config_argument, atomic_write, config_from_args, print_json
+import os
+
+from ._common import (add_config_argument, atomic_write, config_from_args, print_json,
+                      refuse_together)
 
 __all__ = ["HELP", "add_arguments", "run", "render_table"]
 
@@ -11,8 +14,9 @@ HELP = "write the R ROM as a contents file (hex for $readmemh, Intel mif, Xilinx
 
 def add_arguments(parser):
     add_config_argument(parser)
-    parser.add_argument("--format", choices=ROM_FORMATS, default="hex",
-                        help="contents-file format (default: hex)")
+    parser.add_argument("--format", choices=ROM_FORMATS,
+                        help="contents-file format (default: the extension of -o where it "
+                             "is .hex, .mif or .coe, else hex)")
     parser.add_argument("-o", "--output", metavar="FILE",
                         help="write the contents file here (default: stdout, unless --json)")
     parser.add_argument("--json", action="store_true",
@@ -39,10 +43,29 @@ def render_table():
     return "\n".join(lines) + "\n"
 
 
+def _format(args):
+    """--format, or the one -o's extension names; a usage error where they disagree.
+
+    Taken from the extension when --format is left out: the file name already says which
+    format the FPGA tool will read it as, and a MIF in a .hex file is always a mistake."""
+    extension = (os.path.splitext(args.output)[1][1:].lower() if args.output is not None
+                 else "")
+    named = extension if extension in ROM_FORMATS else None
+    if args.format is not None and named is not None and args.format != named:
+        args._parser.error(f"--format {args.format} does not match -o {args.output!r} (a "
+                           f".{named} file holds the {named} format); leave --format out to "
+                           f"take the format from the extension")
+    return args.format or named or "hex"
+
+
 def run(args):
+    refuse_together(args, "--markdown", args.markdown, [
+        ("--json", args.json), ("-o/--output", args.output is not None),
+        ("--config", args._config_given), ("--format", args.format is not None)])
     if args.markdown:
         print(render_table(), end="")
         return 0
+    args.format = _format(args)
     config = config_from_args(args)
     text = rom_contents(config, args.format)
     if args.output is not None:

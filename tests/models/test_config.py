@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from models.config import CONFIG_VERSION, Config, PRESETS, preset
+from models.errors import UserError
 from models.datapath import datapath_widths
 from models.fixed import FixedFormat
 from models.rom import rom_codes, rom_real_values
@@ -113,6 +114,30 @@ def test_from_dict_errors():
         Config.from_json("{nope")
     with pytest.raises(ValueError, match=r"^a configuration must be a JSON object, not list$"):
         Config.from_json("[]")
+
+
+def test_from_dict_refuses_missing_fields():
+    data = preset("paper").to_dict()
+    del data["rom_format"], data["schedule"]
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'rom_format', "
+                                        r"'schedule'$"):
+        Config.from_dict(data)
+    with pytest.raises(UserError, match=r"^configuration lacks field 'name'$"):
+        Config.from_dict({k: v for k, v in preset("paper").to_dict().items() if k != "name"})
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_saved_presets_load_back(name):
+    assert Config.from_dict(preset(name).to_dict()) == preset(name)
+
+
+def test_from_dict_errors_are_user_errors():
+    data = preset("paper").to_dict()
+    with pytest.raises(UserError, match=r"^`rom_entries` must be a power of two between 16 "
+                                        r"and 65536, not 1000$"):
+        Config.from_dict({**data, "rom_entries": 1000})
+    with pytest.raises(UserError, match=r"^unknown configuration field 'x'$"):
+        Config.from_dict({**data, "x": 1})
 
 
 def test_segmented_geometry():

@@ -79,3 +79,34 @@ def test_model_bench_json(tmp_path, capsys):
 def test_model_bench_usage_errors(capsys):
     assert "unknown configuration 'nope'" in usage_error(["model-bench", "--configs",
                                                           "paper,nope"], capsys)
+
+
+def _unit_rows(count, seed=5):
+    rng = np.random.default_rng(seed)
+    rows = rng.normal(size=(count, 6))
+    rows[:, :3] /= np.linalg.norm(rows[:, :3], axis=1, keepdims=True)
+    rows[:, 3:] /= np.linalg.norm(rows[:, 3:], axis=1, keepdims=True)
+    return rows
+
+
+def test_non_unit_normals_are_counted_on_stderr(tmp_path, capsys):
+    vectors = _unit_rows(1000)
+    vectors[10, 3:] = (0, 0, 0)
+    vectors[20, 3:] = (0, 0.5, 0)
+    vectors[30, 3:] *= 1.02
+    vectors[40, 3:] *= 1.005          # within the tolerance
+    vectors[50, :3] *= 0.5            # A is not checked: its length only scales the output
+    np.save(tmp_path / "in.npy", vectors)
+    assert main(["model", str(tmp_path / "in.npy"), str(tmp_path / "out.npz")]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == ("tangent-unit model: warning: 3 of 1000 normals are not unit "
+                            "vectors (| |N| - 1 | > 0.01): the transform is not a rotation; "
+                            "normalize N first\n")
+    assert captured.out.startswith("1000 vectors through paper")
+    assert len(np.load(tmp_path / "out.npz")["out"]) == 1000
+
+
+def test_unit_normals_give_no_warning(tmp_path, capsys):
+    np.save(tmp_path / "in.npy", _unit_rows(100))
+    assert main(["model", str(tmp_path / "in.npy"), str(tmp_path / "out.npz")]) == 0
+    assert capsys.readouterr().err == ""

@@ -86,3 +86,32 @@ def test_rom_onto_a_symlink_writes_its_target(tmp_path, capsys):
     assert main(["rom", "-o", str(tmp_path / "link.hex")]) == 0
     assert (tmp_path / "link.hex").is_symlink()
     assert (tmp_path / "real.hex").read_text() == rom_contents(preset("paper"), "hex")
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--markdown", "-o", "r.hex"], "argument --markdown: not allowed with argument -o/--output"),
+    (["--json", "--markdown"], "argument --markdown: not allowed with argument --json"),
+    (["--markdown", "--config", "paper"],
+     "argument --markdown: not allowed with argument --config"),
+    (["--markdown", "--format", "hex"], "argument --markdown: not allowed with argument --format"),
+    (["--format", "mif", "-o", "r.hex"],
+     "--format mif does not match -o 'r.hex' (a .hex file holds the hex format); leave "
+     "--format out to take the format from the extension"),
+])
+def test_rom_conflicting_flags_are_usage_errors(argv, message, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert usage_error(["rom", *argv], capsys) == f"tangent-unit rom: error: {message}"
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name, fmt", [("r.mif", "mif"), ("r.COE", "coe"), ("r.hex", "hex"),
+                                       ("r.mem", "hex")])
+def test_rom_format_follows_the_extension(name, fmt, tmp_path, capsys):
+    assert main(["rom", "-o", str(tmp_path / name)]) == 0
+    assert (tmp_path / name).read_text() == rom_contents(preset("paper"), fmt)
+    assert f"({fmt}) -> " in capsys.readouterr().out
+
+
+def test_rom_format_given_for_another_extension(tmp_path, capsys):
+    assert main(["rom", "--format", "coe", "-o", str(tmp_path / "r.txt")]) == 0
+    assert (tmp_path / "r.txt").read_text() == rom_contents(preset("paper"), "coe")

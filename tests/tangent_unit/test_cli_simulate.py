@@ -4,6 +4,7 @@ import re
 
 import pytest
 
+from models.config import preset
 from models.fixed_model import FixedResult, transform_codes
 from sim.results import MISMATCH_KINDS
 from tangent_unit.cli import main
@@ -59,9 +60,9 @@ def test_usage_errors_exit_2(argv, message, capsys):
 
 def test_simulate_without_a_budget(tmp_path, capsys):
     path = tmp_path / "narrow.json"
-    path.write_text(json.dumps({"version": 1, "name": "narrow", "out_format": "s0.8",
-                                "rom_index": "segmented", "rom_entries": 512,
-                                "rom_format": "u8.8"}))
+    path.write_text(preset("paper").replace(name="narrow", out_format="s0.8",
+                                            rom_index="segmented", rom_entries=512,
+                                            rom_format="u8.8").to_json())
     assert main(["simulate", "--config", str(path), "--vectors", "40"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert lines[0].endswith(" 0 mismatches; bit-exact check only")

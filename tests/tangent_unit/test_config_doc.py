@@ -14,3 +14,9 @@ def test_every_field_is_described():
 def test_doc_matches_code():
     assert DOC.read_text(encoding="utf-8") == render_markdown(), \
         "docs/config.md is stale: run `tangent-unit config --markdown > docs/config.md`"
+
+
+def test_markdown_with_a_config_is_a_usage_error(capsys):
+    from tests.tangent_unit._cli import usage_error
+    assert usage_error(["config", "--markdown", "--config", "accurate"], capsys) == (
+        "tangent-unit config: error: argument --markdown: not allowed with argument --config")
