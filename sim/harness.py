@@ -209,18 +209,24 @@ class _Run:
         self.cycles = 0
 
     def simulate(self, vcd):
+        if vcd is None:
+            return self._simulate(None)
+        # The VCD's temporary file first: the testbench's coroutine is made with the
+        # simulator, and a write error after that would leave it never awaited.
+        with atomic_output(vcd, suffix=".vcd") as tmp:
+            return self._simulate(tmp)
+
+    def _simulate(self, vcd):
         sim = Simulator(self.bench)
         sim.add_clock(CLOCK_PERIOD, domain=self.bench.domain)
         sim.add_testbench(self._testbench)
+        start = time.perf_counter()
         if vcd is None:
-            start = time.perf_counter()
             sim.run()
-            return time.perf_counter() - start
-        with atomic_output(vcd, suffix=".vcd") as tmp:
-            start = time.perf_counter()
-            with sim.write_vcd(tmp):
+        else:
+            with sim.write_vcd(vcd):
                 sim.run()
-            return time.perf_counter() - start
+        return time.perf_counter() - start
 
     async def _testbench(self, ctx):
         payloads, bench = self.payloads, self.bench

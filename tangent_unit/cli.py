@@ -1,8 +1,36 @@
 """The ``tangent-unit`` command line: one module per subcommand in :mod:`tangent_unit.commands`.
 
 Each command module has ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args)``;
-``run`` returns the exit status. A run that fails for a reason the user can fix raises
-:class:`CommandError` (or :class:`ValueError` from the models) and is reported in one line.
+``run`` returns the exit status.
+
+Exit status, the same rule in every command:
+
+- 0: done.
+- 1: bad input or a failed run. The command line is well formed, but a file it names cannot
+  be read or does not hold what it must (an input array, a configuration file), an output
+  cannot be written, a step refuses the configuration (the RTL's schedule, the error
+  budget), or the run's own check fails (``simulate``'s mismatches). One line on stderr,
+  ``tangent-unit COMMAND: error: ...``.
+- 2: a usage error: the command line itself is wrong (an unknown option, a value out of its
+  range, options that exclude each other, an unknown preset name, a file name with the wrong
+  extension). argparse's ``error()``: the usage, then one line.
+- 130: interrupted by Ctrl-C (SIGINT); 143: terminated by SIGTERM, which is turned into the
+  :class:`Terminated` exception so that cleanups run. One line, ``tangent-unit COMMAND:
+  interrupted`` (or ``terminated``), and no temporary file left.
+
+What is caught and reported as the user's mistake (exit 1), exactly:
+
+- :class:`CommandError`, raised by a command;
+- :class:`models.errors.UserError` (a ValueError), raised by the project's own checks of what
+  the user gave: a configuration file (``Config.from_dict``), an output folder. Where a model
+  raises a plain ValueError for the user's input, the command converts it at the call site,
+  around that one call: ``resolve_config`` (a configuration), ``model`` (``encode_inputs``),
+  ``budget`` (``NoBound``), ``simulate`` and ``verilog`` (``rtl.schedule.schedule_for``);
+- :class:`OSError`, from reading and writing the files a command names
+  (:class:`models.files.WriteError` among them); a BrokenPipeError on stdout ends quietly.
+
+Anything else, a plain ValueError from the models included, raises through with its
+traceback: it is a bug, not the user's mistake.
 """
 
 import argparse
@@ -11,6 +39,8 @@ import os
 import signal
 import sys
 import threading
+
+from models.errors import UserError
 
 __all__ = ["main", "COMMANDS", "CommandError", "command_table"]
 
@@ -92,9 +122,18 @@ def _run(args, prog):
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 1
-    except (CommandError, ValueError, OSError) as error:
-        print(f"{prog}: error: {error}", file=sys.stderr)
+    except (CommandError, UserError, OSError) as error:
+        print(f"{prog}: error: {_message(error)}", file=sys.stderr)
         return 1
+
+
+def _message(error):
+    """One line for ``error``: an OSError without a message of its own names its file."""
+    if (isinstance(error, OSError) and type(error).__str__ is OSError.__str__
+            and error.strerror):
+        return (f"cannot access {error.filename!r}: {error.strerror}" if error.filename
+                else error.strerror)
+    return str(error)
 
 
 if __name__ == "__main__":

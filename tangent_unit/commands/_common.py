@@ -2,13 +2,14 @@
 
 import argparse
 import json
+import os
 
 from models.config import Config, PRESETS, preset
 from models.errors import UserError
 from models.files import atomic_write
 
-__all__ = ["add_config_argument", "config_from_args", "resolve_config", "refuse_together",
-           "atomic_write", "print_json"]
+__all__ = ["add_config_argument", "config_from_args", "resolve_config", "check_rtl_config",
+           "refuse_together", "atomic_write", "print_json"]
 
 
 class _ConfigAction(argparse.Action):
@@ -34,23 +35,39 @@ def config_from_args(args):
 def resolve_config(name, parser):
     """A preset name or a JSON file's path to a Config.
 
-    An unknown preset name is a usage error (exit 2); a file that cannot be read or does not
-    hold a valid configuration raises :class:`~models.errors.UserError` naming the file.
+    An unknown preset name is a usage error (exit 2), with a hint where it names an existing
+    file without ``.json``; a ``.json`` file that cannot be read or does not hold a valid
+    configuration raises :class:`~models.errors.UserError` naming the file (exit 1).
     """
     if name.endswith(".json"):
         try:
             with open(name, encoding="utf-8") as file:
                 text = file.read()
         except OSError as error:
-            parser.error(f"cannot read configuration file {name!r}: {error.strerror}")
+            raise UserError(f"cannot read configuration file {name!r}: "
+                            f"{error.strerror}") from None
         try:
             return Config.from_json(text)
         except ValueError as error:     # from_json's JSON check, from_dict's UserErrors
             raise UserError(f"{name}: {error}") from None
+    if name not in PRESETS and os.path.isfile(name):
+        parser.error(f"{name!r} is not a preset name ({', '.join(PRESETS)}); configuration "
+                     f"files must end in .json")
     try:
         return preset(name)
     except ValueError as error:
         parser.error(str(error))
+
+
+def check_rtl_config(config):
+    """Raise :class:`~models.errors.UserError` where the RTL cannot be built for ``config``
+    (too few multipliers for its schedule); the RTL's other ValueErrors are bugs."""
+    from rtl.schedule import schedule_for       # not for the commands that need no RTL
+
+    try:
+        schedule_for(config)
+    except ValueError as error:
+        raise UserError(str(error)) from None
 
 
 def refuse_together(args, option, given, others):

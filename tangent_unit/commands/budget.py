@@ -3,7 +3,8 @@ and the operation count per vector."""
 
 import time
 
-from models.budget import BANDS, TERMS, budget_table
+from models.budget import BANDS, TERMS, NoBound, budget_table
+from models.errors import UserError
 from models.opcount import count_classic_ops, count_model_ops
 from ._common import add_config_argument, config_from_args, print_json
 
@@ -52,7 +53,10 @@ def run(args):
         args._parser.error(f"--seed must be a non-negative integer, not {args.seed}")
     bands = _bands(args)
     start = time.perf_counter()
-    rows, pole = budget_table(config, bands, random=args.random, seed=args.seed)
+    try:
+        rows, pole = budget_table(config, bands, random=args.random, seed=args.seed)
+    except NoBound as error:        # the budget's one refusal of a configuration
+        raise UserError(str(error)) from None
     seconds = time.perf_counter() - start
     ops = {"model": count_model_ops(config), "classic": count_classic_ops()}
     if args.json:

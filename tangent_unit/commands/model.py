@@ -5,7 +5,8 @@ import sys
 
 import numpy as np
 
-from models.fixed_model import transform_floats
+from models.errors import UserError
+from models.fixed_model import encode_inputs, transform_floats
 from ._common import add_config_argument, atomic_write, config_from_args
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -31,10 +32,11 @@ def run(args):
     config = config_from_args(args)
     if not args.output.endswith(".npz"):
         args._parser.error(f"OUT must end in .npz, not {args.output!r}")
+    vectors = load_vectors(args.input)
     try:
-        vectors = np.load(args.input, allow_pickle=False)
-    except (OSError, ValueError) as error:
-        args._parser.error(f"cannot read {args.input!r} as a .npy array: {error}")
+        encode_inputs(vectors, config)      # the model's checks of shape, type and values
+    except ValueError as error:
+        raise UserError(str(error)) from None
     out, result = transform_floats(vectors, config)
     _warn_non_unit(vectors)
     buffer = io.BytesIO()
@@ -43,6 +45,45 @@ def run(args):
     flagged = int(np.count_nonzero(result.flags))
     print(f"{len(out)} vectors through {config.name}: {flagged} flagged -> {args.output}")
     return 0
+
+
+#: What a file starts with: an .npy array, and a zip archive (an .npz).
+_NPY_MAGIC = b"\x93NUMPY"
+_ZIP_MAGIC = b"PK\x03\x04"
+_EXPECTED = "model reads an .npy file of one (n, 6) float array"
+
+
+def load_vectors(path):
+    """The array in the .npy file ``path``, never unpickled.
+
+    Raises
+    ------
+    UserError
+        The file cannot be read, or is not an .npy array of numbers (each case named).
+    """
+    try:
+        with open(path, "rb") as file:
+            magic = file.read(len(_NPY_MAGIC))
+            if magic.startswith(_ZIP_MAGIC):
+                raise UserError(f"{path!r} is an .npz archive; {_EXPECTED}")
+            if magic != _NPY_MAGIC:
+                raise UserError(f"{path!r} is not a NumPy .npy file")
+            try:
+                file.seek(0)
+                version = np.lib.format.read_magic(file)
+                header = {(1, 0): np.lib.format.read_array_header_1_0,
+                          (2, 0): np.lib.format.read_array_header_2_0}.get(version)
+                if header is not None and header(file)[2].hasobject:
+                    raise UserError(f"{path!r} holds Python objects (a pickled array), not "
+                                    f"numbers; {_EXPECTED}")
+                file.seek(0)
+                return np.load(file, allow_pickle=False)
+            except UserError:
+                raise
+            except (ValueError, EOFError) as error:     # NumPy's checks of the file
+                raise UserError(f"cannot read {path!r} as a .npy array: {error}") from None
+    except OSError as error:
+        raise UserError(f"cannot read {path!r}: {error.strerror}") from None
 
 
 def _warn_non_unit(vectors):

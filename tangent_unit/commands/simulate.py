@@ -7,7 +7,7 @@ from sim.harness import simulate
 from sim.results import MISMATCH_KINDS
 from sim.vectors import random_vectors
 from ..cli import CommandError
-from ._common import add_config_argument, config_from_args, print_json
+from ._common import add_config_argument, check_rtl_config, config_from_args, print_json
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -50,9 +50,10 @@ def run(args):
         args._parser.error(f"--vectors must be at most {MAX_VECTORS} (the simulation keeps "
                            f"about 1 KB per vector and runs about 2000 vectors a second), "
                            f"not {args.vectors}")
-    config = config_from_args(args)
     if not 0 <= args.stall < 1:
         args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
+    config = config_from_args(args)
+    check_rtl_config(config)
     a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
     result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
                       seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)

@@ -39,9 +39,6 @@ def test_model_config_file(tmp_path):
      "tangent-unit model: error: unknown configuration 'nope'; expected one of paper, "
      "paper-ii2, paper-pipelined, accurate"),
     (["model", "IN", "OUT.np"], "tangent-unit model: error: OUT must end in .npz, not 'OUT.np'"),
-    (["model", "--config", "missing.json", "IN", "OUT.npz"],
-     "tangent-unit model: error: cannot read configuration file 'missing.json': "
-     "No such file or directory"),
 ])
 def test_usage_errors_exit_2(argv, message, capsys):
     assert usage_error(argv, capsys) == message
