@@ -35,6 +35,7 @@ traceback: it is a bug, not the user's mistake.
 
 import argparse
 import importlib
+import importlib.metadata
 import os
 import signal
 import sys
@@ -78,10 +79,19 @@ def command_table():
     return "\n".join(rows) + "\n"
 
 
+def version():
+    """The installed package's version (pyproject.toml's)."""
+    try:
+        return importlib.metadata.version("tangent-unit")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown (not installed: pip install -e .)"
+
+
 def build_parser():
     parser = argparse.ArgumentParser(
         prog="tangent-unit",
         description="Tangent-space transform unit: models, ROM, error budget, RTL.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in COMMANDS:
         module = _module(name)

@@ -7,6 +7,7 @@ from models.budget import BANDS, TERMS, NoBound, budget_table
 from models.errors import UserError
 from models.opcount import count_classic_ops, count_model_ops
 from ._common import add_config_argument, config_from_args, print_json
+from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -29,6 +30,7 @@ def add_arguments(parser):
                         help="the bands |Ny| <= B, each in [0, 1) (default: "
                              f"{','.join(map(str, BANDS))})")
     parser.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    add_quiet_argument(parser)
 
 
 def _bands(args):
@@ -54,7 +56,8 @@ def run(args):
     bands = _bands(args)
     start = time.perf_counter()
     try:
-        rows, pole = budget_table(config, bands, random=args.random, seed=args.seed)
+        with busy(args, "measuring the error budget"):
+            rows, pole = budget_table(config, bands, random=args.random, seed=args.seed)
     except NoBound as error:        # the budget's one refusal of a configuration
         raise UserError(str(error)) from None
     seconds = time.perf_counter() - start

@@ -13,6 +13,7 @@ import numpy as np
 from models.fixed_model import CHUNK, transform_codes, transform_columns
 from models.reference import closed_form, random_unit_pairs
 from ._common import print_json, resolve_config
+from ._progress import add_quiet_argument, progress
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -34,6 +35,7 @@ def add_arguments(parser):
                              "(default paper,accurate)")
     parser.add_argument("--json", action="store_true",
                         help="print the results as JSON instead of the table")
+    add_quiet_argument(parser)
 
 
 def _machine():
@@ -51,12 +53,13 @@ def _machine():
             "note": "one process; NumPy's element-wise ufuncs run on one thread"}
 
 
-def _best(function, repeat):
+def _best(function, repeat, bar):
     best = float("inf")
     for _ in range(repeat):
         start = time.perf_counter()
         function()
         best = min(best, time.perf_counter() - start)
+        bar.update(1)
     return best
 
 
@@ -73,23 +76,26 @@ def run(args):
         args._parser.error(f"--configs must name at least one configuration, not {args.configs!r}")
     a_f, n_f = random_unit_pairs(args.vectors, seed=0)
     rows = []
-    for config in configs:
-        name = config.name
-        a, _ = config.in_format.encode(a_f)
-        n, _ = config.in_format.encode(n_f)
-        columns = np.ascontiguousarray(np.concatenate([a, n], axis=1).T)
-        variants = [
-            (f"columns, chunk {CHUNK}", lambda: transform_columns(columns, config)),
-            ("(n, 3) arrays, chunk %d" % CHUNK, lambda: transform_codes(a, n, config)),
-            ("columns, chunk 1024", lambda: transform_columns(columns, config, chunk=1024)),
-            ("columns, one chunk (no blocking)",
-             lambda: transform_columns(columns, config, chunk=args.vectors)),
-        ]
-        for label, function in variants:
-            seconds = _best(function, args.repeat)
-            rows.append({"config": name, "variant": label, "seconds": seconds,
-                         "vectors_per_s": args.vectors / seconds})
-    seconds = _best(lambda: closed_form(a_f, n_f), args.repeat)
+    with progress(args, total=(4 * len(configs) + 1) * args.repeat, desc="model-bench") as bar:
+        for config in configs:
+            name = config.name
+            a, _ = config.in_format.encode(a_f)
+            n, _ = config.in_format.encode(n_f)
+            columns = np.ascontiguousarray(np.concatenate([a, n], axis=1).T)
+            variants = [
+                (f"columns, chunk {CHUNK}", lambda: transform_columns(columns, config)),
+                ("(n, 3) arrays, chunk %d" % CHUNK, lambda: transform_codes(a, n, config)),
+                ("columns, chunk 1024", lambda: transform_columns(columns, config, chunk=1024)),
+                ("columns, one chunk (no blocking)",
+                 lambda: transform_columns(columns, config, chunk=args.vectors)),
+            ]
+            for label, function in variants:
+                bar.set_postfix_str(f"{name}: {label}")
+                seconds = _best(function, args.repeat, bar)
+                rows.append({"config": name, "variant": label, "seconds": seconds,
+                             "vectors_per_s": args.vectors / seconds})
+        bar.set_postfix_str("float64 reference")
+        seconds = _best(lambda: closed_form(a_f, n_f), args.repeat, bar)
     rows.append({"config": "float64", "variant": "reference closed_form (9)", "seconds": seconds,
                  "vectors_per_s": args.vectors / seconds})
     base = rows[0]["vectors_per_s"]

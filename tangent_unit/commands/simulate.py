@@ -8,6 +8,7 @@ from sim.results import MISMATCH_KINDS
 from sim.vectors import random_vectors
 from ..cli import CommandError
 from ._common import add_config_argument, check_rtl_config, config_from_args, print_json
+from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -36,6 +37,7 @@ def add_arguments(parser):
                              "(also the case, with a note, where the budget refuses the "
                              "configuration)")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_quiet_argument(parser)
 
 
 def _finite(value):
@@ -55,8 +57,9 @@ def run(args):
     config = config_from_args(args)
     check_rtl_config(config)
     a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
-    result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
-                      seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)
+    with busy(args, f"simulating {args.vectors} vectors"):
+        result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
+                          seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)
     budget_note = result.budget_note
     report = {
         "config": config.name, "schedule": config.schedule, "vectors": args.vectors,
