@@ -43,7 +43,7 @@ import threading
 
 from models.errors import UserError
 
-__all__ = ["main", "COMMANDS", "CommandError", "command_table"]
+__all__ = ["main", "COMMANDS", "CommandError", "Terminated", "command_table", "version"]
 
 #: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
 COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate")
@@ -104,8 +104,8 @@ def build_parser():
 def main(argv=None):
     """Run ``tangent-unit ARGV``; return the exit status (argparse exits 2 itself)."""
     # SIGTERM unwinds like Ctrl-C while a command runs (only the main thread may set it).
-    previous = None
-    if threading.current_thread() is threading.main_thread():
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    if in_main_thread:
         previous = signal.signal(signal.SIGTERM, _terminate)
     prog = "tangent-unit"
     try:
@@ -120,8 +120,8 @@ def main(argv=None):
         print(f"{prog}: terminated", file=sys.stderr)
         return EXIT_TERMINATED
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
 
 
 def _run(args, prog):

@@ -29,9 +29,9 @@ def add_arguments(parser):
 
 
 def run(args):
-    config = config_from_args(args)
     if not args.output.endswith(".npz"):
         args._parser.error(f"OUT must end in .npz, not {args.output!r}")
+    config = config_from_args(args)
     vectors = load_vectors(args.input)
     try:
         encode_inputs(vectors, config)      # the model's checks of shape, type and values
