@@ -51,8 +51,9 @@ POLE_POLICIES = ("clamp", "axis")
 #: shared through two multiplexers), ``"ii2"`` (5 multipliers, a new vector every 2 cycles),
 #: ``"pipelined"`` (8 multipliers, a new vector every cycle).
 SCHEDULES = ("figure2", "ii2", "pipelined")
-#: Bumped whenever a field changes meaning; JSON of another version is refused.
-CONFIG_VERSION = 1
+#: Bumped whenever a field changes meaning or is added; JSON of another version is refused,
+#: except version 1 (before ``r_from``), which meant ``r_from = "ny"``.
+CONFIG_VERSION = 2
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
 MAX_IN_FRAC_BITS = 20
 
@@ -195,18 +196,39 @@ class Config:
 
     @classmethod
     def from_dict(cls, data):
+        """The Config a dict such as :meth:`to_dict`'s describes: every field and the
+        ``version``, nothing else (a missing field is refused, not taken from a default, so
+        a file means what it says).
+
+        Raises
+        ------
+        models.errors.UserError
+            Not a dict, another version, an unknown or missing field, or a value the
+            constructor refuses (its message).
+        """
+        from .errors import UserError
+
         if not isinstance(data, dict):
-            raise ValueError(f"a configuration must be a JSON object, not {type(data).__name__}")
+            raise UserError(f"a configuration must be a JSON object, not {type(data).__name__}")
         data = dict(data)
         version = data.pop("version", None)
-        if version != CONFIG_VERSION:
-            raise ValueError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
-        known = {f.name for f in fields(cls)}
+        if version == 1 and "r_from" not in data:
+            data["r_from"] = "ny"           # version 1 had only the paper's ROM key
+        elif version != CONFIG_VERSION:
+            raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
+        names = [f.name for f in fields(cls)]
         for key in data:
-            if key not in known:
-                raise ValueError(f"unknown configuration field {key!r}"
-                                 + _did_you_mean(key, sorted(known)))
-        return cls(**data)
+            if key not in names:
+                raise UserError(f"unknown configuration field {key!r}"
+                                + _did_you_mean(key, sorted(names)))
+        missing = [name for name in names if name not in data]
+        if missing:
+            raise UserError(f"configuration lacks field{'s' if len(missing) > 1 else ''} "
+                            + ", ".join(map(repr, missing)))
+        try:
+            return cls(**data)
+        except ValueError as error:     # the constructor's checks of the values
+            raise UserError(str(error)) from None
 
     def to_json(self):
         return json.dumps(self.to_dict(), indent=2)

@@ -3,11 +3,17 @@ and the operation count per vector."""
 
 import time
 
-from models.budget import BANDS, TERMS, budget_table
+from models.budget import BANDS, TERMS, NoBound, budget_table
+from models.errors import UserError
 from models.opcount import count_classic_ops, count_model_ops
 from ._common import add_config_argument, config_from_args, print_json
+from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run"]
+
+#: The most random vectors one run measures: the measurement keeps about 150 bytes per vector
+#: (measured: 233 MB at 1,000,000, 840 MB at 5,000,000), so this is about 3 GB.
+MAX_RANDOM = 20_000_000
 
 HELP = ("the error bound per |Ny| band, term by term, beside the bit-exact model's measured "
         "error, and the operations per vector")
@@ -16,13 +22,15 @@ HELP = ("the error bound per |Ny| band, term by term, beside the bit-exact model
 def add_arguments(parser):
     add_config_argument(parser)
     parser.add_argument("--random", type=int, default=1_000_000, metavar="N",
-                        help="random unit vector pairs to measure (default: 1000000)")
+                        help=f"random unit vector pairs to measure (default: 1000000, at most "
+                             f"{MAX_RANDOM})")
     parser.add_argument("--seed", type=int, default=0, metavar="S",
                         help="seed of the random and adversarial vectors (default: 0)")
     parser.add_argument("--bands", default=",".join(map(str, BANDS)), metavar="B,B,...",
                         help="the bands |Ny| <= B, each in [0, 1) (default: "
                              f"{','.join(map(str, BANDS))})")
     parser.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    add_quiet_argument(parser)
 
 
 def _bands(args):
@@ -37,14 +45,21 @@ def _bands(args):
 
 
 def run(args):
-    config = config_from_args(args)
     if args.random < 0:
         args._parser.error(f"--random must be a non-negative integer, not {args.random}")
+    if args.random > MAX_RANDOM:
+        args._parser.error(f"--random must be at most {MAX_RANDOM} (the measurement keeps "
+                           f"about 150 bytes per vector), not {args.random}")
+    config = config_from_args(args)
     if args.seed < 0:
         args._parser.error(f"--seed must be a non-negative integer, not {args.seed}")
     bands = _bands(args)
     start = time.perf_counter()
-    rows, pole = budget_table(config, bands, random=args.random, seed=args.seed)
+    try:
+        with busy(args, "measuring the error budget"):
+            rows, pole = budget_table(config, bands, random=args.random, seed=args.seed)
+    except NoBound as error:        # the budget's one refusal of a configuration
+        raise UserError(str(error)) from None
     seconds = time.perf_counter() - start
     ops = {"model": count_model_ops(config), "classic": count_classic_ops()}
     if args.json:

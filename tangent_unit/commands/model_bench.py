@@ -13,15 +13,21 @@ import numpy as np
 from models.fixed_model import CHUNK, transform_codes, transform_columns
 from models.reference import closed_form, random_unit_pairs
 from ._common import print_json, resolve_config
+from ._progress import add_quiet_argument, progress
 
 __all__ = ["HELP", "add_arguments", "run"]
+
+#: The most vectors per run: the benchmark keeps about 230 bytes per vector (float and code
+#: copies, outputs; measured: 327 MB at 1,000,000, 1.25 GB at 5,000,000), so this is about
+#: 2.5 GB.
+MAX_VECTORS = 10_000_000
 
 HELP = "measure the bit-exact model's speed (vectors per second) for several variants"
 
 
 def add_arguments(parser):
     parser.add_argument("--vectors", type=int, default=4_000_000, metavar="N",
-                        help="vectors per run (default 4,000,000)")
+                        help=f"vectors per run (default 4,000,000, at most {MAX_VECTORS:,})")
     parser.add_argument("--repeat", type=int, default=3, metavar="K",
                         help="runs per variant; the best is reported (default 3)")
     parser.add_argument("--configs", default="paper,accurate", metavar="A,B",
@@ -29,6 +35,7 @@ def add_arguments(parser):
                              "(default paper,accurate)")
     parser.add_argument("--json", action="store_true",
                         help="print the results as JSON instead of the table")
+    add_quiet_argument(parser)
 
 
 def _machine():
@@ -46,18 +53,22 @@ def _machine():
             "note": "one process; NumPy's element-wise ufuncs run on one thread"}
 
 
-def _best(function, repeat):
+def _best(function, repeat, bar):
     best = float("inf")
     for _ in range(repeat):
         start = time.perf_counter()
         function()
         best = min(best, time.perf_counter() - start)
+        bar.update(1)
     return best
 
 
 def run(args):
     if args.vectors < 1000:
         args._parser.error(f"--vectors must be at least 1000, not {args.vectors}")
+    if args.vectors > MAX_VECTORS:
+        args._parser.error(f"--vectors must be at most {MAX_VECTORS} (the benchmark keeps "
+                           f"about 250 bytes per vector), not {args.vectors}")
     if args.repeat < 1:
         args._parser.error(f"--repeat must be at least 1, not {args.repeat}")
     configs = [resolve_config(name, args._parser) for name in args.configs.split(",") if name]
@@ -65,23 +76,26 @@ def run(args):
         args._parser.error(f"--configs must name at least one configuration, not {args.configs!r}")
     a_f, n_f = random_unit_pairs(args.vectors, seed=0)
     rows = []
-    for config in configs:
-        name = config.name
-        a, _ = config.in_format.encode(a_f)
-        n, _ = config.in_format.encode(n_f)
-        columns = np.ascontiguousarray(np.concatenate([a, n], axis=1).T)
-        variants = [
-            (f"columns, chunk {CHUNK}", lambda: transform_columns(columns, config)),
-            ("(n, 3) arrays, chunk %d" % CHUNK, lambda: transform_codes(a, n, config)),
-            ("columns, chunk 1024", lambda: transform_columns(columns, config, chunk=1024)),
-            ("columns, one chunk (no blocking)",
-             lambda: transform_columns(columns, config, chunk=args.vectors)),
-        ]
-        for label, function in variants:
-            seconds = _best(function, args.repeat)
-            rows.append({"config": name, "variant": label, "seconds": seconds,
-                         "vectors_per_s": args.vectors / seconds})
-    seconds = _best(lambda: closed_form(a_f, n_f), args.repeat)
+    with progress(args, total=(4 * len(configs) + 1) * args.repeat, desc="model-bench") as bar:
+        for config in configs:
+            name = config.name
+            a, _ = config.in_format.encode(a_f)
+            n, _ = config.in_format.encode(n_f)
+            columns = np.ascontiguousarray(np.concatenate([a, n], axis=1).T)
+            variants = [
+                (f"columns, chunk {CHUNK}", lambda: transform_columns(columns, config)),
+                ("(n, 3) arrays, chunk %d" % CHUNK, lambda: transform_codes(a, n, config)),
+                ("columns, chunk 1024", lambda: transform_columns(columns, config, chunk=1024)),
+                ("columns, one chunk (no blocking)",
+                 lambda: transform_columns(columns, config, chunk=args.vectors)),
+            ]
+            for label, function in variants:
+                bar.set_postfix_str(f"{name}: {label}")
+                seconds = _best(function, args.repeat, bar)
+                rows.append({"config": name, "variant": label, "seconds": seconds,
+                             "vectors_per_s": args.vectors / seconds})
+        bar.set_postfix_str("float64 reference")
+        seconds = _best(lambda: closed_form(a_f, n_f), args.repeat, bar)
     rows.append({"config": "float64", "variant": "reference closed_form (9)", "seconds": seconds,
                  "vectors_per_s": args.vectors / seconds})
     base = rows[0]["vectors_per_s"]

@@ -7,7 +7,8 @@ from sim.harness import simulate
 from sim.results import MISMATCH_KINDS
 from sim.vectors import random_vectors
 from ..cli import CommandError
-from ._common import add_config_argument, config_from_args, print_json
+from ._common import add_config_argument, check_rtl_config, config_from_args, print_json
+from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -16,12 +17,16 @@ HELP = ("simulate the RTL on random unit vectors under random stalls and check e
 
 #: Mismatches listed in the JSON report.
 SHOWN_MISMATCHES = 5
+#: The most vectors one run takes: the harness keeps about 0.75 KB per vector in Python lists
+#: (measured: 48 MB at 2000 vectors, 54 MB at 10000) and runs about 2000 vectors a second, so
+#: this is under a gigabyte and about ten minutes.
+MAX_VECTORS = 1_000_000
 
 
 def add_arguments(parser):
     add_config_argument(parser)
     parser.add_argument("--vectors", type=int, default=1000, metavar="N",
-                        help="random unit vectors to run (default: 1000)")
+                        help=f"random unit vectors to run (default: 1000, at most {MAX_VECTORS})")
     parser.add_argument("--seed", type=int, default=0, help="seeds vectors and stalls")
     parser.add_argument("--stall", type=float, default=0.0, metavar="P",
                         help="chance that input valid and output ready are each withheld in a "
@@ -32,6 +37,7 @@ def add_arguments(parser):
                              "(also the case, with a note, where the budget refuses the "
                              "configuration)")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_quiet_argument(parser)
 
 
 def _finite(value):
@@ -40,14 +46,20 @@ def _finite(value):
 
 
 def run(args):
-    config = config_from_args(args)
     if args.vectors < 1:
         args._parser.error(f"--vectors must be at least 1, not {args.vectors}")
+    if args.vectors > MAX_VECTORS:
+        args._parser.error(f"--vectors must be at most {MAX_VECTORS} (the simulation keeps "
+                           f"about 1 KB per vector and runs about 2000 vectors a second), "
+                           f"not {args.vectors}")
     if not 0 <= args.stall < 1:
         args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
+    config = config_from_args(args)
+    check_rtl_config(config)
     a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
-    result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
-                      seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)
+    with busy(args, f"simulating {args.vectors} vectors"):
+        result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
+                          seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)
     budget_note = result.budget_note
     report = {
         "config": config.name, "schedule": config.schedule, "vectors": args.vectors,

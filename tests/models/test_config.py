@@ -5,6 +5,7 @@ import pytest
 
 from models.config import CONFIG_VERSION, Config, PRESETS, preset
 from models.datapaths import datapath
+from models.errors import UserError
 from models.fixed import FixedFormat
 from models.rom import rom_codes, rom_real_values
 
@@ -107,12 +108,44 @@ def test_from_dict_errors():
     with pytest.raises(ValueError, match=r"^unknown configuration field 'rom_entires'; "
                                          r"did you mean 'rom_entries'\?$"):
         Config.from_dict({**data, "rom_entires": 1024})
-    with pytest.raises(ValueError, match=r"^configuration `version` must be 1, not 99$"):
+    with pytest.raises(ValueError, match=r"^configuration `version` must be 2, not 99$"):
         Config.from_dict({**data, "version": 99})
     with pytest.raises(ValueError, match=r"^a configuration must be valid JSON: "):
         Config.from_json("{nope")
     with pytest.raises(ValueError, match=r"^a configuration must be a JSON object, not list$"):
         Config.from_json("[]")
+
+
+def test_version_1_files_meant_the_paper_key():
+    data = preset("accurate").to_dict()
+    del data["r_from"]
+    assert Config.from_dict({**data, "version": 1}) == preset("accurate")
+    with pytest.raises(UserError, match=r"^configuration lacks field 'r_from'$"):
+        Config.from_dict(data)
+
+
+def test_from_dict_refuses_missing_fields():
+    data = preset("paper").to_dict()
+    del data["rom_format"], data["schedule"]
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'rom_format', "
+                                        r"'schedule'$"):
+        Config.from_dict(data)
+    with pytest.raises(UserError, match=r"^configuration lacks field 'name'$"):
+        Config.from_dict({k: v for k, v in preset("paper").to_dict().items() if k != "name"})
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_saved_presets_load_back(name):
+    assert Config.from_dict(preset(name).to_dict()) == preset(name)
+
+
+def test_from_dict_errors_are_user_errors():
+    data = preset("paper").to_dict()
+    with pytest.raises(UserError, match=r"^`rom_entries` must be a power of two between 16 "
+                                        r"and 65536, not 1000$"):
+        Config.from_dict({**data, "rom_entries": 1000})
+    with pytest.raises(UserError, match=r"^unknown configuration field 'x'$"):
+        Config.from_dict({**data, "x": 1})
 
 
 def test_segmented_geometry():
