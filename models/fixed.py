@@ -1,4 +1,5 @@
-"""Fixed-point formats (sI.F, uI.F) and the integer arithmetic the unit does with them.
+"""Fixed-point formats (sI.F, uI.F); the arithmetic on their codes is the datapath graph's
+(:mod:`models.graph`, run by :mod:`models.evaluate`).
 
 A format ``sI.F`` is a two's complement number with a sign bit, ``I`` integer bits and
 ``F`` fraction bits (``1 + I + F`` bits in all); ``uI.F`` has no sign bit. A *code* is the
@@ -10,7 +11,7 @@ import re
 
 import numpy as np
 
-__all__ = ["FixedFormat", "ROUNDINGS", "shift_round", "saturate"]
+__all__ = ["FixedFormat", "ROUNDINGS"]
 
 #: How a value loses fraction bits: ``"truncate"`` drops them (floor, towards minus infinity),
 #: ``"nearest"`` adds half an output ulp first (round half up).
@@ -102,29 +103,3 @@ class FixedFormat:
     def decode(self, codes):
         """Codes to float64 values."""
         return np.asarray(codes, dtype=np.float64) * self.ulp
-
-
-def shift_round(x, shift, rounding, *, out=None):
-    """Drop ``shift`` fraction bits of the int64 array ``x`` with ``rounding``.
-
-    A negative ``shift`` adds fraction bits (exact). Done in place when ``out is x``.
-    """
-    if shift <= 0:
-        return np.left_shift(x, -shift, out=out)
-    if rounding == "nearest":
-        x = np.add(x, 1 << (shift - 1), out=out)
-        return np.right_shift(x, shift, out=x if out is not None else None)
-    return np.right_shift(x, shift, out=out)
-
-
-def saturate(x, fmt, flags, bit):
-    """Clip the int64 array ``x`` in place to ``fmt``; set ``bit`` in ``flags`` where it clipped.
-
-    The common case (nothing out of range) costs two reductions, not a pass per element.
-    """
-    lo, hi = fmt.min_code, fmt.max_code
-    if x.size and (x.min() < lo or x.max() > hi):
-        over = (x < lo) | (x > hi)
-        flags[over] |= bit
-        np.clip(x, lo, hi, out=x)
-    return x

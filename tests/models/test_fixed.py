@@ -1,8 +1,7 @@
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
 
-from models.fixed import FixedFormat, saturate, shift_round
+from models.fixed import FixedFormat
 
 
 def test_parse_and_properties():
@@ -33,20 +32,3 @@ def test_format_errors():
     with pytest.raises(ValueError, match=r"^format s30\.30 must be between 2 and 48 bits wide, "
                                          r"not 61$"):
         FixedFormat(True, 30, 30)
-
-
-@given(st.integers(-(1 << 40), 1 << 40), st.integers(0, 20))
-def test_shift_round_matches_python(x, shift):
-    array = np.array([x], dtype=np.int64)
-    assert shift_round(array.copy(), shift, "truncate")[0] == x >> shift
-    expected = (x + (1 << (shift - 1))) >> shift if shift else x
-    assert shift_round(array.copy(), shift, "nearest")[0] == expected
-
-
-def test_saturate_flags_and_clips():
-    f = FixedFormat.parse("s1.14")
-    x = np.array([0, 40000, -40000, 32767, -32768], dtype=np.int64)
-    flags = np.zeros(5, dtype=np.int64)
-    saturate(x, f, flags, 1)
-    assert x.tolist() == [0, 32767, -32768, 32767, -32768]
-    assert flags.tolist() == [0, 1, 1, 0, 0]

@@ -1,0 +1,148 @@
+"""The datapath description: graph checks, range inference, op counts, the evaluator."""
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from models.config import Config, PRESETS, preset
+from models.datapaths import datapath
+from models.evaluate import compile_graph
+from models.fixed import FixedFormat
+from models.flags import Flag
+from models.graph import GraphBuilder, GraphError, Value, bits_for
+from rtl.schedule import schedule_for
+
+S114 = FixedFormat.parse("s1.14")
+
+
+def _two_inputs(name="g"):
+    g = GraphBuilder(name)
+    g.input("a", S114)
+    g.input("b", S114)
+    return g
+
+
+def test_ranges_are_exact():
+    g = _two_inputs()
+    g.mul("a*b", "a", "b")
+    g.add("s", [(1, "a*b"), (-1, "a*b")])
+    g.shift("q", "s", 14, "nearest")
+    v, _ = g.saturate("v", "q", S114, flag="sat")
+    g.output((v, v, v), g.pack("flags", []))
+    graph = g.build()
+    product = graph.values["a*b"]
+    assert (product.lo, product.hi, product.frac) == (-(2 ** 15) * (2 ** 15 - 1), 2 ** 30, 28)
+    s = graph.values["s"]
+    assert (s.lo, s.hi) == (-product.hi + product.lo, product.hi - product.lo)
+    q = graph.values["q"]
+    assert (q.lo, q.hi, q.frac) == ((s.lo + 2 ** 13) >> 14, (s.hi + 2 ** 13) >> 14, 14)
+    assert graph.values["v"].width == 16 and graph.values["sat"].width == 1
+
+
+def test_bits_for():
+    assert [bits_for(0, 1), bits_for(0, 255), bits_for(-128, 127), bits_for(-129, 0)] == \
+        [1, 8, 8, 9]
+    assert Value("v", 0, -1, 0).signed and not Value("v", 0, 0, 3).signed
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda g: g.mul("m", "a", "c"), r"^node 'm' of g reads 'c' before any node makes it$"),
+    (lambda g: (g.mul("m", "a", "b"), g.add("s", [(1, "m"), (1, "a")])),
+     r"^node 's' of g combines values with 14 and 28 fraction bits; align them with a shift "
+     r"first$"),
+    (lambda g: (g.mul("m", "a", "b"), g.saturate("v", "m", S114, flag="f")),
+     r"^node 'v' of g saturates a value with 28 fraction bits to s1\.14$"),
+    (lambda g: (g.mul("a", "a", "b")), r"^g has two nodes called 'a'$"),
+    (lambda g: g.shift("w", "a", -50), r"^the formats make the intermediate w 66 bits wide; at "
+     r"most 62 are supported \(the model computes in 64-bit integers\)$"),
+    (lambda g: g.add("s", [(1, "a")]), r"^node 's' of g: 1 signs for 1 inputs$"),
+])
+def test_bad_graphs_name_the_node(build, message):
+    g = _two_inputs()
+    with pytest.raises(GraphError, match=message):
+        build(g)
+        g.output(("a", "a", "a"), g.pack("flags", []))
+        g.build()
+
+
+def test_a_graph_needs_one_output():
+    with pytest.raises(GraphError, match=r"^g must have exactly one output node, not 0$"):
+        _two_inputs().build()
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_op_count_is_the_graphs(name):
+    count = datapath(preset(name)).op_count()
+    assert count["multiplications"] == (10 if preset(name).r_from == "nxz" else 8)
+    assert count["rom_reads"] == 1
+
+
+def test_a_schedule_that_cannot_run_the_graph_is_refused():
+    config = preset("nxz").replace(schedule="figure2", multipliers=5)
+    with pytest.raises(ValueError, match=r"^schedule 'figure2' cannot run the datapath of "
+                                         r"configuration 'nxz': it has no slot for product "
+                                         r"nx\*nx$"):
+        schedule_for(config)
+    assert schedule_for(preset("nxz")).multipliers == 10
+    with pytest.raises(ValueError, match=r"^schedule 'pipelined' needs 10 multipliers, but "
+                                         r"`multipliers` is 8$"):
+        schedule_for(preset("nxz").replace(multipliers=8))
+
+
+def test_evaluator_reuses_columns_and_writes_outputs_in_place():
+    # paper: six scratch columns for 27 operations; x, y, z end in the output columns.
+    program = compile_graph(datapath(preset("paper")))
+    assert program.columns == 6
+    assert "np.copyto(o" not in program.source
+
+
+def test_pole_outputs_run_only_where_a_chunk_has_a_pole():
+    # The axis policy's outputs are computed inside `if pole is not None:`.
+    source = compile_graph(datapath(preset("accurate"))).source
+    pole = source.split(" = rom_address(", 1)[0].rsplit(", ", 1)[1]
+    body = source.split(f"if {pole} is not None:", 1)
+    assert len(body) == 2 and "np.negative(c2" in body[1] and "np.negative(c2" not in body[0]
+
+
+def test_wide_configuration_fits_int64():
+    c = Config(in_format="s1.20", dot_format="s1.20", num_format="s1.20", out_format="s1.20",
+               rom_entries=16384, rom_format="u10.18")
+    assert max(v.width for v in datapath(c).values.values()) <= 62
+
+
+def _run_one(graph, codes):
+    """Run ``graph`` (one input) on ``codes``: its three outputs and the flags."""
+    program = compile_graph(graph)
+    count = len(codes)
+    outs = np.empty((3, count), dtype=np.int64)
+    flags = np.zeros(count, dtype=np.int64)
+    program.run([np.asarray(codes, dtype=np.int64)], outs, flags,
+                np.empty((max(program.columns, 1), count), dtype=np.int64))
+    return outs, flags
+
+
+@given(st.integers(-(1 << 39), (1 << 39) - 1), st.integers(0, 20))
+def test_shift_and_saturate_match_python(x, shift):
+    wide = FixedFormat.parse("s25.14")
+    g = GraphBuilder("g")
+    g.input("a", wide)
+    g.shift("t", "a", shift, "truncate")
+    g.shift("n", "a", shift, "nearest")
+    _, flag = g.saturate("z", "a", S114, flag="sat")
+    g.output(("t", "n", "z"), g.pack("flags", [(Flag.SAT, flag)]))
+    (t, n, z), flags = _run_one(g.build(), [x])
+    assert t[0] == x >> shift
+    assert n[0] == ((x + (1 << (shift - 1))) >> shift if shift else x)
+    assert z[0] == min(max(x, -32768), 32767)
+    assert flags[0] == (0 if -32768 <= x <= 32767 else int(Flag.SAT))
+
+
+def test_saturate_flags_and_clips():
+    wide = FixedFormat.parse("s25.14")
+    g = GraphBuilder("g")
+    g.input("a", wide)
+    _, flag = g.saturate("z", "a", S114, flag="sat")
+    g.output(("z", "z", "z"), g.pack("flags", [(Flag.SAT, flag)]))
+    (_, _, z), flags = _run_one(g.build(), [0, 40000, -40000, 32767, -32768])
+    assert z.tolist() == [0, 32767, -32768, 32767, -32768]
+    assert flags.tolist() == [0, 1, 1, 0, 0]
