@@ -27,7 +27,7 @@ import math
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUES",
-           "POLE_POLICIES", "SCHEDULES", "CONFIG_VERSION"]
+           "POLE_POLICIES", "SCHEDULES", "TIMINGS", "CONFIG_VERSION"]
 
 #: Where R comes from (:mod:`models.rom`): ``"ny"``, a ROM indexed by |Ny| (the paper,
 #: R = 1 / sqrt(1 - Ny^2)); ``"nxz"``, a ROM indexed by h = Nx^2 + Nz^2 of the rounded normal
@@ -51,8 +51,16 @@ POLE_POLICIES = ("clamp", "axis")
 #: shared through two multiplexers), ``"ii2"`` (5 multipliers, a new vector every 2 cycles),
 #: ``"pipelined"`` (8 multipliers, a new vector every cycle).
 SCHEDULES = ("figure2", "ii2", "pipelined")
+#: How the RTL times the schedule: ``"drawn"``, as the schedule is drawn (a sum, its rounding
+#: and saturation and the next multiplier's operand in one cycle, the whole pipeline stalling
+#: under back-pressure); ``"closed"``, timing-closed: a register after every combinational
+#: step, each multiplier with input and output registers (how DSP blocks run fastest), and a
+#: credit-counted output buffer, so that ``out_ready`` reaches no logic but the buffer's.
+#: Outputs are the same bit for bit; the latency grows, the initiation interval stays.
+TIMINGS = ("drawn", "closed")
 #: Bumped whenever a field changes meaning or is added; JSON of another version is refused,
-#: except version 1 (before ``r_from``), which meant ``r_from = "ny"``.
+#: except version 1 (before ``r_from`` and ``timing``), which meant ``r_from = "ny"`` and
+#: ``timing = "drawn"``.
 CONFIG_VERSION = 2
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
 MAX_IN_FRAC_BITS = 20
@@ -63,7 +71,7 @@ _CHOICE_FIELDS = {
     "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "r_from": R_SOURCES,
     "rom_index": ROM_INDEXES,
     "rom_value": ROM_VALUES,
-    "pole_policy": POLE_POLICIES, "schedule": SCHEDULES,
+    "pole_policy": POLE_POLICIES, "schedule": SCHEDULES, "timing": TIMINGS,
 }
 
 
@@ -98,6 +106,7 @@ class Config:
     rom_rounding: str = "nearest"
     pole_policy: str = "clamp"
     schedule: str = "figure2"
+    timing: str = "drawn"
     multipliers: int = 5
 
     def __post_init__(self):
@@ -212,8 +221,9 @@ class Config:
             raise UserError(f"a configuration must be a JSON object, not {type(data).__name__}")
         data = dict(data)
         version = data.pop("version", None)
-        if version == 1 and "r_from" not in data:
-            data["r_from"] = "ny"           # version 1 had only the paper's ROM key
+        if version == 1 and "r_from" not in data and "timing" not in data:
+            # Version 1 had only the paper's ROM key and the schedules as drawn.
+            data.update(r_from="ny", timing="drawn")
         elif version != CONFIG_VERSION:
             raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
         names = [f.name for f in fields(cls)]

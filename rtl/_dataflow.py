@@ -11,6 +11,13 @@ address); the combinational nodes of one *step* (``Node.step``: a sum with its r
 saturation, the ROM address, the output stage) run together, in the first cycle in which
 every value the step reads from outside exists. The outputs leave from registers, one cycle
 after the output step.
+
+Timing-closed (``Config.timing = "closed"``): every step's results are registered (they
+exist one cycle after the step runs), every multiplier registers its operands and its
+product (a product exists two cycles after its slot), and the schedule's products keep
+their multipliers and order but move to the first cycle their operands exist whose phase
+modulo the initiation interval is free on their multiplier (a modulo list schedule), so the
+initiation interval stays. The step registers of the output step are the output registers.
 """
 
 from dataclasses import dataclass
@@ -53,9 +60,11 @@ class Plan:
     ready : dict, value -> the first cycle it exists in (a product: one after its slot)
     last_use : dict, value -> the last cycle that reads it
     registers : tuple of Register
-    latency : int, cycles from the input transfer to the output being valid
+    latency : int, cycles from the input transfer to the output being valid (the pipeline's;
+        a timing-closed unit's output buffer adds one)
     rom_hold : bool, the ROM read port itself holds R until its last use (it reads only
         when a vector enters; no two vectors are ever in those cycles at once)
+    closed : bool, the timing-closed form (``Config.timing == "closed"``)
     """
 
     graph: object
@@ -67,6 +76,7 @@ class Plan:
     registers: tuple
     latency: int
     rom_hold: bool
+    closed: bool = False
 
     @property
     def ii(self):
@@ -96,6 +106,11 @@ def plan(config):
     """
     graph = datapath(config)
     schedule = schedule_for(config, graph)
+    closed = config.timing == "closed"
+    step_delay, mul_delay = (1, 2) if closed else (0, 1)
+    ii = schedule.ii
+    busy = {}               # multiplier -> phases taken (the timing-closed modulo schedule)
+    slots = []
     nodes = tuple(n for n in graph.nodes if n.op not in ("input", "output"))
     ready = {n.outputs[0]: 0 for n in graph.inputs}
     cycle = {}
@@ -113,23 +128,36 @@ def plan(config):
             for n in run:
                 cycle[n.name] = start
                 for value in n.outputs:
-                    ready[value] = start
+                    # Inside its step a value is combinational; outside, a timing-closed
+                    # step's results come from its registers.
+                    ready[value] = start + step_delay
             k += len(run)
             continue
         start = max(ready[name] for name in node.inputs)
         if node.op == "mul":
             slot = schedule.slot(node.name)
-            if slot.cycle < start:
+            if closed:
+                taken = busy.setdefault(slot.multiplier, set())
+                while start % ii in taken:
+                    start += 1
+                taken.add(start % ii)
+                slots.append(type(slot)(slot.product, slot.multiplier, start))
+            elif slot.cycle < start:
                 missing = max(node.inputs, key=ready.get)
                 raise ValueError(f"schedule {schedule.name!r} starts {node.name} in cycle "
                                  f"{slot.cycle}, but {missing} exists only from cycle {start}")
-            start = slot.cycle
+            else:
+                start = slot.cycle
         cycle[node.name] = start
         for name in node.outputs:
-            ready[name] = start + 1
+            ready[name] = start + (mul_delay if node.op == "mul" else 1)
         k += 1
+    if closed:
+        schedule = type(schedule)(schedule.name, tuple(slots),
+                                  schedule.summary + ", timing-closed", schedule.products)
     out = graph.output
-    latency = max(ready[v] for v in out.inputs) + 1     # the outputs leave from registers
+    # The outputs leave from registers: the output step's own, where it is registered.
+    latency = max(ready[v] for v in out.inputs) + (not closed)
     uses = {}
     for node in nodes:
         for name in node.inputs:
@@ -148,4 +176,5 @@ def plan(config):
         first = ready[name] + 1
         if last >= first and not (name in roms and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
-    return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold)
+    return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
+                closed)

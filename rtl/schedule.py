@@ -10,7 +10,8 @@ its multiplier's output register in cycle ``c + 1``.
 
 A multiplier that does several products has a multiplexer on each operand. Two vectors that
 enter ``d`` cycles apart would need the same multiplier in the same cycle when ``d`` is the
-distance between two of its slots: the *forbidden distances*. The initiation interval is the
+distance between two of its slots; the *forbidden distances* are every distance up to the
+farthest such that is not a multiple of the initiation interval. The initiation interval is the
 busiest multiplier's product count; a schedule is refused unless a new vector every ``ii``
 cycles never collides (no two slots of a multiplier in the same cycle modulo ``ii``).
 """
@@ -90,12 +91,16 @@ class Schedule:
 
     @property
     def forbidden(self):
-        """Distances (cycles) at which two vectors would collide on a multiplier."""
-        out = set()
+        """Distances (cycles) at which a vector is not let in after another: every distance
+        that is not a multiple of the initiation interval, up to the farthest at which two
+        vectors could collide on a multiplier. A modulo schedule never collides at
+        multiples of ``ii``, so vectors then enter exactly every ``ii`` cycles (letting one
+        in wherever it merely does not collide can lose throughput)."""
+        collide = set()
         for m in range(1, self.multipliers + 1):
             cycles = [s.cycle for s in self.on(m)]
-            out.update(b - a for a in cycles for b in cycles if b > a)
-        return frozenset(out)
+            collide.update(b - a for a in cycles for b in cycles if b > a)
+        return frozenset(d for d in range(1, max(collide, default=0) + 1) if d % self.ii)
 
 
 def _slots(*rows):

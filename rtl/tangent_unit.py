@@ -14,16 +14,18 @@ every ``ii`` cycles. The shared multipliers' operand multiplexers select the pro
 cycle that holds a valid vector.
 """
 
-from amaranth.hdl import Cat, Const, Module, Mux, ResetSignal, Signal, signed, unsigned
-from amaranth.lib import data, memory, stream, wiring
+from amaranth.hdl import Cat, Const, Module, Mux, ResetSignal, Shape, Signal, signed, unsigned
+from amaranth.lib import data, fifo, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
 from models.datapaths import INPUTS
 from models.flags import RTL_FLAG_BITS
 from ._arith import rom_address, saturate
+from models.graph import COMBINATIONAL
 from ._dataflow import plan
 
-__all__ = ["TangentUnit", "input_layout", "output_layout", "INPUTS", "OUTPUTS"]
+__all__ = ["TangentUnit", "input_layout", "output_layout", "output_buffer_depth", "INPUTS",
+           "OUTPUTS"]
 
 #: Fields of the output payload, in order (the input's are :data:`INPUTS`).
 OUTPUTS = ("x", "y", "z", "flags")
@@ -51,6 +53,13 @@ def _unify(shapes):
 def value_shape(value):
     """The Amaranth shape of a graph value (:class:`models.graph.Value`)."""
     return signed(value.width) if value.signed else unsigned(value.width)
+
+
+def output_buffer_depth(plan):
+    """Vectors the timing-closed output buffer holds: every vector that can be in the unit at
+    full throughput (one every ``ii`` cycles through the pipeline and the buffer's own
+    cycle), and one more."""
+    return -(-(plan.latency + 1) // plan.ii) + 1
 
 
 def _label(name):
@@ -87,7 +96,8 @@ class TangentUnit(wiring.Component):
     def __init__(self, config):
         self.config = config
         self.plan = plan(config)
-        self.latency = self.plan.latency
+        # A timing-closed unit's output buffer adds its one cycle.
+        self.latency = self.plan.latency + self.plan.closed
         self.ii = self.plan.ii
         super().__init__({"i": In(stream.Signature(input_layout(config))),
                           "o": Out(stream.Signature(output_layout(config)))})
@@ -110,13 +120,18 @@ class _Builder:
         self.transfer = Signal()
         self.valid = [self.transfer] + [Signal(name=f"valid_{k}") for k in range(1, latency + 1)]
         blocked = Cat(self.valid[d] for d in sorted(self.plan.schedule.forbidden)).any()
-        m.d.comb += [
-            self.advance.eq(~self.valid[latency] | unit.o.ready),
-            # Nothing is accepted while reset is held (it would be dropped).
-            unit.i.ready.eq(self.advance & ~blocked & ~ResetSignal("sync", allow_reset_less=True)),
-            self.transfer.eq(unit.i.valid & unit.i.ready),
-            unit.o.valid.eq(self.valid[latency]),
-        ]
+        # Nothing is accepted while reset is held (it would be dropped).
+        in_reset = ResetSignal("sync", allow_reset_less=True)
+        if self.plan.closed:
+            self._output_buffer(blocked, in_reset)
+        else:
+            m.d.comb += [
+                self.advance.eq(~self.valid[latency] | unit.o.ready),
+                unit.i.ready.eq(self.advance & ~blocked & ~in_reset),
+                unit.o.valid.eq(self.valid[latency]),
+            ]
+            self.out_payload = unit.o.payload
+        m.d.comb += self.transfer.eq(unit.i.valid & unit.i.ready)
         with m.If(self.advance):
             m.d.sync += [self.valid[k + 1].eq(self.valid[k]) for k in range(latency)]
         self.values = {}
@@ -129,8 +144,33 @@ class _Builder:
         self._drive_multipliers()
         out = graph.output
         for name, value in zip(("x", "y", "z"), out.params["values"]):
-            m.d.comb += unit.o.payload[name].eq(self.values[value, latency])
-        m.d.comb += unit.o.payload.flags.eq(self.values[out.params["flags"], latency])
+            m.d.comb += self.out_payload[name].eq(self.values[value, latency])
+        m.d.comb += self.out_payload.flags.eq(self.values[out.params["flags"], latency])
+
+    def _output_buffer(self, blocked, in_reset):
+        """Timing-closed control: the pipeline never stalls; its results go into a FIFO that
+        always has room, because a vector is accepted only while fewer than the FIFO's depth
+        are in the unit (a credit count in a register). ``out_ready`` reaches only the FIFO's
+        read side, and ``in_ready`` comes from registers."""
+        m, unit, latency = self.m, self.unit, self.plan.latency
+        depth = output_buffer_depth(self.plan)
+        layout = unit.o.payload.shape()
+        buffer = fifo.SyncFIFO(width=Shape.cast(layout).width, depth=depth)
+        m.submodules.output_buffer = buffer
+        inside = Signal(range(depth + 1), name="in_flight")
+        delivered = Signal()
+        self.out_payload = Signal(layout, name="result")
+        m.d.comb += [
+            self.advance.eq(1),
+            unit.i.ready.eq((inside < depth) & ~blocked & ~in_reset),
+            buffer.w_data.eq(self.out_payload),
+            buffer.w_en.eq(self.valid[latency]),
+            unit.o.valid.eq(buffer.r_rdy),
+            unit.o.payload.eq(buffer.r_data),
+            buffer.r_en.eq(unit.o.ready),
+            delivered.eq(buffer.r_rdy & unit.o.ready),
+        ]
+        m.d.sync += inside.eq(inside + self.transfer - delivered)
 
     # -- values and their registers ------------------------------------------------------
 
@@ -138,8 +178,17 @@ class _Builder:
         return self.values[name, cycle]
 
     def _define(self, name, value):
-        """``value`` is ``name`` in its first cycle; add the registers that carry it on."""
+        """``value`` is ``name`` in its first cycle; add the registers that carry it on (in
+        a timing-closed unit, first the register of the step that makes it)."""
         start = self.plan.ready[name]
+        maker = self.graph.maker(name)
+        if self.plan.closed and maker.op in COMBINATIONAL:
+            made = self.plan.cycle[maker.name]
+            self.values[name, made] = value
+            stage = Signal(value.shape(), name=f"{_label(name)}_r", reset_less=True)
+            with self.m.If(self.advance):
+                self.m.d.sync += stage.eq(value)
+            value = stage
         self.values[name, start] = value
         reg = self.registers.get(name)
         if reg is None:
@@ -187,6 +236,13 @@ class _Builder:
             a = Signal(left, name=f"mul{k}_a")
             b = Signal(right, name=f"mul{k}_b")
             product = a * b
+            if self.plan.closed:
+                # The operands' own registers (a DSP block's input registers).
+                a_reg = Signal(left, name=f"mul{k}_a_r", reset_less=True)
+                b_reg = Signal(right, name=f"mul{k}_b_r", reset_less=True)
+                with self.m.If(self.advance):
+                    self.m.d.sync += [a_reg.eq(a), b_reg.eq(b)]
+                product = a_reg * b_reg
             out = Signal(product.shape(), name=f"mul{k}_out", reset_less=True)
             with self.m.If(self.advance):
                 self.m.d.sync += out.eq(product)

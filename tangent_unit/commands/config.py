@@ -32,6 +32,8 @@ FIELD_HELP = {
     "rom_rounding": "rounding of the stored R to rom_format",
     "pole_policy": "what happens past the last ROM cell (always at |Ny| = 1)",
     "schedule": "how the RTL spreads the products over multipliers and cycles",
+    "timing": "the schedule as drawn, or timing-closed (registers after every step, DSP "
+              "input and output registers, an output buffer)",
     "multipliers": "multiplier blocks the RTL is given",
 }
 

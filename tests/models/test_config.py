@@ -118,9 +118,9 @@ def test_from_dict_errors():
 
 def test_version_1_files_meant_the_paper_key():
     data = preset("accurate").to_dict()
-    del data["r_from"]
+    del data["r_from"], data["timing"]
     assert Config.from_dict({**data, "version": 1}) == preset("accurate")
-    with pytest.raises(UserError, match=r"^configuration lacks field 'r_from'$"):
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'r_from', 'timing'$"):
         Config.from_dict(data)
 
 

@@ -3,10 +3,10 @@ import json
 import numpy as np
 import pytest
 from amaranth.back import rtlil
-from amaranth.hdl import Module, ResetSignal, Signal, signed
+from amaranth.hdl import Fragment, Module, ResetSignal, Signal, signed
 from amaranth.sim import Simulator
 
-from models.config import Config, preset
+from models.config import Config, PRESETS, preset
 from models.rom import rom_address as model_rom_address
 from rtl._arith import rom_address
 from rtl._dataflow import plan
@@ -188,3 +188,56 @@ def test_nothing_is_accepted_during_reset(name):
 
     _run(m, bench)
     assert ready == [0, 0, 1]
+
+
+# -- the timing-closed form ---------------------------------------------------------------
+
+CLOSED = {name: preset(name).replace(timing="closed") for name in PRESETS}
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("name", CLOSED)
+def test_timing_closed_is_bit_exact_under_stalls(name):
+    _check(CLOSED[name], 150, seed=7, stall_in=0.2, stall_out=0.6)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("name", CLOSED)
+def test_timing_closed_keeps_the_initiation_interval(name):
+    config = CLOSED[name]
+    unit = TangentUnit(config)
+    Fragment.get(unit, None)
+    drawn = plan(preset(name))
+    assert unit.ii == drawn.ii and unit.plan.schedule.multipliers == drawn.schedule.multipliers
+    accepted, delivered = _check(config, 24, seed=3, stall_in=0.0, stall_out=0.0)
+    assert set(np.diff(accepted)) == {unit.ii}
+    assert [d - a for a, d in zip(accepted, delivered)] == [unit.latency] * 24
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("name, timing", [("paper-pipelined", "drawn"),
+                                          *((name, "closed") for name in CLOSED)])
+def test_in_ready_reaches_out_ready_only_when_drawn(name, timing):
+    # Within one cycle, flip out_ready and watch in_ready: the drawn form stalls as a whole
+    # (in_ready follows out_ready once its output stage is full and no vector in flight
+    # blocks the input), the timing-closed one never (in_ready comes from registers).
+    config = preset(name).replace(timing=timing)
+    unit = TangentUnit(config)
+    follows = []
+
+    async def bench(ctx):
+        ctx.set(unit.i.valid, 1)
+        for cycle in range(60):
+            ctx.set(unit.o.ready, 0)
+            low = ctx.get(unit.i.ready)
+            ctx.set(unit.o.ready, 1)
+            high = ctx.get(unit.i.ready)
+            follows.append(low != high)
+            ctx.set(unit.o.ready, cycle % 3 == 0)
+            await ctx.tick()
+
+    sim = Simulator(unit)
+    sim.add_clock(1e-8)
+    sim.add_testbench(bench)
+    sim.run()
+    assert any(follows) == (timing == "drawn")
