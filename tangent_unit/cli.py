@@ -13,7 +13,8 @@ import sys
 __all__ = ["main", "COMMANDS", "CommandError", "command_table"]
 
 #: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
-COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate")
+COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate",
+            "synth")
 
 
 class CommandError(Exception):

@@ -1,0 +1,60 @@
+"""The cache of synthesis results, so a benchmark (or a second ``tangent-unit synth``) reuses
+a place-and-route run instead of repeating it.
+
+A result is stored under the SHA-256 of its key: the configuration's JSON, the target, the
+seed, the tool versions, the flow's version and a digest of the exported Verilog (the
+datapath can change under the same configuration, and then the result must too). Each file
+holds its key and is written atomically; a file whose key differs, or that is not valid JSON,
+is a miss.
+"""
+
+import hashlib
+import json
+import os
+
+from models.files import atomic_write
+
+__all__ = ["CACHE_ENV", "default_cache_dir", "cache_file", "load_result", "store_result"]
+
+#: The environment variable that moves the cache directory.
+CACHE_ENV = "TANGENT_UNIT_CACHE"
+
+
+def default_cache_dir():
+    """``$TANGENT_UNIT_CACHE`` where it is set, else ``~/.cache/tangent-unit/synth``."""
+    return os.environ.get(CACHE_ENV) or os.path.join(
+        os.path.expanduser("~"), ".cache", "tangent-unit", "synth")
+
+
+def _digest(key):
+    return hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()
+
+
+def cache_file(directory, key):
+    """The path of ``key``'s file in ``directory``."""
+    return os.path.join(directory, f"{_digest(key)[:32]}.json")
+
+
+def load_result(directory, key):
+    """The cached result of ``key``, or None."""
+    try:
+        with open(cache_file(directory, key), encoding="utf-8") as file:
+            entry = json.load(file)
+    except (OSError, json.JSONDecodeError):
+        return None
+    if not isinstance(entry, dict) or entry.get("key") != key:
+        return None
+    return entry.get("result")
+
+
+def store_result(directory, key, result):
+    """Store ``result`` under ``key`` (the directory is created if missing).
+
+    Raises
+    ------
+    models.files.WriteError
+        The directory cannot be written.
+    """
+    os.makedirs(directory, exist_ok=True)
+    atomic_write(cache_file(directory, key),
+                 json.dumps({"key": key, "result": result}, indent=1) + "\n")
