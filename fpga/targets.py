@@ -117,7 +117,8 @@ def target(name):
     try:
         return TARGETS[name]
     except KeyError:
-        close = difflib.get_close_matches(str(name), list(TARGETS), n=1)
+        close = ([t for t in TARGETS if str(name) and str(name) in t]
+                 or difflib.get_close_matches(str(name), list(TARGETS), n=1))
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise ValueError(f"unknown target {name!r}; expected one of {', '.join(TARGETS)}"
                          + hint) from None

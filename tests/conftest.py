@@ -1,0 +1,27 @@
+"""Shared fixtures: the real place-and-route runs of ``paper`` on both targets, done once a
+session into a scratch cache, which the flow, command-line and docs tests all read."""
+
+import pytest
+
+from tests.fpga.runs import TOOLS_INSTALLED, counting_tools
+
+
+@pytest.fixture(scope="session")
+def synth_cache(tmp_path_factory):
+    """A scratch cache directory for the session's synthesis results."""
+    return tmp_path_factory.mktemp("synth-cache")
+
+
+@pytest.fixture(scope="session")
+def paper_runs(synth_cache):
+    """``{target: (result, tool runs)}`` of ``paper`` at seed 1, placed and routed for real."""
+    if not TOOLS_INSTALLED:
+        pytest.skip("the YoWASP tools are not installed")
+    from fpga import synthesize
+    from models.config import preset
+    runs = {}
+    for name in ("ecp5-25k", "ice40-up5k"):
+        with counting_tools() as calls:
+            result = synthesize(preset("paper"), name, seed=1, cache_dir=synth_cache)
+        runs[name] = (result, list(calls))
+    return runs

@@ -1,0 +1,118 @@
+"""The readers of the tools' reports, on small hand-written reports shaped like the real ones
+(the flow tests read real ones)."""
+
+import pytest
+
+from fpga import MulShape, target
+from fpga.reports import (count_resources, critical_path, dsp_registration, log_errors,
+                          module_cells, placed_fmax, widest_shape)
+
+ICE40, ECP5 = target("ice40-up5k"), target("ecp5-25k")
+
+
+def test_module_cells():
+    stat = {"modules": {"\\harness": {"num_cells_by_type": {"SB_DFF": 3}},
+                        "\\tangent_unit": {"num_cells_by_type": {"SB_LUT4": 7}}}}
+    assert module_cells(stat, "tangent_unit") == {"SB_LUT4": 7}
+    with pytest.raises(ValueError, match=r"^module 'dut' is not in the Yosys report; it has "
+                                         r"harness, tangent_unit$"):
+        module_cells(stat, "dut")
+
+
+def test_count_resources():
+    cells = {"SB_MAC16": 5, "SB_LUT4": 465, "SB_CARRY": 199, "SB_DFFE": 124, "SB_DFFESR": 65,
+             "SB_DFFESS": 4, "SB_RAM40_4K": 4, "$scopeinfo": 1}
+    assert count_resources(cells, ICE40) == {"dsp": 5, "lut": 465, "carry": 199, "ff": 193,
+                                             "bram": 4}
+    cells = {"MULT18X18D": 5, "LUT4": 267, "CCU2C": 85, "TRELLIS_FF": 353, "DP16KD": 1,
+             "PFUMX": 16}
+    assert count_resources(cells, ECP5) == {"dsp": 5, "lut": 267, "carry": 85, "ff": 353,
+                                            "bram": 1}
+
+
+def test_widest_shape():
+    shapes = [MulShape(16, 16, True), MulShape(16, 17, True), MulShape(17, 3, True)]
+    assert widest_shape(shapes) == MulShape(16, 17, True)
+    with pytest.raises(ValueError, match=r"^the design has no multiplier \(\$mul cell\) to "
+                                         r"take a ceiling from$"):
+        widest_shape([])
+
+
+def test_placed_fmax():
+    assert placed_fmax({"fmax": {"clk": {"achieved": 60.5, "constraint": 12}}}) == 60.5
+    with pytest.raises(ValueError, match=r"^the nextpnr report must time exactly one clock, "
+                                         r"not 0 \(none\)$"):
+        placed_fmax({"fmax": {}})
+
+
+def _netlist(cell_type, params):
+    return {"modules": {"harness": {"cells": {"dut.m": {"type": cell_type,
+                                                         "parameters": params},
+                                              "other": {"type": cell_type,
+                                                        "parameters": {}}}}}}
+
+
+#: SB_MAC16 parameters as Yosys writes them: the ceiling multiplier (registered by
+#: ice40_dsp) and one of the unit's multipliers (not registered).
+ICE40_REGISTERED = {"A_REG": "1", "B_REG": "1", "TOPOUTPUT_SELECT": "11",
+                    "BOTOUTPUT_SELECT": "11", "PIPELINE_16x16_MULT_REG1": "1",
+                    "PIPELINE_16x16_MULT_REG2": "0", "TOP_8x8_MULT_REG": "1",
+                    "BOT_8x8_MULT_REG": "1"}
+ICE40_BARE = {"A_REG": "0", "B_REG": "0", "TOPOUTPUT_SELECT": "01", "BOTOUTPUT_SELECT": "01",
+              "PIPELINE_16x16_MULT_REG1": "0", "PIPELINE_16x16_MULT_REG2": "0",
+              "TOP_8x8_MULT_REG": "0", "BOT_8x8_MULT_REG": "0"}
+
+
+def test_dsp_registration_ice40():
+    assert dsp_registration(_netlist("SB_MAC16", ICE40_REGISTERED), ICE40, prefix="dut.") \
+        == (1, 1)
+    assert dsp_registration(_netlist("SB_MAC16", ICE40_BARE), ICE40, prefix="dut.") == (0, 1)
+    for name in ("A_REG", "B_REG", "PIPELINE_16x16_MULT_REG1"):
+        assert dsp_registration(_netlist("SB_MAC16", {**ICE40_REGISTERED, name: "0"}), ICE40,
+                                prefix="dut.") == (0, 1), name
+    accumulator = {**ICE40_BARE, "A_REG": "1", "B_REG": "1"}     # output select 01
+    assert dsp_registration(_netlist("SB_MAC16", accumulator), ICE40, prefix="dut.") == (1, 1)
+    assert dsp_registration(_netlist("SB_MAC16", ICE40_BARE), ICE40) == (0, 2)
+
+
+def test_dsp_registration_ecp5():
+    registered = {"REG_INPUTA_CLK": "CLK0", "REG_INPUTB_CLK": "CLK0", "REG_OUTPUT_CLK": "CLK0"}
+    assert dsp_registration(_netlist("MULT18X18D", registered), ECP5, prefix="dut.") == (1, 1)
+    assert dsp_registration(_netlist("MULT18X18D", {}), ECP5, prefix="dut.") == (0, 1)
+    half = {**registered, "REG_OUTPUT_CLK": "NONE"}
+    assert dsp_registration(_netlist("MULT18X18D", half), ECP5, prefix="dut.") == (0, 1)
+
+
+def _step(kind, cell, port, delay, to=None):
+    return {"type": kind, "delay": delay, "from": {"cell": cell, "port": port},
+            "to": {"cell": to or cell, "port": port}}
+
+
+def test_critical_path_names_the_blocks_on_the_way():
+    report = {"critical_paths": [
+        {"from": "<async>", "to": "posedge clk", "path": []},
+        {"from": "posedge clk", "to": "posedge clk", "path": [
+            _step("clk-to-q", "dut.unit.mul5_out_TRELLIS_FF_Q_18", "Q", 0.5),
+            _step("routing", "dut.unit.mul5_out_TRELLIS_FF_Q_18", "Q", 1.5,
+                  to="dut.unit.$64_MULT18X18D_P9"),
+            _step("logic", "dut.unit.$64_MULT18X18D_P9", "B1", 3.9),
+            _step("routing", "dut.unit.$64_MULT18X18D_P9", "P2", 1.6,
+                  to="dut.unit.mul5_out_TRELLIS_FF_Q_14"),
+            _step("setup", "dut.unit.mul5_out_TRELLIS_FF_Q_14", "M", 0.0)]}]}
+    netlist = {"modules": {"harness": {"cells": {
+        "dut.unit.mul5_out_TRELLIS_FF_Q_18": {"type": "TRELLIS_FF"},
+        "dut.unit.mul5_out_TRELLIS_FF_Q_14": {"type": "TRELLIS_FF"},
+        "dut.unit.$64_MULT18X18D_P9": {"type": "MULT18X18D"}}}}}
+    path = critical_path(report, netlist, ECP5)
+    assert path["summary"] == ("TRELLIS_FF unit.mul5_out -> MULT18X18D unit.$64 -> "
+                               "TRELLIS_FF unit.mul5_out: 7.5 ns (4.4 logic, 3.1 routing, "
+                               "1 logic steps)")
+    assert path["through"] == ["dut.unit.$64_MULT18X18D_P9"]
+    assert critical_path({"critical_paths": []}, netlist, ECP5) is None
+
+
+def test_log_errors():
+    log = ("Info: Packing\nERROR: Unable to place cell 'x', no BELs remaining to implement "
+           "cell type 'ICESTORM_DSP'\n1 warning, 1 error\n")
+    assert log_errors(log) == ["Unable to place cell 'x', no BELs remaining to implement cell "
+                               "type 'ICESTORM_DSP'"]
