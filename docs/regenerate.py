@@ -2,6 +2,11 @@
 
 The tests fail when any of these parts is stale; this puts them back in step. Each part is
 the output of a command, so a reader can run the same command and see the same text.
+
+``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
+every target, seeds 1-5): they come from the result cache, and only the missing ones are
+placed and routed (after a change to the datapath, all of them: about 15 minutes on two
+cores). ``--skip-fpga`` leaves that file alone.
 """
 
 import contextlib
@@ -13,6 +18,7 @@ import sys
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
 
+from fpga.doc import collect, render_fpga_doc                          # noqa: E402
 from models.config import preset                                        # noqa: E402
 from models.files import atomic_write                                  # noqa: E402
 from models.stress import format_report, run_stress                    # noqa: E402
@@ -53,13 +59,17 @@ def _stress(text):
                   flags=re.S)
 
 
-def main_():
+def main_(argv=None):
+    skip_fpga = "--skip-fpga" in (sys.argv[1:] if argv is None else argv)
     parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress}
     for name, rewrite in parts.items():
         path = DOCS / name
         atomic_write(path, rewrite(path.read_text(encoding="utf-8")))
     atomic_write(DOCS / "config.md", render_markdown())
     atomic_write(DOCS / "schedule.md", render_schedule_doc())
+    if not skip_fpga:
+        results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
+        atomic_write(DOCS / "fpga.md", render_fpga_doc(results))
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ import pytest
 from fpga import ToolError
 from fpga._tools import launcher
 
-__all__ = ["TOOLS_INSTALLED", "counting_tools", "needs_tools"]
+__all__ = ["TOOLS_INSTALLED", "counting_tools", "needs_tools", "requires_tools"]
 
 
 def _installed():
@@ -21,9 +21,11 @@ def _installed():
 
 #: All three YoWASP launchers are installed.
 TOOLS_INSTALLED = _installed()
-#: Marks a test that runs the real tools: slow, and skipped where they are missing.
-needs_tools = [pytest.mark.slow,
-               pytest.mark.skipif(not TOOLS_INSTALLED, reason="the YoWASP tools are not installed")]
+#: Skips a test where the tools are missing.
+requires_tools = pytest.mark.skipif(not TOOLS_INSTALLED,
+                                    reason="the YoWASP tools are not installed")
+#: The marks of a test that runs the real tools (or reads the session's runs of them).
+needs_tools = [pytest.mark.slow, requires_tools]
 
 
 @contextlib.contextmanager

@@ -1,0 +1,54 @@
+"""docs/fpga.md against the code: its shape, its tool versions, and its seed-1 ``paper`` rows
+against the session's fresh runs (see fpga/doc.py for why not the whole table)."""
+
+from pathlib import Path
+import re
+
+import pytest
+
+from fpga import tool_versions
+from fpga.doc import HEADER, RANGE_COLUMN, row_cells
+from fpga.targets import TARGETS
+from models.config import PRESETS
+from tests.fpga.runs import requires_tools
+
+DOC = Path(__file__).resolve().parents[2] / "docs" / "fpga.md"
+STALE = "docs/fpga.md is stale: run `python docs/regenerate.py`"
+
+
+def _rows():
+    text = DOC.read_text(encoding="utf-8")
+    header = "| " + " | ".join(HEADER) + " |"
+    assert header in text, STALE
+    table = text.split(header, 1)[1].split("\n\n", 1)[0].strip().splitlines()[1:]
+    return {tuple(cells[:2]): cells for cells in
+            ([c.strip() for c in line.strip("|").split("|")] for line in table)}
+
+
+def test_every_preset_on_every_target():
+    rows = _rows()
+    assert set(rows) == {(p, t) for p in PRESETS for t in TARGETS}, STALE
+    for cells in rows.values():
+        assert len(cells) == len(HEADER)
+        if not cells[7].startswith("does not fit: "):
+            low, high = map(float, cells[RANGE_COLUMN].split("-"))
+            assert low <= float(cells[7]) <= high
+
+
+def test_tool_versions_are_the_installed_ones():
+    text = DOC.read_text(encoding="utf-8")
+    for spec in TARGETS.values():
+        for name, version in tool_versions(spec).items():
+            assert re.search(rf"[;:] {re.escape(name)} {re.escape(version)}[;.]", text), \
+                (name, version, STALE)
+
+
+@pytest.mark.slow
+@requires_tools
+@pytest.mark.parametrize("target", list(TARGETS))
+def test_paper_rows_match_a_fresh_run(paper_runs, target):
+    fresh = row_cells([paper_runs[target][0]])
+    doc = _rows()[("paper", target)]
+    for column, (want, got) in enumerate(zip(fresh, doc)):
+        if column != RANGE_COLUMN:
+            assert got == want, (HEADER[column], STALE)
