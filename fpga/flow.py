@@ -31,7 +31,7 @@ from .harness import HARNESS_TOP, MulShape, Port, harness_verilog, multiplier_ve
 from .reports import (count_resources, critical_path, dsp_registration, log_errors,
                       module_cells, multiplier_shapes, placed_fmax, placed_utilization,
                       widest_shape)
-from .targets import RESOURCES, target as find_target
+from .targets import target as find_target
 
 __all__ = ["synthesize", "RESULT_KEYS", "FLOW_VERSION", "check_seed", "MAX_SEED",
            "ceiling_shape", "tool_versions"]
@@ -328,11 +328,9 @@ def synthesize(config, target, *, seed=1, cache=True, cache_dir=None,
         if hit is not None:
             return hit
     work = tempfile.mkdtemp(prefix=f"tangent-unit-synth-{config.name}-{spec.name}-")
-    try:
-        meta, shape, runs = _measure(config, spec, seed, files, work, timeout)
-        result = _result(config, spec, seed, meta, shape, runs, key["tools"])
-    except ToolError:
-        raise                       # the log it names stays
+    # A ToolError leaves ``work`` in place: its message names a log in it.
+    meta, shape, runs = _measure(config, spec, seed, files, work, timeout)
+    result = _result(config, spec, seed, meta, shape, runs, key["tools"])
     if keep:
         result = {**result, "work_dir": work}
     else:

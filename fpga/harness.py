@@ -55,7 +55,7 @@ def _xor_tree(width):
             lo, hi = g * XOR_FANIN, min(width, (g + 1) * XOR_FANIN) - 1
             lines.append(f"  always @(posedge clk) {name}[{g}] <= ^{source}[{hi}:{lo}];")
         source, width, level = name, groups, level + 1
-    lines.append(f"  reg sout_r;")
+    lines.append("  reg sout_r;")
     lines.append(f"  always @(posedge clk) sout_r <= ^{source};")
     lines.append("  assign sout = sout_r;")
     return lines

@@ -1,7 +1,6 @@
 """The flow with the real tools: ``paper`` on both targets (the session's runs, shared with
 the command-line and docs tests), a design that does not fit, the cache, tool failures."""
 
-import os
 
 import pytest
 
