@@ -179,7 +179,10 @@ def _overflow(cost, target, unit_run):
         return over
     util = unit_run["utilisation"]
     over = [f"{used} {name} of {avail}" for name, (used, avail) in util.items() if used > avail]
-    return over or [unit_run["errors"][0]]
+    if not over:            # nextpnr failed, but not for want of room: a tool failure
+        raise ToolError(f"{target.nextpnr} failed on the unit: {unit_run['errors'][0]}; "
+                        f"see {unit_run['log']}")
+    return over
 
 
 def _key(config, target, seed, files):

@@ -47,7 +47,8 @@ def format_result(result):
             f"multiplier ceiling",
             f"  throughput     II {result['ii']}, latency {result['latency']}, "
             f"{result['ns_per_vector']:.1f} ns per vector",
-            f"  per chip       {result['units_per_chip']} units (bound by {bound}), "
+            f"  per chip       {result['units_per_chip']} "
+            f"unit{'' if result['units_per_chip'] == 1 else 's'} (bound by {bound}), "
             f"{result['mvec_per_s_chip']:.1f} Mvectors/s",
             f"  critical path  {result['critical_path']['summary']}"]
     else:

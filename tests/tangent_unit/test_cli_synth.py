@@ -58,6 +58,6 @@ def test_table_from_the_cache(paper_runs, synth_cache, capsys, monkeypatch):
     assert lines[1].startswith(f"  resources      5 SB_MAC16, {result['lut']} LUT4, ")
     assert lines[2] == (f"  fmax           {result['fmax_mhz']:.2f} MHz, "
                         f"{result['ratio']:.2f} of the multiplier ceiling")
-    assert lines[4] == (f"  per chip       1 units (bound by dsp), "
+    assert lines[4] == (f"  per chip       1 unit (bound by dsp), "
                         f"{result['mvec_per_s_chip']:.1f} Mvectors/s")
     assert any(line.startswith("  critical path  SB_MAC16 unit.") for line in lines)
