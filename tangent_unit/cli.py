@@ -46,7 +46,8 @@ from models.errors import UserError
 __all__ = ["main", "COMMANDS", "CommandError", "Terminated", "command_table", "version"]
 
 #: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
-COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate")
+COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate",
+            "synth")
 
 
 class CommandError(Exception):
