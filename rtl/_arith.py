@@ -73,7 +73,7 @@ def rom_address(m, key, config):
         u = Signal(unsigned(ubits), name="rom_u")
         m.d.comb += [
             u.eq(key >> frac),
-            pole.eq(u == 0),
+            pole.eq(~u.any()),
             address.eq(Mux(pole, pole_address(config),
                            _segmented(m, u, ubits, config.rom_mantissa_bits, bits, name="rom"))),
         ]

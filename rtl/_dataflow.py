@@ -13,7 +13,8 @@ every value the step reads from outside exists. The outputs leave from registers
 after the output step.
 
 Timing-closed (``Config.timing = "closed"``): every step's results are registered (they
-exist one cycle after the step runs), every multiplier registers its operands and its
+exist one cycle after the step runs), and a sum ends its stage (its rounding and saturation
+run in the next cycle), every multiplier registers its operands and its
 product (a product exists two cycles after its slot), and the schedule's products keep
 their multipliers and order but move to the first cycle their operands exist whose phase
 modulo the initiation interval is free on their multiplier (a modulo list schedule), so the
@@ -121,7 +122,8 @@ def plan(config):
             # The step's nodes run together: in the first cycle all its outside inputs exist.
             run = [node]
             while k + len(run) < len(nodes) and nodes[k + len(run)].op in COMBINATIONAL \
-                    and nodes[k + len(run)].step == node.step:
+                    and nodes[k + len(run)].step == node.step \
+                    and not (closed and run[-1].op == "add"):
                 run.append(nodes[k + len(run)])
             made = {v for n in run for v in n.outputs}
             start = max((ready[v] for n in run for v in n.inputs if v not in made), default=0)

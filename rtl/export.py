@@ -11,7 +11,7 @@ import os
 import tempfile
 
 import amaranth
-from amaranth.back import verilog
+from amaranth.back import rtlil
 from amaranth.hdl import Module, Shape, signed, unsigned
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
@@ -20,14 +20,16 @@ from models.romfile import rom_contents
 from models.errors import UserError
 from models.files import atomic_write_many, output_directory
 from ._dataflow import plan
+from ._lint import WAIVERS, clean_verilog
 from .tangent_unit import INPUTS, OUTPUTS, TangentUnit, input_layout, output_layout
 
-__all__ = ["TOP_NAME", "VERILOG_FILE", "ROM_FILE", "JSON_FILE", "TangentUnitTop", "port_table",
-           "export_files", "write_export"]
+__all__ = ["TOP_NAME", "VERILOG_FILE", "ROM_FILE", "JSON_FILE", "WAIVER_FILE", "TangentUnitTop",
+           "port_table", "export_files", "write_export"]
 
 TOP_NAME = "tangent_unit"
 VERILOG_FILE = "tangent_unit.v"
 ROM_FILE = "tangent_unit_rom.hex"
+WAIVER_FILE = "tangent_unit.vlt"
 JSON_FILE = "tangent_unit.json"
 
 def port_table(config):
@@ -86,7 +88,7 @@ class TangentUnitTop(wiring.Component):
 def export_files(config):
     """The exported files of ``config`` as ``{file name: text}``, nothing written."""
     top = TangentUnitTop(config)
-    text = verilog.convert(top, name=TOP_NAME, emit_src=False)
+    text = clean_verilog(rtlil.convert(top, name=TOP_NAME, emit_src=False))
     meta = {
         "top": TOP_NAME,
         "config": config.to_dict(),
@@ -104,7 +106,7 @@ def export_files(config):
         "amaranth": amaranth.__version__,
     }
     return {VERILOG_FILE: text, ROM_FILE: rom_contents(config, "hex"),
-            JSON_FILE: json.dumps(meta, indent=2) + "\n"}
+            JSON_FILE: json.dumps(meta, indent=2) + "\n", WAIVER_FILE: WAIVERS}
 
 
 def _check_directory(directory):

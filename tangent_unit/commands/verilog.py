@@ -5,8 +5,9 @@ from ._common import add_config_argument, check_rtl_config, config_from_args
 
 __all__ = ["HELP", "add_arguments", "run"]
 
-HELP = ("export the unit as DIR/tangent_unit.v, DIR/tangent_unit_rom.hex and "
-        "DIR/tangent_unit.json (ports, formats, latency, initiation interval)")
+HELP = ("export the unit as DIR/tangent_unit.v (lint-clean), DIR/tangent_unit_rom.hex, "
+        "DIR/tangent_unit.json (ports, formats, latency, initiation interval) and "
+        "DIR/tangent_unit.vlt (Verilator -Wall waivers, each with its reason)")
 
 
 def add_arguments(parser):

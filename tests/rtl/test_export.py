@@ -9,7 +9,7 @@ import pytest
 from models.config import preset
 from models.fixed_model import transform_codes
 from models.romfile import rom_contents
-from rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, port_table, write_export
+from rtl.export import JSON_FILE, WAIVER_FILE, ROM_FILE, VERILOG_FILE, port_table, write_export
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 from .inputs import mixed_inputs
@@ -28,7 +28,7 @@ def exported(tmp_path_factory):
 
 
 def test_files_and_sheet(exported):
-    assert sorted(os.listdir(exported)) == sorted([VERILOG_FILE, ROM_FILE, JSON_FILE])
+    assert sorted(os.listdir(exported)) == sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE])
     sheet = json.loads((exported / JSON_FILE).read_text())
     config = preset("paper")
     assert sheet["config"] == config.to_dict()
