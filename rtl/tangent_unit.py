@@ -243,7 +243,11 @@ class _Builder:
                 with self.m.If(self.advance):
                     self.m.d.sync += [a_reg.eq(a), b_reg.eq(b)]
                 product = a_reg * b_reg
-            out = Signal(product.shape(), name=f"mul{k}_out", reset_less=True)
+            # A timing-closed product register is kept whole (as the DSP block's output
+            # register): Yosys's iCE40 DSP packing would otherwise fold the following sum
+            # into the block's adder.
+            out = Signal(product.shape(), name=f"mul{k}_out", reset_less=True,
+                         attrs={"keep": 1} if self.plan.closed else {})
             with self.m.If(self.advance):
                 self.m.d.sync += out.eq(product)
             self.mults[k] = (a, b, out, [])
