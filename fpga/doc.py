@@ -15,30 +15,44 @@ from models.config import PRESETS
 from .flow import synthesize
 from .targets import TARGETS
 
-__all__ = ["DOC_SEEDS", "HEADER", "RANGE_COLUMN", "collect", "row_cells", "render_fpga_doc"]
+__all__ = ["DOC_SEEDS", "HEADER", "RANGE_COLUMN", "doc_configs", "collect", "row_cells",
+           "render_fpga_doc"]
 
 #: The seeds of the min-max column; the first is the table's own.
 DOC_SEEDS = (1, 2, 3, 4, 5)
-HEADER = ("preset", "target", "DSP", "LUT4", "carry", "FF", "BRAM", "Fmax MHz",
+HEADER = ("configuration", "target", "DSP", "LUT4", "carry", "FF", "BRAM", "Fmax MHz",
           "Fmax seeds 1-5", "multiplier ceiling MHz", "ratio", "ROM ceiling MHz", "II",
           "latency", "ns/vector", "units/chip", "Mvectors/s/chip")
 #: The one column that needs every seed (the others are seed 1's).
 RANGE_COLUMN = HEADER.index("Fmax seeds 1-5")
 
 
+def doc_configs(presets=tuple(PRESETS)):
+    """The configurations the doc measures: each preset as its schedule is drawn, and its
+    timing-closed form (``timing="closed"``, named ``NAME-closed``)."""
+    out = []
+    for name in presets:
+        config = PRESETS[name]
+        out.append(config)
+        if config.timing != "closed":
+            out.append(config.replace(name=f"{name}-closed", timing="closed"))
+    return out
+
+
 def collect(*, presets=tuple(PRESETS), targets=tuple(TARGETS), seeds=DOC_SEEDS,
             cache_dir=None, progress=None):
-    """``{(preset, target): [result of each seed]}`` from :func:`~fpga.synthesize` (cached
-    results are reused; the rest are placed and routed, about 10-45 s each)."""
+    """``{(configuration, target): [result of each seed]}`` from :func:`~fpga.synthesize`
+    for every configuration of :func:`doc_configs` (cached results are reused; the rest are
+    placed and routed, about 10-45 s each)."""
     results = {}
-    for name in presets:
+    for config in doc_configs(presets):
         for target in targets:
             runs = []
             for seed in seeds:
                 if progress:
-                    progress(f"{name} on {target}, seed {seed}")
-                runs.append(synthesize(PRESETS[name], target, seed=seed, cache_dir=cache_dir))
-            results[(name, target)] = runs
+                    progress(f"{config.name} on {target}, seed {seed}")
+                runs.append(synthesize(config, target, seed=seed, cache_dir=cache_dir))
+            results[(config.name, target)] = runs
     return results
 
 

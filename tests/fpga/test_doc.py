@@ -7,9 +7,8 @@ import re
 import pytest
 
 from fpga import tool_versions
-from fpga.doc import HEADER, RANGE_COLUMN, row_cells
+from fpga.doc import HEADER, RANGE_COLUMN, doc_configs, row_cells
 from fpga.targets import TARGETS
-from models.config import PRESETS
 from tests.fpga.runs import requires_tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "fpga.md"
@@ -25,9 +24,10 @@ def _rows():
             ([c.strip() for c in line.strip("|").split("|")] for line in table)}
 
 
-def test_every_preset_on_every_target():
+def test_every_preset_and_its_timing_closed_form_on_every_target():
     rows = _rows()
-    assert set(rows) == {(p, t) for p in PRESETS for t in TARGETS}, STALE
+    assert set(rows) == {(c.name, t) for c in doc_configs() for t in TARGETS}, STALE
+    assert {c.name for c in doc_configs()} >= {"paper", "paper-closed"}
     for cells in rows.values():
         assert len(cells) == len(HEADER)
         if not cells[7].startswith("does not fit: "):
