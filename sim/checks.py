@@ -6,8 +6,10 @@ from models.budget import NoBound, error_bound
 from models.flags import Flag
 from models.reference import closed_form
 from .results import Mismatch
+from .timing import timing_errors
 
-__all__ = ["float_errors", "budget_violations", "BOUND_BINS"]
+__all__ = ["float_errors", "budget_violations", "compare_outputs", "timing_mismatches",
+           "BOUND_BINS"]
 
 #: |Ny| is split into this many bins; a vector is held to the bound of the largest |Ny| in its
 #: bin (the bound grows with |Ny|), so the bound is computed at most this many times.
@@ -93,3 +95,67 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
                                    None, got, f"error {error[j]:.3g} > bound {bound[j]:.3g} "
                                    f"at |Ny| = {ny[j]:.6f}"))
     return mismatches, float(error[bounded].max()), float(bound[bounded].max()), note
+
+
+def _row(codes, flags, i):
+    return (*(int(v) for v in codes[i]), int(flags[i]))
+
+
+def compare_outputs(a, n, codes, flags, exp_codes, exp_flags, seq, flushed, accepted):
+    """Bit-exact comparison of the outputs with the model, in order: mismatches of kinds
+    ``"bits"``, ``"extra"`` and ``"missing"``.
+
+    Parameters
+    ----------
+    a, n : (k, 3) int64, the input vectors
+    codes, flags : (m, 3), (m,) int64, the outputs in order of arrival
+    exp_codes, exp_flags : (k, 3), (k,) int64, the model's outputs of every input vector
+    seq : (j,) int64, the vectors whose outputs are due, in order
+    flushed : int64 array, vectors a reset discarded
+    accepted : int, vectors from this one on were never taken by the unit
+    """
+    mismatches = []
+    m = min(len(codes), len(seq))
+    ok = np.ones(len(codes), dtype=bool)
+    if m:
+        idx = seq[:m]
+        ok[:m] = (codes[:m] == exp_codes[idx]).all(axis=1) & (flags[:m] == exp_flags[idx])
+    ok[m:] = False
+    bad = np.flatnonzero(~ok)
+    owner = {}
+    if bad.size:
+        # Tag every output by the vector whose expected output it is, to tell a lost,
+        # duplicated or reordered vector from a wrong value.
+        for i in range(len(exp_codes)):
+            owner.setdefault(_row(exp_codes, exp_flags, i), []).append(i)
+    flushed_set = set(flushed.tolist())
+    for pos in bad.tolist():
+        got = _row(codes, flags, pos)
+        owners = owner.get(got, [])
+        if owners:
+            late = [o for o in owners if o in flushed_set]
+            note = (f"the output of vector {late[0]}, flushed by the reset" if late else
+                    f"the output of vector {owners[0]}"
+                    + (f" (and {len(owners) - 1} others)" if len(owners) > 1 else ""))
+        else:
+            note = "matches no vector's output"
+        if pos < len(seq):
+            i = int(seq[pos])
+            mismatches.append(Mismatch("bits", i, pos, tuple(a[i].tolist()), tuple(n[i].tolist()),
+                                       _row(exp_codes, exp_flags, i), got, note))
+        else:
+            mismatches.append(Mismatch("extra", -1, pos, (), (), None, got, note))
+    missing = [(int(i), "never came out") for i in seq[len(codes):]]
+    missing += [(i, "never accepted: the unit stopped taking input")
+                for i in range(accepted, len(a))]
+    for i, note in missing:
+        mismatches.append(Mismatch("missing", i, -1, tuple(a[i].tolist()), tuple(n[i].tolist()),
+                                   _row(exp_codes, exp_flags, i), None, note))
+    return mismatches
+
+
+def timing_mismatches(record, latency, forbidden):
+    """Mismatches of kind ``"timing"``: cycles where ``in_ready`` or ``out_valid`` leave the
+    lockstep pipeline's timing (:func:`sim.timing.timing_errors`)."""
+    return [Mismatch("timing", -1, -1, (), (), None, None, f"cycle {cycle}: {message}")
+            for cycle, message in timing_errors(record, latency, forbidden)]

@@ -22,10 +22,13 @@ from amaranth.sim import Simulator
 from models.files import atomic_output
 from models.fixed_model import as_codes, transform_codes
 from models.flags import RTL_FLAG_BITS
+from rtl.schedule import schedule_for
 from rtl.tangent_unit import INPUTS, OUTPUTS, TangentUnit
 from ._bench import Bench, pack_fields, unpack_fields
-from .checks import budget_violations
+from .checks import budget_violations, compare_outputs, timing_mismatches
 from .results import Mismatch, SimResult
+from .stalls import stall_pattern
+from .timing import IN_READY, IN_VALID, OUT_READY, OUT_VALID, RESET
 
 __all__ = ["simulate", "CLOCK_PERIOD"]
 
@@ -34,6 +37,10 @@ CLOCK_PERIOD = 1e-8
 _RTL_FLAG_MASK = (1 << RTL_FLAG_BITS) - 1
 #: Random stall decisions are drawn this many cycles at a time.
 _DRAW_BLOCK = 4096
+#: Random payloads offered while the input's valid is low (cycled through).
+_JUNK = 4099
+#: What the input payload carries while valid is low.
+IDLE_PAYLOADS = ("random", "hold")
 
 
 def _check_codes(array, name, fmt):
@@ -54,7 +61,14 @@ def _check_probability(value, name):
     return float(value)
 
 
-def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles):
+def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles, mean_stall, idle):
+    if mean_stall is not None and (not isinstance(mean_stall, (int, float))
+                                   or isinstance(mean_stall, bool) or not mean_stall >= 1):
+        raise ValueError(f"`mean_stall` must be a number of cycles >= 1 or None, "
+                         f"not {mean_stall!r}")
+    if idle not in IDLE_PAYLOADS:
+        raise ValueError(f"`idle` must be one of {', '.join(map(repr, IDLE_PAYLOADS))}, "
+                         f"not {idle!r}")
     a = _check_codes(a, "a", config.in_format)
     n = _check_codes(n, "n", config.in_format)
     if a.shape != n.shape:
@@ -75,8 +89,9 @@ def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles):
     return a, n, floats, p_in, p_out
 
 
-def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=0, vcd=None,
-             reset_at=None, reset_cycles=1, model=transform_codes, check_budget=True):
+def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_stall=None,
+             idle="random", seed=0, vcd=None, reset_at=None, reset_cycles=1,
+             model=transform_codes, check_budget=True, check_timing=True):
     """Run a stream of vectors through the unit, cycle by cycle, and check every output.
 
     Parameters
@@ -89,8 +104,14 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
         (default: the decoded codes)
     p_in, p_out : float in [0, 1), the chance that the input's valid is withheld before a
         vector is offered (once offered it stays valid until accepted) and that the output's
-        ready is withheld, each cycle
-    seed : int, seeds the stalls
+        ready is withheld, each cycle (the long-run fraction of such cycles)
+    mean_stall : float >= 1, the mean length of a run of withheld cycles: valid and ready
+        each follow a two-state Markov chain (long bursts of back-pressure); None: each cycle
+        is drawn on its own
+    idle : ``"random"``: the input payload carries random bits in every cycle where valid is
+        low (a unit that samples its input without valid fails); ``"hold"``: it keeps the
+        last payload offered
+    seed : int, seeds the stalls and the idle payloads
     vcd : str, a VCD file to write (through a temporary file and a rename), or None
     reset_at : int, a cycle at which the sync reset is asserted, or None. The reset holds for
         ``reset_cycles`` cycles, with no transfer on either side; every vector accepted before
@@ -98,18 +119,21 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
     model : the function ``(a, n, config) -> FixedResult`` the outputs must match
     check_budget : bool, check the float error of every non-pole output against the budget,
         where the budget has a bound (``SimResult.budget_note`` says what went unchecked)
+    check_timing : bool, check every cycle's ``in_ready`` and ``out_valid`` against the
+        lockstep pipeline of ``unit.latency`` stages and the schedule's forbidden distances
+        (:mod:`sim.timing`): mismatches of kind ``"timing"``
 
     Returns
     -------
     SimResult
     """
     a, n, floats, p_in, p_out = _check_args(a, n, config, floats, p_in, p_out, reset_at,
-                                            reset_cycles)
+                                            reset_cycles, mean_stall, idle)
     unit = TangentUnit(config) if unit is None else unit
     i_layout, o_layout = unit.i.payload.shape(), unit.o.payload.shape()
     payloads = pack_fields([*a.T, *n.T], i_layout, INPUTS)
-    run = _Run(unit, payloads, p_in=p_in, p_out=p_out, seed=seed, reset_at=reset_at,
-               reset_cycles=reset_cycles)
+    run = _Run(unit, payloads, p_in=p_in, p_out=p_out, mean_stall=mean_stall, idle=idle,
+               seed=seed, reset_at=reset_at, reset_cycles=reset_cycles)
     elapsed = run.simulate(vcd)
     got = unpack_fields(run.outputs, o_layout, OUTPUTS)
     codes, flags = np.ascontiguousarray(got[:3].T), got[3]
@@ -118,11 +142,15 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
     seq = np.array(run.expected, dtype=np.int64)
     indices = np.full(len(codes), -1, dtype=np.int64)
     indices[:min(len(seq), len(codes))] = seq[:len(codes)]
-    mismatches = _compare(a, n, codes, flags, expected.codes, exp_flags, seq,
-                          np.array(run.flushed, dtype=np.int64), len(run.accepted))
+    mismatches = compare_outputs(a, n, codes, flags, expected.codes, exp_flags, seq,
+                                 np.array(run.flushed, dtype=np.int64), len(run.accepted))
     mismatches += [Mismatch("protocol", -1, position, (), (), None, None,
                             f"cycle {cycle}: a stalled output dropped valid or changed")
                    for cycle, position in run.unheld]
+    record = np.frombuffer(bytes(run.record), dtype=np.uint8)
+    if check_timing:
+        mismatches += timing_mismatches(record, operator.index(unit.latency),
+                                        schedule_for(config).forbidden)
     max_error = bound = float("nan")
     note = ""
     if check_budget:
@@ -134,66 +162,19 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, seed=
                      accepted_at=np.array(run.accepted_at, dtype=np.int64),
                      delivered_at=np.array(run.delivered_at, dtype=np.int64),
                      flushed=np.array(run.flushed, dtype=np.int64), cycles=run.cycles,
+                     record=record,
                      elapsed_s=elapsed, mismatches=tuple(mismatches), max_error=max_error,
                      error_bound=bound, budget_note=note)
-
-
-def _row(codes, flags, i):
-    return (*(int(v) for v in codes[i]), int(flags[i]))
-
-
-def _compare(a, n, codes, flags, exp_codes, exp_flags, seq, flushed, accepted):
-    """Bit-exact comparison of the outputs with the model, in order.
-
-    ``seq`` are the vectors whose outputs are due, in order; vectors from ``accepted`` on were
-    never taken by the unit.
-    """
-    mismatches = []
-    m = min(len(codes), len(seq))
-    ok = np.ones(len(codes), dtype=bool)
-    if m:
-        idx = seq[:m]
-        ok[:m] = (codes[:m] == exp_codes[idx]).all(axis=1) & (flags[:m] == exp_flags[idx])
-    ok[m:] = False
-    bad = np.flatnonzero(~ok)
-    owner = {}
-    if bad.size:
-        # Tag every output by the vector whose expected output it is, to tell a lost,
-        # duplicated or reordered vector from a wrong value.
-        for i in range(len(exp_codes)):
-            owner.setdefault(_row(exp_codes, exp_flags, i), []).append(i)
-    flushed_set = set(flushed.tolist())
-    for pos in bad.tolist():
-        got = _row(codes, flags, pos)
-        owners = owner.get(got, [])
-        if owners:
-            late = [o for o in owners if o in flushed_set]
-            note = (f"the output of vector {late[0]}, flushed by the reset" if late else
-                    f"the output of vector {owners[0]}"
-                    + (f" (and {len(owners) - 1} others)" if len(owners) > 1 else ""))
-        else:
-            note = "matches no vector's output"
-        if pos < len(seq):
-            i = int(seq[pos])
-            mismatches.append(Mismatch("bits", i, pos, tuple(a[i].tolist()), tuple(n[i].tolist()),
-                                       _row(exp_codes, exp_flags, i), got, note))
-        else:
-            mismatches.append(Mismatch("extra", -1, pos, (), (), None, got, note))
-    missing = [(int(i), "never came out") for i in seq[len(codes):]]
-    missing += [(i, "never accepted: the unit stopped taking input")
-                for i in range(accepted, len(a))]
-    for i, note in missing:
-        mismatches.append(Mismatch("missing", i, -1, tuple(a[i].tolist()), tuple(n[i].tolist()),
-                                   _row(exp_codes, exp_flags, i), None, note))
-    return mismatches
 
 
 class _Run:
     """The drive-and-collect testbench and its bookkeeping."""
 
-    def __init__(self, unit, payloads, *, p_in, p_out, seed, reset_at, reset_cycles):
+    def __init__(self, unit, payloads, *, p_in, p_out, mean_stall, idle, seed, reset_at,
+                 reset_cycles):
         self.unit, self.payloads = unit, payloads
-        self.p_in, self.p_out, self.seed = p_in, p_out, seed
+        self.p_in, self.p_out, self.mean_stall, self.seed = p_in, p_out, mean_stall, seed
+        self.idle = idle
         self.reset_at, self.reset_cycles = reset_at, reset_cycles
         self.bench = Bench(unit)
         latency = operator.index(unit.latency)
@@ -206,6 +187,8 @@ class _Run:
         #: Cycles of each input and output transfer, and (cycle, output position) wherever a
         #: stalled output dropped valid or changed its payload.
         self.accepted_at, self.delivered_at, self.unheld = [], [], []
+        #: One byte per cycle: the bits of :mod:`sim.timing` (valid, ready, reset).
+        self.record = bytearray()
         self.cycles = 0
 
     def simulate(self, vcd):
@@ -233,6 +216,10 @@ class _Run:
         accepted_at, delivered_at, unheld = self.accepted_at, self.delivered_at, self.unheld
         stalled = None          # the output word held back by ready low in the last cycle
         rng = np.random.default_rng(self.seed)
+        record = self.record
+        width = bench.valid_bit.bit_length() - 1
+        junk = [int.from_bytes(rng.bytes((width + 7) // 8), "little") & (bench.valid_bit - 1)
+                for _ in range(_JUNK)] if self.idle == "random" else None
         count = len(payloads)
         reset_at = -1 if self.reset_at is None else self.reset_at
         reset_end = reset_at + self.reset_cycles if self.reset_at is not None else -1
@@ -248,8 +235,10 @@ class _Run:
         while True:
             block = cycle % _DRAW_BLOCK
             if block == 0:
-                offer_draw = (rng.random(_DRAW_BLOCK) >= self.p_in).tolist()
-                ready_draw = (rng.random(_DRAW_BLOCK) >= self.p_out).tolist()
+                offer_draw = (~stall_pattern(_DRAW_BLOCK, self.p_in, rng,
+                                             mean_stall=self.mean_stall)).tolist()
+                ready_draw = (~stall_pattern(_DRAW_BLOCK, self.p_out, rng,
+                                             mean_stall=self.mean_stall)).tolist()
             in_reset = reset_at <= cycle < reset_end
             if in_reset:
                 if cycle == reset_at:
@@ -265,11 +254,17 @@ class _Run:
                 ready = ready_draw[block]
                 if valid:
                     payload = payloads[k]
+                elif junk is not None:
+                    payload = junk[cycle % _JUNK]
                 word = payload | (valid_bit if valid else 0) | (ready_bit if ready else 0)
             if word != driven:
                 ctx.set(drive, word)
                 driven = word
             _, _, sensed = await trigger
+            record.append((valid and IN_VALID) | (ready and OUT_READY)
+                          | (IN_READY if sensed & in_ready_bit else 0)
+                          | (OUT_VALID if sensed & out_valid_bit else 0)
+                          | (RESET if in_reset else 0))
             moved = False
             # A stream output must keep valid and its payload until it is taken.
             if stalled is not None and not in_reset and \

@@ -9,8 +9,10 @@ __all__ = ["Mismatch", "SimResult", "MISMATCH_KINDS"]
 #: ``"bits"``: an output differs from the model; ``"missing"``: a vector's output never came;
 #: ``"extra"``: an output came with no vector left to explain it; ``"budget"``: an output's float
 #: error against the float64 reference is above the error budget; ``"protocol"``: an output
-#: dropped valid or changed its payload while the consumer held ready low.
-MISMATCH_KINDS = ("bits", "missing", "extra", "budget", "protocol")
+#: dropped valid or changed its payload while the consumer held ready low; ``"timing"``: the
+#: unit's ``in_ready`` or ``out_valid`` left the lockstep pipeline's timing in some cycle (a
+#: vector taken without room, held off with room, or delivered early or late: :mod:`sim.timing`).
+MISMATCH_KINDS = ("bits", "missing", "extra", "budget", "protocol", "timing")
 
 
 @dataclass(frozen=True)
@@ -64,6 +66,8 @@ class SimResult:
     error_bound : float, largest bound it was checked against (nan if none)
     budget_note : str, outputs left out of the float check because the budget has no bound
         there (a format that could saturate), or ""
+    record : (cycles,) uint8, each cycle's valid, ready and reset bits (:mod:`sim.timing`),
+        or None
     """
 
     codes: np.ndarray
@@ -79,6 +83,7 @@ class SimResult:
     max_error: float
     error_bound: float
     budget_note: str = ""
+    record: np.ndarray = None
 
     @property
     def cycles_per_s(self):

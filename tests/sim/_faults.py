@@ -1,8 +1,9 @@
 """Planted bugs: wrappers with a unit's ports around a working unit, each wrong in one way the
 harness must notice (a value, a lost, duplicated or reordered output, input no longer taken,
-a reset that does not flush, a stalled output that does not hold)."""
+a reset that does not flush, a stalled output that does not hold, an input sampled without
+valid, a pipeline that advances only when the consumer is ready)."""
 
-from amaranth.hdl import ClockDomain, ClockSignal, DomainRenamer, Module, Signal
+from amaranth.hdl import ClockDomain, ClockSignal, DomainRenamer, EnableInserter, Module, Signal
 from amaranth.lib import wiring
 
 __all__ = ["FAULTS", "make_fault"]
@@ -127,10 +128,53 @@ class NoReset(_Wrap):
         return m
 
 
+class SampleWithoutValid(_Wrap):
+    """An input register in front of the unit that also loads in every cycle where the input's
+    valid is low: a vector waiting in it is overwritten by whatever the bus carries then. The
+    register adds a cycle of latency (so the lockstep timing is not this unit's)."""
+
+    def __init__(self, inner):
+        super().__init__(inner)
+        self.latency = inner.latency + 1
+
+    def elaborate(self, platform):
+        m = Module()
+        m.submodules.inner = inner = self.inner
+        wiring.connect(m, inner.o, wiring.flipped(self.o))
+        held = Signal.like(self.i.payload)
+        full = Signal()
+        m.d.comb += [self.i.ready.eq(~full | inner.i.ready), inner.i.valid.eq(full),
+                     inner.i.payload.eq(held)]
+        with m.If(self.i.valid & self.i.ready):
+            m.d.sync += full.eq(1)
+        with m.Elif(inner.i.valid & inner.i.ready):
+            m.d.sync += full.eq(0)
+        # The bug: the enable should be the transfer, self.i.valid & self.i.ready.
+        with m.If(~self.i.valid | self.i.ready):
+            m.d.sync += held.eq(self.i.payload)
+        return m
+
+
+class AdvanceOnReady(_Wrap):
+    """Every register of the unit advances only when the consumer is ready, even with the
+    output stage empty (and input is taken only then): nothing is wrong but the throughput."""
+
+    def elaborate(self, platform):
+        m = Module()
+        m.submodules.inner = inner = EnableInserter(self.o.ready)(self.inner)
+        unit = self.inner
+        wiring.connect(m, unit.o, wiring.flipped(self.o))
+        m.d.comb += [unit.i.payload.eq(self.i.payload),
+                     unit.i.valid.eq(self.i.valid & self.o.ready),
+                     self.i.ready.eq(unit.i.ready & self.o.ready)]
+        return m
+
+
 #: name -> wrapper class
 FAULTS = {"flip-bit": FlipBit, "drop-under-stall": DropUnderStall, "duplicate": Duplicate,
           "swap-pairs": SwapPairs, "stuck": Stuck, "no-reset": NoReset,
-          "change-under-stall": ChangeUnderStall}
+          "change-under-stall": ChangeUnderStall, "sample-without-valid": SampleWithoutValid,
+          "advance-on-ready": AdvanceOnReady}
 
 
 def make_fault(name, inner):

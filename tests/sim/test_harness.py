@@ -9,7 +9,10 @@ from models.config import preset
 from models.fixed_model import FixedResult, transform_codes
 from rtl._dataflow import plan
 from rtl.tangent_unit import TangentUnit
+from rtl.schedule import schedule_for
 from sim import random_vectors, simulate
+from sim.stalls import stall_pattern
+from sim.timing import IN_READY, IN_VALID, OUT_READY, OUT_VALID, RESET, timing_errors
 from ._faults import make_fault
 
 pytestmark = pytest.mark.sim
@@ -108,9 +111,13 @@ def test_transfer_cycles_are_recorded(stream):
 def test_a_unit_that_stops_taking_input_is_reported(stream):
     result = _run(stream, unit=make_fault("stuck", TangentUnit(CONFIG)))
     assert len(result.accepted) == len(result.codes) == 1
-    assert [m.kind for m in result.mismatches] == ["missing"] * (VECTORS - 1)
-    assert [m.index for m in result.mismatches] == list(range(1, VECTORS))
-    assert result.mismatches[0].note == "never accepted: the unit stopped taking input"
+    missing = [m for m in result.mismatches if m.kind != "timing"]
+    assert [m.kind for m in missing] == ["missing"] * (VECTORS - 1)
+    assert [m.index for m in missing] == list(range(1, VECTORS))
+    assert missing[0].note == "never accepted: the unit stopped taking input"
+    # The timing check sees it too: in_ready low where the pipeline has room.
+    timing = [m for m in result.mismatches if m.kind == "timing"]
+    assert len(timing) == 1 and timing[0].note.endswith("(a throughput loss)")
 
 
 def test_outputs_surviving_a_reset_are_reported(stream):
@@ -161,6 +168,8 @@ def test_vcd_is_written_whole(stream, tmp_path):
     (dict(reset_at=-1), r"^`reset_at` must be a cycle number \(an int >= 0\) or None, "
                         r"not -1$"),
     (dict(reset_cycles=0), r"^`reset_cycles` must be an int >= 1, not 0$"),
+    (dict(mean_stall=0), r"^`mean_stall` must be a number of cycles >= 1 or None, not 0$"),
+    (dict(idle="zero"), r"^`idle` must be one of 'random', 'hold', not 'zero'$"),
     (dict(floats=np.zeros((2, 6))), r"^`floats` must be a float array of shape \(300, 6\), "
                                     r"not float64 \(2, 6\)$"),
 ])
@@ -184,3 +193,84 @@ def test_bad_codes(stream):
     with pytest.raises(ValueError, match=r"^`a` and `n` must have the same shape, "
                                          r"not \(300, 3\) and \(299, 3\)$"):
         simulate(a, n[1:], CONFIG)
+
+
+def test_a_unit_that_samples_its_input_without_valid_is_caught(stream):
+    # Random payloads while valid is low are what catches it: with the payload held, the
+    # register it wrongly loads sees the same vector again, and every output is right.
+    unit = lambda: make_fault("sample-without-valid", TangentUnit(CONFIG))
+    held = _run(stream, unit=unit(), idle="hold", check_timing=False)
+    assert held.ok, held.summary()
+    result = _run(stream, unit=unit(), check_timing=False)
+    assert result.count("bits") > 0 and len(result.codes) == VECTORS
+    assert {m.kind for m in result.mismatches} <= {"bits", "budget"}
+
+
+def test_a_pipeline_that_advances_only_on_ready_is_caught(stream):
+    # Every output is right and in order: only the timing check sees the throughput loss.
+    result = _run(stream, unit=make_fault("advance-on-ready", TangentUnit(CONFIG)),
+                  mean_stall=20)
+    assert {m.kind for m in result.mismatches} == {"timing"}, result.summary()
+    assert any(m.note.endswith("(a throughput loss)") for m in result.mismatches)
+    assert len(result.codes) == VECTORS
+
+
+@pytest.mark.parametrize("name", ["paper", "paper-ii2", "paper-pipelined"])
+def test_full_rate_is_one_vector_every_ii_cycles(name):
+    config = preset(name)
+    a, n, floats = random_vectors(100, config, seed=13)
+    result = simulate(a, n, config, floats=floats)
+    assert result.ok, result.summary()
+    assert (np.diff(result.accepted_at) == schedule_for(config).ii).all()
+
+
+def test_bursty_stalls_keep_the_timing(stream):
+    result = _run(stream, mean_stall=30, p_in=0.3, p_out=0.6)
+    assert result.ok, result.summary()
+    ready = (result.record & OUT_READY) != 0
+    # Long runs of ready low happened.
+    runs = np.diff(np.flatnonzero(np.diff(np.concatenate([[1], ready, [1]]).astype(int))))[::2]
+    assert runs.max() >= 60
+
+
+def test_stall_pattern_statistics():
+    rng = np.random.default_rng(0)
+    stalled = stall_pattern(400_000, 0.4, rng, mean_stall=25)
+    assert abs(stalled.mean() - 0.4) < 0.03
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], stalled, [0]]).astype(int)))
+    lengths = edges[1::2] - edges[::2]
+    assert 22 < lengths.mean() < 28
+    assert abs(stall_pattern(100_000, 0.25, rng).mean() - 0.25) < 0.01
+    assert not stall_pattern(1000, 0.0, rng, mean_stall=10).any()
+    with pytest.raises(ValueError, match=r"^`mean_stall` must be a number of cycles >= 1, "
+                                         r"not 0\.5$"):
+        stall_pattern(10, 0.5, rng, mean_stall=0.5)
+
+
+def _record(*cycles):
+    """A record from strings of the letters v (in_valid), r (out_ready), i (in_ready),
+    o (out_valid), x (reset)."""
+    bits = dict(v=IN_VALID, r=OUT_READY, i=IN_READY, o=OUT_VALID, x=RESET)
+    return np.array([sum(bits[c] for c in cycle) for cycle in cycles])
+
+
+def test_timing_check_by_hand():
+    # Latency 2, forbidden distance 1 (II = 2), ready always high.
+    good = _record("vri", "vr", "vrio", "vr", "vrio", "r", "rio", "ri")
+    assert timing_errors(good, 2, {1}) == []
+    early = _record("vri", "vri", "vro", "rio", "ri")
+    assert timing_errors(early, 2, {1}) == [
+        (1, "in_ready 1, but a vector in flight is at a forbidden distance")]
+    lazy = _record("vri", "vr", "vro", "vri", "vr", "vro")
+    assert timing_errors(lazy, 2, {1}) == [
+        (2, "in_ready 0, but it advances and no vector is at a forbidden distance "
+            "(a throughput loss)")]
+    late = _record("vri", "r", "r", "ro")
+    assert (2, "out_valid 0, the lockstep pipeline has a vector at its output") in \
+        timing_errors(late, 2, {1})
+    # A stalled output stage holds the pipeline: no input, the output stays.
+    stalled = _record("vri", "v", "vo", "vo", "vrio", "vr")
+    assert timing_errors(stalled, 2, {1}) == []
+    # Reset empties it; in_ready must be low while reset is held.
+    reset = _record("vri", "x", "xi", "vri", "r", "rio")
+    assert timing_errors(reset, 2, {1}) == [(2, "in_ready 1 while reset is held")]

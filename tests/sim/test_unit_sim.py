@@ -20,6 +20,8 @@ RANDOM_VECTORS = {"paper": 10_000, "paper-pipelined": 10_000, "paper-ii2": 5_000
 STALL = 0.25
 #: ... and in the back-pressure runs.
 HEAVY_STALL = 0.75
+#: Mean length of a stall burst in the back-pressure runs (cycles).
+MEAN_STALL = 30
 #: Vectors of a back-pressure run and of a reset run.
 PRESSURE_VECTORS = 1_500
 RESET_VECTORS = 600
@@ -92,8 +94,9 @@ def test_stress_cases(name):
 def test_back_pressure_loses_duplicates_and_reorders_nothing(name):
     config = preset(name)
     a, n, floats = random_vectors(PRESSURE_VECTORS, config, seed=7)
-    result = simulate(a, n, config, floats=floats, p_in=HEAVY_STALL, p_out=HEAVY_STALL,
-                      seed=8)
+    # Bursty stalls: the consumer and the producer pause for tens of cycles at a time.
+    result = simulate(a, n, config, floats=floats, p_in=STALL, p_out=HEAVY_STALL,
+                      mean_stall=MEAN_STALL, seed=8)
     # Each vector's output is its tag: they are all different, so a lost, duplicated or
     # reordered output cannot match the model's stream.
     tags = np.concatenate([result.codes, result.flags[:, None]], axis=1)

@@ -1,0 +1,88 @@
+"""The timing a lockstep pipeline owes its streams, checked from a record of every cycle.
+
+The unit (:mod:`rtl.tangent_unit`) moves in lockstep: every register advances in a cycle where
+the output stage is empty or the consumer is ready (``advance = ~out_valid | out_ready``) and
+holds otherwise. A vector accepted in cycle ``a`` sits in stage ``k`` in every cycle ``t``
+where ``k`` advances happened in ``[a, t)``; it is at the output (``out_valid``) in stage
+``latency``. A new vector may enter exactly when the pipeline advances and no vector sits at a
+forbidden distance of the schedule (:attr:`rtl.schedule.Schedule.forbidden`); ``in_ready`` is
+low while reset is held. So from the record of ``in_valid`` and ``out_ready`` (what the bench
+drove) and the transfers the unit made, ``in_ready`` and ``out_valid`` are known in every
+cycle: the unit must neither take a vector it has no room for nor hold one off when it has
+room (a throughput loss), and must deliver each vector exactly when it reaches the output.
+
+The check is by induction on the cycles: where the record agreed with the lockstep pipeline up
+to cycle ``t - 1``, the advances before ``t``, and so the stage of every vector in cycle
+``t``, are the pipeline's own. Vectorized: a vector's stage is a difference of the cumulative
+advance count.
+"""
+
+import numpy as np
+
+__all__ = ["IN_VALID", "OUT_READY", "IN_READY", "OUT_VALID", "RESET", "timing_errors"]
+
+#: Bits of a cycle record (one small int per cycle).
+IN_VALID, OUT_READY, IN_READY, OUT_VALID, RESET = 1, 2, 4, 8, 16
+
+
+def _segment(record, latency, forbidden, start):
+    """Errors in one stretch of cycles that starts with an empty pipeline."""
+    in_valid = (record & IN_VALID) != 0
+    out_ready = (record & OUT_READY) != 0
+    in_ready = (record & IN_READY) != 0
+    out_valid = (record & OUT_VALID) != 0
+    advance = ~out_valid | out_ready
+    before = np.concatenate([[0], np.cumsum(advance)])          # advances before each cycle
+    position = before[:-1]
+    occupied = np.zeros(int(before[-1]) + latency + 2, dtype=bool)
+    occupied[position[in_valid & in_ready]] = True              # the advance count at entry
+
+    def at(distance):
+        """A vector sits ``distance`` stages in, in each cycle."""
+        index = position - distance
+        return np.where(index >= 0, occupied[np.maximum(index, 0)], False)
+
+    want_valid = at(latency)
+    blocked = np.zeros(len(record), dtype=bool)
+    for distance in forbidden:
+        blocked |= at(distance)
+    want_ready = advance & ~blocked
+    errors = []
+    for t in np.flatnonzero(out_valid != want_valid)[:1].tolist():
+        errors.append((start + t, f"out_valid {int(out_valid[t])}, the lockstep pipeline has "
+                                  f"{'a' if want_valid[t] else 'no'} vector at its output"))
+    for t in np.flatnonzero(in_ready != want_ready)[:1].tolist():
+        why = ("it advances and no vector is at a forbidden distance" if want_ready[t] else
+               "the output is stalled" if not advance[t] else
+               "a vector in flight is at a forbidden distance")
+        errors.append((start + t, f"in_ready {int(in_ready[t])}, but {why}"
+                                  + (" (a throughput loss)" if want_ready[t] else "")))
+    return errors
+
+
+def timing_errors(record, latency, forbidden):
+    """Cycles where the record leaves the lockstep pipeline's timing.
+
+    Parameters
+    ----------
+    record : (cycles,) int array, bits :data:`IN_VALID` .. :data:`RESET` of each cycle
+        (valid and ready as driven and as the unit answered, before the clock edge); the
+        pipeline is empty in cycle 0
+    latency : int, the stage of the output
+    forbidden : iterable of int, the schedule's forbidden distances
+
+    Returns
+    -------
+    list of (cycle, message): the first disagreement of ``out_valid`` and of ``in_ready``
+    in each stretch between resets, in cycle order
+    """
+    record = np.asarray(record, dtype=np.int64)
+    forbidden = sorted(forbidden)
+    in_reset = (record & RESET) != 0
+    errors = [(int(t), "in_ready 1 while reset is held")
+              for t in np.flatnonzero(in_reset & ((record & IN_READY) != 0))[:1]]
+    # Stretches between resets; the pipeline is empty after a reset cycle.
+    edges = np.flatnonzero(np.diff(np.concatenate([[1], in_reset.astype(np.int8), [1]])))
+    for start, stop in zip(edges[::2], edges[1::2]):
+        errors += _segment(record[start:stop], latency, forbidden, int(start))
+    return sorted(errors)
