@@ -292,7 +292,9 @@ class _Run:
             elif moved or in_reset or done:
                 idle = 0
             else:
-                idle += ready
+                # Only a cycle where something could move counts (input offered, or a
+                # vector in flight, and the output ready).
+                idle += ready and (valid or len(outputs) < len(expected))
                 if idle > patience:
                     break
         self.cycles = cycle
