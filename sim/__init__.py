@@ -1,9 +1,13 @@
 """Drives the RTL cycle by cycle and compares it with the models: bit for bit with the
-fixed-point model, within the error budget with the float reference."""
+fixed-point model, within the error budget with the float reference; runs the exported
+Verilog under Verilator (:mod:`sim.verilator`) and Icarus (:mod:`sim.icarus`) and proves its
+stream interface with SymbiYosys (:mod:`sim.formal`)."""
 
 from .harness import CLOCK_PERIOD, simulate
 from .results import MISMATCH_KINDS, Mismatch, SimResult
-from .vectors import random_vectors, rom_cell_vectors
+from .vectors import ny_sweep_vectors, random_vectors, rom_cell_vectors
+from .external import ExternalRun, run_external
 
 __all__ = ["simulate", "CLOCK_PERIOD", "SimResult", "Mismatch", "MISMATCH_KINDS",
-           "random_vectors", "rom_cell_vectors"]
+           "random_vectors", "rom_cell_vectors", "ny_sweep_vectors", "run_external",
+           "ExternalRun"]

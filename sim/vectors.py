@@ -1,11 +1,12 @@
-"""Input streams for the simulation: random unit vectors and every ROM cell at both ends."""
+"""Input streams for the simulation: random unit vectors, every ROM cell at both ends, every
+Ny code."""
 
 import numpy as np
 
 from models.reference import normalize, random_unit_pairs, unit_normal
 from models.rom import rom_cells
 
-__all__ = ["random_vectors", "rom_cell_vectors"]
+__all__ = ["random_vectors", "rom_cell_vectors", "ny_sweep_vectors"]
 
 
 def _check_count(count):
@@ -49,3 +50,25 @@ def rom_cell_vectors(config, *, seed=0):
     n[:, 1] = ny_code
     a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
     return a, n, address
+
+
+def ny_sweep_vectors(config, *, seed=0):
+    """One vector for every code of Ny in ``config.in_format`` (both signs, the pole and the
+    codes beyond 1.0 included), with a random unit A and a random azimuth.
+
+    Nx, Nz are ``cos(a) (sin b, cos b)`` rounded to codes, with ``cos(a) = sqrt(1 - Ny^2)``
+    (0 at and beyond the pole).
+
+    Returns
+    -------
+    a, n : (2**width, 3) int64 codes, Ny ascending from the format's smallest code
+    """
+    fmt = config.in_format
+    rng = np.random.default_rng(seed)
+    ny_code = np.arange(fmt.min_code, fmt.max_code + 1, dtype=np.int64)
+    count = len(ny_code)
+    ny = np.clip(fmt.decode(ny_code), -1.0, 1.0)
+    n, _ = fmt.encode(unit_normal(ny, rng.uniform(-np.pi, np.pi, count)))
+    n[:, 1] = ny_code
+    a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
+    return a, n

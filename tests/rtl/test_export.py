@@ -1,23 +1,19 @@
 import json
 import os
 import shutil
-import subprocess
 
 import numpy as np
 import pytest
 
 from models.config import preset
-from models.fixed_model import transform_codes
 from models.romfile import rom_contents
 from rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, port_table, write_export
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
-from .inputs import mixed_inputs
 from .yosys import YOSYS, run_yosys
 
 PORTS = ["clk", "rst", "in_valid", "in_ready", "in_ax", "in_ay", "in_az", "in_nx", "in_ny",
          "in_nz", "out_valid", "out_ready", "out_x", "out_y", "out_z", "out_flags"]
-IVERILOG = shutil.which("iverilog")
 
 
 @pytest.fixture(scope="module")
@@ -60,71 +56,7 @@ def test_yosys_accepts_ports(exported, tmp_path):
         assert bool(port.get("signed", 0)) == want[name]["signed"], name
 
 
-_BENCH = """`timescale 1ns/1ps
-module bench;
-  localparam N = {count};
-  reg clk = 0, rst = 1, in_valid = 0, out_ready = 0;
-  reg signed [{w}:0] in_ax = 0, in_ay = 0, in_az = 0, in_nx = 0, in_ny = 0, in_nz = 0;
-  wire in_ready, out_valid;
-  wire signed [{wo}:0] out_x, out_y, out_z;
-  wire [1:0] out_flags;
-  reg [{w6}:0] stim [0:N-1];
-  integer k = 0, got = 0, cycle = 0, f;
-  tangent_unit dut(.clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready),
-    .in_ax(in_ax), .in_ay(in_ay), .in_az(in_az), .in_nx(in_nx), .in_ny(in_ny), .in_nz(in_nz),
-    .out_valid(out_valid), .out_ready(out_ready), .out_x(out_x), .out_y(out_y),
-    .out_z(out_z), .out_flags(out_flags));
-  initial begin $readmemh("stim.hex", stim); f = $fopen("out.txt", "w"); end
-  always #5 clk = ~clk;
-  always @(posedge clk) begin
-    cycle <= cycle + 1;
-    if (cycle == 3) rst <= 0;
-    if (!rst) begin
-      if (in_valid && in_ready) k = k + 1;
-      if (out_valid && out_ready) begin
-        $fdisplay(f, "%0d %0d %0d %0d", out_x, out_y, out_z, out_flags);
-        got = got + 1;
-        if (got == N) begin $fclose(f); $finish; end
-      end
-      if (!in_valid || in_ready) begin
-        in_valid <= (k < N) && ($random & 3) != 0;
-        {{in_ax, in_ay, in_az, in_nx, in_ny, in_nz}} <= stim[k < N ? k : 0];
-      end
-      out_ready <= ($random & 3) != 0;
-      if (cycle > 100 * N) begin $display("TIMEOUT"); $finish; end
-    end
-  end
-endmodule
-"""
-
-
-@pytest.mark.slow
-@pytest.mark.skipif(IVERILOG is None, reason="Icarus Verilog (iverilog) is not installed")
-def test_icarus_matches_model(exported, tmp_path):
-    config = preset("paper")
-    count = 200
-    a, n = mixed_inputs(config, count, np.random.default_rng(7))
-    width = config.in_format.width
-    mask = (1 << width) - 1
-    digits = -(-6 * width // 4)
-    with open(tmp_path / "stim.hex", "w") as file:
-        for row in np.concatenate([a, n], axis=1):
-            word = 0
-            for code in row:
-                word = (word << width) | (int(code) & mask)
-            file.write(f"{word:0{digits}x}\n")
-    (tmp_path / "bench.v").write_text(_BENCH.format(
-        count=count, w=width - 1, wo=config.out_format.width - 1, w6=6 * width - 1))
-    shutil.copy(exported / VERILOG_FILE, tmp_path)
-    subprocess.run([IVERILOG, "-g2012", "-o", "bench.vvp", "bench.v", VERILOG_FILE],
-                   cwd=tmp_path, check=True, capture_output=True, timeout=120)
-    run = subprocess.run(["vvp", "-n", "bench.vvp"], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=120)
-    assert "TIMEOUT" not in run.stdout
-    got = np.loadtxt(tmp_path / "out.txt", dtype=np.int64).reshape(-1, 4)
-    want = transform_codes(a, n, config)
-    np.testing.assert_array_equal(got[:, :3], want.codes)
-    np.testing.assert_array_equal(got[:, 3], want.flags)
+# The exported Verilog under Icarus and Verilator, every preset: tests/sim/test_external.py.
 
 
 def test_output_is_a_file(tmp_path, capsys):

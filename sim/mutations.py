@@ -1,0 +1,75 @@
+"""Planted bugs in the exported Verilog: single-point text mutations of ``tangent_unit.v``.
+
+They let the external simulators and the formal proof be seen to fail on the very text they
+check. Each mutation finds its target by a pattern of the exported text and raises
+:class:`NotApplicable` where the pattern is absent (a schedule without forbidden distances has
+no blocking term; only a held ROM read has a transfer-gated enable), or where the export has
+changed shape: then the pattern here must follow it.
+"""
+
+import re
+
+__all__ = ["MUTATIONS", "NotApplicable", "mutate"]
+
+
+class NotApplicable(ValueError):
+    """The mutation's target is not in this Verilog."""
+
+
+def _sub(pattern, replacement, text, name, *, count=None):
+    new, found = re.subn(pattern, replacement, text)
+    if found == 0 or (count is not None and found != count):
+        raise NotApplicable(f"mutation {name!r}: {found} matches of {pattern!r}, expected "
+                            f"{count or 'some'}")
+    return new
+
+
+def _output_register(text, field):
+    match = re.search(r"assign o__payload\[\d+:0\] = (x_\d+);", text)
+    if match is None:
+        raise NotApplicable("no output register x_<stage> drives o__payload")
+    return match.group(1)
+
+
+def _hold_broken(text):
+    """The output x register loads in every cycle, also while the output is stalled."""
+    reg = _output_register(text, "x")
+    return _sub(r"(\\\$\d+  = " + reg + r";\n\s*)if \(advance\) begin", r"\1if (1'h1) begin",
+                text, "hold-broken", count=1)
+
+
+MUTATIONS = {
+    # The pipeline advances only when the consumer is ready (a throughput loss).
+    "advance-on-ready": lambda t: _sub(r"assign advance = \\\$\d+  \| o__ready;",
+                                       "assign advance = o__ready;", t, "advance-on-ready",
+                                       count=1),
+    # The pipeline advances even while the output is stalled (outputs lost).
+    "advance-ignores-ready": lambda t: _sub(r"assign advance = \\\$\d+  \| o__ready;",
+                                            "assign advance = 1'h1;", t,
+                                            "advance-ignores-ready", count=1),
+    # A new vector is taken at a forbidden distance (multipliers collide: the II is broken).
+    "ignore-schedule": lambda t: _sub(r"assign (\\\$\d+)  = \| \{ valid_[^;]*\};",
+                                      r"assign \1  = 1'h0;", t, "ignore-schedule", count=1),
+    # The held ROM read is enabled by the advance alone, not by the transfer: a vector
+    # waiting on the input (or random bits while valid is low) overwrites R in flight.
+    "rom-enable-without-valid": lambda t: _sub(r"assign port__en = advance & transfer;",
+                                               "assign port__en = advance;", t,
+                                               "rom-enable-without-valid", count=1),
+    # in_ready is not held low during reset.
+    "ready-during-reset": lambda t: _sub(r"assign i__ready = (\\\$\d+)  & \\\$\d+ ;",
+                                         r"assign i__ready = \1 ;", t, "ready-during-reset",
+                                         count=1),
+    # Reset clears no valid bit: vectors in flight survive it.
+    "no-reset": lambda t: _sub(r"if \(rst\) begin", "if (1'h0) begin", t, "no-reset"),
+    # The stalled output's x changes.
+    "hold-broken": _hold_broken,
+}
+
+
+def mutate(text, name):
+    """``text`` with the mutation ``name`` applied."""
+    try:
+        return MUTATIONS[name](text)
+    except KeyError:
+        raise ValueError(f"unknown mutation {name!r}; expected one of "
+                         f"{', '.join(MUTATIONS)}") from None
