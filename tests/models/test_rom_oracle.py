@@ -1,0 +1,120 @@
+"""An independent oracle for every ROM scheme: the index, the cells and the contents computed
+a second way, from the definitions in the docstrings of models/config.py and models/rom.py,
+with Python integers (bit_length for the leading one) and 50-digit decimals for R, cell by
+cell, and compared with models.rom (which uses NumPy, frexp and float64)."""
+
+from decimal import Decimal, getcontext, ROUND_FLOOR
+import itertools
+
+import numpy as np
+import pytest
+
+from models.config import PRESETS, preset
+from models.rom import rom_address, rom_cells, rom_codes
+
+getcontext().prec = 50
+
+
+def _mantissa_bits(frac, entries):
+    """The largest M >= 1 with (F - M + 1) * 2**M entries fitting the table (0 if none)."""
+    best = 0
+    for m in range(1, frac + 1):
+        if (frac - m + 1) * 2 ** m <= entries:
+            best = m
+    return best
+
+
+def _address(mag, config):
+    """The ROM address of one |Ny| code, or None beyond the last cell (the pole)."""
+    frac = config.in_format.frac_bits
+    entries = config.rom_entries
+    if config.rom_index == "uniform":
+        shift = frac - (entries.bit_length() - 1)
+        if config.index_rounding == "nearest" and shift > 0:
+            address = (mag + 2 ** (shift - 1)) // 2 ** shift
+        else:
+            address = mag // 2 ** shift
+        return address if address < entries else None
+    u = 2 ** frac - 1 - mag            # the ones' complement of |Ny|: 0 next to the pole
+    if u < 0:
+        return None
+    m = _mantissa_bits(frac, entries)
+    if u < 2 ** m:
+        return u                       # segment 0: u is its own address
+    lead = u.bit_length() - 1          # the position of the leading one
+    segment = lead - m + 1
+    mantissa = (u >> (lead - m)) % 2 ** m
+    return segment * 2 ** m + mantissa
+
+
+def _r(code, frac):
+    y = Decimal(code) / Decimal(2 ** frac)
+    return 1 / (1 - y * y).sqrt()
+
+
+def _oracle(config):
+    """(address of every |Ny| code below 1.0, lo, hi, codes) by the definitions."""
+    frac = config.in_format.frac_bits
+    cells = {}
+    addresses = []
+    for mag in range(2 ** frac):
+        address = _address(mag, config)
+        addresses.append(-1 if address is None else address)
+        if address is not None:
+            lo, hi = cells.get(address, (mag, mag))
+            cells[address] = (min(lo, mag), max(hi, mag))
+    scale = Decimal(2 ** config.rom_format.frac_bits)
+    codes = [0] * config.rom_entries
+    lo_hi = {}
+    for address, (lo, hi) in cells.items():
+        lo_hi[address] = (lo, hi)
+        if config.rom_value == "grid" and config.rom_index == "uniform":
+            # R at Ny = k / entries, the paper's grid.
+            y = Decimal(address) / Decimal(config.rom_entries)
+            value = 1 / (1 - y * y).sqrt()
+        elif config.rom_value == "grid":
+            value = _r(lo, frac)       # R at the cell's smallest |Ny|
+        else:
+            # The least worst relative error over [R(lo), R(hi)]: v / R(lo) - 1 = 1 - v / R(hi).
+            value = 2 / (1 / _r(lo, frac) + 1 / _r(hi, frac))
+        scaled = value * scale
+        if config.rom_rounding == "nearest":
+            scaled += Decimal("0.5")
+        codes[address] = int(scaled.to_integral_value(rounding=ROUND_FLOOR))
+    return addresses, lo_hi, codes
+
+
+def _variants():
+    """Every preset, and every index scheme with every cell value and rounding."""
+    out = [(name, PRESETS[name]) for name in PRESETS]
+    base = preset("paper").replace(rom_format="u7.10")
+    for index, value, rounding in itertools.product(("uniform", "segmented"),
+                                                    ("grid", "minimax"),
+                                                    ("truncate", "nearest")):
+        entries = 4096 if index == "segmented" else 1024
+        config = base.replace(name=f"{index}-{value}-{rounding}", rom_index=index,
+                              rom_value=value, rom_entries=entries, rom_rounding=rounding,
+                              index_rounding=rounding)
+        out.append((config.name, config))
+    out.append(("segmented-1024", base.replace(name="s1024", rom_index="segmented",
+                                               rom_entries=1024, rom_value="minimax")))
+    return out
+
+
+VARIANTS = _variants()
+
+
+@pytest.mark.parametrize("name, config", VARIANTS, ids=[v[0] for v in VARIANTS])
+def test_rom_matches_an_independent_oracle(name, config):
+    addresses, lo_hi, codes = _oracle(config)
+    frac = config.in_format.frac_bits
+    got, pole = rom_address(np.arange(2 ** frac, dtype=np.int64), config)
+    want = np.array(addresses)
+    beyond = want < 0
+    assert np.array_equal(pole if pole is not None else np.zeros_like(beyond), beyond)
+    assert np.array_equal(got[~beyond], want[~beyond])
+    lo, hi, used = rom_cells(config)
+    assert sorted(np.flatnonzero(used).tolist()) == sorted(lo_hi)
+    for address, (l, h) in lo_hi.items():
+        assert (lo[address], hi[address]) == (l, h), address
+    np.testing.assert_array_equal(rom_codes(config), np.array(codes))
