@@ -25,15 +25,15 @@ def _sub(pattern, replacement, text, name, *, count=None):
 
 
 def _output_register(text, field):
-    match = re.search(r"assign o__payload\[\d+:0\] = (x_\d+);", text)
+    match = re.search(r"assign o__payload\[\d+:\d+\] = (" + field + r"_\d+);", text)
     if match is None:
-        raise NotApplicable("no output register x_<stage> drives o__payload")
+        raise NotApplicable(f"no output register {field}_<stage> drives o__payload")
     return match.group(1)
 
 
 def _hold_broken(text):
-    """The output x register loads in every cycle, also while the output is stalled."""
-    reg = _output_register(text, "x")
+    """The output z register loads in every cycle, also while the output is stalled."""
+    reg = _output_register(text, "z")
     return _sub(r"(\\\$\d+  = " + reg + r";\n\s*)if \(advance\) begin", r"\1if (1'h1) begin",
                 text, "hold-broken", count=1)
 
@@ -61,7 +61,7 @@ MUTATIONS = {
                                          count=1),
     # Reset clears no valid bit: vectors in flight survive it.
     "no-reset": lambda t: _sub(r"if \(rst\) begin", "if (1'h0) begin", t, "no-reset"),
-    # The stalled output's x changes.
+    # The stalled output's z changes.
     "hold-broken": _hold_broken,
 }
 
