@@ -18,10 +18,11 @@ SCHEDULES = ["paper", "paper-ii2", "paper-pipelined", "accurate"]
 #: k of the induction, and the depth of the bounded scoreboard (cycles from reset: several
 #: vectors through the unit under any stall pattern). The II = 2 schedule shares MUL1 between
 #: Axyz and ny*D, so its z path keeps a multiplier after the constants fold: z3 takes 9 s at
-#: depth 12 there and minutes at 20; accurate (the same schedule, wider formats) over 4 minutes
+#: depth 12 there and minutes at 20; the pipelined one took 240 s at 20 (12 carries 8 vectors
+#: through); accurate (the same schedule, wider formats) over 4 minutes
 #: at depth 12.
 INDUCTION_DEPTH = 4
-BMC_DEPTH = {"paper": 20, "paper-pipelined": 20, "paper-ii2": 12, "accurate": 8}
+BMC_DEPTH = {"paper": 20, "paper-pipelined": 12, "paper-ii2": 12, "accurate": 8}
 INDUCTIVE = ["timing", "ii", "reset"]
 
 
