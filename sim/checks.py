@@ -6,7 +6,7 @@ from models.budget import NoBound, error_bound
 from models.flags import Flag
 from models.reference import closed_form
 from .results import Mismatch
-from .timing import timing_errors
+from .timing import closed_timing_errors, timing_errors
 
 __all__ = ["float_errors", "budget_violations", "compare_outputs", "timing_mismatches",
            "BOUND_BINS"]
@@ -154,8 +154,14 @@ def compare_outputs(a, n, codes, flags, exp_codes, exp_flags, seq, flushed, acce
     return mismatches
 
 
-def timing_mismatches(record, latency, forbidden):
+def timing_mismatches(record, latency, forbidden, *, closed_depth=None):
     """Mismatches of kind ``"timing"``: cycles where ``in_ready`` or ``out_valid`` leave the
-    lockstep pipeline's timing (:func:`sim.timing.timing_errors`)."""
+    lockstep pipeline's timing (:func:`sim.timing.timing_errors`), or, given the output
+    buffer's ``closed_depth``, a timing-closed unit's (:func:`sim.timing.closed_timing_errors`,
+    ``latency`` then the pipeline's own, without the buffer's cycle)."""
+    if closed_depth is None:
+        errors = timing_errors(record, latency, forbidden)
+    else:
+        errors = closed_timing_errors(record, latency, forbidden, closed_depth)
     return [Mismatch("timing", -1, -1, (), (), None, None, f"cycle {cycle}: {message}")
-            for cycle, message in timing_errors(record, latency, forbidden)]
+            for cycle, message in errors]

@@ -19,7 +19,8 @@ advance count.
 
 import numpy as np
 
-__all__ = ["IN_VALID", "OUT_READY", "IN_READY", "OUT_VALID", "RESET", "timing_errors"]
+__all__ = ["IN_VALID", "OUT_READY", "IN_READY", "OUT_VALID", "RESET", "timing_errors",
+           "closed_timing_errors"]
 
 #: Bits of a cycle record (one small int per cycle).
 IN_VALID, OUT_READY, IN_READY, OUT_VALID, RESET = 1, 2, 4, 8, 16
@@ -85,4 +86,54 @@ def timing_errors(record, latency, forbidden):
     edges = np.flatnonzero(np.diff(np.concatenate([[1], in_reset.astype(np.int8), [1]])))
     for start, stop in zip(edges[::2], edges[1::2]):
         errors += _segment(record[start:stop], latency, forbidden, int(start))
+    return sorted(errors)
+
+
+def closed_timing_errors(record, latency, forbidden, depth):
+    """As :func:`timing_errors`, for a timing-closed unit (``Config.timing = "closed"``): its
+    pipeline of ``latency`` stages never stalls and writes each result into an output FIFO;
+    ``out_valid`` is the FIFO's "not empty" (a result is readable the cycle after it is
+    written), and ``in_ready`` holds exactly where fewer than ``depth`` vectors are in the
+    unit (accepted and not yet delivered), no vector sits at a forbidden distance, and reset
+    is not held.
+
+    Returns
+    -------
+    list of (cycle, message): the first disagreement of ``out_valid`` and of ``in_ready``
+    """
+    record = np.asarray(record, dtype=np.int64)
+    forbidden = sorted(forbidden)
+    entered = []                    # cycles of the accepted vectors still in the pipeline
+    stored = inside = 0
+    errors, seen = [], set()
+    for t, bits in enumerate(record.tolist()):
+        if bits & RESET:
+            if bits & IN_READY and "reset" not in seen:
+                errors.append((t, "in_ready 1 while reset is held"))
+                seen.add("reset")
+            entered, stored, inside = [], 0, 0
+            continue
+        out_valid = stored > 0
+        blocked = any(t - a in forbidden for a in entered)
+        in_ready = inside < depth and not blocked
+        if bool(bits & OUT_VALID) != out_valid and "valid" not in seen:
+            errors.append((t, f"out_valid {int(bool(bits & OUT_VALID))}, the output buffer "
+                              f"holds {stored} result(s)"))
+            seen.add("valid")
+        if bool(bits & IN_READY) != in_ready and "ready" not in seen:
+            why = ("fewer than the buffer's depth are in the unit and no vector is at a "
+                   "forbidden distance" if in_ready else
+                   f"{inside} vectors are in the unit (the buffer holds {depth})"
+                   if inside >= depth else "a vector in flight is at a forbidden distance")
+            errors.append((t, f"in_ready {int(bool(bits & IN_READY))}, but {why}"
+                              + (" (a throughput loss)" if in_ready else "")))
+            seen.add("ready")
+        taken = bits & IN_VALID and bits & IN_READY
+        delivered = bits & OUT_VALID and bits & OUT_READY
+        written = sum(1 for a in entered if t - a == latency)
+        entered = [a for a in entered if t - a < latency]
+        if taken:
+            entered.append(t)
+        stored += written - bool(delivered)
+        inside += bool(taken) - bool(delivered)
     return sorted(errors)

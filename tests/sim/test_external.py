@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from models.config import PRESETS, preset
-from models.rom import rom_cells
+from models.rom import rom_address, rom_cells, rom_key, rom_ny_cells
 from sim import icarus, random_vectors, rom_cell_vectors, verilator
 from sim.external import run_external
 from sim.mutations import NotApplicable, mutate
@@ -67,8 +67,15 @@ def test_verilator_bit_exact_under_stalls(name, tmp_path, record_property):
     # Every Ny code of the format is in the stream, and both ends of every used ROM cell.
     fmt = config.in_format
     assert np.array_equal(np.unique(n[:, 1]), np.arange(fmt.min_code, fmt.max_code + 1))
-    lo, hi, used = rom_cells(config)
-    assert np.isin(np.concatenate([lo[used], hi[used]]), np.abs(n[:, 1])).all()
+    if config.r_from == "ny":
+        lo, hi, used = rom_cells(config)
+        assert np.isin(np.concatenate([lo[used], hi[used]]), np.abs(n[:, 1])).all()
+    else:
+        # The h key: every cell unit normals reach is read (rom_cell_vectors puts h at both
+        # ends of each).
+        _, _, used = rom_ny_cells(config)
+        address, _ = rom_address(rom_key(n, config), config)
+        assert set(np.flatnonzero(used)) <= set(np.unique(address).tolist())
     run = run_external(verilator, a, n, config, tmp_path, p_in=P_IN, p_out=P_OUT,
                        mean_stall=MEAN_STALL, seed=25)
     _report(run, name, record_property)

@@ -274,3 +274,28 @@ def test_timing_check_by_hand():
     # Reset empties it; in_ready must be low while reset is held.
     reset = _record("vri", "x", "xi", "vri", "r", "rio")
     assert timing_errors(reset, 2, {1}) == [(2, "in_ready 1 while reset is held")]
+
+
+def test_the_timing_closed_model_catches_a_wrong_ready_or_valid():
+    # A real run of a timing-closed unit agrees with the model in every cycle; one flipped
+    # in_ready (a throughput loss, or a vector taken with no room) or out_valid is caught.
+    from models.config import preset as _preset
+    from rtl._dataflow import plan as _plan
+    from rtl.tangent_unit import output_buffer_depth
+    from sim import random_vectors
+    from sim.timing import IN_READY, OUT_VALID, closed_timing_errors
+
+    config = _preset("paper").replace(timing="closed")
+    a, n, floats = random_vectors(60, config, seed=3)
+    result = simulate(a, n, config, floats=floats, p_in=0.2, p_out=0.5, seed=4)
+    assert result.ok, result.summary()
+    timing = _plan(config)
+    args = (timing.latency, timing.schedule.forbidden, output_buffer_depth(timing))
+    assert closed_timing_errors(result.record, *args) == []
+    for bit in (IN_READY, OUT_VALID):
+        for cycle in (np.flatnonzero(result.record & bit)[3],
+                      np.flatnonzero((result.record & bit) == 0)[3]):
+            bad = result.record.copy()
+            bad[cycle] ^= bit
+            errors = closed_timing_errors(bad, *args)
+            assert errors and errors[0][0] == cycle, (bit, cycle, errors)
