@@ -58,19 +58,34 @@ def _cycles(count):
     return f"{count} cycle" + ("s" if count != 1 else "")
 
 
-def _section(name):
-    config = preset(name)
+_CLOSED = """\
+The same products on the same multipliers, timing-closed (`timing = "closed"`): a register
+after every combinational step and after every sum, each multiplier with its operand and
+product registers (a product is read two cycles after its slot), the products moved by a
+modulo list schedule to the first cycle their operands exist whose phase is free on their
+multiplier, so the initiation interval is kept. The pipeline never stalls: its results go
+into an output FIFO, and a vector is let in only while fewer than the FIFO's depth are in
+the unit, so `out_ready` reaches no logic but the FIFO's. The latency below is the
+pipeline's; the FIFO adds one cycle."""
+
+
+def _section(name, timing="drawn"):
+    config = preset(name).replace(timing=timing)
     p = plan(config)
     s = p.schedule
-    lines = [f"## `{s.name}` (preset `{name}`)", "", f"{s.summary[0].upper()}{s.summary[1:]}.", ""]
+    form = "" if timing == "drawn" else ", timing-closed"
+    lines = [f"## `{s.name}` (preset `{name}`{form})", "",
+             f"{s.summary[0].upper()}{s.summary[1:]}.", ""]
     forbidden = ", ".join(map(str, sorted(s.forbidden))) or "none"
     lines += [f"- initiation interval: **{_cycles(p.ii)}**",
               f"- latency: **{_cycles(p.latency)}** (input transfer in cycle 0, output valid in "
-              f"cycle {p.latency})",
+              f"cycle {p.latency})" if not p.closed else
+              f"- latency: **{_cycles(p.latency + 1)}** (input transfer in cycle 0, results in "
+              f"the output FIFO in cycle {p.latency}, out_valid in cycle {p.latency + 1})",
               f"- multipliers: {s.multipliers}; forbidden distances: {forbidden}",
               f"- data registers: {p.register_count()} (besides the {s.multipliers} "
               f"multiplier output registers and the ROM read port)", ""]
-    lines += [_REASONING[s.name], ""]
+    lines += [_REASONING[s.name] if timing == "drawn" else _CLOSED, ""]
     # Per-vector table.
     mults = range(1, s.multipliers + 1)
     head = ["cycle", *(f"MUL{k}" for k in mults), "ROM", "combinational", "held into the next cycle"]
@@ -144,6 +159,8 @@ def render_schedule_doc():
     ]
     for name in DOC_PRESETS:
         lines += _section(name)
+    for name in DOC_PRESETS:
+        lines += _section(name, "closed")
     return "\n".join(lines).rstrip() + "\n"
 
 
