@@ -217,7 +217,12 @@ class _Builder:
         """Name ``expression`` as the node's output ``index``, in the exact width of its
         graph value (the range analysis guarantees that it fits), and define it."""
         name = node.outputs[index]
-        signal = Signal(value_shape(self.graph.values[name]), name=_label(name))
+        # A timing-closed sum is kept as a wire of its own: Yosys's iCE40 DSP packing would
+        # otherwise fold it and its register into an SB_MAC16's 32-bit adder, which cannot
+        # hold a wider sum (it resolves the top bit to a constant).
+        keep = self.plan.closed and node.op == "add"
+        signal = Signal(value_shape(self.graph.values[name]), name=_label(name),
+                        attrs={"keep": 1} if keep else {})
         self.m.d.comb += signal.eq(expression)
         self._define(name, signal)
 
