@@ -82,3 +82,18 @@ def test_product_before_its_operands(monkeypatch):
     with pytest.raises(ValueError, match=r"^schedule 'ii2' starts Yn\*R in cycle 1, but Yn "
                                          r"exists only from cycle 2$"):
         plan(preset("paper-ii2"))
+
+
+def test_every_configured_schedule_has_a_table_and_no_other():
+    # One source: a name in Config's SCHEDULES without a table (or a table no Config can
+    # name) fails here, not as a KeyError in the RTL.
+    from models.config import SCHEDULES
+    assert tuple(SCHEDULE_TABLE) == SCHEDULES
+
+
+def test_an_unknown_schedule_is_refused_by_name():
+    config = preset("paper").replace()
+    object.__setattr__(config, "schedule", "zigzag")      # past Config's own check
+    with pytest.raises(ValueError, match=r"^unknown schedule 'zigzag'; expected one of "
+                                         r"figure2, ii2, pipelined$"):
+        schedule_for(config)
