@@ -86,7 +86,7 @@ def _oracle(config):
 
 def _variants():
     """Every preset, and every index scheme with every cell value and rounding."""
-    out = [(name, PRESETS[name]) for name in PRESETS]
+    out = [(name, PRESETS[name]) for name in PRESETS if PRESETS[name].r_from == "ny"]
     base = preset("paper").replace(rom_format="u7.10")
     for index, value, rounding in itertools.product(("uniform", "segmented"),
                                                     ("grid", "minimax"),
@@ -116,5 +116,55 @@ def test_rom_matches_an_independent_oracle(name, config):
     lo, hi, used = rom_cells(config)
     assert sorted(np.flatnonzero(used).tolist()) == sorted(lo_hi)
     for address, (l, h) in lo_hi.items():
+        assert (lo[address], hi[address]) == (l, h), address
+    np.testing.assert_array_equal(rom_codes(config), np.array(codes))
+
+
+def _h_oracle(config):
+    """The h = Nx^2 + Nz^2 key (``r_from="nxz"``) by its definition: the index sees
+    hk = h >> F, float-style over the bits of the largest hk two input codes make, hk = 0
+    is the pole; a cell serves h from its first hk up to the next cell's; R = 1 / sqrt(h)."""
+    frac = config.in_format.frac_bits
+    top = 2 * (2 ** (config.in_format.width - 1)) ** 2 // 2 ** frac
+    m = _mantissa_bits(top.bit_length(), config.rom_entries)
+    cells = {}
+    for hk in range(1, top + 1):
+        if hk < 2 ** m:
+            address = hk
+        else:
+            lead = hk.bit_length() - 1
+            address = (lead - m + 1) * 2 ** m + (hk >> (lead - m)) % 2 ** m
+        lo, hi = cells.get(address, (hk, hk))
+        cells[address] = (min(lo, hk), max(hi, hk))
+    scale = Decimal(2 ** config.rom_format.frac_bits)
+    codes = [0] * config.rom_entries
+    for address, (lo, hi) in cells.items():
+        r_lo = 1 / (Decimal(lo) / Decimal(2 ** frac)).sqrt()
+        r_hi = 1 / (Decimal(hi + 1) / Decimal(2 ** frac)).sqrt()
+        value = r_lo if config.rom_value == "grid" else 2 / (1 / r_lo + 1 / r_hi)
+        scaled = value * scale
+        if config.rom_rounding == "nearest":
+            scaled += Decimal("0.5")
+        codes[address] = int(scaled.to_integral_value(rounding=ROUND_FLOOR))
+    return top, cells, codes
+
+
+H_KEYED = [(name, c) for name, c in PRESETS.items() if c.r_from == "nxz"] + [
+    ("nxz-grid-4096", preset("nxz").replace(name="nxz-grid", rom_value="grid", rom_entries=4096,
+                                            rom_format="u8.9"))]
+
+
+@pytest.mark.parametrize("name, config", H_KEYED, ids=[v[0] for v in H_KEYED])
+def test_h_keyed_rom_matches_an_independent_oracle(name, config):
+    top, cells, codes = _h_oracle(config)
+    frac = config.in_format.frac_bits
+    hk = np.arange(0, top + 1, dtype=np.int64)
+    got, pole = rom_address(hk << frac, config)
+    assert pole is not None and pole.tolist() == [True] + [False] * top
+    want = {k: a for a, (lo, hi) in cells.items() for k in range(lo, hi + 1)}
+    assert got[1:].tolist() == [want[k] for k in range(1, top + 1)]
+    lo, hi, used = rom_cells(config)
+    assert sorted(np.flatnonzero(used).tolist()) == sorted(cells)
+    for address, (l, h) in cells.items():
         assert (lo[address], hi[address]) == (l, h), address
     np.testing.assert_array_equal(rom_codes(config), np.array(codes))

@@ -18,7 +18,7 @@ from tests.tangent_unit._cli import usage_error
     ([], "the following arguments are required: --target"),
     (["--target", "ecp5-25k", "--config", "papr"],
      "unknown configuration 'papr'; expected one of paper, paper-ii2, paper-pipelined, "
-     "accurate; did you mean 'paper'?"),
+     "accurate, nxz; did you mean 'paper'?"),
 ])
 def test_usage_errors(argv, message, capsys, monkeypatch):
     monkeypatch.setattr(flow_module, "run_tool", None)          # nothing may run
@@ -60,4 +60,4 @@ def test_table_from_the_cache(paper_runs, synth_cache, capsys, monkeypatch):
                         f"{result['ratio']:.2f} of the multiplier ceiling")
     assert lines[4] == (f"  per chip       1 unit (bound by dsp), "
                         f"{result['mvec_per_s_chip']:.1f} Mvectors/s")
-    assert any(line.startswith("  critical path  SB_MAC16 unit.") for line in lines)
+    assert f"  critical path  {result['critical_path']['summary']}" in lines

@@ -1,4 +1,4 @@
-"""``tangent-unit verilog`` writes its three files all or nothing, and leaves no folder it made
+"""``tangent-unit verilog`` writes its four files all or nothing, and leaves no folder it made
 when it fails."""
 
 import errno
@@ -8,11 +8,11 @@ import pytest
 
 import models.files
 from models.config import preset
-from rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE
+from rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, WAIVER_FILE
 import rtl.export
 from tangent_unit.cli import main
 
-NAMES = sorted([VERILOG_FILE, ROM_FILE, JSON_FILE])
+NAMES = sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE])
 
 
 def _fail_on_second_write(monkeypatch, error):
@@ -87,7 +87,7 @@ def test_an_existing_folder_is_kept_on_failure(tmp_path, monkeypatch, capsys):
     assert [p.name for p in tmp_path.iterdir()] == ["out"] and not any((tmp_path / "out").iterdir())
 
 
-def test_a_successful_export_leaves_only_its_three_files(tmp_path, old_set, capsys):
+def test_a_successful_export_leaves_only_its_four_files(tmp_path, old_set, capsys):
     directory = tmp_path / "out"
     _copy(old_set, directory)
     assert main(["verilog", "--config", "paper-pipelined", "-o", str(directory)]) == 0
