@@ -106,7 +106,7 @@ class Program:
         nodes = [n for n in graph.nodes if n.op not in ("input", "output")]
         self._lazy = self._lazy_groups(graph, nodes)
         lazy_nodes = {name for group in self._lazy.values() for name in group}
-        main = [n for n in nodes if n.name not in lazy_nodes]
+        main = self._sink([n for n in nodes if n.name not in lazy_nodes], graph)
         self._ids = {}
         for node in graph.nodes:
             for value in node.outputs:
@@ -171,6 +171,26 @@ class Program:
                 del slot_of[result]
         self.columns = count
         self._run = self._generate(main, slot_of)
+
+    @staticmethod
+    def _sink(order, graph):
+        """``order`` with every node that reads only the graph's inputs (or nodes moved so)
+        moved to just before its first reader: a value made late holds its scratch column
+        for less time, so fewer columns are in use at once (the chunk stays in cache)."""
+        order = list(order)
+        free = {n.outputs[0] for n in graph.inputs}
+        movable = set()
+        for node in order:
+            if all(v in free or graph.maker(v).name in movable for v in node.inputs):
+                movable.add(node.name)
+        for node in reversed([n for n in order if n.name in movable]):
+            k = order.index(node)
+            readers = [j for j, other in enumerate(order) if j > k
+                       and any(v in other.inputs for v in node.outputs)]
+            if not readers:
+                continue
+            order.insert(readers[0] - 1, order.pop(k))
+        return order
 
     @staticmethod
     def _lazy_groups(graph, nodes):

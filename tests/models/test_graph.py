@@ -90,9 +90,10 @@ def test_a_schedule_that_cannot_run_the_graph_is_refused():
 
 
 def test_evaluator_reuses_columns_and_writes_outputs_in_place():
-    # paper: six scratch columns for 27 operations; x, y, z end in the output columns.
+    # paper: three scratch columns for 27 operations (each node that reads only inputs runs
+    # just before its first reader); x, y, z end in the output columns.
     program = compile_graph(datapath(preset("paper")))
-    assert program.columns == 6
+    assert program.columns == 3
     assert "np.copyto(o" not in program.source
 
 
