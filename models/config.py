@@ -157,7 +157,10 @@ class Config:
         # Imported here: the datapath builds on this module. Building it checks every
         # intermediate's width (GraphError names the node).
         from .datapaths import datapath
-        datapath(self)
+        from .schedules import schedule_for
+        # The schedule must run the graph on the multipliers given (the RTL builds what
+        # validates).
+        schedule_for(self, datapath(self))
 
     # -- derived quantities ------------------------------------------------------------
 

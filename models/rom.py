@@ -16,8 +16,24 @@ Everything here is a function of a :class:`~models.config.Config`, so the model,
 
 import numpy as np
 
-__all__ = ["r_exact", "r_of_key", "rom_key", "rom_key_bits", "rom_address", "rom_cells",
+__all__ = ["ROM_SCHEMES", "rom_scheme", "r_exact", "r_of_key", "rom_key", "rom_key_bits", "rom_address", "rom_cells",
            "cell_key_range", "rom_ny_cells", "rom_real_values", "rom_codes", "pole_address"]
+
+
+#: Every (``r_from``, ``rom_index``) pair a ROM can be built with; each function here handles
+#: each of them by name, and :func:`rom_scheme` refuses any other (a new name must be
+#: implemented, not fall through to another scheme's code).
+ROM_SCHEMES = (("ny", "uniform"), ("ny", "segmented"), ("nxz", "segmented"))
+
+
+def rom_scheme(config):
+    """``(config.r_from, config.rom_index)``, checked to be one of :data:`ROM_SCHEMES`."""
+    scheme = (config.r_from, config.rom_index)
+    if scheme not in ROM_SCHEMES:
+        raise ValueError(f"no ROM index for `r_from` {config.r_from!r} with `rom_index` "
+                         f"{config.rom_index!r}; expected one of "
+                         + ", ".join(f"{k}/{i}" for k, i in ROM_SCHEMES))
+    return scheme
 
 
 def r_exact(ny):
@@ -80,13 +96,14 @@ def rom_address(key, config, *, out=None):
     """
     frac = config.in_format.frac_bits
     entries = config.rom_entries
-    if config.r_from == "nxz":
+    scheme = rom_scheme(config)
+    if scheme == ("nxz", "segmented"):
         u = np.right_shift(key, frac)
         pole = u == 0
         address = _segmented(u, config.rom_mantissa_bits, out=out)
         if not pole.any():
             return address, None
-    elif config.rom_index == "uniform":
+    elif scheme == ("ny", "uniform"):
         shift = frac - config.rom_index_bits
         if config.index_rounding == "nearest" and shift > 0:
             address = np.add(key, 1 << (shift - 1), out=out)
@@ -96,7 +113,7 @@ def rom_address(key, config, *, out=None):
         if address.size == 0 or address.max() < entries:
             return address, None
         pole = address >= entries
-    else:
+    elif scheme == ("ny", "segmented"):
         # u = the ones' complement of the F-bit |Ny| code, 1 - ulp - |Ny|: 0 next to the pole.
         u = ((1 << frac) - 1) - key
         pole = u < 0
@@ -173,7 +190,7 @@ def rom_real_values(config):
     lo, hi, used = rom_cells(config)
     k_lo, k_hi = cell_key_range(config)
     if config.rom_value == "grid":
-        if config.r_from == "ny" and config.rom_index == "uniform":
+        if rom_scheme(config) == ("ny", "uniform"):
             grid = np.arange(config.rom_entries) / config.rom_entries
         else:
             grid = k_lo
@@ -198,6 +215,5 @@ def rom_codes(config):
 def pole_address(config):
     """The entry the ``clamp`` pole policy reads: the cell nearest the pole (the last entry of
     a uniform |Ny| index; address 0, u = 0, of a segmented one; hk = 1 for the h key)."""
-    if config.r_from == "nxz":
-        return 1
-    return config.rom_entries - 1 if config.rom_index == "uniform" else 0
+    return {("ny", "uniform"): config.rom_entries - 1, ("ny", "segmented"): 0,
+            ("nxz", "segmented"): 1}[rom_scheme(config)]

@@ -7,7 +7,7 @@ Amaranth arithmetic widens exactly, so only the explicit saturations lose inform
 
 from amaranth.hdl import Cat, Const, Mux, Signal, signed, unsigned
 
-from models.rom import pole_address, rom_key_bits
+from models.rom import pole_address, rom_key_bits, rom_scheme
 
 __all__ = ["saturate", "rom_address"]
 
@@ -68,7 +68,8 @@ def rom_address(m, key, config):
     bits = config.rom_index_bits
     address = Signal(unsigned(bits), name="rom_addr")
     pole = Signal(name="pole")
-    if config.r_from == "nxz":
+    scheme = rom_scheme(config)
+    if scheme == ("nxz", "segmented"):
         ubits = rom_key_bits(config)
         u = Signal(unsigned(ubits), name="rom_u")
         m.d.comb += [
@@ -81,7 +82,7 @@ def rom_address(m, key, config):
     ny = key
     mag = Signal(unsigned(fmt.width), name="ny_mag")
     m.d.comb += mag.eq(Mux(ny < 0, -ny, ny))
-    if config.rom_index == "uniform":
+    if scheme == ("ny", "uniform"):
         shift = frac - bits
         if config.index_rounding == "nearest" and shift > 0:
             index = (mag + (1 << (shift - 1))) >> shift

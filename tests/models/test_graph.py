@@ -10,6 +10,9 @@ from models.evaluate import compile_graph
 from models.fixed import FixedFormat
 from models.flags import Flag
 from models.graph import GraphBuilder, GraphError, Value, bits_for
+from models.rom import pole_address, rom_address, rom_codes
+from amaranth.hdl import Module, Signal, signed
+from rtl._arith import rom_address as rtl_rom_address
 from rtl.schedule import schedule_for
 
 S114 = FixedFormat.parse("s1.14")
@@ -78,15 +81,15 @@ def test_op_count_is_the_graphs(name):
 
 
 def test_a_schedule_that_cannot_run_the_graph_is_refused():
-    config = preset("nxz").replace(schedule="figure2", multipliers=5)
+    # Refused when the configuration is made, so that what validates can be built.
     with pytest.raises(ValueError, match=r"^schedule 'figure2' cannot run the datapath of "
                                          r"configuration 'nxz': it has no slot for product "
                                          r"nx\*nx$"):
-        schedule_for(config)
+        preset("nxz").replace(schedule="figure2", multipliers=5)
     assert schedule_for(preset("nxz")).multipliers == 10
     with pytest.raises(ValueError, match=r"^schedule 'pipelined' needs 10 multipliers, but "
                                          r"`multipliers` is 8$"):
-        schedule_for(preset("nxz").replace(multipliers=8))
+        preset("nxz").replace(multipliers=8)
 
 
 def test_evaluator_reuses_columns_and_writes_outputs_in_place():
@@ -147,3 +150,19 @@ def test_saturate_flags_and_clips():
     (_, _, z), flags = _run_one(g.build(), [0, 40000, -40000, 32767, -32768])
     assert z.tolist() == [0, 32767, -32768, 32767, -32768]
     assert flags.tolist() == [0, 1, 1, 0, 0]
+
+
+@pytest.mark.parametrize("call", [
+    lambda c: rom_address(np.zeros(3, dtype=np.int64), c),
+    lambda c: pole_address(c),
+    lambda c: rom_codes(c),
+    lambda c: rtl_rom_address(Module(), Signal(signed(16)), c),
+], ids=["model address", "pole address", "contents", "rtl address"])
+def test_an_unknown_rom_index_is_refused_not_taken_for_another(call):
+    # A name added to ROM_INDEXES without its code must not run another scheme's.
+    config = preset("accurate").replace()
+    object.__setattr__(config, "rom_index", "logarithmic")      # past Config's own check
+    with pytest.raises(ValueError, match=r"^no ROM index for `r_from` 'ny' with `rom_index` "
+                                         r"'logarithmic'; expected one of ny/uniform, "
+                                         r"ny/segmented, nxz/segmented$"):
+        call(config)

@@ -88,10 +88,10 @@ def test_output_without_permission(tmp_path):
 
 def test_config_the_rtl_cannot_build(tmp_path, capsys):
     path = tmp_path / "c.json"
-    path.write_text(preset("paper-pipelined").replace(multipliers=5).to_json())
+    path.write_text(json.dumps({**preset("paper-pipelined").to_dict(), "multipliers": 5}))
     assert main(["verilog", "--config", str(path), "-o", str(tmp_path / "out")]) == 1
-    assert capsys.readouterr().err == ("tangent-unit verilog: error: schedule 'pipelined' needs "
-                                       "8 multipliers, but `multipliers` is 5\n")
+    assert capsys.readouterr().err == (f"tangent-unit verilog: error: {path}: schedule "
+                                       f"'pipelined' needs 8 multipliers, but `multipliers` is 5\n")
     assert not (tmp_path / "out").exists()      # no empty folder left (issue 11)
 
 

@@ -43,13 +43,14 @@ def test_ii2_every_multiplier_shared_on_opposite_parity():
 
 
 def test_too_few_multipliers():
-    config = Config(schedule="pipelined", multipliers=5)
+    # A configuration its schedule cannot run is refused when it is made (the RTL builds
+    # every configuration that validates).
     with pytest.raises(ValueError, match=r"^schedule 'pipelined' needs 8 multipliers, but "
                                          r"`multipliers` is 5$"):
-        TangentUnit(config)
+        Config(schedule="pipelined", multipliers=5)
     with pytest.raises(ValueError, match=r"^schedule 'figure2' needs 5 multipliers, but "
                                          r"`multipliers` is 4$"):
-        schedule_for(Config(multipliers=4))
+        Config(multipliers=4)
 
 
 def test_more_multipliers_than_needed_use_the_schedule():

@@ -1,6 +1,7 @@
 """What the command line reports and how it exits: usage errors 2, bad input 1, and only the
 project's own errors are reported as the user's; anything else raises through."""
 
+import json
 import subprocess
 import sys
 
@@ -73,10 +74,10 @@ def test_a_configuration_file_without_json_is_named_as_such(tmp_path, monkeypatc
 def test_a_refused_rtl_configuration_is_one_line_in_simulate(tmp_path, capsys):
     from models.config import preset
     path = tmp_path / "three.json"
-    path.write_text(preset("paper").replace(name="three", multipliers=3).to_json())
+    path.write_text(json.dumps({**preset("paper").to_dict(), "name": "three", "multipliers": 3}))
     assert main(["simulate", "--config", str(path), "--vectors", "5"]) == 1
-    assert capsys.readouterr().err == ("tangent-unit simulate: error: schedule 'figure2' needs "
-                                       "5 multipliers, but `multipliers` is 3\n")
+    assert capsys.readouterr().err == (f"tangent-unit simulate: error: {path}: schedule "
+                                       f"'figure2' needs 5 multipliers, but `multipliers` is 3\n")
 
 
 def test_a_user_error_is_reported_and_a_bug_raises_through(monkeypatch, capsys):

@@ -61,10 +61,11 @@ def test_a_failure_on_the_second_file_keeps_the_old_set(error, status, last, old
 
 def test_a_refused_configuration_leaves_no_new_folder(tmp_path, capsys):
     path = tmp_path / "three.json"
-    path.write_text(preset("paper").replace(name="three", multipliers=3).to_json())
+    path.write_text(json.dumps({**preset("paper").to_dict(), "name": "three", "multipliers": 3}))
     assert main(["verilog", "--config", str(path), "-o", str(tmp_path / "new" / "out")]) == 1
-    assert capsys.readouterr().err == ("tangent-unit verilog: error: schedule 'figure2' needs "
-                                       "5 multipliers, but `multipliers` is 3\n")
+    # Refused when the file is read (a Config its schedule cannot run does not validate).
+    assert capsys.readouterr().err == (f"tangent-unit verilog: error: {path}: schedule "
+                                       f"'figure2' needs 5 multipliers, but `multipliers` is 3\n")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["three.json"]
 
 
