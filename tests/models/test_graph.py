@@ -11,7 +11,7 @@ from models.fixed import FixedFormat
 from models.flags import Flag
 from models.graph import GraphBuilder, GraphError, Value, bits_for
 from models.rom import pole_address, rom_address, rom_codes
-from amaranth.hdl import Module, Signal, signed
+from amaranth.hdl import Signal, signed
 from rtl._arith import rom_address as rtl_rom_address
 from rtl.schedule import schedule_for
 
@@ -156,7 +156,7 @@ def test_saturate_flags_and_clips():
     lambda c: rom_address(np.zeros(3, dtype=np.int64), c),
     lambda c: pole_address(c),
     lambda c: rom_codes(c),
-    lambda c: rtl_rom_address(Module(), Signal(signed(16)), c),
+    lambda c: rtl_rom_address(None, Signal(signed(16)), c),     # refused before m is used
 ], ids=["model address", "pole address", "contents", "rtl address"])
 def test_an_unknown_rom_index_is_refused_not_taken_for_another(call):
     # A name added to ROM_INDEXES without its code must not run another scheme's.
