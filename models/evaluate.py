@@ -231,15 +231,10 @@ class Program:
         consts = {"np": np, "rom_address": rom_address}
         body = []
         for node in main:
-            if node.op == "select" and node.name in self._lazy:
-                body.append(f"if {var[node.inputs[0]]} is not None:")
-                for inner in self._lazy[node.name]:
-                    inner = graph[inner]
-                    lines = _emit(graph, inner, var, f"np.empty_like(c0)", consts) \
-                        if inner.op in ("is_negative", "pack") else \
-                        [f"t = np.empty_like(c0)"] + _emit(graph, inner, var, "t", consts)
-                    body += ["    " + line for line in lines]
             slot = slot_of.get(node.outputs[0])
+            if node.op == "select" and node.name in self._lazy:
+                body += self._emit_lazy_select(node, var, column(slot), consts)
+                continue
             body += _emit(graph, node, var, None if slot is None else column(slot), consts)
         out = graph.output
         for j, value in enumerate(out.params["values"]):
@@ -252,6 +247,32 @@ class Program:
         scope = dict(consts)
         exec(compile(self.source, f"<datapath {graph.name}>", "exec"), scope)
         return scope["run"]
+
+    def _emit_lazy_select(self, node, var, out, consts):
+        """A select whose ``then`` side only it reads: that side is computed only where the
+        condition holds, on those elements alone (``_i``), and scattered into ``out``."""
+        graph = self.graph
+        cond, then, otherwise = (var[v] for v in node.inputs)
+        group = [graph[name] for name in self._lazy[node.name]]
+        made = {v for inner in group for v in inner.outputs}
+        sub = dict(var)
+        for inner in group:
+            for value in inner.inputs:
+                if value not in made:
+                    sub[value] = f"{var[value]}[_i]"
+        for value in made:
+            sub[value] = f"{var[value]}_sub"
+        lines = [] if otherwise == out else [f"np.copyto({out}, {otherwise})"]
+        lines += [f"if {cond} is not None:", "    _i = np.flatnonzero(" + cond + ")"]
+        for inner in group:
+            if inner.op in ("is_negative", "pack"):
+                emitted = _emit(graph, inner, sub, None, consts)
+            else:
+                emitted = ["t = np.empty(len(_i), dtype=np.int64)"] + \
+                    _emit(graph, inner, sub, "t", consts)
+            lines += ["    " + line for line in emitted]
+        lines += [f"    {out}[_i] = {sub[node.inputs[1]]}", f"{var[node.outputs[0]]} = {out}"]
+        return lines
 
     def run(self, columns, outs, flags, work):
         """One chunk: ``columns`` the six int64 input columns, ``outs`` the three output
