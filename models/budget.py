@@ -153,8 +153,10 @@ def _component_terms(config, cells):
     """Per cell, per component: the term arrays."""
     # Each rounding of the datapath, from the graph's rounding nodes (each names its term).
     graph = datapath(config)
-    e_d, e_xn, e_yn, e_out, e_outz = (graph.rounding_error(name) for name in
-                                      ("D.q", "Xn.q", "Yn.q", "x.q", "z.q"))
+    x_terms, y_terms, z_terms = (graph.rounding_terms(v) for v in graph.output.params["values"])
+    e_xn, e_out = x_terms.get("round_xn", 0.0), x_terms.get("round_out", 0.0)
+    e_d, e_yn = y_terms.get("round_d", 0.0), y_terms.get("round_yn", 0.0)
+    e_outz = z_terms.get("round_out", 0.0)
     h, a, b, by, r_c = cells["h"], cells["a"], cells["b"], cells["by"], cells["r_c"]
     sqrt2 = math.sqrt(2.0)
     horiz = np.sqrt(1.0 - a * a)                    # |(Nx, Nz)| <= horiz

@@ -293,10 +293,21 @@ class Graph:
         src = self.values[node.inputs[0]]
         return rounding_error(src.frac, node.params["shift"], node.params["rounding"])
 
-    def terms(self):
-        """Rounding node name -> its error-budget term, for every shift that names one."""
-        return {n.name: n.params["term"] for n in self.nodes
-                if n.op == "shift" and n.params.get("term")}
+    def rounding_terms(self, value):
+        """The error-budget terms of the roundings ``value`` depends on: term -> largest
+        |error| of the rounding node that names it (the one nearest ``value`` where two
+        share a term)."""
+        terms, seen, frontier = {}, set(), [value]
+        while frontier:
+            node = self.maker(frontier.pop(0))
+            if node.name in seen:
+                continue
+            seen.add(node.name)
+            term = node.params.get("term") if node.op == "shift" else None
+            if term and term not in terms:
+                terms[term] = self.rounding_error(node.name)
+            frontier.extend(node.inputs)
+        return terms
 
     def op_count(self):
         """Operations per vector, by kind.
