@@ -1,12 +1,14 @@
 """The evaluator: runs a :class:`~models.graph.Graph` on NumPy int64 columns, chunk by chunk.
 
-A graph is compiled once into a list of steps, one NumPy operation (or two) per node, each
-writing into a scratch column chosen when the graph is compiled: a node's result reuses the
-column of an operand that dies there (so ``xn -= t`` happens in place), the outputs' chains
-are written straight into the caller's output columns, and the columns of one chunk stay in
-cache. One-bit values (flags, the pole, a sign) are boolean arrays, or ``None`` where a chunk
-has no set bit, so the common case costs nothing. The nodes that only feed the ``then`` side
-of a ``select`` (the pole policy's outputs) run only for the chunks whose condition is set.
+A graph is compiled once into one straight-line Python function, one NumPy operation (or
+two) per node, each writing into a scratch column chosen when the graph is compiled: a
+node's result reuses the column of an operand that dies there (so ``xn -= t`` happens in
+place), a node that reads only the inputs runs just before its first reader, the outputs'
+chains are written straight into the caller's output columns, and the columns of one chunk
+stay in cache. One-bit values (flags, the pole, a sign) are boolean arrays, or ``None``
+where a chunk has no set bit, so the common case costs nothing. The nodes that only feed the
+``then`` side of a ``select`` (the pole policy's outputs) run only on the elements whose
+condition is set.
 """
 
 import numpy as np
@@ -85,6 +87,12 @@ def _emit(graph, node, var, buffer, consts):
     raise ValueError(f"node {node.name!r}: the evaluator cannot run a {op}")   # pragma: no cover
 
 
+def _is_noop(line):
+    """``w3 = w3``: an operation that worked in place names its result as its column."""
+    left, eq, right = line.strip().partition(" = ")
+    return bool(eq) and left == right
+
+
 #: Operand positions whose column a node's result may take over when the operand dies there
 #: (an add writes its first operand's column before reading the others; a select overwrites
 #: only where its condition holds, so it may take the ``otherwise`` column).
@@ -111,7 +119,6 @@ class Program:
         for node in graph.nodes:
             for value in node.outputs:
                 self._ids[value] = len(self._ids)
-        self._inputs = [self._ids[n.outputs[0]] for n in graph.inputs]
         out = graph.output
         values = out.params["values"]
         last = {}
@@ -143,10 +150,8 @@ class Program:
         inputs_of_graph = {n.outputs[0] for n in graph.inputs}
         for k, node in enumerate(main):
             result = node.outputs[0]
-            bit_only = node.op in ("is_negative", "pack")
-            if bit_only:
-                slot = None
-                slot_of[result] = None
+            if node.op in ("is_negative", "pack"):
+                slot = None                 # a boolean array of its own, no column
             elif result in slot_of:
                 slot = slot_of[result]
             else:
@@ -167,8 +172,6 @@ class Program:
                 if (last.get(value) == k and s is not None and s >= 0 and s != slot
                         and value not in inputs_of_graph):
                     free.append(s)
-            if bit_only:
-                del slot_of[result]
         self.columns = count
         self._run = self._generate(main, slot_of)
 
@@ -243,6 +246,7 @@ class Program:
         head = ("def run(" + ", ".join([*(f"c{k}" for k in range(len(inputs))), "o0", "o1", "o2",
                                         "flags", *(f"w{k}" for k in range(self.columns))])
                 + "):")
+        body = [line for line in body if not _is_noop(line)]
         self.source = "\n".join([head, *("    " + line for line in body)]) + "\n"
         scope = dict(consts)
         exec(compile(self.source, f"<datapath {graph.name}>", "exec"), scope)

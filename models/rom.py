@@ -52,14 +52,17 @@ def r_of_key(key, config):
         return 1.0 / np.sqrt(key)
 
 
+def _largest_hk(config):
+    """The largest hk = (Nx^2 + Nz^2) >> F that two input codes make."""
+    return (2 * config.in_format.min_code ** 2) >> config.in_format.frac_bits
+
+
 def rom_key_bits(config):
     """Bits of the key the index sees: |Ny| below 1.0 (F), or hk = (Nx^2 + Nz^2) >> F
     for any pair of input codes."""
-    frac = config.in_format.frac_bits
     if config.r_from == "ny":
-        return frac
-    largest = 2 * config.in_format.min_code ** 2
-    return (largest >> frac).bit_length()
+        return config.in_format.frac_bits
+    return _largest_hk(config).bit_length()
 
 
 def rom_key(n, config):
@@ -137,8 +140,7 @@ def rom_cells(config):
         keys = np.arange(0, 1 << config.in_format.frac_bits, dtype=np.int64)
         address, pole = rom_address(keys, config)
     else:
-        top = (2 * config.in_format.min_code ** 2) >> config.in_format.frac_bits
-        keys = np.arange(1, top + 1, dtype=np.int64)        # every hk two input codes make
+        keys = np.arange(1, _largest_hk(config) + 1, dtype=np.int64)    # every hk but 0
         address, pole = rom_address(keys << config.in_format.frac_bits, config)
     if pole is not None:
         keys, address = keys[~pole], address[~pole]

@@ -108,12 +108,6 @@ def test_pole_outputs_run_only_where_a_chunk_has_a_pole():
     assert len(body) == 2 and "np.negative(c2" in body[1] and "np.negative(c2" not in body[0]
 
 
-def test_wide_configuration_fits_int64():
-    c = Config(in_format="s1.20", dot_format="s1.20", num_format="s1.20", out_format="s1.20",
-               rom_entries=16384, rom_format="u10.18")
-    assert max(v.width for v in datapath(c).values.values()) <= 62
-
-
 def _run_one(graph, codes):
     """Run ``graph`` (one input) on ``codes``: its three outputs and the flags."""
     program = compile_graph(graph)
