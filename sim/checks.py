@@ -5,11 +5,13 @@ import numpy as np
 from models.budget import NoBound, error_bound
 from models.flags import Flag
 from models.reference import closed_form
+from rtl._dataflow import plan
+from rtl.tangent_unit import output_buffer_depth
 from .results import Mismatch
 from .timing import closed_timing_errors, timing_errors
 
 __all__ = ["float_errors", "budget_violations", "compare_outputs", "timing_mismatches",
-           "BOUND_BINS"]
+           "stream_timing_mismatches", "BOUND_BINS"]
 
 #: |Ny| is split into this many bins; a vector is held to the bound of the largest |Ny| in its
 #: bin (the bound grows with |Ny|), so the bound is computed at most this many times.
@@ -152,6 +154,18 @@ def compare_outputs(a, n, codes, flags, exp_codes, exp_flags, seq, flushed, acce
         mismatches.append(Mismatch("missing", i, -1, tuple(a[i].tolist()), tuple(n[i].tolist()),
                                    _row(exp_codes, exp_flags, i), None, note))
     return mismatches
+
+
+def stream_timing_mismatches(record, config, latency):
+    """:func:`timing_mismatches` of a run of ``config``'s unit, against the reference its
+    form needs: the lockstep pipeline of ``latency`` stages (the unit's) for the drawn form,
+    the never-stalling pipeline and output FIFO for the timing-closed one; the forbidden
+    distances are those of the schedule the RTL runs (a timing-closed one is re-timed)."""
+    timing = plan(config)
+    if timing.closed:
+        return timing_mismatches(record, timing.latency, timing.schedule.forbidden,
+                                 closed_depth=output_buffer_depth(timing))
+    return timing_mismatches(record, latency, timing.schedule.forbidden)
 
 
 def timing_mismatches(record, latency, forbidden, *, closed_depth=None):

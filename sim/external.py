@@ -28,8 +28,7 @@ import numpy as np
 from models.fixed_model import transform_codes
 from models.flags import RTL_FLAG_BITS
 from rtl.export import JSON_FILE, VERILOG_FILE, write_export
-from rtl.schedule import schedule_for
-from .checks import compare_outputs, timing_mismatches
+from .checks import compare_outputs, stream_timing_mismatches
 from .harness import _check_codes
 from .results import SimResult
 from .stalls import stall_pattern
@@ -177,7 +176,7 @@ def check_run(a, n, config, codes, flags, record, bench, elapsed):
     seq = np.arange(accepted, dtype=np.int64)
     mismatches = compare_outputs(a, n, codes, flags, expected.codes, exp_flags, seq,
                                  np.zeros(0, dtype=np.int64), accepted)
-    mismatches += timing_mismatches(record, bench.latency, schedule_for(config).forbidden)
+    mismatches += stream_timing_mismatches(record, config, bench.latency)
     indices = np.full(len(codes), -1, dtype=np.int64)
     indices[:min(len(codes), accepted)] = seq[:len(codes)]
     return SimResult(codes=codes, flags=flags, indices=indices, accepted=seq,

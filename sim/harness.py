@@ -22,10 +22,9 @@ from amaranth.sim import Simulator
 from models.files import atomic_output
 from models.fixed_model import as_codes, transform_codes
 from models.flags import RTL_FLAG_BITS
-from rtl._dataflow import plan
-from rtl.tangent_unit import INPUTS, OUTPUTS, TangentUnit, output_buffer_depth
+from rtl.tangent_unit import INPUTS, OUTPUTS, TangentUnit
 from ._bench import Bench, pack_fields, unpack_fields
-from .checks import budget_violations, compare_outputs, timing_mismatches
+from .checks import budget_violations, compare_outputs, stream_timing_mismatches
 from .results import Mismatch, SimResult
 from .stalls import stall_pattern
 from .timing import IN_READY, IN_VALID, OUT_READY, OUT_VALID, RESET
@@ -149,13 +148,7 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
                    for cycle, position in run.unheld]
     record = np.frombuffer(bytes(run.record), dtype=np.uint8)
     if check_timing:
-        timing = plan(config)
-        if timing.closed:
-            mismatches += timing_mismatches(record, timing.latency, timing.schedule.forbidden,
-                                            closed_depth=output_buffer_depth(timing))
-        else:
-            mismatches += timing_mismatches(record, operator.index(unit.latency),
-                                            timing.schedule.forbidden)
+        mismatches += stream_timing_mismatches(record, config, operator.index(unit.latency))
     max_error = bound = float("nan")
     note = ""
     if check_budget:

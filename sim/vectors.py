@@ -4,7 +4,7 @@ Ny code."""
 import numpy as np
 
 from models.reference import normalize, random_unit_pairs, unit_normal
-from models.rom import cell_key_range, rom_address, rom_cells, rom_key, rom_ny_cells
+from models.rom import cell_key_range, rom_ny_cells
 
 __all__ = ["random_vectors", "rom_cell_vectors", "ny_sweep_vectors"]
 
@@ -69,8 +69,8 @@ def rom_cell_vectors(config, *, seed=0):
         ny *= rng.choice(np.array([-1, 1]), count)
         n = np.stack([nx, ny, nz], axis=1).astype(np.int64)
     a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
-    address, pole = rom_address(rom_key(n, config), config)
-    return a, n, address
+    # The entry each vector is built to read (the tests check the ROM index agrees).
+    return a, n, np.repeat(np.flatnonzero(used), 2)
 
 
 def ny_sweep_vectors(config, *, seed=0):

@@ -84,6 +84,17 @@ def test_verilator_bit_exact_under_stalls(name, tmp_path, record_property):
     assert run.result.cycles > len(a) * schedule_for(config).ii
 
 
+@pytest.mark.parametrize("name", ["paper", "paper-pipelined"])
+def test_verilator_timing_closed_forms(name, tmp_path):
+    # The timing-closed form's Verilog, every bit and every cycle (its own timing reference).
+    require(verilator.available(), "Verilator")
+    config = preset(name).replace(name=f"{name}-closed", timing="closed")
+    a, n, _ = random_vectors(20_000, config, seed=26)
+    run = run_external(verilator, a, n, config, tmp_path, p_in=P_IN, p_out=P_OUT,
+                       mean_stall=MEAN_STALL, seed=27)
+    _assert_all_out(run, len(a))
+
+
 @pytest.mark.parametrize("name", list(PRESETS))
 def test_icarus_bit_exact_under_stalls(name, tmp_path, record_property):
     require(icarus.available(), "Icarus Verilog (iverilog)")
