@@ -7,9 +7,10 @@ the folder that holds its files, with relative paths.
 
 import importlib.metadata
 import os
-import shutil
 import subprocess
-import sys
+
+from models.errors import ToolError
+from rtl import find_tool
 
 __all__ = ["ToolError", "launcher", "run_tool", "package_versions", "TOOL_TIMEOUT_S"]
 
@@ -17,23 +18,10 @@ __all__ = ["ToolError", "launcher", "run_tool", "package_versions", "TOOL_TIMEOU
 TOOL_TIMEOUT_S = 900
 
 
-class ToolError(RuntimeError):
-    """A synthesis or place-and-route tool failed; the message is one line with the log."""
-
-
 def launcher(name):
-    """The path of the launcher ``name`` beside this Python, or on PATH.
-
-    Raises
-    ------
-    ToolError
-        It is not installed.
-    """
-    path = (shutil.which(name, path=os.path.dirname(sys.executable)) or shutil.which(name))
-    if path is None:
-        raise ToolError(f"{name} is not installed (pip install {name}, or "
-                        f"pip install -e . in the project)")
-    return path
+    """The path of the launcher ``name`` beside this Python, or on PATH
+    (:func:`rtl.find_tool`; :class:`ToolError` where it is not installed)."""
+    return find_tool(name)
 
 
 def package_versions(packages):

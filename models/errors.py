@@ -1,6 +1,6 @@
-"""The project's own error for a mistake the user can fix."""
+"""The project's own errors: a mistake the user can fix, and an external tool that failed."""
 
-__all__ = ["UserError"]
+__all__ = ["UserError", "ToolError"]
 
 
 class UserError(ValueError):
@@ -11,3 +11,8 @@ class UserError(ValueError):
     command line catches this class, not every ValueError, so a ValueError raised by a bug
     is not reported as the user's mistake.
     """
+
+
+class ToolError(RuntimeError):
+    """An external tool (Yosys, nextpnr) is missing or failed; the message is one line, with
+    its log where it wrote one."""

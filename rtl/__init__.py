@@ -3,8 +3,9 @@
 from .schedule import PRODUCTS, SCHEDULE_TABLE, Schedule, Slot, schedule_for
 from .tangent_unit import TangentUnit, input_layout, output_layout
 from .export import TangentUnitTop, export_files, port_table, write_export
+from ._lint import find_tool
 
 __all__ = ["TangentUnit", "input_layout", "output_layout",
            "PRODUCTS", "SCHEDULE_TABLE", "Schedule", "Slot", "schedule_for",
-           "TangentUnitTop", "export_files", "port_table", "write_export"]
+           "TangentUnitTop", "export_files", "port_table", "write_export", "find_tool"]
 # rtl.schedule_doc (the docs/schedule.md renderer) is run as `python -m rtl.schedule_doc`.

@@ -25,7 +25,8 @@ What is caught and reported as the user's mistake (exit 1), exactly:
   the user gave: a configuration file (``Config.from_dict``), an output folder. Where a model
   raises a plain ValueError for the user's input, the command converts it at the call site,
   around that one call: ``resolve_config`` (a configuration), ``model`` (``encode_inputs``),
-  ``budget`` (``NoBound``), ``simulate`` and ``verilog`` (``rtl.schedule.schedule_for``);
+  ``budget`` (``NoBound``);
+- :class:`models.errors.ToolError`, an external tool (Yosys, nextpnr) missing or failed;
 - :class:`OSError`, from reading and writing the files a command names
   (:class:`models.files.WriteError` among them); a BrokenPipeError on stdout ends quietly.
 
@@ -41,7 +42,7 @@ import signal
 import sys
 import threading
 
-from models.errors import UserError
+from models.errors import ToolError, UserError
 
 __all__ = ["main", "COMMANDS", "CommandError", "Terminated", "command_table", "version"]
 
@@ -133,7 +134,7 @@ def _run(args, prog):
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 1
-    except (CommandError, UserError, OSError) as error:
+    except (CommandError, UserError, ToolError, OSError) as error:
         print(f"{prog}: error: {_message(error)}", file=sys.stderr)
         return 1
 

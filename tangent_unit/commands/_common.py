@@ -8,8 +8,8 @@ from models.config import Config, PRESETS, preset
 from models.errors import UserError
 from models.files import atomic_write
 
-__all__ = ["add_config_argument", "config_from_args", "resolve_config", "check_rtl_config",
-           "refuse_together", "atomic_write", "print_json"]
+__all__ = ["add_config_argument", "config_from_args", "resolve_config", "refuse_together",
+           "atomic_write", "print_json"]
 
 
 class _ConfigAction(argparse.Action):
@@ -57,17 +57,6 @@ def resolve_config(name, parser):
         return preset(name)
     except ValueError as error:
         parser.error(str(error))
-
-
-def check_rtl_config(config):
-    """Raise :class:`~models.errors.UserError` where the RTL cannot be built for ``config``
-    (too few multipliers for its schedule); the RTL's other ValueErrors are bugs."""
-    from rtl.schedule import schedule_for       # not for the commands that need no RTL
-
-    try:
-        schedule_for(config)
-    except ValueError as error:
-        raise UserError(str(error)) from None
 
 
 def refuse_together(args, option, given, others):

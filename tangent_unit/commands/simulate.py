@@ -7,7 +7,7 @@ from sim.harness import simulate
 from sim.results import MISMATCH_KINDS
 from sim.vectors import random_vectors
 from ..cli import CommandError
-from ._common import add_config_argument, check_rtl_config, config_from_args, print_json
+from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -55,7 +55,6 @@ def run(args):
     if not 0 <= args.stall < 1:
         args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
     config = config_from_args(args)
-    check_rtl_config(config)
     a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
     with busy(args, f"simulating {args.vectors} vectors"):
         result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,

@@ -1,7 +1,7 @@
 """``tangent-unit verilog``: export the unit as Verilog with its ROM file and a JSON sheet."""
 
 from rtl.export import write_export
-from ._common import add_config_argument, check_rtl_config, config_from_args
+from ._common import add_config_argument, config_from_args
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -18,7 +18,6 @@ def add_arguments(parser):
 
 def run(args):
     config = config_from_args(args)
-    check_rtl_config(config)
     paths = write_export(config, args.output)
     print(f"{config.name} ({config.schedule}) -> {', '.join(paths)}")
     return 0
