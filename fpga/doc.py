@@ -123,8 +123,10 @@ def render_fpga_doc(results):
         "multiplier ceiling.",
         "- **iCE40 caveat.** nextpnr times an SB_MAC16 only at its ports, as if it were "
         "registered, so the multiply itself is never on an iCE40 path: the unit's UP5K Fmax "
-        "is optimistic wherever a DSP does not use its own input and output registers (no "
-        "preset's do yet), and the UP5K ceilings are set by the harness's one-LUT paths "
+        "is optimistic wherever a DSP does not use its own input and output registers (the "
+        "drawn forms' never do, the timing-closed forms' only some: `tangent-unit synth "
+        "--json` gives `dsp_registered_count`), and the UP5K ceilings are set by the "
+        "harness's one-LUT paths "
         "(the fabric), not by the blocks. ECP5's MULT18X18D is timed (about 3.9 ns).",
         "- **Per chip**: units = the least of capacity / use over DSP, LUT4 (carries "
         "included), FF and BRAM, from the unit's own counts: an upper bound (no packing "

@@ -132,10 +132,10 @@ def write_export(config, directory):
 
     The directory is checked before anything is generated, and created only once the files
     are: a configuration the RTL refuses, or Ctrl-C while the Verilog is generated, leaves
-    no new folder. The three files are each written to a temporary name in ``directory``
+    no new folder. The four files are each written to a temporary name in ``directory``
     and only then renamed into place (:func:`models.files.atomic_write_many`): a failure
     before the renames (a full disk, Ctrl-C) leaves the old set of files, or no folder where
-    this call made it. The renames are three steps, not one: a crash between them (power
+    this call made it. The renames are four steps, not one: a crash between them (power
     loss, SIGKILL) can leave a mixed set; the JSON sheet's ``config`` says which it holds.
 
     Returns

@@ -4,8 +4,8 @@ A C++ bench, not cocotb: cocotb 2.x needs Verilator 5.036 or newer and Debian 12
 a C++ bench also runs at Verilator's full speed (millions of cycles per second), where a
 Python checker in the loop would cost a thousand times that.
 
-The exported Verilog has WIDTH warnings that make Verilator's lint fail; the build passes
-``-Wno-fatal`` and returns every warning code with its count, so the record stays visible.
+The build passes ``-Wno-fatal`` and returns every warning code with its count (the exported
+Verilog is lint-clean, so the count is empty; ``tests/rtl/test_lint.py`` checks the lint).
 """
 
 import collections

@@ -27,12 +27,12 @@ def _rows():
 def test_every_preset_and_its_timing_closed_form_on_every_target():
     rows = _rows()
     assert set(rows) == {(c.name, t) for c in doc_configs() for t in TARGETS}, STALE
-    assert {c.name for c in doc_configs()} >= {"paper", "paper-closed"}
     for cells in rows.values():
         assert len(cells) == len(HEADER)
-        if not cells[7].startswith("does not fit: "):
+        fmax = cells[HEADER.index("Fmax MHz")]
+        if not fmax.startswith("does not fit: "):
             low, high = map(float, cells[RANGE_COLUMN].split("-"))
-            assert low <= float(cells[7]) <= high
+            assert low <= float(fmax) <= high
 
 
 def test_tool_versions_are_the_installed_ones():

@@ -45,8 +45,8 @@ def test_paper_result_is_sane(paper_runs, name):
 
 
 def test_paper_on_ecp5(paper_runs):
-    """The issue's measurement: 5 MULT18X18D, ~62 MHz against a ~146 MHz multiplier; the
-    multiplier (timed on ECP5) is on the critical path, which closes a loop through MUL5."""
+    """5 MULT18X18D, well under the multiplier ceiling (the figures are in docs/fpga.md);
+    the multiplier, which nextpnr times on ECP5, is on the critical path."""
     result, _ = paper_runs["ecp5-25k"]
     assert result["units_bound"]["dsp"] == 5 == result["units_per_chip"]
     assert result["dsp_registered"] is False and result["dsp_registered_count"] == [0, 5]

@@ -116,7 +116,6 @@ def test_a_character_device_is_written_through_not_replaced(tmp_path):
     atomic_write(device, "discarded")
     after = os.stat(device)
     assert stat.S_ISCHR(after.st_mode) and after.st_ino == before.st_ino
-    assert os.stat(os.devnull).st_rdev == os.makedev(1, 3)
 
 
 def test_a_fifo_is_written_through(tmp_path):

@@ -1,7 +1,6 @@
 """The exported Verilog is lint-clean: ``verilator --lint-only`` exits 0 with no waiver, and
 ``verilator --lint-only -Wall`` exits 0 with the waiver file the export writes."""
 
-import os
 import shutil
 import subprocess
 
@@ -9,25 +8,22 @@ import pytest
 from amaranth.back import verilog
 
 from models.config import PRESETS, preset
+from tests.sim._tools import require
 from rtl.export import TOP_NAME, TangentUnitTop, VERILOG_FILE, WAIVER_FILE, write_export
 
 VERILATOR = shutil.which("verilator")
-#: Under CI a missing Verilator fails these tests instead of skipping them.
-needs_verilator = pytest.mark.skipif(VERILATOR is None and os.environ.get("CI") != "true",
-                                     reason="Verilator is not installed")
 CONFIGS = [preset(name) for name in PRESETS] + [
     preset(name).replace(name=f"{name}-closed", timing="closed")
     for name in ("paper", "paper-pipelined", "accurate")]
 
 
 def _lint(directory, *extra):
-    assert VERILATOR is not None, "Verilator is not installed (CI=true needs it)"
+    require(VERILATOR, "Verilator")         # skips, or fails under CI
     return subprocess.run([VERILATOR, "--lint-only", *extra, VERILOG_FILE], cwd=directory,
                           capture_output=True, text=True, timeout=300)
 
 
 @pytest.mark.slow
-@needs_verilator
 @pytest.mark.parametrize("config", CONFIGS, ids=lambda c: c.name)
 def test_verilator_lint_is_clean(config, tmp_path):
     write_export(config, tmp_path)
@@ -38,7 +34,6 @@ def test_verilator_lint_is_clean(config, tmp_path):
 
 
 @pytest.mark.slow
-@needs_verilator
 def test_lint_fails_without_the_rewrite_and_without_the_waivers(tmp_path):
     # Amaranth's own Verilog (operands of different widths) fails the plain lint ...
     raw = tmp_path / "raw"
