@@ -6,7 +6,9 @@ the output of a command, so a reader can run the same command and see the same t
 ``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
 every target, seeds 1-5): they come from the result cache, and only the missing ones are
 placed and routed (after a change to the datapath, all of them: about 15 minutes on two
-cores). ``--skip-fpga`` leaves that file alone.
+cores). The same runs, each with its cache key, go to ``fpga/results.json``, which
+``tangent-unit synth`` and ``bench`` reuse on a fresh checkout where a run's key matches.
+``--skip-fpga`` leaves both files alone.
 """
 
 import contextlib
@@ -18,7 +20,8 @@ import sys
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
 
-from fpga.doc import collect, render_fpga_doc                          # noqa: E402
+from fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
+from fpga.doc import collect, render_fpga_doc, shipped_entries         # noqa: E402
 from models.config import preset                                        # noqa: E402
 from models.files import atomic_write                                  # noqa: E402
 from models.stress import format_report, run_stress                    # noqa: E402
@@ -70,6 +73,7 @@ def main_(argv=None):
     if not skip_fpga:
         results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))
+        atomic_write(SHIPPED_FILE, shipped_text(shipped_entries(results)))
 
 
 if __name__ == "__main__":

@@ -6,15 +6,25 @@ seed, the tool versions, the flow's version and a digest of the exported Verilog
 datapath can change under the same configuration, and then the result must too). Each file
 holds its key and is written atomically; a file whose key differs, or that is not valid JSON,
 is a miss.
+
+The project ships the results behind ``docs/fpga.md`` in :data:`SHIPPED_FILE` (written by
+``docs/regenerate.py``), each with its key: where a run's key is one of them (the same
+configuration, Verilog, target, seed and tool versions), that measured result is reused, so a
+fresh checkout does not place and route again what the doc already measured.
 """
 
+from functools import lru_cache
 import hashlib
 import json
 import os
 
 from models.files import atomic_write
 
-__all__ = ["CACHE_ENV", "default_cache_dir", "cache_file", "load_result", "store_result"]
+__all__ = ["CACHE_ENV", "SHIPPED_FILE", "default_cache_dir", "cache_file", "load_result",
+           "store_result", "load_shipped", "shipped_text"]
+
+#: The results shipped with the project: a JSON list of ``{"key", "result"}``.
+SHIPPED_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results.json")
 
 #: The environment variable that moves the cache directory.
 CACHE_ENV = "TANGENT_UNIT_CACHE"
@@ -58,3 +68,30 @@ def store_result(directory, key, result):
     os.makedirs(directory, exist_ok=True)
     atomic_write(cache_file(directory, key),
                  json.dumps({"key": key, "result": result}, indent=1) + "\n")
+
+
+@lru_cache(maxsize=4)
+def _shipped(path):
+    try:
+        with open(path, encoding="utf-8") as file:
+            entries = json.load(file)
+    except (OSError, json.JSONDecodeError):
+        return {}
+    if not isinstance(entries, list):
+        return {}
+    return {_digest(e["key"]): e for e in entries
+            if isinstance(e, dict) and "key" in e and "result" in e}
+
+
+def load_shipped(key, path=SHIPPED_FILE):
+    """The shipped result of ``key`` (see :data:`SHIPPED_FILE`), or None."""
+    entry = _shipped(path).get(_digest(key))
+    if entry is None or entry["key"] != key:
+        return None
+    return entry["result"]
+
+
+def shipped_text(entries):
+    """The text of :data:`SHIPPED_FILE` for ``(key, result)`` pairs, in a stable order."""
+    rows = sorted(({"key": k, "result": r} for k, r in entries), key=lambda e: _digest(e["key"]))
+    return json.dumps(rows, indent=0, sort_keys=True) + "\n"

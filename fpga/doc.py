@@ -12,11 +12,12 @@ fresh runs the default test run makes anyway (a change to the datapath changes t
 import sys
 
 from models.config import PRESETS
-from .flow import synthesize
+from rtl.export import export_files
+from .flow import result_key, synthesize
 from .targets import TARGETS
 
 __all__ = ["DOC_SEEDS", "HEADER", "RANGE_COLUMN", "doc_configs", "collect", "row_cells",
-           "render_fpga_doc"]
+           "render_fpga_doc", "shipped_entries"]
 
 #: The seeds of the min-max column; the first is the table's own.
 DOC_SEEDS = (1, 2, 3, 4, 5)
@@ -54,6 +55,18 @@ def collect(*, presets=tuple(PRESETS), targets=tuple(TARGETS), seeds=DOC_SEEDS,
                 runs.append(synthesize(config, target, seed=seed, cache_dir=cache_dir))
             results[(config.name, target)] = runs
     return results
+
+
+def shipped_entries(results, *, presets=tuple(PRESETS)):
+    """``(key, result)`` of every run of :func:`collect`'s ``results``, for
+    :func:`fpga.cache.shipped_text` (the results shipped with the project)."""
+    entries = []
+    for config in doc_configs(presets):
+        files = export_files(config)
+        for target in TARGETS:
+            for run in results.get((config.name, target), ()):
+                entries.append((result_key(config, target, run["seed"], files=files), run))
+    return entries
 
 
 def _num(value, digits=1):

@@ -297,6 +297,21 @@ PRESETS = {
         num_rounding="nearest", out_rounding="nearest", r_from="nxz", rom_index="segmented",
         rom_entries=1024, rom_format="u7.10", rom_value="minimax", pole_policy="axis",
         schedule="pipelined", multipliers=10),
+    # The paper's datapath, multipliers, schedule, 1024 ROM words and truncations, with only
+    # the ROM changed: segmented on 1 - |Ny|, minimax values in u7.9 (16 bits, one iCE40
+    # SB_MAC16 per product), and the axis frame at the pole (a unit vector there). Over
+    # |Ny| <= 0.999 its worst error is a fourteenth of the paper's.
+    "cheap": Config(
+        name="cheap", rom_index="segmented", rom_format="u7.9", rom_value="minimax",
+        pole_policy="axis"),
+    # Wider inputs and outputs, s1.16 (18 bits, what an ECP5 MULT18X18D takes), every
+    # operand at most 18 bits (R in u8.10), rounding to nearest, 4096 segmented minimax
+    # words: how the error and its floor move with the format.
+    "wide": Config(
+        name="wide", in_format="s1.16", out_format="s1.16", dot_format="s1.16",
+        num_format="s1.16", dot_rounding="nearest", num_rounding="nearest",
+        out_rounding="nearest", rom_index="segmented", rom_entries=4096, rom_format="u8.10",
+        rom_value="minimax", pole_policy="axis", schedule="ii2"),
 }
 
 

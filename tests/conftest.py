@@ -22,6 +22,7 @@ def paper_runs(synth_cache):
     runs = {}
     for name in ("ecp5-25k", "ice40-up5k"):
         with counting_tools() as calls:
-            result = synthesize(preset("paper"), name, seed=1, cache_dir=synth_cache)
+            result = synthesize(preset("paper"), name, seed=1, cache_dir=synth_cache,
+                                shipped=False)
         runs[name] = (result, list(calls))
     return runs

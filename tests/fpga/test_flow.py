@@ -80,13 +80,15 @@ def test_cache_hit_runs_no_tool(paper_runs, synth_cache, monkeypatch, name):
         raise AssertionError("a tool ran on a cache hit")
     monkeypatch.setattr(flow_module, "run_tool", refuse)
     monkeypatch.setenv("PATH", "")
-    assert synthesize(preset("paper"), name, cache_dir=synth_cache) == paper_runs[name][0]
+    assert (synthesize(preset("paper"), name, cache_dir=synth_cache, shipped=False)
+            == paper_runs[name][0])
 
 
 def test_another_seed_is_not_a_hit(paper_runs, synth_cache, monkeypatch):
     monkeypatch.setattr(flow_module, "run_tool", _refuse := _Refused())
     with pytest.raises(_Refused.Error):
-        synthesize(preset("paper"), "ecp5-25k", seed=2, cache_dir=synth_cache)
+        synthesize(preset("paper"), "ecp5-25k", seed=2, cache_dir=synth_cache,
+                   shipped=False)
     assert _refuse.calls == 1
 
 
@@ -108,7 +110,8 @@ def test_design_that_does_not_fit(tmp_path):
     """``accurate`` needs 10 SB_MAC16 on the UP5K: nextpnr fails to place it, and the result
     still comes back, saying what overflowed."""
     with counting_tools() as calls:
-        result = synthesize(preset("accurate"), "ice40-up5k", cache_dir=tmp_path)
+        result = synthesize(preset("accurate"), "ice40-up5k", cache_dir=tmp_path,
+                            shipped=False)
     assert len(calls) == RUNS_PER_RESULT
     assert result["fits"] is False
     assert result["overflow"] == "10 SB_MAC16 of 8"

@@ -24,13 +24,17 @@ def test_json_round_trip(name):
     again = Config.from_json(c.to_json())
     assert again == c
     data = json.loads(c.to_json())
-    assert data["version"] == CONFIG_VERSION and data["in_format"] == "s1.14"
+    assert data["version"] == CONFIG_VERSION and data["in_format"] == str(c.in_format)
 
 
 def test_presets_differ_only_where_named():
     paper, ii2, piped = preset("paper"), preset("paper-ii2"), preset("paper-pipelined")
     assert ii2 == paper.replace(name="paper-ii2", schedule="ii2")
     assert piped == paper.replace(name="paper-pipelined", schedule="pipelined", multipliers=8)
+    # cheap changes the ROM (and the pole policy) only: the same datapath and multipliers.
+    assert preset("cheap") == paper.replace(name="cheap", rom_index="segmented",
+                                            rom_format="u7.9", rom_value="minimax",
+                                            pole_policy="axis")
 
 
 def test_formats_from_strings():
@@ -98,7 +102,8 @@ def test_minimax_last_cell_needs_more_integer_bits():
 
 def test_unknown_preset():
     with pytest.raises(ValueError, match=r"^unknown configuration 'papr'; expected one of "
-                                         r"paper, paper-ii2, paper-pipelined, accurate, nxz; "
+                                         r"paper, paper-ii2, paper-pipelined, accurate, nxz, "
+                                         r"cheap, wide; "
                                          r"did you mean 'paper'\?$"):
         preset("papr")
 

@@ -1,0 +1,39 @@
+"""The hardware side of the benchmark: every configuration placed and routed on every target
+by :func:`fpga.synthesize` (seed 1), from the result cache or the shipped results where the
+run's key matches, else with the tools.
+
+Each preset is measured in both timing forms (:func:`fpga.doc.doc_configs`: as drawn, and
+``NAME-closed``): they compute the same bits, so they share the error side and differ only
+here.
+"""
+
+from fpga import TARGETS, synthesize
+
+__all__ = ["HARDWARE_KEYS", "hardware", "rom_bits"]
+
+#: What the benchmark keeps of a synthesis result, per target.
+HARDWARE_KEYS = ("fits", "overflow", "dsp", "lut", "carry", "ff", "bram", "fmax_mhz",
+                 "ceiling_mhz", "ratio", "ii", "latency", "ns_per_vector", "units_per_chip",
+                 "mvec_per_s_chip", "dsp_registered")
+
+
+def rom_bits(config):
+    """Bits of the unit's ROM: entries x value width."""
+    return config.rom_entries * config.rom_format.width
+
+
+def hardware(config, *, targets=tuple(TARGETS), seed=1, progress=None):
+    """``{target: {key: value for HARDWARE_KEYS}}`` of ``config``.
+
+    Raises
+    ------
+    fpga.ToolError
+        A tool is missing or failed where a result had to be made.
+    """
+    out = {}
+    for name in targets:
+        if progress:
+            progress(f"synth {config.name} on {name}")
+        result = synthesize(config, name, seed=seed)
+        out[name] = {key: result.get(key) for key in HARDWARE_KEYS}
+    return out

@@ -1,0 +1,79 @@
+"""The benchmark's Pareto pictures (matplotlib, no display needed).
+
+One figure, one row per target: the worst error at |Ny| <= 0.999 against ns per vector, DSP
+blocks and LUTs. Every configuration that fits is a point; the Pareto front (no other point
+is better on both axes) is joined; ``paper`` and the floor of the s1.14 inputs are marked.
+"""
+
+import os
+import tempfile
+
+__all__ = ["PLOT_BAND", "pareto_front", "plot_pareto"]
+
+#: The band whose worst error the pictures show.
+PLOT_BAND = "0.999"
+
+_AXES = (("ns_per_vector", "ns per vector (II / Fmax)"), ("dsp", "DSP blocks"),
+         ("lut", "LUT4s"))
+
+
+def pareto_front(points):
+    """The points (cost, error) that no other point beats on both, sorted by cost."""
+    front = []
+    for cost, error in sorted(points):
+        if not front or error < front[-1][1]:
+            front.append((cost, error))
+    return front
+
+
+def plot_pareto(result, path):
+    """Draw the pictures into ``path`` (PNG), through a temporary file and a rename."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    targets = result["targets"]
+    fig, axes = plt.subplots(len(targets), len(_AXES), figsize=(15, 4.2 * len(targets)),
+                             squeeze=False)
+    floor = result["floor"].get("s1.14", {}).get("floor", {}).get(PLOT_BAND, {}).get("worst")
+    for row, t in enumerate(targets):
+        for col, (key, label) in enumerate(_AXES):
+            ax = axes[row][col]
+            points = []
+            for entry in result["configs"]:
+                if not entry["fits"][t] or entry[key][t] is None:
+                    continue
+                cost, error = entry[key][t], entry["error"][PLOT_BAND]["worst"]
+                points.append((cost, error))
+                marker = "s" if entry["preset"] == "paper" else (
+                    "D" if entry.get("kind") == "baseline" else "o")
+                ax.scatter([cost], [error], marker=marker, s=36,
+                           color="tab:red" if entry["preset"] == "paper" else (
+                               "tab:green" if entry.get("kind") == "baseline" else "tab:blue"))
+                ax.annotate(entry["name"], (cost, error), fontsize=7,
+                            xytext=(4, 3), textcoords="offset points")
+            front = pareto_front(points)
+            if len(front) > 1:
+                ax.plot(*zip(*front), color="tab:gray", linewidth=1, zorder=0)
+            if floor:
+                ax.axhline(floor, color="black", linestyle="--", linewidth=1)
+                ax.annotate("floor (s1.14, exact, N renormalized)", (0.01, floor),
+                            xycoords=("axes fraction", "data"), fontsize=7,
+                            xytext=(0, 3), textcoords="offset points")
+            ax.set_yscale("log")
+            ax.set_xlabel(f"{label}, {t}")
+            ax.set_ylabel(f"worst error, |Ny| <= {PLOT_BAND}")
+            ax.grid(True, which="both", linewidth=0.3)
+    fig.suptitle("Error against cost (red square: paper; green diamond: classic baseline; "
+                 "line: Pareto front)")
+    fig.tight_layout()
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".png", dir=directory)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=110)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)

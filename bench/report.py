@@ -1,0 +1,145 @@
+"""The benchmark's tables, as text (Markdown), from :func:`bench.run.run_bench`'s result."""
+
+__all__ = ["format_report", "error_table", "hardware_table", "software_table", "render_doc"]
+
+
+def _e(value):
+    return "-" if value is None else f"{value:.2e}"
+
+
+def _n(value, digits=1):
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _line(cells):
+    return "| " + " | ".join(cells) + " |"
+
+
+def _header(cells):
+    return [_line(cells), "|" + "---|" * len(cells)]
+
+
+def error_table(result):
+    """Worst error (and 99.9th percentile) per band for each preset, the floors and float32."""
+    bands = result["bands"]
+    lines = _header(["", *(f"\\|Ny\\| <= {b}: worst (p99.9)" for b in bands)])
+
+    def cell(stats):
+        text = f"{_e(stats['worst'])} ({_e(stats['p999'])})"
+        if stats.get("nonfinite"):
+            text += f", {stats['nonfinite']} not finite"
+        return text
+
+    def row(name, per_band):
+        return _line([name, *(cell(per_band[b]) for b in bands)])
+    seen = set()
+    for entry in result["configs"]:
+        if entry["preset"] in seen:
+            continue
+        seen.add(entry["preset"])
+        lines.append(row(f"`{entry['preset']}`", entry["error"]))
+    for fmt, kinds in result["floor"].items():
+        lines.append(row(f"floor, {fmt} inputs (exact, N renormalized)", kinds["floor"]))
+        lines.append(row(f"formula (9) exact on {fmt} inputs", kinds["formula9"]))
+    lines.append(row("float32 NumPy formula (9)", result["software"]["float32_error"]))
+    return lines
+
+
+def hardware_table(result):
+    """Per configuration and target: DSPs, LUTs, FFs, Fmax, II, latency, ns/vector, units and
+    Mvectors/s per chip."""
+    lines = _header(["configuration", "target", "ROM bits", "DSP", "LUT4", "FF", "Fmax MHz",
+                     "ratio", "II", "latency", "ns/vector", "units/chip", "Mvec/s/chip"])
+    for entry in result["configs"]:
+        for t in result["targets"]:
+            if not entry["fits"][t]:
+                lines.append(_line([f"`{entry['name']}`", t, str(entry["rom_bits"]),
+                                    str(entry["dsp"][t]), str(entry["lut"][t]),
+                                    str(entry["ff"][t]),
+                                    f"does not fit: {entry['overflow'][t]}", "-",
+                                    str(entry["ii"][t]), str(entry["latency"][t]), "-", "0",
+                                    "0"]))
+                continue
+            lines.append(_line([
+                f"`{entry['name']}`", t, str(entry["rom_bits"]), str(entry["dsp"][t]),
+                str(entry["lut"][t]), str(entry["ff"][t]), _n(entry["fmax_mhz"][t]),
+                _n(entry["ratio"][t], 2), str(entry["ii"][t]), str(entry["latency"][t]),
+                _n(entry["ns_per_vector"][t], 2), str(entry["units_per_chip"][t]),
+                _n(entry["mvec_per_s_chip"][t])]))
+    return lines
+
+
+def software_table(result):
+    """Speeds of the float references, the bit-exact models and the simulators."""
+    sw = result["software"]
+    lines = _header(["what", "speed"])
+    lines.append(_line(["float64 reference (`closed_form`)",
+                        f"{sw['float64_reference'] / 1e6:.1f} M vectors/s"]))
+    lines.append(_line(["float32 NumPy formula (9)",
+                        f"{sw['float32_numpy'] / 1e6:.1f} M vectors/s"]))
+    seen = set()
+    for entry in result["configs"]:
+        if entry["preset"] not in seen:
+            seen.add(entry["preset"])
+            lines.append(_line([f"bit-exact model, `{entry['preset']}`",
+                                f"{entry['model_vectors_per_s'] / 1e6:.1f} M vectors/s"]))
+    for entry in result["configs"]:
+        for sim in ("amaranth", "verilator"):
+            run = entry.get(sim)
+            if not run:
+                continue
+            note = "" if run["ok"] else ", MISMATCHES"
+            build = f", build {run['build_s']:.0f} s" if "build_s" in run else ""
+            lines.append(_line([f"{sim.capitalize()} simulation, `{entry['name']}`",
+                                f"{run['cycles_per_s'] / 1e3:.1f} k cycles/s ({run['vectors']:,} "
+                                f"vectors{build}{note})"]))
+    return lines
+
+
+def format_report(result):
+    """The whole report: the three tables with their headings."""
+    m = result["machine"]
+    lines = [f"Benchmark ({'quick' if result['quick'] else 'full'}): "
+             f"{result['vectors']['random']:,} random unit vector pairs (seed "
+             f"{result['seed']}) plus each preset's unit stress cases; {m['cpu']}, "
+             f"{m['cores']} cores, Python {m['python']}, NumPy {m['numpy']}; tools "
+             + ", ".join(f"{k} {v}" for k, v in sorted(result["tools"].items())) + ".",
+             "", "Error against float64 (largest component error):", ""]
+    lines += error_table(result)
+    lines += ["", "Hardware (place and route, seed 1; both timing forms compute the same bits):",
+              ""]
+    lines += hardware_table(result)
+    lines += ["", "Software (this machine, same run):", ""]
+    lines += software_table(result)
+    return "\n".join(lines) + "\n"
+
+
+def render_doc(result, *, plot=None):
+    """``docs/bench.md``: how the benchmark measures, then :func:`format_report`'s tables;
+    ``plot`` is the picture's path relative to the doc, or None."""
+    lines = [
+        "# Run time against error: the benchmark",
+        "",
+        "Generated by `tangent-unit bench --markdown docs/bench.md --json docs/bench.json "
+        "--plot docs/bench.png` (`tests/bench/test_doc.py` checks that its error table is the "
+        "one the code computes now).",
+        "",
+        "- **Error**: the largest component error of each preset's bit-exact model against "
+        "float64 (`polar_rotation(A, normalize(N))`, at |Ny| = 1 the frame of azimuth 0), "
+        "per band |Ny| <= b of the true Ny, worst and 99.9th percentile, on the same vectors "
+        "for all: unit A, N with |Ny| drawn uniform on the sphere, uniform in |Ny|, and "
+        "log-uniform in 1 - |Ny| down to 2^-20, plus N = (0, +-1, 0), and each preset's stress "
+        "cases whose inputs are unit vectors (`bench/accuracy.py`).",
+        "- **Floor**: float64 exact arithmetic on the same vectors rounded to the input format, "
+        "the rounded N renormalized: what the input format alone costs. Beside it formula (9) "
+        "exact on the rounded inputs (trusting |N| = 1).",
+        "- **Hardware**: `tangent-unit synth` (seed 1) of each preset as drawn and "
+        "timing-closed (`NAME-closed`; the same bits, so the same error); docs/fpga.md has the "
+        "spread over seeds and the critical paths.",
+        "- **Software**: this machine, in the same run; the simulators' runs are checked bit "
+        "for bit against the model.",
+        "",
+    ]
+    if plot:
+        lines += [f"![error against cost]({plot})", ""]
+    return "\n".join(lines) + format_report(result)

@@ -1,0 +1,150 @@
+"""One benchmark run: both sides of the trade for every configuration, in one process.
+
+:func:`run_bench` returns the JSON-able result that :mod:`bench.report` prints and
+:mod:`bench.plots` draws. Its top-level ``"configs"`` list has one entry per configuration
+measured (each preset as drawn and timing-closed), each with at least ``"name"``,
+``"error"`` keyed by band (``"0.5"`` ... ``"1"``), ``"ns_per_vector"`` and ``"dsp"`` keyed by
+target.
+"""
+
+import os
+import platform
+
+import numpy as np
+
+from fpga import TARGETS, tool_versions
+from fpga.doc import doc_configs
+from models.config import PRESETS
+from . import accuracy, speed
+from .hardware import hardware, rom_bits
+
+__all__ = ["SIZES", "run_bench", "machine", "error_side", "accuracy_side"]
+
+#: Vectors and simulation lengths of a full and a quick run.
+SIZES = {
+    "full": dict(vectors=1_000_000, speed_vectors=1_000_000, repeat=3, amaranth=2000,
+                 verilator=1_000_000, simulate_all=True),
+    "quick": dict(vectors=100_000, speed_vectors=200_000, repeat=2, amaranth=500,
+                  verilator=100_000, simulate_all=False),
+}
+
+
+def machine():
+    """The CPU, core count and library versions of this run."""
+    model = platform.processor()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as file:
+            for line in file:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"cpu": model, "cores": os.cpu_count(), "python": platform.python_version(),
+            "numpy": np.__version__}
+
+
+def error_side(config, a, n):
+    """The error per band of ``config``'s model on the common vectors and its stress cases."""
+    err = accuracy.model_errors(config, a, n)
+    sa, sn = accuracy.unit_stress_vectors(config)
+    stress = accuracy.model_errors(config, sa, sn)
+    bands = accuracy.errors_by_band(err, n[:, 1])
+    for key, row in accuracy.errors_by_band(stress, sn[:, 1]).items():
+        bands[key]["worst_random"] = bands[key]["worst"]
+        bands[key]["worst_stress"] = row["worst"]
+        bands[key]["vectors_stress"] = row["vectors"]
+        if row["worst"] is not None:
+            bands[key]["worst"] = max(bands[key]["worst"], row["worst"])
+    return bands
+
+
+def accuracy_side(*, presets=tuple(PRESETS), quick=False, seed=0, progress=None):
+    """The error side alone (deterministic for a seed): ``{"vectors": (a, n), "floor":
+    {format: {"floor", "formula9"}}, "float32_error", "errors": {preset: per band}}``."""
+    say = progress or (lambda step: None)
+    size = SIZES["quick" if quick else "full"]
+    a, n = accuracy.bench_vectors(size["vectors"], seed=seed)
+    formats = sorted({str(PRESETS[p].in_format): PRESETS[p].in_format for p in presets}.items())
+    floor = {}
+    for name, fmt in formats:
+        say(f"floor of {name}")
+        floor[name] = {kind: accuracy.errors_by_band(err, n[:, 1])
+                       for kind, err in accuracy.floor_errors(fmt, a, n).items()}
+    with np.errstate(invalid="ignore"):
+        f32 = np.abs(accuracy.float32_formula9(a, n) - accuracy.reference(a, n)).max(axis=1)
+    errors = {}
+    for name in presets:
+        say(f"error of {name}")
+        errors[name] = error_side(PRESETS[name], a, n)
+    return {"vectors": (a, n), "floor": floor, "errors": errors,
+            "float32_error": accuracy.errors_by_band(f32, n[:, 1])}
+
+
+def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, seed=0,
+              progress=None):
+    """Measure every preset (both timing forms) on ``targets``.
+
+    Parameters
+    ----------
+    presets : names in :data:`models.config.PRESETS`
+    targets : names in :data:`fpga.TARGETS`
+    quick : fewer vectors, the simulators on ``paper`` only (:data:`SIZES`)
+    progress : callable(str) told each step, or None
+
+    Returns
+    -------
+    dict (JSON-able)
+
+    Raises
+    ------
+    fpga.ToolError
+        A synthesis result had to be made and a tool is missing or failed.
+    """
+    say = progress or (lambda step: None)
+    size = SIZES["quick" if quick else "full"]
+    side = accuracy_side(presets=presets, quick=quick, seed=seed, progress=say)
+    errors = side["errors"]
+    say("float64 and float32")
+    sa, sn = accuracy.bench_vectors(size["speed_vectors"] // 3, seed=seed + 1)
+    software = speed.reference_speeds(sa, sn, repeat=size["repeat"])
+    software["float32_error"] = side["float32_error"]
+    a, n = side["vectors"]
+    configs = []
+    model_speeds = {}
+    for config in doc_configs(presets):
+        base = config.name.removesuffix("-closed")
+        if base not in model_speeds:
+            say(f"model speed of {base}")
+            model_speeds[base] = speed.model_speed(config, sa, sn, repeat=size["repeat"])
+        entry = {
+            "name": config.name, "kind": "preset", "preset": base, "timing": config.timing,
+            "schedule": config.schedule, "multipliers": config.multipliers,
+            "in_format": str(config.in_format), "rom_words": config.rom_entries,
+            "rom_bits": rom_bits(config), "error": errors[base],
+        }
+        hw = hardware(config, targets=targets, progress=say)
+        for key in ("dsp", "lut", "ff", "bram", "fmax_mhz", "ns_per_vector", "units_per_chip",
+                    "mvec_per_s_chip", "fits", "overflow", "ii", "latency", "ratio",
+                    "dsp_registered"):
+            entry[key] = {t: hw[t][key] for t in targets}
+        entry["model_vectors_per_s"] = model_speeds[base]
+        if size["simulate_all"] or config.name == "paper":
+            k = size["amaranth"]
+            say(f"Amaranth simulation of {config.name}")
+            entry["amaranth"] = speed.amaranth_speed(config, a[:k], n[:k])
+            k = size["verilator"]
+            say(f"Verilator simulation of {config.name}")
+            entry["verilator"] = speed.verilator_speed(config, a[:k], n[:k])
+        configs.append(entry)
+    tools = {}
+    for t in targets:
+        tools.update(tool_versions(TARGETS[t]))
+    return {
+        "quick": quick, "seed": seed, "machine": machine(), "tools": tools,
+        "bands": [accuracy.band_key(b) for b in accuracy.BANDS],
+        "vectors": {"random": int(len(a)), "per_kind": size["vectors"]},
+        "reference": "polar_rotation(A, normalize(N)), the frame of azimuth 0 at |Ny| = 1",
+        "floor": side["floor"], "software": software, "targets": list(targets),
+        "configs": configs,
+    }
