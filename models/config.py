@@ -63,7 +63,7 @@ TIMINGS = ("drawn", "closed")
 #: ``timing = "drawn"``.
 CONFIG_VERSION = 2
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
-MAX_IN_FRAC_BITS = 20
+MAX_IN_FRAC_BITS = 22
 
 _FORMAT_FIELDS = ("in_format", "out_format", "dot_format", "num_format", "rom_format")
 _CHOICE_FIELDS = {

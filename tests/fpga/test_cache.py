@@ -30,3 +30,48 @@ def test_cache_directory(monkeypatch, tmp_path):
     monkeypatch.setenv("HOME", str(tmp_path))
     assert default_cache_dir() == os.path.join(str(tmp_path), ".cache", "tangent-unit",
                                                "synth")
+
+
+def test_shipped_results_hit_only_their_own_key(tmp_path):
+    from fpga.cache import load_shipped, shipped_text
+    path = tmp_path / "results.json"
+    path.write_text(shipped_text([(KEY, {"fmax_mhz": 60.0}),
+                                  ({**KEY, "seed": 3}, {"fmax_mhz": 61.0})]))
+    assert load_shipped(KEY, str(path)) == {"fmax_mhz": 60.0}
+    assert load_shipped({**KEY, "seed": 3}, str(path)) == {"fmax_mhz": 61.0}
+    assert load_shipped({**KEY, "seed": 2}, str(path)) is None
+    assert load_shipped({**KEY, "tools": {"x": "2"}}, str(path)) is None
+    assert load_shipped(KEY, str(tmp_path / "missing.json")) is None
+    # Stable text: the same entries in another order give the same file.
+    assert shipped_text([({**KEY, "seed": 3}, {"fmax_mhz": 61.0}), (KEY, {"fmax_mhz": 60.0})]) \
+        == path.read_text()
+
+
+def test_synthesize_takes_a_shipped_result_without_tools(tmp_path, monkeypatch):
+    """A fresh cache and no tools: a result shipped under this run's exact key comes back;
+    ``shipped=False`` goes to the tools."""
+    import pytest
+
+    import fpga.cache
+    import fpga.flow
+    from fpga import synthesize
+    from fpga.cache import shipped_text
+    from fpga.flow import result_key
+    from models.config import preset
+
+    config = preset("paper")
+    key = result_key(config, "ecp5-25k", 1)
+    path = tmp_path / "results.json"
+    path.write_text(shipped_text([(key, {"fmax_mhz": 1.5})]))
+    monkeypatch.setattr(fpga.cache, "SHIPPED_FILE", str(path))
+    monkeypatch.setattr(fpga.flow, "load_shipped",
+                        lambda k: fpga.cache.load_shipped(k, str(path)))
+
+    def refuse(*args, **kwargs):
+        raise RuntimeError("a tool ran")
+    monkeypatch.setattr(fpga.flow, "run_tool", refuse)
+    assert synthesize(config, "ecp5-25k", cache_dir=tmp_path / "c") == {"fmax_mhz": 1.5}
+    with pytest.raises(RuntimeError, match="a tool ran"):
+        synthesize(config, "ecp5-25k", cache_dir=tmp_path / "c", shipped=False)
+    with pytest.raises(RuntimeError, match="a tool ran"):
+        synthesize(config, "ecp5-25k", seed=2, cache_dir=tmp_path / "c")

@@ -1,0 +1,30 @@
+"""``docs/bench.md`` is the output of ``tangent-unit bench``: its error table must be the one
+the code computes now (deterministic: seeded vectors, bit-exact models), so a change to a
+preset's arithmetic or to the floors makes it stale."""
+
+from pathlib import Path
+
+from bench.report import error_table
+from bench.run import accuracy_side
+from models.config import PRESETS
+
+DOC = Path(__file__).resolve().parents[2] / "docs" / "bench.md"
+
+
+def test_error_table_is_current():
+    text = DOC.read_text(encoding="utf-8")
+    assert "Benchmark (full)" in text, "docs/bench.md must come from a full run (no --quick)"
+    side = accuracy_side(presets=tuple(PRESETS))
+    result = {"bands": ["0.5", "0.9", "0.99", "0.999", "1"], "floor": side["floor"],
+              "software": {"float32_error": side["float32_error"]},
+              "configs": [{"preset": name, "error": side["errors"][name]} for name in PRESETS]}
+    expected = "\n".join(error_table(result))
+    assert expected in text, ("docs/bench.md's error table is stale: run tangent-unit bench "
+                              "--markdown docs/bench.md --json docs/bench.json --plot "
+                              "docs/bench.png")
+
+
+def test_doc_links_its_picture():
+    text = DOC.read_text(encoding="utf-8")
+    assert "![error against cost](bench.png)" in text
+    assert (DOC.parent / "bench.png").read_bytes()[:4] == b"\x89PNG"
