@@ -1,0 +1,101 @@
+"""A scene's pictures, each way: the classic TBN path with the asset's map, float64 formula
+(9) and the bit-exact model with the converted map, and how far each is from the classic one.
+"""
+
+from dataclasses import dataclass
+import math
+import time
+
+import numpy as np
+
+from .convert import convert_normal_map
+from .mesh import decode_normal_map
+from .shading import blinn_phong, classic_vectors, formula_vectors, model_vectors, to_levels
+from .streams import pixel_streams
+from .texture import sample_bilinear
+
+__all__ = ["Frame", "render", "shade", "image_error", "BACKGROUND"]
+
+#: The level of pixels no triangle covers.
+BACKGROUND = 0
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Attributes
+    ----------
+    streams : PixelStreams
+    converted : ConvertedMap
+    values : dict, way -> (k,) float64 shaded values of the covered pixels (``"classic"``,
+        ``"formula"``, and each configuration's name)
+    seconds : dict, ``"convert"`` (the map, once per asset), ``"streams"`` (rasterization),
+        and per configuration the frame end to end: streams, the model, lookups and shading
+    """
+
+    streams: object
+    converted: object
+    values: dict
+    seconds: dict
+
+    def image(self, way):
+        """The (height, width) uint8 picture of one way."""
+        s = self.streams
+        out = np.full(s.width * s.height, BACKGROUND, dtype=np.uint8)
+        out[s.pixels] = to_levels(self.values[way])
+        return out.reshape(s.height, s.width)
+
+
+def _normals(texels, uv, scale=1.0):
+    return decode_normal_map(sample_bilinear(texels, uv), scale)
+
+
+def shade(scene, streams, vectors, texels, *, scale=1.0):
+    """Shade the covered pixels with tangent-space ``vectors`` (lights, view) and a map."""
+    lights, view = vectors
+    return blinn_phong(_normals(texels, streams.uv, scale), lights, view, scene.intensities)
+
+
+def render(scene, configs, *, size=512, converted=None):
+    """Render ``scene`` at ``size`` x ``size`` the classic way, with formula (9), and through
+    the bit-exact model of each of ``configs``.
+
+    Returns
+    -------
+    Frame
+    """
+    seconds = {}
+    if converted is None:
+        start = time.perf_counter()
+        converted = convert_normal_map(scene.mesh)
+        seconds["convert"] = time.perf_counter() - start
+    start = time.perf_counter()
+    streams = pixel_streams(scene, size, size)
+    seconds["streams"] = time.perf_counter() - start
+    mesh = scene.mesh
+    values = {
+        "classic": shade(scene, streams, classic_vectors(streams), mesh.normal_map,
+                         scale=mesh.normal_scale),
+        "formula": shade(scene, streams, formula_vectors(streams), converted.texels),
+    }
+    for config in configs:
+        start = time.perf_counter()
+        frame_streams = pixel_streams(scene, size, size)
+        values[config.name] = shade(scene, frame_streams, model_vectors(frame_streams, config),
+                                    converted.texels)
+        seconds[config.name] = time.perf_counter() - start
+    return Frame(streams=streams, converted=converted, values=values, seconds=seconds)
+
+
+def image_error(got, reference):
+    """PSNR (dB) and the worst difference (8-bit levels) of shaded values over the covered
+    pixels, both rounded to levels first. PSNR is None where the pictures are equal.
+
+    Returns
+    -------
+    psnr_db : float or None
+    worst_levels : int
+    """
+    diff = to_levels(got).astype(np.int64) - to_levels(reference).astype(np.int64)
+    mse = float(np.mean(diff * diff)) if len(diff) else 0.0
+    psnr = None if mse == 0 else 10.0 * math.log10(255.0 ** 2 / mse)
+    return psnr, int(np.abs(diff).max()) if len(diff) else 0

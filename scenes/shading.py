@@ -1,0 +1,113 @@
+"""Blinn-Phong in tangent space, and the ways of bringing L and V there.
+
+(i) ``classic``: float64, the rows T, B, N of the interpolated MikkTSpace frame, then a
+normalization (:func:`models.classic.classic_transform`), lit with the asset's own map;
+(ii) ``formula``: float64 formula (9) (:func:`models.reference.closed_form`; at |Ny| = 1 the
+limit of the frame with azimuth 0), lit with the map converted to the unit's frame;
+(iii) the bit-exact model of a configuration (:func:`models.fixed_model.transform_floats`),
+the same converted map; (iv) the RTL, in :mod:`scenes.rtl_tile`.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from models.classic import classic_transform
+from models.fixed_model import transform_floats
+from models.reference import closed_form
+from .convert import to_unit_frame
+
+__all__ = ["Material", "MATERIAL", "blinn_phong", "classic_vectors", "formula_vectors",
+           "model_vectors", "to_levels"]
+
+
+@dataclass(frozen=True)
+class Material:
+    """Blinn-Phong terms (the light's intensity multiplies diffuse and specular), and the
+    self-shadowing factor ``clip(shadow * Lz, 0, 1)`` (Lz = N . L of the geometric normal):
+    a normal map cannot light a pixel whose surface faces away from the light, and the
+    factor is continuous so that two ways of computing Lz cannot flip a pixel."""
+
+    ambient: float = 0.05
+    diffuse: float = 0.9
+    specular: float = 0.4
+    shininess: float = 40.0
+    shadow: float = 4.0
+
+
+MATERIAL = Material()
+
+
+def blinn_phong(normal, lights, view, intensities, *, material=MATERIAL):
+    """Shade in tangent space.
+
+    Parameters
+    ----------
+    normal : (k, 3) float64, the map's unit normal
+    lights : (m, k, 3) float64, L in tangent space (z: the geometric N . L)
+    view : (k, 3) float64, V in tangent space
+    intensities : (m,) float64
+
+    Returns
+    -------
+    (k,) float64, the pixel's value, clipped to [0, 1]
+    """
+    out = np.full(len(normal), material.ambient)
+    for light, power in zip(lights, intensities):
+        shadow = np.clip(material.shadow * light[:, 2], 0.0, 1.0)
+        nl = np.sum(normal * light, axis=1)
+        half = light + view
+        half /= np.maximum(np.linalg.norm(half, axis=1, keepdims=True), 1e-30)
+        nh = np.maximum(np.sum(normal * half, axis=1), 0.0)
+        spec = np.where(nl > 0, nh ** material.shininess, 0.0)
+        out += power * shadow * (material.diffuse * np.maximum(nl, 0.0)
+                                 + material.specular * spec)
+    return np.clip(out, 0.0, 1.0)
+
+
+def to_levels(values):
+    """[0, 1] to 8-bit levels, rounded to nearest."""
+    return np.rint(values * 255.0).astype(np.uint8)
+
+
+def _vectors(streams):
+    """The (m + 1) k world vectors a pixel stream sends through a transform: each light's,
+    then the view's."""
+    return np.concatenate([*streams.lights, streams.view])
+
+
+def _split(out, streams):
+    m, k = streams.lights.shape[:2]
+    return out[:m * k].reshape(m, k, 3), out[m * k:]
+
+
+def classic_vectors(streams):
+    """(i): L and V through the classic TBN rows, normalized."""
+    a = _vectors(streams)
+    reps = len(a) // len(streams.normal)
+    t, b, n = (np.tile(v, (reps, 1)) for v in
+               (streams.tangent, streams.bitangent, streams.normal))
+    return _split(classic_transform(a, t, b, n), streams)
+
+
+def formula_vectors(streams):
+    """(ii): L and V through formula (9) in float64, the axis frame at |Ny| = 1."""
+    a = _vectors(streams)
+    n = np.tile(streams.normal, (len(a) // len(streams.normal), 1))
+    out = closed_form(a, n)
+    pole = n[:, 0] ** 2 + n[:, 2] ** 2 <= 0.0
+    out[pole] = to_unit_frame(a[pole], n[pole])
+    return _split(out, streams)
+
+
+def model_vectors(streams, config):
+    """(iii): L and V through the bit-exact model of ``config``.
+
+    Returns
+    -------
+    lights, view : as :func:`blinn_phong` takes them (the decoded outputs)
+    """
+    a = _vectors(streams)
+    n = np.tile(streams.normal, (len(a) // len(streams.normal), 1))
+    out, _ = transform_floats(np.concatenate([a, n], axis=1), config)
+    return _split(out, streams)
