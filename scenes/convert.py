@@ -60,9 +60,15 @@ def to_unit_frame(vectors, n):
 def convert_normal_map(mesh, *, pad=PAD_TEXELS):
     """The mesh's normal map rotated, texel by texel, into the unit's frame.
 
+    A texel on the mesh is converted with the frame interpolated at its centre. A texel
+    within ``pad`` rings of a UV island (the baker's padding, which a bilinear lookup near the
+    island's edge reads) is converted with the frame of a neighbouring island triangle carried
+    linearly out to its centre, so the padding stays the asset's own padding, in the unit's
+    frame. Farther texels hold the flat normal (0, 0, 1).
+
     Where UV islands overlap, a texel takes the frame of the triangle listed first. A
     triangle is moved by whole UV tiles so that its lowest corner lies in the texture; the
-    part of it beyond the texture's far edge is not converted (padding fills it).
+    part of it beyond the texture's far edge is not covered (the padding reaches into it).
 
     Returns
     -------
@@ -71,11 +77,19 @@ def convert_normal_map(mesh, *, pad=PAD_TEXELS):
     h, w = mesh.normal_map.shape[:2]
     corner = mesh.triangles.reshape(-1)
     uv = mesh.uvs[corner].reshape(-1, 3, 2)
-    uv = (uv - np.floor(uv.min(axis=1, keepdims=True))).reshape(-1, 2)
+    uv = uv - np.floor(uv.min(axis=1, keepdims=True))
     tris = np.arange(len(corner)).reshape(-1, 3)
-    frags = rasterize(uv * [w, h], np.zeros(len(uv)), tris, w, h)
-    ids = tris[frags.triangles]                        # (k, 3) into the corner arrays
-    b = frags.bary
+    frags = rasterize(uv.reshape(-1, 2) * [w, h], np.zeros(len(corner)), tris, w, h)
+    owner = np.full(h * w, -1, dtype=np.int64)
+    owner[frags.pixels] = frags.triangles
+    covered = owner >= 0
+    owner = _pad(owner.reshape(h, w), pad).reshape(-1)
+    texels = np.flatnonzero(owner >= 0)
+    tri = owner[texels]
+    y, x = np.divmod(texels, w)
+    centre = np.stack([(x + 0.5) / w, (y + 0.5) / h], axis=1)
+    b = _barycentric(centre, uv[tri])
+    ids = tris[tri]
 
     def lerp(attr):
         return np.einsum("kc,kcd->kd", b, attr[corner][ids])
@@ -87,37 +101,44 @@ def convert_normal_map(mesh, *, pad=PAD_TEXELS):
     t /= np.linalg.norm(t, axis=1, keepdims=True)
     handed = np.where(lerp(mesh.tangents[:, 3:]) < 0, -1.0, 1.0)
     bt = handed * np.cross(n, t)
-    m = decode_normal_map(mesh.normal_map.reshape(-1, 3)[frags.pixels], mesh.normal_scale)
+    m = decode_normal_map(mesh.normal_map.reshape(-1, 3)[texels], mesh.normal_scale)
     world = m[:, 0:1] * t + m[:, 1:2] * bt + m[:, 2:3] * n
-    vectors = np.zeros((h * w, 3))
-    vectors[:, 2] = 1.0
-    vectors[frags.pixels] = to_unit_frame(world, n)
-    covered = np.zeros(h * w, dtype=bool)
-    covered[frags.pixels] = True
-    filled = _pad(vectors.reshape(h, w, 3), covered.reshape(h, w), pad)
-    return ConvertedMap(texels=encode_normal_map(filled), covered=covered.reshape(h, w))
+    out = np.zeros((h * w, 3), dtype=np.uint8)
+    out[:] = encode_normal_map(np.array([0.0, 0.0, 1.0]))
+    out[texels] = encode_normal_map(to_unit_frame(world, n))
+    return ConvertedMap(texels=out.reshape(h, w, 3), covered=covered.reshape(h, w))
 
 
-def _pad(vectors, covered, rings):
-    """Each of ``rings`` times, every texel next to a filled one takes the normalized mean of
-    its filled neighbours (8-connected, wrapping as the sampler does)."""
-    h, w = covered.shape
-    vectors = vectors.reshape(h * w, 3).copy()
-    filled = covered.reshape(-1).copy()
-    offsets = [(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dy or dx]
+def _barycentric(points, corners):
+    """Barycentric coordinates (k, 3) of ``points`` (k, 2) in triangles ``corners`` (k, 3, 2),
+    outside the triangle too (then some are negative)."""
+    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+    e1, e2, d = b - a, c - a, points - a
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    s = (d[:, 0] * e2[:, 1] - d[:, 1] * e2[:, 0]) / det
+    t = (e1[:, 0] * d[:, 1] - e1[:, 1] * d[:, 0]) / det
+    return np.stack([1.0 - s - t, s, t], axis=1)
+
+
+def _pad(owner, rings):
+    """Each of ``rings`` times, every texel without a triangle next to one with a triangle
+    takes that neighbour's (the first in a fixed order of the 8 neighbours; wrapping as the
+    sampler does)."""
+    h, w = owner.shape
+    owner = owner.reshape(-1).copy()
+    offsets = [(0, -1), (0, 1), (-1, 0), (1, 0), (-1, -1), (-1, 1), (1, -1), (1, 1)]
     for _ in range(rings):
-        grid = filled.reshape(h, w)
+        grid = (owner >= 0).reshape(h, w)
         near = np.zeros((h, w), dtype=bool)
         for dy, dx in offsets:
             near |= np.roll(grid, (dy, dx), axis=(0, 1))
-        front = np.flatnonzero(near.reshape(-1) & ~filled)
+        front = np.flatnonzero(near.reshape(-1) & (owner < 0))
         if len(front) == 0:
             break
         y, x = np.divmod(front, w)
-        total = np.zeros((len(front), 3))
+        taken = np.full(len(front), -1, dtype=np.int64)
         for dy, dx in offsets:
-            source = ((y - dy) % h) * w + (x - dx) % w
-            total += vectors[source] * filled[source][:, None]
-        vectors[front] = total / np.linalg.norm(total, axis=1, keepdims=True)
-        filled[front] = True
-    return vectors.reshape(h, w, 3)
+            source = owner[((y + dy) % h) * w + (x + dx) % w]
+            taken = np.where(taken < 0, source, taken)
+        owner[front] = taken
+    return owner.reshape(h, w)

@@ -1,0 +1,86 @@
+"""``tangent-unit scene``'s work: render a scene every way, measure each against the classic
+picture, run a tile through the RTL, and write the pictures and ``scene.json``."""
+
+import json
+import os
+
+import numpy as np
+
+from models.files import atomic_write_many, output_directory
+from .images import HEAT_LIMIT, heat_map, png_bytes
+from .render import image_error, render
+from .rtl_tile import rtl_tile
+from .shading import to_levels
+
+__all__ = ["scene_summary", "write_scene", "FILES"]
+
+#: What ``write_scene`` writes into its folder, and what each file is.
+FILES = {
+    "classic.png": "(i) the classic TBN path, float64, with the asset's own normal map",
+    "formula.png": "(ii) float64 formula (9) with the map converted to the unit's frame",
+    "model.png": "(iii) the bit-exact model of the configuration, the converted map",
+    "heat.png": f"|model - classic| per pixel, black 0 to white {HEAT_LIMIT} levels or more",
+    "rtl-tile.png": "(iv) the tile run through the RTL, shaded from its own outputs",
+    "normal-map-unit.png": "the normal map converted to the unit's frame",
+    "scene.json": "the measurements",
+}
+
+
+def _error(values, reference):
+    psnr, worst = image_error(values, reference)
+    return {"psnr_db": None if psnr is None else round(psnr, 3), "worst_levels": worst}
+
+
+def scene_summary(scene, config, *, size=512, tile=64):
+    """Render and measure; returns ``(summary dict, frame, tile result or None)``."""
+    frame = render(scene, [config], size=size)
+    classic = frame.values["classic"]
+    streams = frame.streams
+    ny = np.abs(streams.normal[:, 1])
+    summary = {
+        "scene": scene.name,
+        "config": config.name,
+        "size": size,
+        "pixels": int(len(streams.pixels)),
+        **_error(frame.values[config.name], classic),
+        "formula": _error(frame.values["formula"], classic),
+        "ny_range": [round(float(ny.min()), 4), round(float(ny.max()), 4)] if len(ny) else None,
+        "seconds": {"convert": round(frame.seconds["convert"], 3),
+                    "frame": round(frame.seconds[config.name], 3)},
+    }
+    result = None
+    if tile:
+        result = rtl_tile(scene, frame, config, size=tile)
+        c, r, s = result.region
+        summary["rtl"] = {"tile": {"column": c, "row": r, "size": s},
+                          "pixels": int(result.keep.sum()), "vectors": result.vectors,
+                          "cycles": result.cycles, "mismatches": result.mismatches,
+                          "bit_exact": result.mismatches == 0,
+                          "worst_levels_vs_model": result.worst_levels}
+    return summary, frame, result
+
+
+def write_scene(scene, config, output, *, size=512, tile=64):
+    """Write :data:`FILES` into the folder ``output`` (made if missing; every file through a
+    temporary name, none written unless all could be made). Returns the summary."""
+    summary, frame, result = scene_summary(scene, config, size=size, tile=tile)
+    classic, model = frame.image("classic"), frame.image(config.name)
+    covered = np.zeros(size * size, dtype=bool)
+    covered[frame.streams.pixels] = True
+    files = {
+        "classic.png": png_bytes(classic),
+        "formula.png": png_bytes(frame.image("formula")),
+        "model.png": png_bytes(model),
+        "heat.png": png_bytes(heat_map(model, classic, covered.reshape(size, size))),
+        "normal-map-unit.png": png_bytes(frame.converted.texels),
+    }
+    if result is not None:
+        c, r, s = result.region
+        picture = model.copy().reshape(-1)
+        pixels = frame.streams.pixels[result.keep]
+        picture[pixels] = to_levels(result.values)
+        files["rtl-tile.png"] = png_bytes(picture.reshape(size, size)[r:r + s, c:c + s])
+    files["scene.json"] = json.dumps(summary, indent=2) + "\n"
+    with output_directory(output) as folder:
+        atomic_write_many({os.path.join(folder, name): data for name, data in files.items()})
+    return summary

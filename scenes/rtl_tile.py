@@ -1,0 +1,79 @@
+"""(iv): a tile of a scene's pixels through the RTL itself, cycle by cycle (Amaranth's
+simulator, :func:`sim.simulate`), checked bit for bit against the bit-exact model, and shaded
+from the RTL's own outputs."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from models.fixed_model import encode_inputs, transform_codes
+from sim import simulate
+from .render import shade
+from .shading import to_levels
+
+__all__ = ["TileResult", "tile_region", "rtl_tile"]
+
+
+@dataclass(frozen=True)
+class TileResult:
+    """Attributes
+    ----------
+    region : (column, row, size) of the square tile in the picture
+    keep : (k,) bool, the frame's covered pixels that lie in the tile
+    values : (j,) float64, the tile's covered pixels shaded from the RTL's outputs
+    vectors : int, vectors the RTL transformed (each light's and the view's, per pixel)
+    cycles : int, clock cycles the simulation ran (no stalls)
+    mismatches : int, outputs that differ from the bit-exact model (or are missing)
+    worst_levels : int, the largest difference of the tile's picture from the model's
+    """
+
+    region: tuple
+    keep: np.ndarray
+    values: np.ndarray
+    vectors: int
+    cycles: int
+    mismatches: int
+    worst_levels: int
+
+
+def tile_region(streams, size):
+    """The ``size`` x ``size`` square centred on the covered pixels' centroid, inside the
+    picture: (column, row, size)."""
+    size = min(size, streams.width, streams.height)
+    rows, cols = np.divmod(streams.pixels, streams.width)
+    c = int(np.clip(round(cols.mean()) - size // 2, 0, streams.width - size))
+    r = int(np.clip(round(rows.mean()) - size // 2, 0, streams.height - size))
+    return c, r, size
+
+
+def rtl_tile(scene, frame, config, *, size=64):
+    """Run the tile's (A, N) stream through the RTL of ``config`` and shade it.
+
+    Returns
+    -------
+    TileResult
+    """
+    streams = frame.streams
+    c, r, size = tile_region(streams, size)
+    rows, cols = np.divmod(streams.pixels, streams.width)
+    keep = (rows >= r) & (rows < r + size) & (cols >= c) & (cols < c + size)
+    tile = streams.select(keep)
+    m = len(tile.lights)
+    a = np.concatenate([*tile.lights, tile.view])
+    n = np.tile(tile.normal, (m + 1, 1))
+    a_codes, n_codes, _ = encode_inputs(np.concatenate([a, n], axis=1), config)
+    result = simulate(a_codes, n_codes, config, check_budget=False)
+    expected = transform_codes(a_codes, n_codes, config).codes
+    codes = np.zeros_like(expected)
+    arrived = result.indices >= 0
+    codes[result.indices[arrived]] = result.codes[arrived]
+    mismatches = len(result.mismatches) + int(
+        (codes != expected).any(axis=1).sum() if not result.mismatches else 0)
+    out = config.out_format.decode(codes)
+    k = len(tile.pixels)
+    values = shade(scene, tile, (out[:m * k].reshape(m, k, 3), out[m * k:]),
+                   frame.converted.texels)
+    model = frame.values[config.name][keep]
+    worst = int(np.abs(to_levels(values).astype(np.int64) - to_levels(model)).max()) if k else 0
+    return TileResult(region=(c, r, size), keep=keep, values=values, vectors=len(a),
+                      cycles=result.cycles, mismatches=mismatches, worst_levels=worst)

@@ -1,0 +1,68 @@
+"""``tangent-unit scene``: render a scene (a built-in one or a glTF binary file) the classic way
+and through a configuration of the unit, with a tile through the RTL, and write the pictures,
+the error heat map and DIR/scene.json."""
+
+import sys
+import warnings
+
+from scenes import SCENES, SceneWarning, load_scene, write_scene
+from ..cli import CommandError
+from ._common import add_config_argument, config_from_args
+from ._progress import add_quiet_argument, busy
+
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = ("render a scene (built-in or a .glb file) the classic way and through a configuration "
+        "(a tile through the RTL too): pictures, an error heat map and DIR/scene.json")
+
+#: Pictures at most this many pixels wide and high (a frame keeps about 1 KB per pixel).
+MAX_SIZE = 2048
+
+
+def add_arguments(parser):
+    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb",
+                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF binary file "
+                             f"with a normal map")
+    add_config_argument(parser)
+    parser.add_argument("-o", "--output", required=True, metavar="DIR",
+                        help="output directory (created if missing)")
+    parser.add_argument("--size", type=int, default=512, metavar="PIXELS",
+                        help=f"the picture's width and height (default: 512, at most "
+                             f"{MAX_SIZE})")
+    parser.add_argument("--rtl-tile", type=int, default=64, metavar="PIXELS",
+                        help="the side of the square tile run through the RTL, cycle by cycle "
+                             "(default: 64, about 15 s; 0: none)")
+    add_quiet_argument(parser)
+
+
+def run(args):
+    if not 16 <= args.size <= MAX_SIZE:
+        args._parser.error(f"--size must be between 16 and {MAX_SIZE}, not {args.size}")
+    if not 0 <= args.rtl_tile <= args.size:
+        args._parser.error(f"--rtl-tile must be between 0 and --size ({args.size}), "
+                           f"not {args.rtl_tile}")
+    config = config_from_args(args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SceneWarning)
+        scene = load_scene(args.scene)
+    for warning in caught:
+        if issubclass(warning.category, SceneWarning):
+            print(f"tangent-unit scene: warning: {warning.message}", file=sys.stderr)
+        else:
+            warnings.warn_explicit(warning.message, warning.category, warning.filename,
+                                   warning.lineno)
+    with busy(args, f"rendering {scene.name}"):
+        summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile)
+    psnr = summary["psnr_db"]
+    print(f"{scene.name} through {config.name}: {summary['pixels']} pixels, "
+          f"{'identical to' if psnr is None else f'PSNR {psnr:.2f} dB against'} the classic "
+          f"path, worst {summary['worst_levels']} levels; frame {summary['seconds']['frame']:.2f} s "
+          f"-> {args.output}")
+    rtl = summary.get("rtl")
+    if rtl is not None:
+        print(f"RTL tile {rtl['tile']['size']}x{rtl['tile']['size']}: {rtl['vectors']} vectors, "
+              f"{rtl['cycles']} cycles, {rtl['mismatches']} mismatches against the model")
+        if rtl["mismatches"]:
+            raise CommandError(f"the RTL differs from the bit-exact model on "
+                               f"{rtl['mismatches']} of {rtl['vectors']} vectors of the tile")
+    return 0
