@@ -2,6 +2,7 @@
 or any glTF binary file (its mesh, with a camera and lights fitted to its bounds)."""
 
 from dataclasses import dataclass
+import difflib
 from functools import lru_cache
 import os
 from pathlib import Path
@@ -116,5 +117,6 @@ def load_scene(name):
         return _builtin(name)
     if name.lower().endswith(".glb"):
         return _fitted(Path(name).stem, load_glb(name))
+    close = difflib.get_close_matches(name, SCENES, n=1)
     raise UserError(f"unknown scene {name!r}; expected one of {', '.join(SCENES)} or a "
-                    f"glTF binary file (.glb)")
+                    f"glTF binary file (.glb)" + (f"; did you mean {close[0]!r}?" if close else ""))

@@ -10,3 +10,12 @@ POLE_MARGIN = 1e-4
 #: The same float64 quantity computed two ways (a brute force against a vectorized formula,
 #: a sum of terms against their total): relative.
 FLOAT_RELATIVE = 1e-12
+#: MikkTSpace port against the barrel's Blender-exported tangents, degrees (measured 0.03:
+#: Blender runs the algorithm in float32 on the quads before the export triangulates them).
+MIKKTSPACE_DEGREES = 0.05
+#: Issue 10's bar for the picture shaded in the unit's frame with the converted map against
+#: the classic picture with the asset's map, on the barrel: PSNR (dB) for float64 formula (9)
+#: and for `paper`, the worst pixel (8-bit levels), and the PSNR of the best preset.
+CONVERSION_PSNR_DB = 40.0
+CONVERSION_WORST_LEVELS = 8
+BEST_PRESET_PSNR_DB = 50.0

@@ -1,0 +1,18 @@
+"""The measurements of docs/scenes.md, made once a session (every built-in scene through the
+doc's presets), which the doc's staleness test and the barrel's checks share."""
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def doc_rows():
+    from scenes.doc import measure
+    return measure()
+
+
+@pytest.fixture(scope="session")
+def barrel_gltf():
+    """The barrel as pygltflib reads it; a test edits a deep copy."""
+    import pygltflib
+    from scenes.scene import BARREL
+    return pygltflib.GLTF2().load_binary(str(BARREL))

@@ -1,0 +1,47 @@
+import numpy as np
+
+from scenes.raster import rasterize
+
+
+def test_two_triangles_of_a_square_cover_each_pixel_once():
+    # A square from (1, 1) to (9, 9) in pixel units, split along its diagonal y = x.
+    xy = np.array([[1.0, 1.0], [9.0, 1.0], [9.0, 9.0], [1.0, 9.0]])
+    frags = rasterize(xy, np.zeros(4), np.array([[0, 1, 2], [0, 2, 3]]), 10, 10)
+    rows, cols = np.divmod(frags.pixels, 10)
+    inside = [(r, c) for r in range(10) for c in range(10) if 1 <= r < 9 and 1 <= c < 9]
+    assert sorted(zip(rows.tolist(), cols.tolist())) == inside
+    # Below the diagonal (y < x) the first triangle, above it the second; on it both hold
+    # the centre and the first listed wins the tie.
+    assert np.array_equal(frags.triangles, np.where(rows <= cols, 0, 1))
+
+
+def test_barycentrics_give_back_the_pixel_centre():
+    xy = np.array([[0.3, 0.2], [15.7, 3.1], [4.4, 11.9]])
+    frags = rasterize(xy, np.zeros(3), np.array([[0, 2, 1]]), 16, 12)   # either winding
+    rows, cols = np.divmod(frags.pixels, 16)
+    centre = frags.bary @ xy[[0, 2, 1]]
+    assert np.allclose(centre, np.stack([cols + 0.5, rows + 0.5], axis=1))
+    assert (frags.bary >= 0).all()
+    assert len(frags.pixels) > 50
+
+
+def test_the_nearer_triangle_wins():
+    xy = np.array([[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]] * 2)
+    depth = np.array([2.0, 2.0, 2.0, 1.0, 1.0, 1.0])
+    frags = rasterize(xy, depth, np.array([[0, 1, 2], [3, 4, 5]]), 8, 8)
+    assert (frags.triangles == 1).all()
+    frags = rasterize(xy, depth[::-1], np.array([[0, 1, 2], [3, 4, 5]]), 8, 8)
+    assert (frags.triangles == 0).all()
+
+
+def test_chunks_do_not_change_the_result(monkeypatch):
+    import scenes.raster as raster
+    rng = np.random.default_rng(1)
+    xy = rng.uniform(-4, 36, size=(60, 2))
+    depth = rng.uniform(0, 1, size=60)
+    tris = rng.integers(0, 60, size=(40, 3))
+    whole = rasterize(xy, depth, tris, 32, 32)
+    monkeypatch.setattr(raster, "CHUNK_ROWS", 7)
+    parts = rasterize(xy, depth, tris, 32, 32)
+    for name in ("pixels", "triangles", "bary"):
+        assert np.array_equal(getattr(whole, name), getattr(parts, name))
