@@ -1,0 +1,53 @@
+import importlib
+
+import numpy as np
+import pytest
+
+from models.config import preset
+from scenes.render import render
+from scenes.rtl_tile import rtl_tile, tile_region
+from scenes.scene import load_scene
+
+pytestmark = pytest.mark.sim
+
+
+@pytest.fixture(scope="module")
+def sphere_frame():
+    scene = load_scene("sphere")
+    return scene, render(scene, [preset("paper"), preset("paper-pipelined")], size=64)
+
+
+@pytest.mark.parametrize("name", ["paper", "paper-pipelined"])
+def test_tile_through_the_rtl_is_bit_exact(sphere_frame, name):
+    scene, frame = sphere_frame
+    result = rtl_tile(scene, frame, preset(name), size=6)
+    assert result.region[2] == 6
+    assert result.keep.sum() == 36                  # the sphere fills the middle
+    assert result.vectors == 3 * 36
+    assert result.mismatches == 0 and result.worst_levels == 0
+    assert result.cycles >= result.vectors * (4 if name == "paper" else 1)
+
+
+def test_a_model_the_rtl_does_not_match_is_counted(sphere_frame, monkeypatch):
+    scene, frame = sphere_frame
+    module = importlib.import_module("scenes.rtl_tile")
+    real = module.transform_codes
+
+    def off_by_one(a, n, config):
+        result = real(a, n, config)
+        codes = result.codes.copy()
+        codes[::2, 0] += 1
+        return type(result)(codes=codes, flags=result.flags)
+
+    monkeypatch.setattr(module, "transform_codes", off_by_one)
+    result = rtl_tile(scene, frame, preset("paper"), size=4)
+    assert result.mismatches == (result.vectors + 1) // 2
+
+
+def test_tile_region_stays_inside_the_picture(sphere_frame):
+    _, frame = sphere_frame
+    c, r, s = tile_region(frame.streams, 64)
+    assert (c, r, s) == (0, 0, 64)
+    c, r, s = tile_region(frame.streams, 10)
+    rows, cols = np.divmod(frame.streams.pixels, 64)
+    assert abs(c + 5 - cols.mean()) <= 1 and abs(r + 5 - rows.mean()) <= 1

@@ -1,0 +1,79 @@
+import json
+
+import pytest
+
+from scenes.report import FILES
+from tangent_unit.cli import main
+from tests.tangent_unit._cli import usage_error
+
+pytestmark = pytest.mark.sim        # a tile through the RTL
+
+
+def test_scene_writes_pictures_and_json(tmp_path, capsys):
+    out = tmp_path / "sphere"
+    assert main(["scene", "--scene", "sphere", "--config", "accurate", "-o", str(out),
+                 "--size", "64", "--rtl-tile", "4"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted(FILES)
+    data = json.loads((out / "scene.json").read_text())
+    assert data["scene"] == "sphere" and data["config"] == "accurate" and data["size"] == 64
+    assert data["worst_levels"] >= 0
+    assert data["psnr_db"] is None or data["psnr_db"] > 30
+    assert data["rtl"]["bit_exact"] is True and data["rtl"]["vectors"] == 3 * 16
+    line = capsys.readouterr().out.splitlines()
+    assert line[0].startswith("sphere through accurate: ")
+    assert line[1] == (f"RTL tile 4x4: 48 vectors, {data['rtl']['cycles']} cycles, "
+                       f"0 mismatches against the model")
+
+
+def test_scene_without_a_tile(tmp_path):
+    out = tmp_path / "floor"
+    assert main(["scene", "--scene", "floor", "-o", str(out), "--size", "32",
+                 "--rtl-tile", "0", "-q"]) == 0
+    assert "rtl-tile.png" not in {p.name for p in out.iterdir()}
+    assert "rtl" not in json.loads((out / "scene.json").read_text())
+
+
+def test_unknown_scene_is_one_line_and_no_folder(tmp_path, capsys):
+    out = tmp_path / "x"
+    assert main(["scene", "--scene", "bareel", "-o", str(out)]) == 1
+    assert capsys.readouterr().err == (
+        "tangent-unit scene: error: unknown scene 'bareel'; expected one of barrel, sphere, "
+        "floor, torus or a glTF binary file (.glb); did you mean 'barrel'?\n")
+    assert not out.exists()
+
+
+def test_invalid_glb_is_one_line(tmp_path, capsys):
+    bad = tmp_path / "bad.glb"
+    bad.write_bytes(b"glTF\x02\x00\x00\x00\x10\x00\x00\x00junk")
+    assert main(["scene", "--scene", str(bad), "-o", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"tangent-unit scene: error: {bad}: not a valid glTF 2.0 binary file")
+    assert err.count("\n") == 1
+
+
+def test_missing_tangents_warn_on_stderr(tmp_path, capsys, barrel_without_tangents):
+    assert main(["scene", "--scene", barrel_without_tangents, "-o", str(tmp_path / "o"),
+                 "--size", "32", "--rtl-tile", "0"]) == 0
+    assert capsys.readouterr().err == (
+        f"tangent-unit scene: warning: {barrel_without_tangents}: mesh 'Cylinder.015' "
+        f"primitive 0 has no TANGENT attribute; using MikkTSpace tangents\n")
+
+
+@pytest.fixture
+def barrel_without_tangents(tmp_path):
+    import pygltflib
+    from scenes.scene import BARREL
+    gltf = pygltflib.GLTF2().load_binary(str(BARREL))
+    gltf.meshes[0].primitives[0].attributes.TANGENT = None
+    path = tmp_path / "plain.glb"
+    gltf.save_binary(str(path))
+    return str(path)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--size", "8"], "--size must be between 16 and 2048, not 8"),
+    (["--size", "32", "--rtl-tile", "33"], "--rtl-tile must be between 0 and --size (32), not 33"),
+])
+def test_bad_sizes_are_usage_errors(argv, message, capsys, tmp_path):
+    assert usage_error(["scene", "--scene", "sphere", "-o", str(tmp_path), *argv], capsys) == \
+        f"tangent-unit scene: error: {message}"
