@@ -1,8 +1,8 @@
 """A triangle rasterizer in NumPy: which triangle covers each pixel centre, and where.
 
 Every triangle's rows are cut by its three edges into spans of candidate pixels, all at once
-(chunks of triangles bound the memory), each tested against the three edge functions (either winding: the
-meshes are lit from both sides where they are seen from behind), and the nearest candidate
+(chunks of triangles bound the memory), each tested against the three edge functions (either
+winding: a mesh is seen from both sides), and the nearest candidate
 of each pixel wins. The caller interpolates: the barycentric coordinates returned are those
 of the screen (affine); a perspective view divides them by each vertex's w itself.
 """

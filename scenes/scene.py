@@ -118,5 +118,6 @@ def load_scene(name):
     if name.lower().endswith(".glb"):
         return _fitted(Path(name).stem, load_glb(name))
     close = difflib.get_close_matches(name, SCENES, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
     raise UserError(f"unknown scene {name!r}; expected one of {', '.join(SCENES)} or a "
-                    f"glTF binary file (.glb)" + (f"; did you mean {close[0]!r}?" if close else ""))
+                    f"glTF binary file (.glb){hint}")

@@ -56,8 +56,8 @@ def run(args):
     psnr = summary["psnr_db"]
     print(f"{scene.name} through {config.name}: {summary['pixels']} pixels, "
           f"{'identical to' if psnr is None else f'PSNR {psnr:.2f} dB against'} the classic "
-          f"path, worst {summary['worst_levels']} levels; frame {summary['seconds']['frame']:.2f} s "
-          f"-> {args.output}")
+          f"path, worst {summary['worst_levels']} levels; frame "
+          f"{summary['seconds']['frame']:.2f} s -> {args.output}")
     rtl = summary.get("rtl")
     if rtl is not None:
         print(f"RTL tile {rtl['tile']['size']}x{rtl['tile']['size']}: {rtl['vectors']} vectors, "
