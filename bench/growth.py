@@ -17,7 +17,7 @@ side, timing-closed on :data:`GROWTH_TARGET`, every W at 1024 words for ``paper`
 from models.config import PRESETS
 
 __all__ = ["WIDTHS", "WORDS", "FAMILIES", "GROWTH_TARGET", "growth_config", "error_configs",
-           "hardware_configs", "right_choice"]
+           "hardware_points", "hardware_configs", "right_choice"]
 
 #: Input (and output) widths in bits, and ROM sizes in words.
 WIDTHS = (10, 12, 14, 16, 18, 20, 22, 24)
@@ -81,13 +81,19 @@ def error_configs():
     return configs, impossible
 
 
-def hardware_configs():
-    """The timing-closed configurations the hardware side places and routes."""
+def hardware_points():
+    """``(family, width, words)`` of the configurations the hardware side places and routes:
+    every width at 1024 words for ``paper`` and ``cheap``, every ROM size at 16 bits for
+    ``cheap``."""
     # The paper's uniform index needs at least as many |Ny| codes as entries.
-    out = [growth_config(f, w, 1024, timing="closed") for f in ("paper", "cheap")
-           for w in WIDTHS if f != "paper" or 1024 <= 2 ** (w - 2)]
-    out += [growth_config("cheap", 16, r, timing="closed") for r in WORDS if r != 1024]
-    return out
+    out = [(f, w, 1024) for f in ("paper", "cheap") for w in WIDTHS
+           if f != "paper" or 1024 <= 2 ** (w - 2)]
+    return out + [("cheap", 16, r) for r in WORDS if r != 1024]
+
+
+def hardware_configs():
+    """The timing-closed configurations of :func:`hardware_points`."""
+    return [growth_config(*point, timing="closed") for point in hardware_points()]
 
 
 def right_choice(rows, band, targets):

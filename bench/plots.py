@@ -8,7 +8,7 @@ is better on both axes) is joined; ``paper`` and the floor of the s1.14 inputs a
 import os
 import tempfile
 
-__all__ = ["PLOT_BAND", "pareto_front", "plot_pareto"]
+__all__ = ["PLOT_BAND", "pareto_front", "plot_pareto", "plot_growth"]
 
 #: The band whose worst error the pictures show.
 PLOT_BAND = "0.999"
@@ -67,6 +67,60 @@ def plot_pareto(result, path):
     fig.suptitle("Error against cost (red square: paper; green diamond: classic baseline; "
                  "line: Pareto front)")
     fig.tight_layout()
+    _save(fig, path, plt)
+
+
+def plot_growth(result, path):
+    """Draw the growth pictures into ``path`` (PNG): the worst error at |Ny| <= 0.99 against
+    the input width for each family and ROM size, beside the floor of each width; DSPs and
+    LUT4s, and ns per vector, against the width, where measured."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    grown = result["growth"]
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.6))
+    styles = {256: ":", 1024: "-", 4096: "--"}
+    colors = {"paper": "tab:red", "cheap": "tab:blue", "accurate": "tab:purple"}
+    for family in colors:
+        for words, style in styles.items():
+            rows = [r for r in grown["rows"] if r["family"] == family and r["words"] == words]
+            if rows:
+                axes[0].plot([r["width"] for r in rows],
+                             [r["error"]["0.99"]["worst"] for r in rows], style, marker="o",
+                             markersize=3, color=colors[family], label=f"{family}, {words} words")
+    widths = sorted(int(w) for w in grown["floor"])
+    axes[0].plot(widths, [grown["floor"][str(w)]["0.99"]["worst"] for w in widths], "k-",
+                 linewidth=2, label="floor (exact, N renormalized)")
+    axes[0].set_yscale("log")
+    axes[0].set_xlabel("input width, bits")
+    axes[0].set_ylabel("worst error, |Ny| <= 0.99")
+    axes[0].legend(fontsize=7)
+    t = grown["target"]
+    for family in ("paper", "cheap"):
+        rows = [r for r in grown["rows"] if r["family"] == family and r["words"] == 1024
+                and r.get("hardware") and r["hardware"]["fits"]]
+        xs = [r["width"] for r in rows]
+        axes[1].plot(xs, [r["hardware"]["lut"] for r in rows], "-", marker="o",
+                     color=colors[family], label=f"{family} LUT4")
+        axes[1].plot(xs, [100 * r["hardware"]["dsp"] for r in rows], "--", marker="s",
+                     color=colors[family], label=f"{family} DSP x 100")
+        axes[2].plot(xs, [r["hardware"]["ns_per_vector"] for r in rows], "-", marker="o",
+                     color=colors[family], label=family)
+    axes[1].set_xlabel(f"input width, bits ({t}, 1024 words, timing-closed)")
+    axes[1].set_ylabel("LUT4s; DSP blocks x 100")
+    axes[1].legend(fontsize=7)
+    axes[2].set_xlabel(f"input width, bits ({t})")
+    axes[2].set_ylabel("ns per vector")
+    axes[2].legend(fontsize=7)
+    for ax in axes:
+        ax.grid(True, which="both", linewidth=0.3)
+    fig.suptitle("Growth with the work: error, cost and run time against the input width")
+    fig.tight_layout()
+    _save(fig, path, plt)
+
+
+def _save(fig, path, plt):
     directory = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".png", dir=directory)
     os.close(fd)

@@ -15,10 +15,11 @@ import numpy as np
 from fpga import TARGETS, tool_versions
 from fpga.doc import doc_configs
 from models.config import PRESETS
-from . import accuracy, speed
+from models.fixed import FixedFormat
+from . import accuracy, growth, speed
 from .hardware import hardware, rom_bits
 
-__all__ = ["SIZES", "run_bench", "machine", "error_side", "accuracy_side"]
+__all__ = ["SIZES", "run_bench", "machine", "error_side", "accuracy_side", "growth_errors"]
 
 #: Vectors and simulation lengths of a full and a quick run.
 SIZES = {
@@ -59,9 +60,11 @@ def error_side(config, a, n):
     return bands
 
 
-def accuracy_side(*, presets=tuple(PRESETS), quick=False, seed=0, progress=None):
+def accuracy_side(*, presets=tuple(PRESETS), quick=False, seed=0, with_growth=False,
+                  progress=None):
     """The error side alone (deterministic for a seed): ``{"vectors": (a, n), "floor":
-    {format: {"floor", "formula9"}}, "float32_error", "errors": {preset: per band}}``."""
+    {format: {"floor", "formula9"}}, "float32_error", "errors": {preset: per band}}``, and
+    with ``with_growth`` the error side of :mod:`bench.growth` under ``"growth"``."""
     say = progress or (lambda step: None)
     size = SIZES["quick" if quick else "full"]
     a, n = accuracy.bench_vectors(size["vectors"], seed=seed)
@@ -77,8 +80,34 @@ def accuracy_side(*, presets=tuple(PRESETS), quick=False, seed=0, progress=None)
     for name in presets:
         say(f"error of {name}")
         errors[name] = error_side(PRESETS[name], a, n)
-    return {"vectors": (a, n), "floor": floor, "errors": errors,
+    side = {"vectors": (a, n), "floor": floor, "errors": errors,
             "float32_error": accuracy.errors_by_band(f32, n[:, 1])}
+    if with_growth:
+        side["growth"] = growth_errors(a, n, progress=say)
+    return side
+
+
+def growth_errors(a, n, *, progress=None):
+    """The error side of :mod:`bench.growth`: each configuration's error per band, and the
+    floor of each width."""
+    say = progress or (lambda step: None)
+    say("growth: building the configurations")
+    configs, impossible = growth.error_configs()
+    rows = []
+    for config in configs:
+        say(f"growth: error of {config.name}")
+        family, width, words = config.name.split("-")
+        rows.append({"name": config.name, "family": family, "width": int(width[1:]),
+                     "words": int(words[1:]), "rom_bits": rom_bits(config),
+                     "error": accuracy.errors_by_band(accuracy.model_errors(config, a, n),
+                                                      n[:, 1])})
+    floors = {}
+    for width in growth.WIDTHS:
+        fmt = FixedFormat.parse(f"s1.{width - 2}")
+        floors[str(width)] = accuracy.errors_by_band(
+            accuracy.floor_errors(fmt, a, n)["floor"], n[:, 1])
+    return {"rows": rows, "impossible": [{"name": k, "reason": r} for k, r in impossible],
+            "floor": floors}
 
 
 def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, seed=0,
@@ -103,7 +132,8 @@ def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, se
     """
     say = progress or (lambda step: None)
     size = SIZES["quick" if quick else "full"]
-    side = accuracy_side(presets=presets, quick=quick, seed=seed, progress=say)
+    side = accuracy_side(presets=presets, quick=quick, seed=seed, with_growth=not quick,
+                         progress=say)
     errors = side["errors"]
     say("float64 and float32")
     sa, sn = accuracy.bench_vectors(size["speed_vectors"] // 3, seed=seed + 1)
@@ -137,6 +167,16 @@ def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, se
             say(f"Verilator simulation of {config.name}")
             entry["verilator"] = speed.verilator_speed(config, a[:k], n[:k])
         configs.append(entry)
+    grown = None
+    if not quick:
+        grown = side["growth"]
+        measured = {}
+        for config in growth.hardware_configs():
+            hw = hardware(config, targets=(growth.GROWTH_TARGET,), progress=say)
+            measured[config.name.removesuffix("-closed")] = hw[growth.GROWTH_TARGET]
+        for row in grown["rows"]:
+            row["hardware"] = measured.get(row["name"])
+        grown["target"] = growth.GROWTH_TARGET
     tools = {}
     for t in targets:
         tools.update(tool_versions(TARGETS[t]))
@@ -146,5 +186,5 @@ def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, se
         "vectors": {"random": int(len(a)), "per_kind": size["vectors"]},
         "reference": "polar_rotation(A, normalize(N)), the frame of azimuth 0 at |Ny| = 1",
         "floor": side["floor"], "software": software, "targets": list(targets),
-        "configs": configs,
+        "configs": configs, "growth": grown,
     }

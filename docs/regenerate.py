@@ -6,8 +6,9 @@ the output of a command, so a reader can run the same command and see the same t
 ``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
 every target, seeds 1-5): they come from the result cache, and only the missing ones are
 placed and routed (after a change to the datapath, all of them: about 15 minutes on two
-cores). The same runs, each with its cache key, go to ``fpga/results.json``, which
-``tangent-unit synth`` and ``bench`` reuse on a fresh checkout where a run's key matches.
+cores). The same runs, each with its cache key, and the benchmark's growth configurations go
+to ``fpga/results.json``, which ``tangent-unit synth`` and ``bench`` reuse on a fresh checkout
+where a run's key matches.
 ``--skip-fpga`` leaves both files alone.
 """
 
@@ -20,7 +21,11 @@ import sys
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
 
+from bench.growth import GROWTH_TARGET                                  # noqa: E402
+from bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
+from fpga import synthesize                                            # noqa: E402
 from fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
+from fpga.flow import result_key                                       # noqa: E402
 from fpga.doc import collect, render_fpga_doc, shipped_entries         # noqa: E402
 from models.config import preset                                        # noqa: E402
 from models.files import atomic_write                                  # noqa: E402
@@ -75,7 +80,14 @@ def main_(argv=None):
     if not skip_fpga:
         results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))
-        atomic_write(SHIPPED_FILE, shipped_text(shipped_entries(results)))
+        entries = shipped_entries(results)
+        # The benchmark's growth configurations (seed 1, one target), so that a full
+        # `tangent-unit bench` on a fresh checkout reuses them too.
+        for config in growth_hardware_configs():
+            print(f"fpga/results.json: {config.name} on {GROWTH_TARGET}", file=sys.stderr)
+            result = synthesize(config, GROWTH_TARGET, seed=1)
+            entries.append((result_key(config, GROWTH_TARGET, 1), result))
+        atomic_write(SHIPPED_FILE, shipped_text(entries))
 
 
 if __name__ == "__main__":

@@ -9,12 +9,12 @@ tables, writes the JSON and draws the Pareto pictures.
 import json
 import os
 
-from bench.plots import plot_pareto
+from bench.plots import plot_growth, plot_pareto
 from bench.report import format_report, render_doc
 from bench.run import run_bench
 from models.config import PRESETS
 from ..cli import CommandError
-from ._common import atomic_write
+from ._common import atomic_write, refuse_together
 from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -33,6 +33,9 @@ def add_arguments(parser):
                         help="presets to measure, comma-separated (default: all)")
     parser.add_argument("--json", metavar="FILE.json", help="write the results as JSON")
     parser.add_argument("--plot", metavar="FILE.png", help="draw the Pareto pictures")
+    parser.add_argument("--growth-plot", metavar="FILE.png",
+                        help="draw the growth pictures (error, cost and run time against the "
+                             "input width; not with --quick, which leaves growth out)")
     parser.add_argument("--markdown", metavar="FILE.md",
                         help="write the report as a Markdown document (docs/bench.md), linking "
                              "the --plot picture")
@@ -50,9 +53,12 @@ def run(args):
     if "paper" not in names:
         args._parser.error("--presets must include paper (the benchmark measures against it)")
     for option, path, ext in (("--json", args.json, ".json"), ("--plot", args.plot, ".png"),
-                              ("--markdown", args.markdown, ".md")):
+                              ("--markdown", args.markdown, ".md"),
+                              ("--growth-plot", args.growth_plot, ".png")):
         if path is not None and not path.endswith(ext):
             args._parser.error(f"{option} must name a {ext} file, not {path!r}")
+    refuse_together(args, "--growth-plot", args.growth_plot is not None,
+                    [("--quick", args.quick)])
     with busy(args, "bench") as bar:
         def step(text):
             bar.set_description_str(f"bench: {text}")
@@ -65,12 +71,16 @@ def run(args):
         atomic_write(args.json, json.dumps(result, indent=1) + "\n")
     if args.plot:
         plot_pareto(result, args.plot)
+    if args.growth_plot:
+        plot_growth(result, args.growth_plot)
     if args.markdown:
-        plot = None
-        if args.plot:
-            plot = os.path.relpath(os.path.abspath(args.plot),
+        def relative(path):
+            if path is None:
+                return None
+            return os.path.relpath(os.path.abspath(path),
                                    os.path.dirname(os.path.abspath(args.markdown)))
-        atomic_write(args.markdown, render_doc(result, plot=plot))
+        atomic_write(args.markdown, render_doc(result, plot=relative(args.plot),
+                                               growth_plot=relative(args.growth_plot)))
     if failed:
         raise CommandError("simulation mismatches in " + ", ".join(failed))
     return 0

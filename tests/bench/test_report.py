@@ -76,3 +76,29 @@ def test_plot_is_a_png_and_nothing_else_is_left(tmp_path):
 def test_plot_into_a_missing_folder_is_an_error(tmp_path):
     with pytest.raises(OSError):
         plot_pareto(_result(), str(tmp_path / "no" / "p.png"))
+
+
+def test_growth_tables_and_plot(tmp_path):
+    from bench.plots import plot_growth
+    from bench.report import GOALS, growth_tables
+
+    band = {"worst": 1e-3, "p999": 1e-3, "vectors": 1, "nonfinite": 0}
+    error = {k: dict(band) for k in ("0.5", "0.9", "0.99", "0.999", "1")}
+    hw = {"fits": True, "dsp": 5, "lut": 300, "fmax_mhz": 120.0, "ns_per_vector": 33.3}
+    rows = [{"name": "cheap-w16-r1024", "family": "cheap", "width": 16, "words": 1024,
+             "rom_bits": 16384, "error": error, "hardware": hw},
+            {"name": "cheap-w18-r1024", "family": "cheap", "width": 18, "words": 1024,
+             "rom_bits": 18432, "error": error, "hardware": None}]
+    result = {"growth": {"target": "ecp5-25k", "rows": rows,
+                         "impossible": [{"name": "paper-w10-r1024", "reason": "too many"}],
+                         "floor": {"16": error, "18": error}}}
+    lines = growth_tables(result)
+    assert lines[2] == ("| cheap | 16 | 1024 | 16384 | 1.00e-03 | 1.00e-03 | 1.00e-03 | "
+                        "1.00e-03 | 5 | 300 | 120.0 | 33.30 |")
+    assert lines[3].endswith("| - | - | - | - |")
+    assert lines[4].startswith("| paper-w10-r1024 | - | - | - | too many |")
+    choice = lines[-len(GOALS):]
+    assert choice[0] == "| 3e-02 | `cheap-w16-r1024` | 5 | 300 | 1.00e-03 |"
+    assert choice[-1] == "| 3e-04 | none measured | - | - | - |"
+    plot_growth(result, str(tmp_path / "g.png"))
+    assert (tmp_path / "g.png").read_bytes()[:4] == b"\x89PNG"
