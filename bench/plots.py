@@ -5,8 +5,7 @@ blocks and LUTs. Every configuration that fits is a point; the Pareto front (no 
 is better on both axes) is joined; ``paper`` and the floor of the s1.14 inputs are marked.
 """
 
-import os
-import tempfile
+from models.files import atomic_output
 
 __all__ = ["PLOT_BAND", "pareto_front", "plot_pareto", "plot_growth"]
 
@@ -121,13 +120,8 @@ def plot_growth(result, path):
 
 
 def _save(fig, path, plt):
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".png", dir=directory)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, path)
+        with atomic_output(path, suffix=".png") as tmp:
+            fig.savefig(tmp, dpi=110)
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)

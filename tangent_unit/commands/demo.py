@@ -1,0 +1,31 @@
+"""``tangent-unit demo``: the main job on a built-in default (see :mod:`tangent_unit.demo`)."""
+
+from ..demo import run_demo
+from ._progress import add_quiet_argument, busy
+
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = ("the main job on a built-in default: Verilog and ROM of paper, the error budget and "
+        "stress verdict, the barrel through paper and the best preset (an RTL tile too), a "
+        "short benchmark with its Pareto picture, a waveform of Figure 2's schedule, and a "
+        "one-page HTML report, in DIR (default out/demo)")
+
+
+def add_arguments(parser):
+    parser.add_argument("-o", "--output", default="out/demo", metavar="DIR",
+                        help="output folder (default: out/demo; replaced at the end of a "
+                             "successful run)")
+    add_quiet_argument(parser)
+
+
+def run(args):
+    with busy(args, "demo") as bar:
+        def step(text):
+            bar.set_description_str(f"demo: {text}")
+            bar.refresh()
+        summary = run_demo(args.output, progress=step)
+    scenes = ", ".join(f"{name} {s['psnr_db']:.1f} dB / worst {s['worst_levels']} levels"
+                       for name, s in summary["scenes"].items())
+    print(f"demo: {summary['scene']} through {scenes}; report in "
+          f"{args.output.rstrip('/')}/report.html ({summary['seconds']['total']:.0f} s)")
+    return 0

@@ -1,0 +1,217 @@
+"""The main job, ``tangent-unit demo``: everything the project does, on a built-in default, in
+one output folder with a one-page HTML report.
+
+1. the ROM contents file and the Verilog export of ``paper`` (``verilog/``);
+2. the error budget and the stress suite's verdict of ``paper`` (``budget.txt``,
+   ``stress.txt``);
+3. the barrel through ``paper`` and through the best preset, each beside the classic path,
+   with a tile through the RTL cycle by cycle, bit-exact with the model (``scene-*/``);
+4. a short benchmark of ``paper`` and the presets that beat it (``bench.*``, the Pareto
+   picture);
+5. a waveform of Figure 2's schedule from a VCD of the RTL (``waveform.png``);
+6. ``report.html``, linking all of it.
+
+The folder is made under a temporary name beside the target and renamed into place at the
+end (an existing target is replaced only then), so a failed or interrupted run leaves the old
+folder as it was and no half-made one.
+"""
+
+import contextlib
+import html
+import io
+import json
+import os
+import re
+import shutil
+import tempfile
+import time
+
+__all__ = ["DEMO_PRESETS", "BEST_PRESET", "DEMO_SCENE", "run_demo", "render_html"]
+
+#: The presets of the demo's benchmark, and the one shown on the scene beside ``paper``.
+DEMO_PRESETS = ("paper", "cheap", "accurate", "nxz")
+BEST_PRESET = "accurate"
+DEMO_SCENE = "barrel"
+#: The picture size and the RTL tile of the demo's scenes (pixels).
+SCENE_SIZE, RTL_TILE = 512, 32
+
+
+def _command_output(argv):
+    """The stdout of ``tangent-unit ARGV`` (run in this process) and its exit status."""
+    from .cli import main
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        status = main(argv)
+    return out.getvalue(), status
+
+
+def _waveform(folder):
+    """Simulate a few ``paper`` vectors under stalls with a VCD and draw its waveform."""
+    from models.config import preset
+    from models.reference import random_unit_pairs
+    from sim.harness import simulate
+    from .waveform import plot_waveform
+
+    config = preset("paper")
+    a, n = random_unit_pairs(6, seed=1)
+    fmt = config.in_format
+    vcd = os.path.join(folder, "paper.vcd")
+    result = simulate(fmt.encode(a)[0], fmt.encode(n)[0], config, p_out=0.3, seed=2, vcd=vcd)
+    plot_waveform(vcd, os.path.join(folder, "waveform.png"), cycles=36,
+                  title="paper (Figure 2 on 5 multipliers): handshake, pipeline valid bits, "
+                        "multiplier operands")
+    return {"cycles": result.cycles, "vectors": len(a), "mismatches": len(result.mismatches)}
+
+
+def run_demo(output, *, progress=None):
+    """Make the demo folder ``output``; returns the summary (also in ``summary.json``).
+
+    Raises
+    ------
+    models.files.WriteError, OSError
+        The folder cannot be made.
+    fpga.ToolError
+        A synthesis result had to be made and a tool failed.
+    """
+    from bench.plots import plot_pareto
+    from bench.report import format_report
+    from bench.run import run_bench
+    from models.config import preset
+    from rtl.export import write_export
+    from scenes import load_scene, write_scene
+
+    say = progress or (lambda step: None)
+    target = os.path.abspath(output)
+    parent = os.path.dirname(target)
+    os.makedirs(parent, exist_ok=True)
+    work = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.tmp-", dir=parent)
+    started = time.perf_counter()
+    try:
+        summary = {"seconds": {}}
+
+        def step(name, function):
+            say(name)
+            t = time.perf_counter()
+            value = function()
+            summary["seconds"][name] = round(time.perf_counter() - t, 2)
+            return value
+
+        step("verilog", lambda: write_export(preset("paper"), os.path.join(work, "verilog")))
+        budget, _ = step("budget", lambda: _command_output(
+            ["budget", "--config", "paper", "--random", "200000"]))
+        stress, stress_status = step("stress", lambda: _command_output(
+            ["stress", "--config", "paper"]))
+        with open(os.path.join(work, "budget.txt"), "w", encoding="utf-8") as file:
+            file.write(budget)
+        with open(os.path.join(work, "stress.txt"), "w", encoding="utf-8") as file:
+            file.write(stress)
+        scene = load_scene(DEMO_SCENE)
+        scenes = {}
+        for name, tile in (("paper", RTL_TILE), (BEST_PRESET, RTL_TILE)):
+            scenes[name] = step(f"scene {name}", lambda name=name, tile=tile: write_scene(
+                scene, preset(name), os.path.join(work, f"scene-{name}"), size=SCENE_SIZE,
+                tile=tile))
+        bench = step("bench", lambda: run_bench(presets=DEMO_PRESETS, quick=True,
+                                                progress=lambda s: say(f"bench: {s}")))
+        with open(os.path.join(work, "bench.txt"), "w", encoding="utf-8") as file:
+            file.write(format_report(bench))
+        with open(os.path.join(work, "bench.json"), "w", encoding="utf-8") as file:
+            json.dump(bench, file, indent=1)
+        step("pareto", lambda: plot_pareto(bench, os.path.join(work, "pareto.png")))
+        wave = step("waveform", lambda: _waveform(work))
+        summary.update({
+            "scene": DEMO_SCENE,
+            "scenes": {name: {k: s[k] for k in ("psnr_db", "worst_levels")}
+                       | {"rtl_mismatches": (s.get("rtl") or {}).get("mismatches")}
+                       for name, s in scenes.items()},
+            "stress_status": stress_status, "waveform": wave,
+        })
+        summary["seconds"]["total"] = round(time.perf_counter() - started, 2)
+        with open(os.path.join(work, "summary.json"), "w", encoding="utf-8") as file:
+            json.dump(summary, file, indent=1)
+        with open(os.path.join(work, "report.html"), "w", encoding="utf-8") as file:
+            file.write(render_html(summary, budget=budget, stress=stress, bench=bench,
+                                   scenes=scenes))
+        _replace(work, target)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    return summary
+
+
+def _replace(work, target):
+    """Put the folder ``work`` at ``target``, replacing an existing one only now."""
+    old = None
+    if os.path.lexists(target):
+        old = target + f".old-{os.getpid()}"
+        os.rename(target, old)
+    os.rename(work, target)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _table(lines):
+    """A Markdown pipe table (header, rule, rows) as HTML."""
+    rows = [re.split(r"(?<!\\) \| ", line.strip()[1:-1].strip())
+            for line in lines if line.startswith("|")]
+    if len(rows) < 2:
+        return ""
+    head, body = rows[0], rows[2:]
+    cell = lambda text: html.escape(text.replace("\\|", "|").strip("`"))   # noqa: E731
+    out = ["<table><tr>" + "".join(f"<th>{cell(c)}</th>" for c in head) + "</tr>"]
+    out += ["<tr>" + "".join(f"<td>{cell(c)}</td>" for c in row) + "</tr>" for row in body]
+    return "\n".join(out) + "</table>"
+
+
+def render_html(summary, *, budget, stress, bench, scenes):
+    """The one-page report."""
+    from bench.report import error_table, hardware_table, software_table
+
+    def img(path, alt, width=None):
+        style = f' style="width:{width}"' if width else ""
+        return f'<img src="{html.escape(path)}" alt="{html.escape(alt)}"{style}>'
+
+    scene_rows = []
+    for name, s in scenes.items():
+        rtl = s.get("rtl") or {}
+        scene_rows.append(
+            f"<h3>{html.escape(DEMO_SCENE)} through <code>{html.escape(name)}</code>: PSNR "
+            f"{s['psnr_db']:.1f} dB against the classic path, worst {s['worst_levels']} "
+            f"levels; RTL tile {rtl.get('vectors', 0)} vectors, {rtl.get('mismatches', 0)} "
+            f"mismatches</h3><p>"
+            + " ".join(img(f"scene-{name}/{f}", f, "24%") for f in
+                       ("classic.png", "model.png", "heat.png", "rtl-tile.png")) + "</p>")
+    stress_verdict = stress.strip().splitlines()[-1] if stress.strip() else ""
+    parts = [
+        "<!doctype html><html><head><meta charset='utf-8'><title>tangent-unit demo</title>",
+        "<style>body{font-family:sans-serif;max-width:1200px;margin:auto}"
+        "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;"
+        "padding:2px 5px}img{max-width:100%}pre{font-size:11px;overflow-x:auto}</style>",
+        "</head><body>",
+        "<h1>tangent-unit: the demo</h1>",
+        "<p>The paper's tangent-space transform (two rotations by the polar angles of N, "
+        "8 multiplications and one ROM read of R = 1/sqrt(1 - Ny^2)) as an Amaranth unit, "
+        "checked bit for bit against its model, against float64 and on a real asset. "
+        f"Made in {summary['seconds']['total']:.0f} s.</p>",
+        "<h2>1. The unit: Verilog and ROM</h2><p><a href='verilog/tangent_unit.v'>"
+        "tangent_unit.v</a> (lint-clean), <a href='verilog/tangent_unit_rom.hex'>the ROM "
+        "contents</a>, <a href='verilog/tangent_unit.json'>ports and latency</a>, "
+        "<a href='verilog/tangent_unit.vlt'>Verilator waivers</a>.</p>",
+        "<h2>2. Figure 2's schedule, cycle by cycle</h2>", img("waveform.png", "waveform"),
+        f"<p>{summary['waveform']['vectors']} vectors under a stalled output, "
+        f"{summary['waveform']['cycles']} cycles, {summary['waveform']['mismatches']} "
+        "mismatches (VCD: <a href='paper.vcd'>paper.vcd</a>).</p>",
+        "<h2>3. Scenes</h2>", *scene_rows,
+        "<h2>4. Run time against error</h2>", img("pareto.png", "Pareto"),
+        _table(error_table(bench)), "<p></p>", _table(hardware_table(bench)), "<p></p>",
+        _table(software_table(bench)),
+        "<h2>5. The error budget of <code>paper</code></h2><pre>" + html.escape(budget)
+        + "</pre>",
+        f"<h2>6. The stress suite</h2><p>{html.escape(stress_verdict)}</p>"
+        "<p><a href='stress.txt'>stress.txt</a></p>",
+        "<p>Timings (s): " + html.escape(", ".join(f"{k} {v}" for k, v in
+                                                   summary["seconds"].items())) + "</p>",
+        "</body></html>",
+    ]
+    return "\n".join(parts) + "\n"
