@@ -18,7 +18,7 @@ from .reference import polar_rotation
 
 __all__ = ["StressCase", "CASE_NAMES", "DEFAULT_COUNT", "OFF_POLE_NY", "LENGTH_TOLERANCE",
            "POLE_EXAMPLE_A", "REFERENCE", "UNIT_INPUT_TOLERANCE", "stress_cases", "run_case",
-           "run_stress", "format_report"]
+           "run_stress", "format_report", "verdict"]
 
 #: "Away from the pole" means |Ny| <= this (of the normalized intended N). The scenes we know
 #: stay below it (the barrel's normals have |Ny| <= 0.88).
@@ -171,6 +171,7 @@ def run_stress(config, *, count=DEFAULT_COUNT):
         bound = error_bound(config, OFF_POLE_NY)
     except NoBound:
         bound = None
+    measured = [_measure(case, config, bound) for case in cases]
     return {
         "config": config.to_dict(),
         "reference": REFERENCE,
@@ -178,9 +179,29 @@ def run_stress(config, *, count=DEFAULT_COUNT):
         "length_tolerance": LENGTH_TOLERANCE,
         "out_ulp": config.out_format.ulp,
         "off_pole_bound": bound,
-        "cases": [_measure(case, config, bound) for case in cases],
+        "cases": measured,
         "pole_policy": {"policy": config.pole_policy, "examples": _pole_examples(config)},
+        "verdict": verdict(measured, bound),
     }
+
+
+def verdict(cases, bound):
+    """``{"pass", "failures", "not_unit_length"}``: the budget's promise, checked: every case
+    whose intended inputs are unit vectors stays, off the pole, within the error bound (each
+    failure one sentence). ``not_unit_length`` names the unit-input cases whose output length
+    is off by more than :data:`LENGTH_TOLERANCE` off the pole (not a failure: the bound allows
+    a length error of up to sqrt(3) times itself)."""
+    failures, long = [], []
+    for case in cases:
+        if not case["unit_inputs"]:
+            continue
+        e, n = case["error"], case["length"]
+        if e["off_pole_within_bound"] is False:
+            failures.append(f"{case['name']}: off-pole error {e['off_pole_max']:.3g} above "
+                            f"the bound {bound:.3g}")
+        if n["off_pole_within"] is False:
+            long.append(case["name"])
+    return {"pass": not failures, "failures": failures, "not_unit_length": long}
 
 
 def _num(value, spec=".2e"):
@@ -221,4 +242,18 @@ def format_report(report):
         ref = ", ".join(f"{v:+.5f}" for v in ex["reference"])
         lines.append(f"  A = {tuple(ex['a'])}, N = {tuple(ex['n'])} -> ({out}) "
                      f"flags {'|'.join(ex['flags']) or '-'}; frame of azimuth 0: ({ref})")
+    result = report["verdict"]
+    long = result["not_unit_length"]
+    length = (f"; output length within {report['length_tolerance']:.3g} off the pole in every "
+              f"unit-input case" if not long else
+              f"; output length off by more than {report['length_tolerance']:.3g} off the pole "
+              f"in {', '.join(long)} (within what the bound allows)")
+    if report["off_pole_bound"] is None:
+        lines.append(f"verdict: no error bound (a format could saturate), nothing to check"
+                     f"{length}")
+    elif result["pass"]:
+        lines.append(f"verdict: PASS: every unit-input case within the error bound "
+                     f"{report['off_pole_bound']:.3g} off the pole (|Ny| <= {off}){length}")
+    else:
+        lines.append("verdict: FAIL: " + "; ".join(result["failures"]) + length)
     return "\n".join(lines)

@@ -1,11 +1,13 @@
 """``tangent-unit stress``: the stress suite for numerical stability, through the model."""
 
 from models.stress import DEFAULT_COUNT, format_report, run_stress
+from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 
 __all__ = ["HELP", "add_arguments", "run"]
 
-HELP = "run the stress cases (pole, non-unit, extreme codes...) through the bit-exact model"
+HELP = ("run the stress cases (pole, non-unit, extreme codes...) through the bit-exact model; "
+        "the last line is the verdict (exit status 1 on FAIL)")
 
 
 def add_arguments(parser):
@@ -25,4 +27,6 @@ def run(args):
         print_json(report)
     else:
         print(format_report(report))
+    if not report["verdict"]["pass"]:
+        raise CommandError("stress verdict FAIL: " + "; ".join(report["verdict"]["failures"]))
     return 0

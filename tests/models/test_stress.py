@@ -304,3 +304,28 @@ def test_most_negative_codes_saturate_positive():
     assert _wrap(12 << 14, c.out_format) == 0
     result = transform_codes([[m, m, m]], [[-m - 1, -m - 1, -m - 1]], c)   # A.N ~ -12
     assert result.codes[0, 2] == c.out_format.min_code and result.flags[0] & Flag.SAT
+
+
+def _case(name, unit, off_max, within, length_within):
+    return {"name": name, "unit_inputs": unit,
+            "error": {"off_pole_max": off_max, "off_pole_within_bound": within},
+            "length": {"off_pole_max": 0.01, "off_pole_within": length_within}}
+
+
+def test_verdict_fails_only_on_the_budget_s_promise():
+    from models.stress import verdict
+    ok = verdict([_case("a", True, 1e-3, True, False), _case("b", False, 9.0, None, None)],
+                 2e-3)
+    assert ok == {"pass": True, "failures": [], "not_unit_length": ["a"]}
+    bad = verdict([_case("a", True, 3e-3, False, True)], 2e-3)
+    assert bad["pass"] is False
+    assert bad["failures"] == ["a: off-pole error 0.003 above the bound 0.002"]
+
+
+def test_every_preset_passes_its_stress_verdict():
+    from models.config import PRESETS
+    from models.stress import format_report, run_stress
+    for name, config in PRESETS.items():
+        report = run_stress(config, count=256)
+        assert report["verdict"]["pass"], (name, report["verdict"])
+        assert format_report(report).splitlines()[-1].startswith("verdict: PASS: "), name

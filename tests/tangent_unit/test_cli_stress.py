@@ -32,8 +32,30 @@ def test_stress_table(capsys):
         assert int(row[1]) == case["vectors"]
         assert row[-3:] == [str(case["flags"][k]) for k in ("POLE", "SAT", "CLIP")]
     assert lines[3 + len(CASE_NAMES)] == "pole policy 'clamp':"
-    assert lines[-1].startswith("  A = (0.48, 0.6, 0.64), N = (0.0, -1.0, 0.0) -> "
+    assert lines[-2].startswith("  A = (0.48, 0.6, 0.64), N = (0.0, -1.0, 0.0) -> "
                                 "(+0.00000, +0.00000, -0.59998) flags POLE")
+    assert lines[-1] == ("verdict: PASS: every unit-input case within the error bound 0.00499 "
+                         "off the pole (|Ny| <= 0.9); output length off by more than 0.00195 "
+                         "off the pole in a-perp-n (within what the bound allows)")
+
+
+def test_stress_fail_is_exit_1(capsys, monkeypatch):
+    import tangent_unit.commands.stress as command
+
+    real = command.run_stress
+
+    def failing(config, count):
+        report = real(config, count=count)
+        report["verdict"] = {"pass": False, "failures": ["a-perp-n: off-pole error 1 above "
+                                                         "the bound 0.005"],
+                             "not_unit_length": []}
+        return report
+    monkeypatch.setattr(command, "run_stress", failing)
+    assert main(["stress", "--count", "128"]) == 1
+    captured = capsys.readouterr()
+    assert captured.out.splitlines()[-1].startswith("verdict: FAIL: a-perp-n: off-pole error")
+    assert captured.err == ("tangent-unit stress: error: stress verdict FAIL: a-perp-n: "
+                            "off-pole error 1 above the bound 0.005\n")
 
 
 def test_stress_bad_count_is_a_usage_error(capsys):
