@@ -37,13 +37,20 @@ FORMULA9_PRODUCTS = {
 
 @lru_cache(maxsize=64)
 def datapath(config):
-    """The graph of ``config``'s datapath (cached: a Config is immutable).
+    """The graph of ``config``'s datapath (cached: a Config is immutable): formula (9) for a
+    :class:`~models.config.Config`, the classic path for a
+    :class:`~models.baseline.ClassicConfig` (:mod:`models.baseline_datapath`).
 
     Raises
     ------
     models.graph.GraphError
         An intermediate would be wider than the model's 64-bit integers allow.
     """
+    # Imported here: the baseline's configuration builds its graph through this function.
+    from .baseline import is_classic
+    if is_classic(config):
+        from .baseline_datapath import classic_datapath
+        return classic_datapath(config)
     c = config
     fin = c.in_format.frac_bits
     g = GraphBuilder(f"the datapath of configuration {c.name!r}")

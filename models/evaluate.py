@@ -66,6 +66,16 @@ def _emit(graph, node, var, buffer, consts):
         return [f"{r} = np.negative({args[0]}, out={o})"]
     if op == "is_negative":
         return [f"{r} = np.less({args[0]}, 0)"]
+    if op == "rom_index" and p["key"] == "window":
+        # The fraction first (a fresh array): the address may overwrite the key's column.
+        shift, w, low, top = p["shift"], p["fraction_bits"], p["low"], p["entries"] - 1
+        return [f"{out[2]} = np.right_shift({args[0]}, {shift - w}) & {(1 << w) - 1}",
+                f"{r} = np.right_shift({args[0]}, {shift}, out={o})",
+                f"if {o}.min() < {low} or {o}.max() > {top}:",
+                f"    {out[1]} = ({o} < {low}) | ({o} > {top})",
+                f"    np.clip({o}, {low}, {top}, out={o})",
+                "else:",
+                f"    {out[1]} = None"]
     if op == "rom_index":
         consts[f"config_{r}"] = p["config"]
         key = f"np.abs({args[0]}, out={o})" if p["key"] == "ny" else args[0]

@@ -16,7 +16,8 @@ The operations (``Node.op``):
 
 ======================  ==================================================================
 ``input``               a port of ``params["format"]``
-``mul``                 the exact product of two values
+``mul``                 the exact product of two values (``params["square"]``: the same
+                        value twice, so the range starts at 0)
 ``add``                 the exact sum of its inputs, each with a sign from ``params["signs"]``
                         (all inputs have the same binary point)
 ``shift``               drop ``params["shift"]`` fraction bits with ``params["rounding"]``
@@ -28,7 +29,11 @@ The operations (``Node.op``):
 ``is_negative``         1 where the input is below zero
 ``rom_index``           the ROM address of a key (``params["key"]``: ``"ny"``, the signed Ny
                         code, indexed by |Ny|, or ``"nxz"``, the code of Nx^2 + Nz^2), and
-                        the 1-bit pole flag: the key is beyond the last cell
+                        the 1-bit pole flag: the key is beyond the last cell; or, with
+                        ``"window"``, three outputs: the address ``key >> params["shift"]``
+                        clipped to ``params["low"]`` .. ``params["entries"] - 1``, the 1-bit
+                        flag that it clipped, and the ``params["fraction_bits"]`` bits of the
+                        key below the address (the position inside the cell, a fraction)
 ``rom``                 the ROM word at an address (``params["table"]``, read synchronously in
                         hardware)
 ``select``              ``inputs[1]`` where ``inputs[0]`` is 1, else ``inputs[2]``
@@ -203,7 +208,11 @@ class Graph:
             need(2)
             a, b = v
             corners = [x * y for x in (a.lo, a.hi) for y in (b.lo, b.hi)]
-            return [(a.frac + b.frac, min(corners), max(corners), (min(corners), max(corners)))]
+            lo = min(corners)
+            if p.get("square"):
+                # A value times itself is never negative.
+                lo = 0 if a.lo <= 0 <= a.hi else min(a.lo * a.lo, a.hi * a.hi)
+            return [(a.frac + b.frac, lo, max(corners), (lo, max(corners)))]
         if op == "add":
             signs = p["signs"]
             if len(signs) != len(v) or len(v) < 2:
@@ -239,7 +248,18 @@ class Graph:
         if op == "rom_index":
             need(1)
             entries = p["entries"]
-            return [(0, 0, entries - 1, (0, entries - 1)), bit()]
+            address = (0, 0, entries - 1, (0, entries - 1))
+            if p["key"] != "window":
+                return [address, bit()]
+            if v[0].lo < 0:
+                raise GraphError(f"node {node.name!r} of {self.name}: a window index needs "
+                                 f"a key that is never negative, not {v[0].lo}..{v[0].hi}")
+            w = p["fraction_bits"]
+            if not 0 < w <= p["shift"]:
+                raise GraphError(f"node {node.name!r} of {self.name}: `fraction_bits` must "
+                                 f"be between 1 and the shift {p['shift']}, not {w}")
+            low = (0, p["low"], entries - 1, (p["low"], entries - 1))
+            return [low, bit(), (w, 0, (1 << w) - 1, (0, (1 << w) - 1))]
         if op == "rom":
             need(1)
             table = p["table"]
@@ -369,6 +389,10 @@ class GraphBuilder:
     def mul(self, name, a, b):
         return self._node(name, "mul", (a, b))
 
+    def square(self, name, a):
+        """``a * a``, known to be non-negative (a ``mul`` with ``params["square"]``)."""
+        return self._node(name, "mul", (a, a), square=True)
+
     def add(self, name, terms):
         """``terms``: sequence of (sign, value), sign +1 or -1."""
         return self._node(name, "add", [v for _, v in terms], signs=tuple(s for s, _ in terms))
@@ -393,6 +417,11 @@ class GraphBuilder:
 
     def rom_index(self, name, source, *, pole, **params):
         return self._node(name, "rom_index", (source,), (name, pole), **params)
+
+    def window_index(self, name, key, *, flag, fraction, shift, low, entries, fraction_bits):
+        """The window index of an unsigned ``key``: returns (address, flag, fraction)."""
+        return self._node(name, "rom_index", (key,), (name, flag, fraction), key="window",
+                          shift=shift, low=low, entries=entries, fraction_bits=fraction_bits)
 
     def rom(self, name, address, table, frac):
         return self._node(name, "rom", (address,), table=tuple(int(v) for v in table),

@@ -1,7 +1,8 @@
 """Amaranth versions of the model's integer steps that take more than an operator: the
 saturation and the ROM address.
 
-Each mirrors its NumPy twin in :mod:`models.evaluate` or :mod:`models.rom` bit for bit;
+Each mirrors its NumPy twin in :mod:`models.evaluate` or :mod:`models.rom` bit for bit
+(the window index: :mod:`models.evaluate`'s ``rom_index`` with key ``"window"``);
 Amaranth arithmetic widens exactly, so only the explicit saturations lose information.
 """
 
@@ -9,7 +10,7 @@ from amaranth.hdl import Cat, Const, Mux, Signal, signed, unsigned
 
 from models.rom import pole_address, rom_key_bits, rom_scheme
 
-__all__ = ["saturate", "rom_address"]
+__all__ = ["saturate", "rom_address", "window_address"]
 
 
 def saturate(m, x, fmt, source=None, *, name):
@@ -104,3 +105,24 @@ def rom_address(m, key, config):
                        _segmented(m, u, frac, config.rom_mantissa_bits, bits, name="rom"))),
     ]
     return address, pole
+
+
+def window_address(m, key, params):
+    """The window index of the unsigned ``key`` (a ``rom_index`` node with key
+    ``"window"``): the address ``key >> shift`` clipped to ``low .. entries - 1``, the flag
+    that it clipped, and the ``fraction_bits`` bits of the key below the address."""
+    shift, w = params["shift"], params["fraction_bits"]
+    low, entries = params["low"], params["entries"]
+    bits = (entries - 1).bit_length()
+    top = key[shift:]
+    address = Signal(unsigned(bits), name="rsqrt_addr")
+    below = Signal(name="rsqrt_below")
+    above = Signal(name="rsqrt_above")
+    fraction = Signal(unsigned(w), name="rsqrt_frac")
+    m.d.comb += [
+        below.eq(top < low),
+        above.eq(top >= entries),
+        address.eq(Mux(below, low, Mux(above, entries - 1, top[:bits]))),
+        fraction.eq(key[shift - w:shift]),
+    ]
+    return address, below | above, fraction

@@ -16,12 +16,14 @@ from amaranth.hdl import Module, Shape, signed, unsigned
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
+from models.baseline import is_classic
+from models.baseline_datapath import rsqrt_contents, rsqrt_words
 from models.romfile import rom_contents
 from models.errors import UserError
 from models.files import atomic_write_many, output_directory
 from ._dataflow import plan
 from ._lint import WAIVERS, clean_verilog
-from .tangent_unit import INPUTS, OUTPUTS, TangentUnit, input_layout, output_layout
+from .tangent_unit import OUTPUTS, TangentUnit, input_layout, input_names, output_layout
 
 __all__ = ["TOP_NAME", "VERILOG_FILE", "ROM_FILE", "JSON_FILE", "WAIVER_FILE", "TangentUnitTop",
            "port_table", "export_files", "write_export"]
@@ -80,7 +82,8 @@ class TangentUnitTop(wiring.Component):
             self.out_valid.eq(unit.o.valid),
             unit.o.ready.eq(self.out_ready),
         ]
-        m.d.comb += [unit.i.payload[name].eq(getattr(self, f"in_{name}")) for name in INPUTS]
+        m.d.comb += [unit.i.payload[name].eq(getattr(self, f"in_{name}"))
+                     for name in input_names(self.config)]
         m.d.comb += [getattr(self, f"out_{name}").eq(unit.o.payload[name]) for name in OUTPUTS]
         return m
 
@@ -89,6 +92,7 @@ def export_files(config):
     """The exported files of ``config`` as ``{file name: text}``, nothing written."""
     top = TangentUnitTop(config)
     text = clean_verilog(rtlil.convert(top, name=TOP_NAME, emit_src=False))
+    rom, contents = _rom_sheet(config)
     meta = {
         "top": TOP_NAME,
         "config": config.to_dict(),
@@ -99,14 +103,27 @@ def export_files(config):
         "reset": "rst: synchronous, active high; clears the valid state only; in_ready is low "
                  "while rst is high",
         "rom_file": ROM_FILE,
-        "rom": {"entries": config.rom_entries, "width": config.rom_format.width,
-                "format": str(config.rom_format), "file_format": "$readmemh, one word a line",
-                "note": "tangent_unit.v initializes its ROM inline; the file is the same table "
-                        "for designs that instantiate their own"},
+        "rom": rom,
         "amaranth": amaranth.__version__,
     }
-    return {VERILOG_FILE: text, ROM_FILE: rom_contents(config, "hex"),
+    return {VERILOG_FILE: text, ROM_FILE: contents,
             JSON_FILE: json.dumps(meta, indent=2) + "\n", WAIVER_FILE: WAIVERS}
+
+
+def _rom_sheet(config):
+    """The sheet's ``rom`` entry and the contents file's text: R's table for formula (9),
+    the rsqrt table (its words packed) for the classic baseline."""
+    note = ("tangent_unit.v initializes its ROM inline; the file is the same table for "
+            "designs that instantiate their own")
+    if is_classic(config):
+        _, width, layout = rsqrt_words(config)
+        return ({"entries": config.rsqrt_entries, "width": width, "format": layout,
+                 "file_format": "$readmemh, one word a line",
+                 "note": note.replace("its ROM", "its tables") + " (one word a cell)"},
+                rsqrt_contents(config))
+    return ({"entries": config.rom_entries, "width": config.rom_format.width,
+             "format": str(config.rom_format), "file_format": "$readmemh, one word a line",
+             "note": note}, rom_contents(config, "hex"))
 
 
 def _check_directory(directory):

@@ -18,22 +18,30 @@ from amaranth.hdl import Cat, Const, Module, Mux, ResetSignal, Shape, Signal, si
 from amaranth.lib import data, fifo, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
-from models.datapaths import INPUTS
+from models.datapaths import INPUTS, datapath
 from models.flags import RTL_FLAG_BITS
-from ._arith import rom_address, saturate
+from ._arith import rom_address, saturate, window_address
 from models.graph import COMBINATIONAL
 from ._dataflow import plan
 
-__all__ = ["TangentUnit", "input_layout", "output_layout", "output_buffer_depth", "INPUTS",
-           "OUTPUTS"]
+__all__ = ["TangentUnit", "input_names", "input_layout", "output_layout", "output_buffer_depth",
+           "INPUTS", "OUTPUTS"]
 
 #: Fields of the output payload, in order (the input's are :data:`INPUTS`).
 OUTPUTS = ("x", "y", "z", "flags")
 
 
+def input_names(config):
+    """The input ports of ``config``'s unit, in order: its datapath graph's input nodes
+    (:data:`INPUTS` for formula (9); A, T, B, N for the classic baseline)."""
+    return tuple(node.name for node in datapath(config).inputs)
+
+
 def input_layout(config):
-    """Payload of the input stream: ax, ay, az, nx, ny, nz in ``config.in_format``."""
-    return data.StructLayout({name: signed(config.in_format.width) for name in INPUTS})
+    """Payload of the input stream: the graph's inputs (ax, ay, az, nx, ny, nz for formula
+    (9)), each in its format."""
+    return data.StructLayout({node.name: value_shape(datapath(config).values[node.name])
+                              for node in datapath(config).inputs})
 
 
 def output_layout(config):
@@ -301,6 +309,11 @@ class _Builder:
                 self.values[name, k] = port.data
 
     def _op_rom_index(self, node):
+        if node.params["key"] == "window":
+            for name, value in zip(node.outputs, window_address(self.m, *self._args(node),
+                                                                node.params)):
+                self._define(name, value)
+            return
         address, pole = rom_address(self.m, *self._args(node), self.config)
         self._define(node.outputs[0], address)
         self._define(node.outputs[1], pole)

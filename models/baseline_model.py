@@ -1,0 +1,153 @@
+"""The classic baseline's bit-exact model, its float64 truth and its inputs.
+
+The model runs the baseline's graph (:func:`models.baseline_datapath.classic_datapath`) with
+the evaluator every preset uses (:mod:`models.evaluate`): integer codes in, codes and flags
+out, the contract the RTL matches bit for bit.
+
+The truth is the same classic computation in float64 on the unrounded inputs,
+:func:`models.reference.tbn_transform`: normalize((T . A, B . A, N . A)).
+
+The inputs (:func:`frame_inputs`) are what per-pixel interpolation hands the classic path: a
+unit A (uniform on the sphere) and the pixel's frame, the barycentric blend of the three
+vertex frames of its triangle. The pixel's surface frame is orthonormal, with a unit normal
+N0 uniform on the sphere and a tangent at a uniform azimuth about it; each vertex frame is it
+turned by a uniform angle up to ``spread`` about a uniform axis; the barycentric weights are
+uniform over the triangle. So the rows are shorter than 1 (a blend of unit vectors) and not
+quite orthogonal, and the result needs its normalization. Vectors whose A' = (T . A, B . A,
+N . A) is shorter than ``length_min`` or longer than ``length_max`` are drawn again, so
+every vector keeps the error budget's contract (:mod:`models.baseline_budget`).
+"""
+
+import numpy as np
+
+from .baseline import CLASSIC_INPUTS
+from .datapaths import datapath
+from .evaluate import compile_graph
+from .fixed_model import CHUNK, FixedResult, as_codes
+from .flags import Flag
+from .reference import normalize, tbn_transform
+
+__all__ = ["classic_codes", "classic_reference", "classic_errors_of", "frame_inputs",
+           "encode_frames", "SPREAD", "LENGTH_RANGE"]
+
+#: The largest turn of a vertex frame from the pixel's (radians): 25 degrees, so that the
+#: blended rows are 0.9 to 1.0 long (measured in docs/baseline.md).
+SPREAD = np.radians(25.0)
+#: The lengths of A' = (T . A, B . A, N . A) that :func:`frame_inputs` keeps (and the error
+#: budget's contract assumes).
+LENGTH_RANGE = (0.8, 1.0)
+
+
+def classic_codes(a, t, b, n, config, *, chunk=CHUNK):
+    """Run the baseline on integer codes.
+
+    Parameters
+    ----------
+    a, t, b, n : (m, 3) integer, codes of ``config.in_format``. Codes outside the format are
+        clipped to it and flagged :data:`~models.flags.Flag.CLIP`.
+    config : ClassicConfig
+
+    Returns
+    -------
+    FixedResult
+    """
+    vectors = [as_codes(v, name) for v, name in ((a, "a"), (t, "t"), (b, "b"), (n, "n"))]
+    shapes = {v.shape for v in vectors}
+    if len(shapes) != 1:
+        raise ValueError(f"`a`, `t`, `b` and `n` must have the same shape, not "
+                         f"{', '.join(str(v.shape) for v in vectors)}")
+    program = compile_graph(datapath(config))
+    count = len(vectors[0])
+    fmt = config.in_format
+    flags = np.zeros(count, dtype=np.int64)
+    codes = np.empty((count, 3), dtype=np.int64)
+    size = max(min(chunk, count), 1)
+    cols = np.empty((len(CLASSIC_INPUTS), size), dtype=np.int64)
+    outs = np.empty((3, size), dtype=np.int64)
+    work = np.empty((program.columns, size), dtype=np.int64)
+    for start in range(0, count, chunk):
+        stop = min(start + chunk, count)
+        k = stop - start
+        c, o, f = cols[:, :k], outs[:, :k], flags[start:stop]
+        for j, v in enumerate(vectors):
+            c[3 * j:3 * j + 3] = v[start:stop].T
+        if c.min() < fmt.min_code or c.max() > fmt.max_code:
+            over = ((c < fmt.min_code) | (c > fmt.max_code)).any(axis=0)
+            f[over] |= int(Flag.CLIP)
+            np.clip(c, fmt.min_code, fmt.max_code, out=c)
+        program.run(c, o, f, work[:, :k])
+        codes[start:stop] = o.T
+    return FixedResult(codes=codes, flags=flags)
+
+
+def classic_reference(a, t, b, n):
+    """The float64 truth: normalize((T . A, B . A, N . A)) of the unrounded inputs."""
+    return tbn_transform(a, t, b, n)
+
+
+def encode_frames(a, t, b, n, config):
+    """Float (m, 3) vectors to codes of ``config.in_format`` (to nearest, saturated)."""
+    return tuple(config.in_format.encode(v)[0] for v in (a, t, b, n))
+
+
+def classic_errors_of(a, t, b, n, config):
+    """Per vector: the largest absolute output error of the model against the float64
+    truth, and the model's flags.
+
+    Parameters
+    ----------
+    a, t, b, n : (m, 3) float64 (rounded to ``config.in_format`` here)
+
+    Returns
+    -------
+    error : (m,) float64
+    flags : (m,) int64
+    """
+    result = classic_codes(*encode_frames(a, t, b, n, config), config)
+    out = config.out_format.decode(result.codes)
+    return np.abs(out - classic_reference(a, t, b, n)).max(axis=1), result.flags
+
+
+def _rotations(axis, angle):
+    """(m, 3, 3) rotation matrices (Rodrigues) about unit ``axis`` by ``angle``."""
+    k = np.zeros((len(axis), 3, 3))
+    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -axis[:, 2], axis[:, 1], -axis[:, 0]
+    k -= k.transpose(0, 2, 1)
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    return np.eye(3) + s * k + (1 - c) * (k @ k)
+
+
+def _draw(count, rng, spread):
+    a = normalize(rng.normal(size=(count, 3)))
+    n0 = normalize(rng.normal(size=(count, 3)))
+    t0 = normalize(np.cross(n0, rng.normal(size=(count, 3))))
+    frame = np.stack([t0, np.cross(n0, t0), n0], axis=1)         # rows T0, B0, N0
+    weights = rng.dirichlet(np.ones(3), size=count)
+    blend = np.zeros_like(frame)
+    for k in range(3):
+        turn = _rotations(normalize(rng.normal(size=(count, 3))),
+                          rng.uniform(0.0, spread, size=count))
+        blend += weights[:, k, None, None] * (frame @ turn.transpose(0, 2, 1))
+    return a, blend[:, 0], blend[:, 1], blend[:, 2]
+
+
+def frame_inputs(count, *, seed=0, spread=SPREAD, length_range=LENGTH_RANGE):
+    """``count`` seeded inputs of the classic path (see the module docstring).
+
+    Returns
+    -------
+    a, t, b, n : (count, 3) float64
+    """
+    if not isinstance(count, int) or isinstance(count, bool) or count < 0:
+        raise ValueError(f"`count` must be an int >= 0, not {count!r}")
+    rng = np.random.default_rng(seed)
+    lo, hi = length_range
+    parts, have = [], 0
+    while have < count:
+        drawn = _draw(max(count - have, 16) + 16, rng, spread)
+        length = np.linalg.norm(np.stack([np.sum(r * drawn[0], axis=1) for r in drawn[1:]],
+                                         axis=1), axis=1)
+        keep = (length >= lo) & (length <= hi)
+        parts.append([v[keep] for v in drawn])
+        have += int(keep.sum())
+    return tuple(np.concatenate([p[j] for p in parts])[:count] for j in range(4))
