@@ -209,16 +209,16 @@ def _measure(config, target, seed, files, work, timeout):
     shape = widest_shape(_shapes(os.path.join(work, "shapes"), files[VERILOG_FILE],
                                  timeout=timeout))
     ceiling = ceiling_shape(shape, target)
-    width = config.rom_format.width
+    # The ROM's shape from the export's sheet (R's table, or the baseline's rsqrt words).
+    entries, width = meta["rom"]["entries"], meta["rom"]["width"]
     _write(mul_dir, {"ceiling_mul.v": multiplier_verilog(ceiling, name=_MUL_TOP),
                      "harness.v": harness_verilog(_MUL_TOP, [
                          Port("a", "in", ceiling.a_width), Port("b", "in", ceiling.b_width),
                          Port("p", "out", ceiling.a_width + ceiling.b_width)])})
     _write(rom_dir, {_ROM_HEX: files[ROM_FILE],
-                     "ceiling_rom.v": rom_verilog(config.rom_entries, width, _ROM_HEX,
-                                                  name=_ROM_TOP),
+                     "ceiling_rom.v": rom_verilog(entries, width, _ROM_HEX, name=_ROM_TOP),
                      "harness.v": harness_verilog(_ROM_TOP, [
-                         Port("addr", "in", config.rom_index_bits),
+                         Port("addr", "in", (entries - 1).bit_length()),
                          Port("data", "out", width)])})
     jobs = {"unit": (unit_dir, [VERILOG_FILE, "harness.v"], TOP_NAME, "unit"),
             "mul": (mul_dir, ["ceiling_mul.v", "harness.v"], _MUL_TOP, "ceiling multiplier"),
@@ -280,7 +280,7 @@ def _result(config, target, seed, meta, shape, runs, tools):
         "ceiling_dsp_registered": bool(mul_registered),
         "ceiling_path": _path_summary(runs["mul"], target),
         "rom_ceiling_path": _path_summary(runs["rom"], target),
-        "rom_shape": f"{config.rom_entries} x {config.rom_format.width}",
+        "rom_shape": f"{meta['rom']['entries']} x {meta['rom']['width']}",
         "harness_cells": unit["harness_cells"],
         "placed": placed,
         "device": target.device,

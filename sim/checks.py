@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from models.baseline_budget import Contract, classic_bound
+from models.baseline_model import classic_reference
 from models.budget import NoBound, error_bound
 from models.flags import Flag
 from models.reference import closed_form
@@ -10,8 +12,8 @@ from rtl.tangent_unit import output_buffer_depth
 from .results import Mismatch
 from .timing import closed_timing_errors, timing_errors
 
-__all__ = ["float_errors", "budget_violations", "compare_outputs", "timing_mismatches",
-           "stream_timing_mismatches", "BOUND_BINS"]
+__all__ = ["float_errors", "budget_violations", "classic_budget_violations", "compare_outputs",
+           "timing_mismatches", "stream_timing_mismatches", "BOUND_BINS"]
 
 #: |Ny| is split into this many bins; a vector is held to the bound of the largest |Ny| in its
 #: bin (the bound grows with |Ny|), so the bound is computed at most this many times.
@@ -97,6 +99,50 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
                                    None, got, f"error {error[j]:.3g} > bound {bound[j]:.3g} "
                                    f"at |Ny| = {ny[j]:.6f}"))
     return mismatches, float(error[bounded].max()), float(bound[bounded].max()), note
+
+
+def classic_budget_violations(a, frame, config, codes, flags, indices, exp_flags, floats=None):
+    """:func:`budget_violations` of the classic baseline: every output not flagged SAT
+    (by the model or the unit) against normalize(M a) in float64, within the baseline's
+    bound over the contract its checked vectors keep (their shortest and longest M a,
+    their longest row; A is taken as it is, a unit vector where ``floats`` are).
+
+    Parameters
+    ----------
+    a : (k, 3) int64, frame : (k, 9) int64, t, b, n side by side
+    floats : (k, 12) float64, the unrounded a, t, b, n (default: the decoded codes)
+    """
+    sat = int(Flag.SAT)
+    valid = indices >= 0
+    check = valid.copy()
+    check[valid] = (exp_flags[indices[valid]] & sat) == 0
+    check &= (flags & sat) == 0
+    positions = np.flatnonzero(check)
+    if positions.size == 0:
+        return [], float("nan"), float("nan"), ""
+    idx = indices[positions]
+    if floats is None:
+        x = config.in_format.decode(np.concatenate([a, frame], axis=1)[idx])
+    else:
+        x = np.asarray(floats, dtype=np.float64)[idx]
+    fa, ft, fb, fn = x[:, :3], x[:, 3:6], x[:, 6:9], x[:, 9:]
+    length = np.linalg.norm(np.stack([np.sum(r * fa, axis=1) for r in (ft, fb, fn)], axis=1),
+                            axis=1)
+    rows = max(float(np.linalg.norm(r, axis=1).max()) for r in (ft, fb, fn))
+    try:
+        bound = classic_bound(config, Contract(float(length.min()), float(length.max()),
+                                               rows)).bound
+    except NoBound as error:
+        return [], float("nan"), float("nan"), f"float check skipped: no error budget ({error})"
+    got = config.out_format.decode(codes[positions])
+    error = np.abs(got - classic_reference(fa, ft, fb, fn)).max(axis=1)
+    mismatches = []
+    for j in np.flatnonzero(~(error <= bound)).tolist():
+        pos, i = int(positions[j]), int(idx[j])
+        mismatches.append(Mismatch("budget", i, pos, tuple(a[i].tolist()),
+                                   tuple(frame[i].tolist()), None, _row(codes, flags, pos),
+                                   f"error {error[j]:.3g} > bound {bound:.3g}"))
+    return mismatches, float(error.max()), bound, ""
 
 
 def _row(codes, flags, i):

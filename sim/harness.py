@@ -22,14 +22,16 @@ from amaranth.sim import Simulator
 from models.files import atomic_output
 from models.fixed_model import as_codes, transform_codes
 from models.flags import RTL_FLAG_BITS
-from rtl.tangent_unit import INPUTS, OUTPUTS, TangentUnit
+from models.baseline_model import classic_codes
+from rtl.tangent_unit import OUTPUTS, TangentUnit, input_names
 from ._bench import Bench, pack_fields, unpack_fields
-from .checks import budget_violations, compare_outputs, stream_timing_mismatches
+from .checks import (budget_violations, classic_budget_violations, compare_outputs,
+                     stream_timing_mismatches)
 from .results import Mismatch, SimResult
 from .stalls import stall_pattern
 from .timing import IN_READY, IN_VALID, OUT_READY, OUT_VALID, RESET
 
-__all__ = ["simulate", "CLOCK_PERIOD"]
+__all__ = ["simulate", "simulate_classic", "CLOCK_PERIOD"]
 
 #: Simulated clock period in seconds (only the VCD's time axis depends on it).
 CLOCK_PERIOD = 1e-8
@@ -60,7 +62,8 @@ def _check_probability(value, name):
     return float(value)
 
 
-def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles, mean_stall, idle):
+def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles, mean_stall, idle,
+                *, frame=False):
     if mean_stall is not None and (not isinstance(mean_stall, (int, float))
                                    or isinstance(mean_stall, bool) or not mean_stall >= 1):
         raise ValueError(f"`mean_stall` must be a number of cycles >= 1 or None, "
@@ -69,14 +72,20 @@ def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles, mean_
         raise ValueError(f"`idle` must be one of {', '.join(map(repr, IDLE_PAYLOADS))}, "
                          f"not {idle!r}")
     a = _check_codes(a, "a", config.in_format)
-    n = _check_codes(n, "n", config.in_format)
-    if a.shape != n.shape:
-        raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
+    if frame:       # the classic baseline's t, b, n side by side, each checked by name
+        n = np.concatenate([_check_codes(n[:, 3 * k:3 * k + 3], name, config.in_format)
+                            for k, name in enumerate("tbn")], axis=1)
+    else:
+        n = _check_codes(n, "n", config.in_format)
+        if a.shape != n.shape:
+            raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and "
+                             f"{n.shape}")
+    width = 12 if frame else 6
     if floats is not None:
         floats = np.asarray(floats)
-        if floats.shape != (len(a), 6) or not np.issubdtype(floats.dtype, np.floating):
-            raise ValueError(f"`floats` must be a float array of shape ({len(a)}, 6), not "
-                             f"{floats.dtype} {floats.shape}")
+        if floats.shape != (len(a), width) or not np.issubdtype(floats.dtype, np.floating):
+            raise ValueError(f"`floats` must be a float array of shape ({len(a)}, {width}), "
+                             f"not {floats.dtype} {floats.shape}")
     p_in = _check_probability(p_in, "p_in")
     p_out = _check_probability(p_out, "p_out")
     if reset_at is not None:
@@ -129,14 +138,69 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
     a, n, floats, p_in, p_out = _check_args(a, n, config, floats, p_in, p_out, reset_at,
                                             reset_cycles, mean_stall, idle)
     unit = TangentUnit(config) if unit is None else unit
+    expected = model(a, n, config)
+    out = _stream(unit, config, [*a.T, *n.T], a, n, expected, p_in=p_in, p_out=p_out,
+                  mean_stall=mean_stall, idle=idle, seed=seed, vcd=vcd, reset_at=reset_at,
+                  reset_cycles=reset_cycles, check_timing=check_timing)
+    max_error = bound = float("nan")
+    note = ""
+    if check_budget:
+        budget, max_error, bound, note = budget_violations(
+            a, n, config, out["codes"], out["flags"], out["indices"], out["exp_flags"], floats)
+        out["mismatches"] += budget
+    return _result(out, max_error, bound, note)
+
+
+def simulate_classic(a, t, b, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0,
+                     mean_stall=None, idle="random", seed=0, vcd=None, reset_at=None,
+                     reset_cycles=1, model=classic_codes, check_budget=True,
+                     check_timing=True):
+    """:func:`simulate` for the classic baseline (:class:`models.baseline.ClassicConfig`):
+    the vector ``a`` and the frame's rows ``t``, ``b``, ``n``, each (k, 3) codes of
+    ``config.in_format``; ``floats`` (k, 12) the unrounded a, t, b, n for the float check
+    against normalize(M a) within the baseline's error bound (over the contract that the
+    checked vectors keep: their shortest and longest M a, their longest row); ``model``
+    ``(a, t, b, n, config) -> FixedResult``. Mismatches name ``a`` and the frame (t, b, n:
+    nine codes) as their ``a`` and ``n``.
+
+    Returns
+    -------
+    SimResult
+    """
+    rows = [as_codes(v, name) for v, name in ((a, "a"), (t, "t"), (b, "b"), (n, "n"))]
+    if len({len(v) for v in rows}) != 1:
+        raise ValueError(f"`a`, `t`, `b` and `n` must have the same length, not "
+                         f"{', '.join(str(len(v)) for v in rows)}")
+    a, frame, floats, p_in, p_out = _check_args(
+        rows[0], np.concatenate(rows[1:], axis=1), config, floats, p_in, p_out, reset_at,
+        reset_cycles, mean_stall, idle, frame=True)
+    unit = TangentUnit(config) if unit is None else unit
+    expected = model(a, frame[:, :3], frame[:, 3:6], frame[:, 6:], config)
+    out = _stream(unit, config, [*a.T, *frame.T], a, frame, expected, p_in=p_in, p_out=p_out,
+                  mean_stall=mean_stall, idle=idle, seed=seed, vcd=vcd, reset_at=reset_at,
+                  reset_cycles=reset_cycles, check_timing=check_timing)
+    max_error = bound = float("nan")
+    note = ""
+    if check_budget:
+        budget, max_error, bound, note = classic_budget_violations(
+            a, frame, config, out["codes"], out["flags"], out["indices"], out["exp_flags"],
+            floats)
+        out["mismatches"] += budget
+    return _result(out, max_error, bound, note)
+
+
+def _stream(unit, config, columns, a, n, expected, *, p_in, p_out, mean_stall, idle, seed,
+            vcd, reset_at, reset_cycles, check_timing):
+    """Run the ``columns`` (one per input port, in port order) through ``unit`` and compare
+    the outputs with ``expected`` bit for bit, the handshakes with the stream's rules and
+    the lockstep timing: a dict of what :class:`SimResult` needs."""
     i_layout, o_layout = unit.i.payload.shape(), unit.o.payload.shape()
-    payloads = pack_fields([*a.T, *n.T], i_layout, INPUTS)
+    payloads = pack_fields(columns, i_layout, input_names(config))
     run = _Run(unit, payloads, p_in=p_in, p_out=p_out, mean_stall=mean_stall, idle=idle,
                seed=seed, reset_at=reset_at, reset_cycles=reset_cycles)
     elapsed = run.simulate(vcd)
     got = unpack_fields(run.outputs, o_layout, OUTPUTS)
     codes, flags = np.ascontiguousarray(got[:3].T), got[3]
-    expected = model(a, n, config)
     exp_flags = expected.flags & _RTL_FLAG_MASK
     seq = np.array(run.expected, dtype=np.int64)
     indices = np.full(len(codes), -1, dtype=np.int64)
@@ -149,19 +213,20 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
     record = np.frombuffer(bytes(run.record), dtype=np.uint8)
     if check_timing:
         mismatches += stream_timing_mismatches(record, config, operator.index(unit.latency))
-    max_error = bound = float("nan")
-    note = ""
-    if check_budget:
-        budget, max_error, bound, note = budget_violations(
-            a, n, config, codes, flags, indices, exp_flags, floats)
-        mismatches += budget
-    return SimResult(codes=codes, flags=flags, indices=indices,
+    return {"run": run, "codes": codes, "flags": flags, "indices": indices,
+            "exp_flags": exp_flags, "mismatches": mismatches, "record": record,
+            "elapsed": elapsed}
+
+
+def _result(out, max_error, bound, note):
+    run = out["run"]
+    return SimResult(codes=out["codes"], flags=out["flags"], indices=out["indices"],
                      accepted=np.array(run.accepted, dtype=np.int64),
                      accepted_at=np.array(run.accepted_at, dtype=np.int64),
                      delivered_at=np.array(run.delivered_at, dtype=np.int64),
                      flushed=np.array(run.flushed, dtype=np.int64), cycles=run.cycles,
-                     record=record,
-                     elapsed_s=elapsed, mismatches=tuple(mismatches), max_error=max_error,
+                     record=out["record"], elapsed_s=out["elapsed"],
+                     mismatches=tuple(out["mismatches"]), max_error=max_error,
                      error_bound=bound, budget_note=note)
 
 
