@@ -4,6 +4,7 @@ import argparse
 import json
 import os
 
+from models.baseline import CLASSIC_PRESETS
 from models.config import Config, PRESETS, preset
 from models.errors import UserError
 from models.files import atomic_write
@@ -20,25 +21,36 @@ class _ConfigAction(argparse.Action):
         namespace._config_given = True
 
 
-def add_config_argument(parser, *, default="paper"):
+def add_config_argument(parser, *, default="paper", baseline=False):
+    """``--config``; with ``baseline``, the classic baseline's configurations
+    (:data:`models.baseline.CLASSIC_PRESETS`) are accepted too."""
+    names = ", ".join([*PRESETS, *(CLASSIC_PRESETS if baseline else ())])
     parser.add_argument(
         "--config", default=default, metavar="NAME|FILE.json", action=_ConfigAction,
-        help=f"a preset ({', '.join(PRESETS)}) or a configuration JSON file (default: {default})")
-    parser.set_defaults(_config_given=False)
+        help=f"a preset ({names}) or a configuration JSON file (default: {default})")
+    parser.set_defaults(_config_given=False, _baseline=baseline)
 
 
 def config_from_args(args):
     """The Config named by ``--config``: a preset name, or a path to a JSON file."""
-    return resolve_config(args.config, args._parser)
+    return resolve_config(args.config, args._parser, baseline=args._baseline)
 
 
-def resolve_config(name, parser):
-    """A preset name or a JSON file's path to a Config.
+def resolve_config(name, parser, *, baseline=False):
+    """A preset name or a JSON file's path to a Config (with ``baseline``, a name of
+    :data:`~models.baseline.CLASSIC_PRESETS` to its ClassicConfig).
 
     An unknown preset name is a usage error (exit 2), with a hint where it names an existing
     file without ``.json``; a ``.json`` file that cannot be read or does not hold a valid
-    configuration raises :class:`~models.errors.UserError` naming the file (exit 1).
+    configuration raises :class:`~models.errors.UserError` naming the file (exit 1). A
+    baseline name where the command runs formula (9) only is a usage error that says so.
     """
+    if name in CLASSIC_PRESETS:
+        if baseline:
+            return CLASSIC_PRESETS[name]
+        parser.error(f"{name!r} is the classic baseline, which this command does not run "
+                     f"(formula (9) only); `tangent-unit baseline`, `verilog`, `simulate` "
+                     f"and `synth` take it")
     if name.endswith(".json"):
         try:
             with open(name, encoding="utf-8") as file:

@@ -1,9 +1,14 @@
 """``tangent-unit simulate``: random unit vectors through the RTL, cycle by cycle, checked bit
-for bit against the model and within the error budget against the float reference."""
+for bit against the model and within the error budget against the float reference (for the
+classic baseline, interpolated frames: :func:`models.baseline_model.frame_inputs`)."""
 
 import math
 
-from sim.harness import simulate
+import numpy as np
+
+from models.baseline import is_classic
+from models.baseline_model import encode_frames, frame_inputs
+from sim.harness import simulate, simulate_classic
 from sim.results import MISMATCH_KINDS
 from sim.vectors import random_vectors
 from ..cli import CommandError
@@ -24,7 +29,7 @@ MAX_VECTORS = 1_000_000
 
 
 def add_arguments(parser):
-    add_config_argument(parser)
+    add_config_argument(parser, baseline=True)
     parser.add_argument("--vectors", type=int, default=1000, metavar="N",
                         help=f"random unit vectors to run (default: 1000, at most {MAX_VECTORS})")
     parser.add_argument("--seed", type=int, default=0, help="seeds vectors and stalls")
@@ -55,10 +60,17 @@ def run(args):
     if not 0 <= args.stall < 1:
         args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
     config = config_from_args(args)
-    a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
     with busy(args, f"simulating {args.vectors} vectors"):
-        result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
-                          seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)
+        if is_classic(config):      # the baseline: interpolated frames
+            vectors = frame_inputs(args.vectors, seed=args.seed)
+            result = simulate_classic(*encode_frames(*vectors, config), config,
+                                      floats=np.concatenate(vectors, axis=1), p_in=args.stall,
+                                      p_out=args.stall, seed=args.seed, vcd=args.vcd,
+                                      check_budget=not args.no_budget)
+        else:
+            a, n, floats = random_vectors(args.vectors, config, seed=args.seed)
+            result = simulate(a, n, config, floats=floats, p_in=args.stall, p_out=args.stall,
+                              seed=args.seed, vcd=args.vcd, check_budget=not args.no_budget)
     budget_note = result.budget_note
     report = {
         "config": config.name, "schedule": config.schedule, "vectors": args.vectors,

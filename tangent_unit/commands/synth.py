@@ -14,7 +14,7 @@ HELP = ("place and route the unit on an FPGA (ice40-up5k, ecp5-25k) in an out-of
 
 
 def add_arguments(parser):
-    add_config_argument(parser)
+    add_config_argument(parser, baseline=True)
     parser.add_argument("--target", required=True, metavar="|".join(TARGETS),
                         help="the FPGA: " + ", ".join(f"{n} ({t.device})"
                                                      for n, t in TARGETS.items()))

@@ -11,7 +11,7 @@ HELP = ("export the unit as DIR/tangent_unit.v (lint-clean), DIR/tangent_unit_ro
 
 
 def add_arguments(parser):
-    add_config_argument(parser)
+    add_config_argument(parser, baseline=True)
     parser.add_argument("-o", "--output", required=True, metavar="DIR",
                         help="output directory (created if missing)")
 
