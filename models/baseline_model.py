@@ -13,9 +13,9 @@ vertex frames of its triangle. The pixel's surface frame is orthonormal, with a 
 N0 uniform on the sphere and a tangent at a uniform azimuth about it; each vertex frame is it
 turned by a uniform angle up to ``spread`` about a uniform axis; the barycentric weights are
 uniform over the triangle. So the rows are shorter than 1 (a blend of unit vectors) and not
-quite orthogonal, and the result needs its normalization. Vectors whose A' = (T . A, B . A,
-N . A) is shorter than ``length_min`` or longer than ``length_max`` are drawn again, so
-every vector keeps the error budget's contract (:mod:`models.baseline_budget`).
+quite orthogonal, and the result needs its normalization; A' = (T . A, B . A, N . A) is
+from cos(spread) to 1 long (:func:`frame_inputs` says why), the error budget's contract
+(:mod:`models.baseline_budget`).
 """
 
 import numpy as np
@@ -28,14 +28,11 @@ from .flags import Flag
 from .reference import normalize, tbn_transform
 
 __all__ = ["classic_codes", "classic_reference", "classic_errors_of", "frame_inputs",
-           "encode_frames", "SPREAD", "LENGTH_RANGE"]
+           "encode_frames", "SPREAD"]
 
 #: The largest turn of a vertex frame from the pixel's (radians): 25 degrees, so that the
 #: blended rows are 0.9 to 1.0 long (measured in docs/baseline.md).
 SPREAD = np.radians(25.0)
-#: The lengths of A' = (T . A, B . A, N . A) that :func:`frame_inputs` keeps (and the error
-#: budget's contract assumes).
-LENGTH_RANGE = (0.8, 1.0)
 
 
 def classic_codes(a, t, b, n, config, *, chunk=CHUNK):
@@ -131,8 +128,13 @@ def _draw(count, rng, spread):
     return a, blend[:, 0], blend[:, 1], blend[:, 2]
 
 
-def frame_inputs(count, *, seed=0, spread=SPREAD, length_range=LENGTH_RANGE):
+def frame_inputs(count, *, seed=0, spread=SPREAD):
     """``count`` seeded inputs of the classic path (see the module docstring).
+
+    Every row and every A' = M a is from cos(spread) to 1 long: a blend of unit vectors each
+    turned by at most ``spread`` from the unit vector r0 has r0 . (blend) >= cos(spread),
+    and M = F sum_k w_k Q_k^T (F orthonormal, Q_k the vertex turns) has |M a| >= a . sum_k
+    w_k Q_k^T a >= cos(spread) and |M a| <= sum_k w_k |Q_k^T a| = 1.
 
     Returns
     -------
@@ -140,14 +142,4 @@ def frame_inputs(count, *, seed=0, spread=SPREAD, length_range=LENGTH_RANGE):
     """
     if not isinstance(count, int) or isinstance(count, bool) or count < 0:
         raise ValueError(f"`count` must be an int >= 0, not {count!r}")
-    rng = np.random.default_rng(seed)
-    lo, hi = length_range
-    parts, have = [], 0
-    while have < count:
-        drawn = _draw(max(count - have, 16) + 16, rng, spread)
-        length = np.linalg.norm(np.stack([np.sum(r * drawn[0], axis=1) for r in drawn[1:]],
-                                         axis=1), axis=1)
-        keep = (length >= lo) & (length <= hi)
-        parts.append([v[keep] for v in drawn])
-        have += int(keep.sum())
-    return tuple(np.concatenate([p[j] for p in parts])[:count] for j in range(4))
+    return _draw(count, np.random.default_rng(seed), spread)
