@@ -30,24 +30,31 @@ def classic_scalar(a, t, b, n, c):
         value, clipped = _sat(_q(total, 2 * fin - fd, c.dot_rounding), c.dot_format)
         dots.append(value)
         sat |= clipped
-    l2 = sum(v * v for v in dots)
-    # The table's cells are 2 / entries wide on [0, 2): the address is L2's top bits.
-    cell_bits = c.rsqrt_entries.bit_length() - 2
-    shift = 2 * fd - cell_bits
-    k = l2 >> shift
-    low = round(c.rsqrt_min * c.rsqrt_entries / 2)
-    if k < low or k >= c.rsqrt_entries:
-        sat = True
-        k = min(max(k, low), c.rsqrt_entries - 1)
-    w = c.rsqrt_fraction_bits
-    fraction = (l2 >> (shift - w)) % (1 << w)
-    r0, d = rsqrt_tables(c)
-    r = int(r0[k])
-    if c.rsqrt_method == "linear":
-        r -= _q(int(d[k]) * fraction, w, c.rsqrt_rounding)
+    r, clipped = rsqrt_scalar(sum(v * v for v in dots), c)
+    sat |= clipped
     out = []
     for v in dots:
         value, clipped = _sat(_q(v * r, fd + fr - fout, c.out_rounding), c.out_format)
         out.append(value)
         sat |= clipped
     return tuple(out), int(sat)
+
+
+def rsqrt_scalar(l2, c):
+    """R (a code of ``rsqrt_format``) of the L2 code ``l2`` (2 * dot fraction bits), and
+    whether L2 was outside the table."""
+    fd = c.dot_format.frac_bits
+    # The table's cells are 2 / entries wide on [0, 2): the address is L2's top bits.
+    cell_bits = c.rsqrt_entries.bit_length() - 2
+    shift = 2 * fd - cell_bits
+    k = l2 >> shift
+    low = round(c.rsqrt_min * c.rsqrt_entries / 2)
+    clipped = not low <= k < c.rsqrt_entries
+    k = min(max(k, low), c.rsqrt_entries - 1)
+    w = c.rsqrt_fraction_bits
+    fraction = (l2 >> (shift - w)) % (1 << w)
+    r0, d = rsqrt_tables(c)
+    r = int(r0[k])
+    if c.rsqrt_method == "linear":
+        r -= _q(int(d[k]) * fraction, w, c.rsqrt_rounding)
+    return r, clipped

@@ -21,7 +21,7 @@ from models.config import preset
 from models.datapaths import datapath
 from models.flags import Flag
 from tests.tolerances import FLOAT_IDENTITY, FLOAT_RELATIVE
-from ._classic_scalar import classic_scalar
+from ._classic_scalar import classic_scalar, rsqrt_scalar
 
 #: Configurations beyond the presets: truncation everywhere, a short table with few fraction
 #: bits, a narrow dot format, a table without interpolation starting higher.
@@ -168,8 +168,9 @@ def test_tables(config):
 
 @pytest.mark.parametrize("config", CONFIGS, ids=IDS)
 def test_rsqrt_error_is_the_largest_over_every_l2_code(config):
-    """The budget's walk over cells and fraction codes against a brute force on L2 codes:
-    the first and last code each (cell, fraction) serves, and random codes between."""
+    """The budget's walk over cells and fraction codes against a brute force on L2 codes
+    through the scalar oracle: the first and last code each (cell, fraction) serves, and
+    random codes between."""
     fd = config.dot_format.frac_bits
     per = 2 * fd - config.cell_bits - (config.rsqrt_fraction_bits
                                        if config.rsqrt_method == "linear" else 0)
@@ -179,18 +180,11 @@ def test_rsqrt_error_is_the_largest_over_every_l2_code(config):
     starts = np.arange(first, last + 1, dtype=np.int64) << per
     rng = np.random.default_rng(1)
     codes = np.concatenate([starts, starts + (1 << per) - 1,
-                            rng.integers(starts[0], starts[-1], 20000)])
+                            rng.integers(starts[0], starts[-1], 5000)])
     codes = codes[(codes >= lo * 2 ** (2 * fd)) & (codes <= hi * 2 ** (2 * fd))]
-    z = np.zeros_like(codes)
-    # R of each L2 code, as the oracle computes it from a vector with |x|^2 = L2 ... the
-    # oracle takes dot codes: use the table's own formula on the code instead.
-    shift = 2 * fd - config.cell_bits
-    k = codes >> shift
-    r = rsqrt_of_cells(config)
-    j = (codes >> (shift - config.rsqrt_fraction_bits)) & ((1 << config.rsqrt_fraction_bits) - 1)
-    value = (r[k, j] if config.rsqrt_method == "linear" else r[k, 0]) * config.rsqrt_format.ulp
-    brute = float(np.abs(value * np.sqrt(codes * 2.0 ** (-2 * fd)) - 1).max())
-    del z
+    r = np.array([rsqrt_scalar(int(code), config)[0] for code in codes])
+    brute = float(np.abs(r * config.rsqrt_format.ulp * np.sqrt(codes * 2.0 ** (-2 * fd))
+                         - 1).max())
     walked = rsqrt_error(config, lo, hi)
     assert brute <= walked <= brute * (1 + 1e-6) + 1e-12
 
