@@ -7,6 +7,7 @@ import subprocess
 import pytest
 from amaranth.back import verilog
 
+from models.baseline import CLASSIC_PRESETS
 from models.config import PRESETS, preset
 from tests.sim._tools import require
 from rtl.export import TOP_NAME, TangentUnitTop, VERILOG_FILE, WAIVER_FILE, write_export
@@ -14,7 +15,7 @@ from rtl.export import TOP_NAME, TangentUnitTop, VERILOG_FILE, WAIVER_FILE, writ
 VERILATOR = shutil.which("verilator")
 CONFIGS = [preset(name) for name in PRESETS] + [
     preset(name).replace(name=f"{name}-closed", timing="closed")
-    for name in ("paper", "paper-pipelined", "accurate")]
+    for name in ("paper", "paper-pipelined", "accurate")] + list(CLASSIC_PRESETS.values())
 
 
 def _lint(directory, *extra):
