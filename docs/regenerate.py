@@ -3,6 +3,10 @@
 The tests fail when any of these parts is stale; this puts them back in step. Each part is
 the output of a command, so a reader can run the same command and see the same text.
 
+``docs/baseline.md`` holds the classic baseline's measured choices, its ``tangent-unit
+baseline`` report and its ``tangent-unit synth`` rows (from the cache; ``--skip-fpga``
+leaves those rows alone).
+
 ``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
 every target, seeds 1-5): they come from the result cache, and only the missing ones are
 placed and routed (after a change to the datapath, all of them: about 15 minutes on two
@@ -18,7 +22,9 @@ import sys
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
 
+from fpga.baseline_doc import collect_baseline, render_baseline_synth    # noqa: E402
 from fpga.doc import collect, render_fpga_doc                          # noqa: E402
+from models.baseline_choices import choice_table                      # noqa: E402
 from models.config import preset                                        # noqa: E402
 from models.files import atomic_write                                  # noqa: E402
 from models.stress import format_report, run_stress                    # noqa: E402
@@ -59,9 +65,29 @@ def _stress(text):
                   flags=re.S)
 
 
+def _between(text, start, end, body):
+    """``text`` with what lies between the lines ``start`` and ``end`` replaced by ``body``."""
+    head, rest = text.split(start + "\n", 1)
+    return head + start + "\n" + body + end + rest.split(end, 1)[1]
+
+
+def _baseline(text, *, fpga=True):
+    text = _between(text, "<!-- baseline choices -->", "<!-- end baseline choices -->",
+                    choice_table())
+    text = _between(text, "<!-- tangent-unit baseline -->\n```", "```",
+                    _command(["baseline", "--quiet"]))
+    if fpga:
+        text = _between(text, "<!-- baseline synth -->", "<!-- end baseline synth -->",
+                        render_baseline_synth(collect_baseline(
+                            progress=lambda step: print(f"baseline.md: {step}",
+                                                        file=sys.stderr))))
+    return text
+
+
 def main_(argv=None):
     skip_fpga = "--skip-fpga" in (sys.argv[1:] if argv is None else argv)
-    parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress}
+    parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress,
+             "baseline.md": lambda text: _baseline(text, fpga=not skip_fpga)}
     for name, rewrite in parts.items():
         path = DOCS / name
         atomic_write(path, rewrite(path.read_text(encoding="utf-8")))
