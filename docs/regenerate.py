@@ -10,7 +10,10 @@ leaves those rows alone).
 ``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
 every target, seeds 1-5): they come from the result cache, and only the missing ones are
 placed and routed (after a change to the datapath, all of them: about 15 minutes on two
-cores). ``--skip-fpga`` leaves that file alone.
+cores). The same runs, each with its cache key, and the benchmark's growth configurations go
+to ``fpga/results.json``, which ``tangent-unit synth`` and ``bench`` reuse on a fresh checkout
+where a run's key matches.
+``--skip-fpga`` leaves both files alone.
 """
 
 import contextlib
@@ -22,13 +25,19 @@ import sys
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
 
+from bench.growth import GROWTH_TARGET                                  # noqa: E402
+from bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
+from fpga import synthesize                                            # noqa: E402
+from fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
+from fpga.flow import result_key                                       # noqa: E402
 from fpga.baseline_doc import collect_baseline, render_baseline_synth    # noqa: E402
-from fpga.doc import collect, render_fpga_doc                          # noqa: E402
+from fpga.doc import collect, render_fpga_doc, shipped_entries         # noqa: E402
 from models.baseline_choices import choice_table                      # noqa: E402
 from models.config import preset                                        # noqa: E402
 from models.files import atomic_write                                  # noqa: E402
 from models.stress import format_report, run_stress                    # noqa: E402
 from rtl.schedule_doc import render_schedule_doc                        # noqa: E402
+from scenes.doc import measure as measure_scenes, render_doc as render_scenes_doc  # noqa: E402
 from tangent_unit.cli import main                                      # noqa: E402
 from tangent_unit.commands.config import render_markdown               # noqa: E402
 from tangent_unit.commands.rom import render_table                     # noqa: E402
@@ -93,9 +102,18 @@ def main_(argv=None):
         atomic_write(path, rewrite(path.read_text(encoding="utf-8")))
     atomic_write(DOCS / "config.md", render_markdown())
     atomic_write(DOCS / "schedule.md", render_schedule_doc())
+    atomic_write(DOCS / "scenes.md", render_scenes_doc(measure_scenes()))
     if not skip_fpga:
         results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))
+        entries = shipped_entries(results)
+        # The benchmark's growth configurations (seed 1, one target), so that a full
+        # `tangent-unit bench` on a fresh checkout reuses them too.
+        for config in growth_hardware_configs():
+            print(f"fpga/results.json: {config.name} on {GROWTH_TARGET}", file=sys.stderr)
+            result = synthesize(config, GROWTH_TARGET, seed=1)
+            entries.append((result_key(config, GROWTH_TARGET, 1), result))
+        atomic_write(SHIPPED_FILE, shipped_text(entries))
 
 
 if __name__ == "__main__":
