@@ -33,7 +33,7 @@ from .baseline import L2_TOP
 from .baseline_datapath import rsqrt_of_cells
 from .budget import NoBound
 from .datapaths import datapath
-from .reference import normalize
+from .reference import normalize, random_unit_pairs
 
 __all__ = ["CLASSIC_TERMS", "CLASSIC_TERM_HELP", "BENCH_BANDS", "Contract", "ClassicBound",
            "classic_bound", "rsqrt_error", "classic_band_errors", "classic_budget_table",
@@ -144,22 +144,24 @@ def classic_bound(config, contract=CONTRACT):
 
 
 def _frame_ny(n):
-    """|Ny| of the direction of the normal row (the band a vector belongs to)."""
+    """|Ny| of the direction of the normal row (the band of a stress case's vector)."""
     return np.abs(normalize(n)[:, 1])
 
 
 def classic_band_errors(config, count, bands=BENCH_BANDS, *, seed=0):
-    """The model's worst error per |Ny| band on ``count`` seeded vectors of
-    :func:`~models.baseline_model.frame_inputs` (|Ny| of the normal row's direction).
+    """The model's worst error per |Ny| band on ``count`` seeded vectors: the presets' random
+    unit pairs A, N0 (:func:`models.reference.random_unit_pairs`, ``seed``) with the frame
+    interpolated about N0 (:func:`~models.baseline_model.frames_about`); the band is N0's
+    |Ny|, the presets' band.
 
     Returns
     -------
     models.adversary.Measured (its ``pole`` counts nothing: the baseline has no pole)
     """
-    from .baseline_model import classic_errors_of, frame_inputs
-    a, t, b, n = frame_inputs(count, seed=seed)
-    error, flags = classic_errors_of(a, t, b, n, config)
-    return measure_bands(error, flags, _frame_ny(n), bands)
+    from .baseline_model import classic_errors_of, frames_about
+    a, n0 = random_unit_pairs(count, seed=seed)
+    error, flags = classic_errors_of(*frames_about(a, n0, seed=seed), config)
+    return measure_bands(error, flags, n0[:, 1], bands)
 
 
 def classic_budget_table(config, bands=BENCH_BANDS, *, random=1_000_000, seed=0):

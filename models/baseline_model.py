@@ -7,10 +7,11 @@ out, the contract the RTL matches bit for bit.
 The truth is the same classic computation in float64 on the unrounded inputs,
 :func:`models.reference.tbn_transform`: normalize((T . A, B . A, N . A)).
 
-The inputs (:func:`frame_inputs`) are what per-pixel interpolation hands the classic path: a
-unit A (uniform on the sphere) and the pixel's frame, the barycentric blend of the three
+The inputs (:func:`frame_inputs`, :func:`frames_about`) are what per-pixel interpolation
+hands the classic path: a unit A and the pixel's frame, the barycentric blend of the three
 vertex frames of its triangle. The pixel's surface frame is orthonormal, with a unit normal
-N0 uniform on the sphere and a tangent at a uniform azimuth about it; each vertex frame is it
+N0 (with A, the presets' random unit pair: uniform on the sphere) and a tangent at a uniform
+azimuth about it; each vertex frame is it
 turned by a uniform angle up to ``spread`` about a uniform axis; the barycentric weights are
 uniform over the triangle. So the rows are shorter than 1 (a blend of unit vectors) and not
 quite orthogonal, and the result needs its normalization; A' = (T . A, B . A, N . A) is
@@ -25,10 +26,10 @@ from .datapaths import datapath
 from .evaluate import compile_graph
 from .fixed_model import CHUNK, FixedResult, as_codes
 from .flags import Flag
-from .reference import normalize, tbn_transform
+from .reference import normalize, random_unit_pairs, tbn_transform
 
-__all__ = ["classic_codes", "classic_reference", "classic_errors_of", "frame_inputs",
-           "encode_frames", "SPREAD"]
+__all__ = ["classic_codes", "classic_reference", "classic_errors_of", "classic_model_errors",
+           "frame_inputs", "frames_about", "encode_frames", "SPREAD"]
 
 #: The largest turn of a vertex frame from the pixel's (radians): 25 degrees, so that the
 #: blended rows are 0.9 to 1.0 long (measured in docs/baseline.md).
@@ -114,9 +115,27 @@ def _rotations(axis, angle):
     return np.eye(3) + s * k + (1 - c) * (k @ k)
 
 
-def _draw(count, rng, spread):
-    a = normalize(rng.normal(size=(count, 3)))
-    n0 = normalize(rng.normal(size=(count, 3)))
+def frames_about(a, n0, *, seed=0, spread=SPREAD):
+    """The inputs of the classic path for given unit vectors: A itself, and the interpolated
+    frame of a pixel whose surface normal is the unit ``n0`` (see the module docstring; the
+    tangent's azimuth, the vertex turns and the weights are drawn from ``seed``).
+
+    Parameters
+    ----------
+    a, n0 : (m, 3) float64 unit vectors (the presets' A and N: the same vectors compare)
+
+    Returns
+    -------
+    a, t, b, n : (m, 3) float64
+    """
+    a, n0 = np.asarray(a, dtype=np.float64), np.asarray(n0, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1:] != (3,) or n0.shape != a.shape:
+        raise ValueError(f"`a` and `n0` must have one shape (m, 3), not {a.shape} and "
+                         f"{n0.shape}")
+    count = len(a)
+    # A stream of its own: the one random_unit_pairs(seed) drew A and N from must not turn
+    # up again as the tangents.
+    rng = np.random.default_rng([seed, 1])
     t0 = normalize(np.cross(n0, rng.normal(size=(count, 3))))
     frame = np.stack([t0, np.cross(n0, t0), n0], axis=1)         # rows T0, B0, N0
     weights = rng.dirichlet(np.ones(3), size=count)
@@ -129,7 +148,8 @@ def _draw(count, rng, spread):
 
 
 def frame_inputs(count, *, seed=0, spread=SPREAD):
-    """``count`` seeded inputs of the classic path (see the module docstring).
+    """``count`` seeded inputs of the classic path: :func:`frames_about` the unit pairs of
+    :func:`models.reference.random_unit_pairs` (``seed``), the presets' vectors.
 
     Every row and every A' = M a is from cos(spread) to 1 long: a blend of unit vectors each
     turned by at most ``spread`` from the unit vector r0 has r0 . (blend) >= cos(spread),
@@ -142,4 +162,12 @@ def frame_inputs(count, *, seed=0, spread=SPREAD):
     """
     if not isinstance(count, int) or isinstance(count, bool) or count < 0:
         raise ValueError(f"`count` must be an int >= 0, not {count!r}")
-    return _draw(count, np.random.default_rng(seed), spread)
+    return frames_about(*random_unit_pairs(count, seed=seed), seed=seed, spread=spread)
+
+
+def classic_model_errors(config, a, n0, *, seed=0):
+    """Per vector: the baseline's largest component error against its float64 truth, on the
+    frames :func:`frames_about` builds around the unit normals ``n0`` (the shape of the
+    benchmark's ``model_errors``: band it by ``n0``'s |Ny|)."""
+    error, _ = classic_errors_of(*frames_about(a, n0, seed=seed), config)
+    return error

@@ -78,9 +78,9 @@ def run(args):
     print("  " + " ".join(f"{t:>12}" for t in CLASSIC_TERMS))
     print("  " + " ".join(f"{rows[0]['terms'][t]:>12.3g}" for t in CLASSIC_TERMS))
     print()
-    print(f"random = {args.random} interpolated frames (frame_inputs, seed {args.seed}); "
-          f"cases = the stress cases that keep the contract; |Ny| of the normal row's "
-          f"direction")
+    print(f"random = {args.random} random unit pairs A, N (seed {args.seed}, the presets' "
+          f"vectors), the frame interpolated about N, banded by N's |Ny|; cases = the stress "
+          f"cases that keep the contract, banded by the normal row's direction")
     print()
     print(format_classic_stress(config, stress))
     return 0

@@ -12,8 +12,10 @@ from models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT, Contra
                                     classic_band_errors, classic_bound, classic_budget_table,
                                     rsqrt_error)
 from models.baseline_datapath import rsqrt_contents, rsqrt_of_cells, rsqrt_tables, rsqrt_words
-from models.baseline_model import (SPREAD, classic_codes, classic_errors_of, classic_reference,
-                                   encode_frames, frame_inputs)
+from models.baseline_model import (SPREAD, classic_codes, classic_errors_of,
+                                   classic_model_errors, classic_reference, encode_frames,
+                                   frame_inputs, frames_about)
+from models.reference import normalize, random_unit_pairs
 from models.baseline_stress import classic_cases, run_classic_stress
 from models.budget import NoBound
 from models.classic import classic_transform
@@ -251,6 +253,23 @@ def test_frame_inputs_keep_their_contract():
     again = frame_inputs(100_000, seed=7)
     assert all(np.array_equal(x, y) for x, y in zip((a, t, b, n), again))
     assert not np.array_equal(frame_inputs(10, seed=8)[0], frame_inputs(10, seed=7)[0])
+    # The presets' vectors: A and the normal the frame is built about.
+    pa, pn = random_unit_pairs(100_000, seed=7)
+    assert np.array_equal(a, pa)
+    assert np.all(np.sum(normalize(n) * pn, axis=1) >= math.cos(SPREAD) - FLOAT_RELATIVE)
+    # The tangents are drawn apart from A: T0 is not perpendicular to A.
+    assert np.abs(np.mean(np.abs(np.sum(normalize(t) * a, axis=1))) - 0.5) < 0.01
+    with pytest.raises(ValueError, match=r"^`a` and `n0` must have one shape \(m, 3\), not "
+                                         r"\(2, 3\) and \(3, 3\)$"):
+        frames_about(pa[:2], pn[:3])
+
+
+def test_model_errors_in_the_benchmarks_shape():
+    c = classic_preset("classic")
+    a, n0 = random_unit_pairs(1000, seed=4)
+    error = classic_model_errors(c, a, n0, seed=4)
+    assert error.shape == (1000,)
+    assert np.array_equal(error, classic_errors_of(*frame_inputs(1000, seed=4), c)[0])
     with pytest.raises(ValueError, match=r"^`count` must be an int >= 0, not -1$"):
         frame_inputs(-1)
 
