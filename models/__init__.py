@@ -12,9 +12,13 @@ from .rom import r_exact, rom_address, rom_cells, rom_codes
 from .romfile import rom_contents, rom_metadata
 from .budget import error_bound
 from .stress import run_stress, stress_cases
+from .baseline import CLASSIC_PRESETS, ClassicConfig, classic_preset
+from .baseline_model import classic_codes, classic_reference
 
 __all__ = ["Config", "PRESETS", "preset", "FixedFormat", "Flag", "RTL_FLAG_BITS",
            "FixedResult", "encode_inputs", "transform_codes", "transform_columns",
            "transform_floats", "closed_form", "implicit_frame", "inverse_transform", "normalize",
            "polar_rotation", "tbn_transform", "r_exact", "rom_address", "rom_cells", "rom_codes",
-           "rom_contents", "rom_metadata", "error_bound", "run_stress", "stress_cases"]
+           "rom_contents", "rom_metadata", "error_bound", "run_stress", "stress_cases",
+           "ClassicConfig", "CLASSIC_PRESETS", "classic_preset", "classic_codes",
+           "classic_reference"]

@@ -128,10 +128,11 @@ class ClassicConfig:
                 or entries > 65536 or entries & (entries - 1)):
             raise ValueError(f"`rsqrt_entries` must be a power of two between 16 and 65536, "
                              f"not {entries!r}")
-        if self.cell_bits > 2 * self.dot_format.frac_bits:
-            raise ValueError(f"`rsqrt_entries` must be at most 2**{2 * self.dot_format.frac_bits + 1} "
-                             f"for L2 with {2 * self.dot_format.frac_bits} fraction bits, "
-                             f"not {entries}")
+        l2_bits = 2 * self.dot_format.frac_bits
+        if self.cell_bits >= l2_bits:
+            raise ValueError(f"`rsqrt_entries` must be at most 2**{l2_bits} for L2 with "
+                             f"{l2_bits} fraction bits (a fraction bit must remain), not "
+                             f"{entries}")
         low = self.rsqrt_min
         if (isinstance(low, bool) or not isinstance(low, (int, float))
                 or not 0 < low < 1 or low * entries / L2_TOP != int(low * entries / L2_TOP)):

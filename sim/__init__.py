@@ -3,11 +3,12 @@ fixed-point model, within the error budget with the float reference; runs the ex
 Verilog under Verilator (:mod:`sim.verilator`) and Icarus (:mod:`sim.icarus`) and proves its
 stream interface with SymbiYosys (:mod:`sim.formal`)."""
 
-from .harness import CLOCK_PERIOD, simulate
+from .harness import CLOCK_PERIOD, simulate, simulate_classic
 from .results import MISMATCH_KINDS, Mismatch, SimResult
 from .vectors import ny_sweep_vectors, random_vectors, rom_cell_vectors
 from .external import ExternalRun, run_external
 
-__all__ = ["simulate", "CLOCK_PERIOD", "SimResult", "Mismatch", "MISMATCH_KINDS",
+__all__ = ["simulate", "simulate_classic", "CLOCK_PERIOD", "SimResult", "Mismatch",
+           "MISMATCH_KINDS",
            "random_vectors", "rom_cell_vectors", "ny_sweep_vectors", "run_external",
            "ExternalRun"]

@@ -76,6 +76,8 @@ def _mixed(config, count, seed):
     (dict(rsqrt_fraction_bits=0), "`rsqrt_fraction_bits` must be an integer between 1 and "
                                   "21, not 0"),
     (dict(timing="fast"), "`timing` must be one of 'drawn', 'closed', not 'fast'"),
+    (dict(dot_format="s1.4", rsqrt_entries=512), "`rsqrt_entries` must be at most 2**8 for "
+     "L2 with 8 fraction bits (a fraction bit must remain), not 512"),
     (dict(name=""), "`name` must be a non-empty string, not ''"),
     (dict(out_format="s1.x"), "`out_format`: a fixed-point format must look like 's1.14' or "
                               "'u5.11', not 's1.x'"),
