@@ -18,7 +18,13 @@ HARDWARE_KEYS = ("fits", "overflow", "dsp", "lut", "carry", "ff", "bram", "fmax_
 
 
 def rom_bits(config):
-    """Bits of the unit's ROM: entries x value width."""
+    """Bits of the unit's ROM: entries x word width (the baseline's rsqrt table: R0 and D
+    side by side in a word)."""
+    from models.baseline import is_classic
+    if is_classic(config):
+        from models.baseline_datapath import rsqrt_words
+        words, width, _ = rsqrt_words(config)
+        return len(words) * width
     return config.rom_entries * config.rom_format.width
 
 

@@ -1,7 +1,7 @@
 """The benchmark's tables, as text (Markdown), from :func:`bench.run.run_bench`'s result."""
 
 __all__ = ["format_report", "error_table", "hardware_table", "software_table", "render_doc",
-           "growth_tables", "GOALS", "GOAL_BAND"]
+           "growth_tables", "GOALS", "GOAL_BAND", "claim_rows", "claim_table", "DSP_BAR"]
 
 
 def _e(value):
@@ -110,6 +110,12 @@ def format_report(result):
     lines += ["", "Hardware (place and route, seed 1; both timing forms compute the same bits):",
               ""]
     lines += hardware_table(result)
+    if any(e.get("kind") == "baseline" for e in result["configs"]):
+        lines += ["", "The paper's claim against the classic baseline (`classic-closed`, the "
+                  "timing-closed TBN unit), at equal throughput: at most "
+                  f"{DSP_BAR:.0%} of its DSPs, no more LUT4s, no lower Fmax, no larger "
+                  "error in any band below 1:", ""]
+        lines += claim_table(result)
     lines += ["", "Software (this machine, same run):", ""]
     lines += software_table(result)
     if result.get("growth"):
@@ -195,4 +201,56 @@ def growth_tables(result):
         else:
             lines.append(_line([f"{goal:.0e}", f"`{row['name']}`", str(row["dsp"]),
                                 str(row["lut"]), _e(row["error"][GOAL_BAND]["worst"])]))
+    return lines
+
+
+#: The claim's bar: the preset's DSPs at equal throughput, as a fraction of the baseline's.
+DSP_BAR = 0.55
+
+
+def claim_rows(result, baseline="classic-closed"):
+    """The paper's claim against the baseline, per target and preset form: the units it takes
+    to match the baseline's vectors per second (k = ceil(baseline Fmax/II over the preset's)),
+    their DSPs and LUT4s against the baseline's, Fmax, and the bands where its error is
+    larger. A row meets the claim where k DSPs <= :data:`DSP_BAR` of the baseline's, k LUT4s
+    <= the baseline's, Fmax >= the baseline's and no band is worse."""
+    import math
+
+    base = next((e for e in result["configs"] if e["name"] == baseline), None)
+    if base is None:
+        return []
+    rows = []
+    for t in result["targets"]:
+        if not base["fits"][t]:
+            continue
+        rate = base["fmax_mhz"][t] / base["ii"][t]
+        for entry in result["configs"]:
+            if entry.get("kind") == "baseline" or not entry["fits"][t]:
+                continue
+            k = math.ceil(rate / (entry["fmax_mhz"][t] / entry["ii"][t]) - 1e-9)
+            worse = [b for b in result["bands"] if b != "1"
+                     and entry["error"][b]["worst"] > base["error"][b]["worst"]]
+            dsp, lut = k * entry["dsp"][t], k * entry["lut"][t]
+            meets = (dsp <= DSP_BAR * base["dsp"][t] and lut <= base["lut"][t]
+                     and entry["fmax_mhz"][t] >= base["fmax_mhz"][t] and not worse)
+            rows.append({"target": t, "config": entry["name"], "units": k, "dsp": dsp,
+                         "dsp_ratio": dsp / base["dsp"][t], "lut": lut,
+                         "lut_baseline": base["lut"][t], "fmax_mhz": entry["fmax_mhz"][t],
+                         "fmax_baseline": base["fmax_mhz"][t], "worse_bands": worse,
+                         "meets": meets})
+    return rows
+
+
+def claim_table(result, baseline="classic-closed"):
+    """:func:`claim_rows` as a table."""
+    lines = _header(["target", "configuration", "units for equal throughput",
+                     "DSP (baseline's)", "DSP ratio", "LUT4 (baseline's)",
+                     "Fmax MHz (baseline's)", "bands with larger error", "meets the claim"])
+    for r in claim_rows(result, baseline):
+        lines.append(_line([r["target"], f"`{r['config']}`", str(r["units"]),
+                            f"{r['dsp']} ({round(r['dsp'] / r['dsp_ratio'])})",
+                            f"{r['dsp_ratio']:.2f}", f"{r['lut']} ({r['lut_baseline']})",
+                            f"{r['fmax_mhz']:.1f} ({r['fmax_baseline']:.1f})",
+                            ", ".join(r["worse_bands"]) or "none",
+                            "yes" if r["meets"] else "no"]))
     return lines

@@ -14,12 +14,15 @@ import numpy as np
 
 from fpga import TARGETS, tool_versions
 from fpga.doc import doc_configs
+from models.baseline import CLASSIC_PRESETS
+from models.baseline_model import classic_codes, classic_model_errors, frames_about
 from models.config import PRESETS
 from models.fixed import FixedFormat
 from . import accuracy, growth, speed
 from .hardware import hardware, rom_bits
 
-__all__ = ["SIZES", "run_bench", "machine", "error_side", "accuracy_side", "growth_errors"]
+__all__ = ["SIZES", "BASELINES", "BASELINE_CONFIGS", "run_bench", "machine", "error_side",
+           "baseline_error_side", "accuracy_side", "growth_errors"]
 
 #: Vectors and simulation lengths of a full and a quick run.
 SIZES = {
@@ -28,6 +31,12 @@ SIZES = {
     "quick": dict(vectors=100_000, speed_vectors=200_000, repeat=2, amaranth=500,
                   verilator=100_000, simulate_all=False),
 }
+
+
+#: The baselines whose error the benchmark measures, and the configurations (timing forms)
+#: it places and routes.
+BASELINES = ("classic", "classic-table")
+BASELINE_CONFIGS = ("classic", "classic-closed", "classic-table")
 
 
 def machine():
@@ -80,11 +89,21 @@ def accuracy_side(*, presets=tuple(PRESETS), quick=False, seed=0, with_growth=Fa
     for name in presets:
         say(f"error of {name}")
         errors[name] = error_side(PRESETS[name], a, n)
+    for name in BASELINES:
+        say(f"error of {name}")
+        errors[name] = baseline_error_side(CLASSIC_PRESETS[name], a, n)
     side = {"vectors": (a, n), "floor": floor, "errors": errors,
             "float32_error": accuracy.errors_by_band(f32, n[:, 1])}
     if with_growth:
         side["growth"] = growth_errors(a, n, progress=say)
     return side
+
+
+def baseline_error_side(config, a, n):
+    """The baseline's error per band on the common vectors: each (A, N) pair given the
+    interpolated pixel frame :func:`models.baseline_model.frames_about` builds around N (its
+    own stress cases are in ``tangent-unit baseline``)."""
+    return accuracy.errors_by_band(classic_model_errors(config, a, n), n[:, 1])
 
 
 def growth_errors(a, n, *, progress=None):
@@ -166,6 +185,28 @@ def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, se
             k = size["verilator"]
             say(f"Verilator simulation of {config.name}")
             entry["verilator"] = speed.verilator_speed(config, a[:k], n[:k])
+        configs.append(entry)
+    for config in (CLASSIC_PRESETS[name] for name in BASELINE_CONFIGS):
+        base = config.name.removesuffix("-closed")
+        entry = {
+            "name": config.name, "kind": "baseline", "preset": base,
+            "timing": config.timing, "schedule": "pipelined",
+            "multipliers": config.multipliers, "in_format": str(config.in_format),
+            "rom_words": config.rsqrt_entries, "rom_bits": rom_bits(config),
+            "error": errors[base],
+        }
+        hw = hardware(config, targets=targets, progress=say)
+        for key in ("dsp", "lut", "ff", "bram", "fmax_mhz", "ns_per_vector", "units_per_chip",
+                    "mvec_per_s_chip", "fits", "overflow", "ii", "latency", "ratio",
+                    "dsp_registered"):
+            entry[key] = {t: hw[t][key] for t in targets}
+        if base not in model_speeds:
+            say(f"model speed of {base}")
+            frames = frames_about(sa, sn)
+            codes = [config.in_format.encode(v)[0] for v in frames]
+            model_speeds[base] = len(sa) / speed.best_time(
+                lambda: classic_codes(*codes, config), size["repeat"])
+        entry["model_vectors_per_s"] = model_speeds[base]
         configs.append(entry)
     grown = None
     if not quick:

@@ -5,7 +5,7 @@ preset's arithmetic or to the floors makes it stale."""
 from pathlib import Path
 
 from bench.report import error_table
-from bench.run import accuracy_side
+from bench.run import BASELINES, accuracy_side
 from models.config import PRESETS
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "bench.md"
@@ -17,7 +17,8 @@ def test_error_table_is_current():
     side = accuracy_side(presets=tuple(PRESETS))
     result = {"bands": ["0.5", "0.9", "0.99", "0.999", "1"], "floor": side["floor"],
               "software": {"float32_error": side["float32_error"]},
-              "configs": [{"preset": name, "error": side["errors"][name]} for name in PRESETS]}
+              "configs": [{"preset": name, "error": side["errors"][name]}
+                          for name in (*PRESETS, *BASELINES)]}
     expected = "\n".join(error_table(result))
     assert expected in text, ("docs/bench.md's error table is stale: run tangent-unit bench "
                               "--markdown docs/bench.md --json docs/bench.json --plot "
@@ -26,5 +27,6 @@ def test_error_table_is_current():
 
 def test_doc_links_its_picture():
     text = DOC.read_text(encoding="utf-8")
-    assert "![error against cost](bench.png)" in text
-    assert (DOC.parent / "bench.png").read_bytes()[:4] == b"\x89PNG"
+    for name, alt in (("bench.png", "error against cost"), ("growth.png", "growth with the work")):
+        assert f"![{alt}]({name})" in text
+        assert (DOC.parent / name).read_bytes()[:4] == b"\x89PNG"

@@ -102,3 +102,28 @@ def test_growth_tables_and_plot(tmp_path):
     assert choice[-1] == "| 3e-04 | none measured | - | - | - |"
     plot_growth(result, str(tmp_path / "g.png"))
     assert (tmp_path / "g.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_claim_rows_scale_to_equal_throughput():
+    from bench.report import claim_rows, claim_table
+
+    def band(worst):
+        return {k: {"worst": worst} for k in ("0.5", "0.9", "0.99", "0.999", "1")}
+
+    def entry(name, kind, dsp, lut, fmax, ii, worst):
+        return {"name": name, "kind": kind, "fits": {"t": True}, "dsp": {"t": dsp},
+                "lut": {"t": lut}, "fmax_mhz": {"t": fmax}, "ii": {"t": ii},
+                "error": band(worst)}
+    result = {"targets": ["t"], "bands": ["0.5", "0.9", "0.99", "0.999", "1"], "configs": [
+        entry("classic-closed", "baseline", 16, 500, 130.0, 1, 1e-4),
+        entry("good", "preset", 8, 400, 140.0, 1, 1e-4),
+        entry("slow", "preset", 5, 100, 130.0, 4, 1e-4),
+        entry("coarse", "preset", 8, 400, 140.0, 1, 2e-4)]}
+    rows = {r["config"]: r for r in claim_rows(result)}
+    assert rows["good"]["units"] == 1 and rows["good"]["meets"]
+    assert rows["slow"]["units"] == 4 and rows["slow"]["dsp"] == 20 and not rows["slow"]["meets"]
+    assert rows["coarse"]["worse_bands"] == ["0.5", "0.9", "0.99", "0.999"]
+    assert not rows["coarse"]["meets"]
+    lines = claim_table(result)
+    assert lines[2] == ("| t | `good` | 1 | 8 (16) | 0.50 | 400 (500) | 140.0 (130.0) | none "
+                        "| yes |")
