@@ -26,10 +26,10 @@ goes in the RTL, the export, the simulation and the FPGA flow: ``name``, ``in_fo
 """
 
 from dataclasses import dataclass, field, fields, replace
-import difflib
 import json
 import math
 
+from ._fields import check_choices, check_name, coerce_formats, did_you_mean
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["ClassicConfig", "CLASSIC_PRESETS", "classic_preset", "RSQRT_METHODS",
@@ -52,11 +52,6 @@ _CHOICES = {"dot_rounding": ROUNDINGS, "out_rounding": ROUNDINGS, "rsqrt_roundin
 
 def _fmt(text):
     return field(default_factory=lambda: FixedFormat.parse(text))
-
-
-def _did_you_mean(value, choices):
-    close = difflib.get_close_matches(str(value), [str(c) for c in choices], n=1)
-    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 @dataclass(frozen=True)
@@ -98,18 +93,8 @@ class ClassicConfig:
     timing: str = "drawn"
 
     def __post_init__(self):
-        if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"`name` must be a non-empty string, not {self.name!r}")
-        for name in _FORMAT_FIELDS:
-            value = getattr(self, name)
-            if isinstance(value, str):
-                try:
-                    object.__setattr__(self, name, FixedFormat.parse(value))
-                except ValueError as error:
-                    raise ValueError(f"`{name}`: {error}") from None
-            elif not isinstance(value, FixedFormat):
-                raise ValueError(f"`{name}` must be a fixed-point format such as 's1.14', "
-                                 f"not {value!r}")
+        check_name(self)
+        coerce_formats(self, _FORMAT_FIELDS)
         for name in ("in_format", "dot_format", "out_format"):
             if not getattr(self, name).signed:
                 raise ValueError(f"`{name}` must be signed (sI.F), not {getattr(self, name)}")
@@ -118,11 +103,7 @@ class ClassicConfig:
         if self.rsqrt_format.int_bits < 1:
             raise ValueError(f"`rsqrt_format` must have an integer bit (R reaches 1 / sqrt("
                              f"rsqrt_min) > 1), not {self.rsqrt_format}")
-        for name, choices in _CHOICES.items():
-            value = getattr(self, name)
-            if value not in choices:
-                raise ValueError(f"`{name}` must be one of {', '.join(map(repr, choices))}, "
-                                 f"not {value!r}" + _did_you_mean(value, choices))
+        check_choices(self, _CHOICES)
         entries = self.rsqrt_entries
         if (not isinstance(entries, int) or isinstance(entries, bool) or entries < 16
                 or entries > 65536 or entries & (entries - 1)):
@@ -224,4 +205,4 @@ def classic_preset(name):
     except KeyError:
         raise ValueError(f"unknown baseline configuration {name!r}; expected one of "
                          f"{', '.join(CLASSIC_PRESETS)}"
-                         + _did_you_mean(name, CLASSIC_PRESETS)) from None
+                         + did_you_mean(name, CLASSIC_PRESETS)) from None

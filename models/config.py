@@ -20,10 +20,10 @@ Every ``q`` saturates and sets :data:`~models.flags.Flag.SAT`.
 """
 
 from dataclasses import dataclass, field, fields, replace
-import difflib
 import json
 import math
 
+from ._fields import check_choices, check_name, coerce_formats, did_you_mean
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUES",
@@ -110,18 +110,8 @@ class Config:
     multipliers: int = 5
 
     def __post_init__(self):
-        if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"`name` must be a non-empty string, not {self.name!r}")
-        for name in _FORMAT_FIELDS:
-            value = getattr(self, name)
-            if isinstance(value, str):
-                try:
-                    object.__setattr__(self, name, FixedFormat.parse(value))
-                except ValueError as error:
-                    raise ValueError(f"`{name}`: {error}") from None
-            elif not isinstance(value, FixedFormat):
-                raise ValueError(f"`{name}` must be a fixed-point format such as 's1.14', "
-                                 f"not {value!r}")
+        check_name(self)
+        coerce_formats(self, _FORMAT_FIELDS)
         for name in ("in_format", "out_format", "dot_format", "num_format"):
             if not getattr(self, name).signed:
                 raise ValueError(f"`{name}` must be signed (sI.F), not {getattr(self, name)}")
@@ -130,11 +120,7 @@ class Config:
         if not 4 <= self.in_format.frac_bits <= MAX_IN_FRAC_BITS:
             raise ValueError(f"`in_format` must have between 4 and {MAX_IN_FRAC_BITS} fraction "
                              f"bits, not {self.in_format}")
-        for name, choices in _CHOICE_FIELDS.items():
-            value = getattr(self, name)
-            if value not in choices:
-                raise ValueError(f"`{name}` must be one of {', '.join(map(repr, choices))}, "
-                                 f"not {value!r}" + _did_you_mean(value, choices))
+        check_choices(self, _CHOICE_FIELDS)
         entries = self.rom_entries
         if (not isinstance(entries, int) or isinstance(entries, bool) or entries < 16
                 or entries > 65536 or entries & (entries - 1)):
@@ -233,7 +219,7 @@ class Config:
         for key in data:
             if key not in names:
                 raise UserError(f"unknown configuration field {key!r}"
-                                + _did_you_mean(key, sorted(names)))
+                                + did_you_mean(key, sorted(names)))
         missing = [name for name in names if name not in data]
         if missing:
             raise UserError(f"configuration lacks field{'s' if len(missing) > 1 else ''} "
@@ -266,9 +252,6 @@ def _segmented_minimum(config):
     return 1 << (need - 1).bit_length()
 
 
-def _did_you_mean(value, choices):
-    close = difflib.get_close_matches(str(value), [str(c) for c in choices], n=1)
-    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 _PAPER = dict(name="paper")
@@ -325,4 +308,4 @@ def preset(name):
         return PRESETS[name]
     except KeyError:
         raise ValueError(f"unknown configuration {name!r}; expected one of "
-                         f"{', '.join(PRESETS)}" + _did_you_mean(name, PRESETS)) from None
+                         f"{', '.join(PRESETS)}" + did_you_mean(name, PRESETS)) from None

@@ -4,12 +4,11 @@ Every variant runs on the same vectors in the same process; the best of ``--repe
 reported, with ratios to the first row and the machine and library versions that made them.
 """
 
-import os
-import platform
 import time
 
 import numpy as np
 
+from bench.run import machine
 from models.fixed_model import CHUNK, transform_codes, transform_columns
 from models.reference import closed_form, random_unit_pairs
 from ._common import print_json, resolve_config
@@ -39,18 +38,7 @@ def add_arguments(parser):
 
 
 def _machine():
-    model = platform.processor()
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as file:
-            for line in file:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return {"cpu": model, "cores": os.cpu_count(), "python": platform.python_version(),
-            "numpy": np.__version__,
-            "note": "one process; NumPy's element-wise ufuncs run on one thread"}
+    return {**machine(), "note": "one process; NumPy's element-wise ufuncs run on one thread"}
 
 
 def _best(function, repeat, bar):
