@@ -56,7 +56,7 @@ def errors_of(a, n, config):
     fmt = config.in_format
     result = transform_codes(fmt.encode(a)[0], fmt.encode(n)[0], config)
     out = config.out_format.decode(result.codes)
-    error = np.abs(out - closed_form(a, n)).max(axis=1)
+    error = np.abs(out - closed_form(a, n, axis=config.axis)).max(axis=1)
     return error, result.flags
 
 

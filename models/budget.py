@@ -5,6 +5,8 @@ The error is the largest absolute error of any output component of
 ``config.in_format`` (to nearest), against :func:`models.reference.closed_form` of the
 unrounded A, N, over all inputs with true |Ny| <= ``ny_max`` whose quantized |Ny| is not in
 the pole (those are flagged :data:`~models.flags.Flag.POLE` and are outside every band).
+Everything is in the unit's frame: "Ny" is N's component along the configuration's reference
+axis (``Config.axis``, :mod:`models.axes`), a permutation of the inputs that changes no bit.
 
 With h = half an input ulp, A-hat = A + alpha, N-hat = N + nu (|alpha_i|, |nu_i| <= h),
 S-hat = A-hat . N-hat, X = Ax Nz - Az Nx, Y = Ay - Ny (A . N) and R_c the ROM value the
@@ -256,6 +258,10 @@ def budget_table(config, bands=BANDS, *, random=1_000_000, seed=0, per_point=64,
     """
     from . import adversary
 
+    # The bands are on N's component along the reference axis: the adversarial vectors are
+    # built in the unit's frame, and the axis is wiring (models.axes), so the y-axis twin of
+    # the configuration gives the same outputs on them.
+    config = config.replace(axis="y")
     bands = tuple(_check_ny_max(b) for b in bands)
     if not bands:
         raise ValueError("`bands` must name at least one band, not ()")

@@ -24,10 +24,11 @@ import difflib
 import json
 import math
 
+from .axes import AXES
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUES",
-           "POLE_POLICIES", "SCHEDULES", "TIMINGS", "CONFIG_VERSION"]
+           "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "CONFIG_VERSION"]
 
 #: Where R comes from (:mod:`models.rom`): ``"ny"``, a ROM indexed by |Ny| (the paper,
 #: R = 1 / sqrt(1 - Ny^2)); ``"nxz"``, a ROM indexed by h = Nx^2 + Nz^2 of the rounded normal
@@ -47,6 +48,9 @@ ROM_VALUES = ("grid", "minimax")
 #: outputs the limit of the frame with azimuth 0, (ax, -sign(ny) az, Axyz). Both set
 #: :data:`~models.flags.Flag.POLE`.
 POLE_POLICIES = ("clamp", "axis")
+#: The reference axis (:mod:`models.axes`): the world axis that plays the paper's y, so that
+#: the frame is T = normalize(E x N) and "Ny" everywhere (the ROM key, the pole, the budget's
+#: bands) is N's component along it. The inputs are permuted cyclically: wiring only.
 #: How the RTL schedules the eight products: ``"figure2"`` (the paper's 5 multipliers, MUL5
 #: shared through two multiplexers), ``"ii2"`` (5 multipliers, a new vector every 2 cycles),
 #: ``"pipelined"`` (8 multipliers, a new vector every cycle).
@@ -59,9 +63,10 @@ SCHEDULES = ("figure2", "ii2", "pipelined")
 #: Outputs are the same bit for bit; the latency grows, the initiation interval stays.
 TIMINGS = ("drawn", "closed")
 #: Bumped whenever a field changes meaning or is added; JSON of another version is refused,
-#: except version 1 (before ``r_from`` and ``timing``), which meant ``r_from = "ny"`` and
-#: ``timing = "drawn"``.
-CONFIG_VERSION = 2
+#: except version 1 (before ``r_from``, ``timing`` and ``axis``), which meant ``r_from =
+#: "ny"``, ``timing = "drawn"`` and ``axis = "y"``, and version 2 (before ``axis``), which
+#: meant ``axis = "y"``.
+CONFIG_VERSION = 3
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
 MAX_IN_FRAC_BITS = 22
 
@@ -71,7 +76,7 @@ _CHOICE_FIELDS = {
     "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "r_from": R_SOURCES,
     "rom_index": ROM_INDEXES,
     "rom_value": ROM_VALUES,
-    "pole_policy": POLE_POLICIES, "schedule": SCHEDULES, "timing": TIMINGS,
+    "pole_policy": POLE_POLICIES, "axis": AXES, "schedule": SCHEDULES, "timing": TIMINGS,
 }
 
 
@@ -105,6 +110,7 @@ class Config:
     rom_value: str = "grid"
     rom_rounding: str = "nearest"
     pole_policy: str = "clamp"
+    axis: str = "y"
     schedule: str = "figure2"
     timing: str = "drawn"
     multipliers: int = 5
@@ -224,9 +230,12 @@ class Config:
             raise UserError(f"a configuration must be a JSON object, not {type(data).__name__}")
         data = dict(data)
         version = data.pop("version", None)
-        if version == 1 and "r_from" not in data and "timing" not in data:
-            # Version 1 had only the paper's ROM key and the schedules as drawn.
-            data.update(r_from="ny", timing="drawn")
+        if version == 1 and not {"r_from", "timing", "axis"} & set(data):
+            # Version 1 had only the paper's ROM key, the schedules as drawn and its y axis.
+            data.update(r_from="ny", timing="drawn", axis="y")
+        elif version == 2 and "axis" not in data:
+            # Version 2 had only the paper's reference axis.
+            data.update(axis="y")
         elif version != CONFIG_VERSION:
             raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
         names = [f.name for f in fields(cls)]

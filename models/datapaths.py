@@ -12,12 +12,15 @@ Formula (9) of the paper, with the quantization points named by the configuratio
     z  = q(S,    out_format, out_rounding)
 
 where the key is |Ny| (``r_from="ny"``, the paper) or h = nx*nx + nz*nz (``"nxz"``: two
-more products). Every ``q`` saturates and raises the SAT flag; the pole policy ``"axis"``
+more products). The input ports are the world components; with ``config.axis`` other than
+``"y"`` the formula's ax..nz read them through the cyclic permutation of :mod:`models.axes`
+(wiring: the ports feed other operands). Every ``q`` saturates and raises the SAT flag; the pole policy ``"axis"``
 replaces x, y by (ax, -sign(ny) az) where the key is beyond the last cell.
 """
 
 from functools import lru_cache
 
+from .axes import unit_order
 from .flags import Flag
 from .graph import GraphBuilder
 from .rom import rom_codes
@@ -47,8 +50,12 @@ def datapath(config):
     c = config
     fin = c.in_format.frac_bits
     g = GraphBuilder(f"the datapath of configuration {c.name!r}")
-    for name in INPUTS:
-        g.input(name, c.in_format)
+    # Port k of A (and of N) is the world component k; the formula's component j reads the
+    # world component unit_order[j].
+    order = unit_order(c.axis)
+    for port in INPUTS:
+        vector, k = port[0], "xyz".index(port[1])
+        g.input(vector + "xyz"[order.index(k)], c.in_format, port=port)
     # R: the key, its ROM address and the pole flag, the ROM read.
     if c.r_from == "nxz":
         g.step = "h"

@@ -15,7 +15,8 @@ one description are made:
 The operations (``Node.op``):
 
 ======================  ==================================================================
-``input``               a port of ``params["format"]``
+``input``               the port ``params["port"]`` (by default the node's name) of
+                        ``params["format"]``
 ``mul``                 the exact product of two values
 ``add``                 the exact sum of its inputs, each with a sign from ``params["signs"]``
                         (all inputs have the same binary point)
@@ -363,8 +364,9 @@ class GraphBuilder:
         return self.nodes[-1].outputs[0] if len(self.nodes[-1].outputs) == 1 else \
             self.nodes[-1].outputs
 
-    def input(self, name, fmt):
-        return self._node(name, "input", (), format=fmt)
+    def input(self, name, fmt, *, port=None):
+        """A port (``port``, by default ``name``) read as the value ``name``."""
+        return self._node(name, "input", (), format=fmt, port=port or name)
 
     def mul(self, name, a, b):
         return self._node(name, "mul", (a, b))

@@ -8,6 +8,8 @@ tangent space back to object space. :func:`implicit_frame` is the T, B that (a) 
 
 import numpy as np
 
+from .axes import to_unit_axes
+
 __all__ = ["polar_angles", "polar_rotation", "closed_form", "implicit_frame", "tbn_transform",
            "inverse_transform", "normalize", "unit_normal", "random_unit_pairs"]
 
@@ -64,10 +66,13 @@ def polar_rotation(a, n):
     return np.stack([x1, y1 * ca - z1 * sa, y1 * sa + z1 * ca], axis=-1)
 
 
-def closed_form(a, n):
+def closed_form(a, n, *, axis="y"):
     """Formula (9): Axyz = A.N, R = 1/sqrt(1 - Ny^2), out = ((Ax Nz - Az Nx) R,
-    (Ay - Ny Axyz) R, Axyz). Infinite or NaN at |Ny| = 1."""
+    (Ay - Ny Axyz) R, Axyz). Infinite or NaN at |Ny| = 1. With another reference ``axis``
+    (:mod:`models.axes`), of the world vectors read in the unit's order for it."""
     a, n = _vec(a, "a"), _vec(n, "n")
+    if axis != "y":
+        a, n = to_unit_axes(a, axis), to_unit_axes(n, axis)
     axyz = np.sum(a * n, axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):
         r = 1.0 / np.sqrt(1.0 - n[..., 1] ** 2)

@@ -166,6 +166,9 @@ def run_stress(config, *, count=DEFAULT_COUNT):
         A = :data:`POLE_EXAMPLE_A`). Vectors with N = 0 have no reference and are left out
         of the error and length.
     """
+    # The cases are built in the unit's frame (Ny is N's component along the reference
+    # axis); the axis is wiring, so the y-axis twin gives the same outputs on them.
+    config = config.replace(axis="y")
     cases = stress_cases(config, count=count)
     try:
         bound = error_bound(config, OFF_POLE_NY)

@@ -138,7 +138,7 @@ class _Builder:
         self.registers = {r.value: r for r in self.plan.registers}
         self._make_multipliers()
         for node in graph.inputs:
-            self._define(node.name, unit.i.payload[node.name])
+            self._define(node.name, unit.i.payload[node.params.get("port", node.name)])
         for node in self.plan.nodes:
             getattr(self, "_op_" + node.op)(node)
         self._drive_multipliers()

@@ -1,8 +1,9 @@
 """Normal maps in the unit's frame.
 
 The unit brings L and V into the implicit frame of N alone, T = normalize(Y x N) =
-(Nz, 0, -Nx) R, B = N x T (shared/SPEC.md section 3), not the MikkTSpace frame the asset's
-map was baked in. :func:`convert_normal_map` re-bakes the map: it rasterizes the mesh in UV
+(Nz, 0, -Nx) R, B = N x T (shared/SPEC.md section 3), or with another reference axis E
+(``Config.axis``, :mod:`models.axes`) T = normalize(E x N), not the MikkTSpace frame the
+asset's map was baked in; the map is converted for one axis. :func:`convert_normal_map` re-bakes the map: it rasterizes the mesh in UV
 space and, per texel, rotates the decoded normal out of the interpolated MikkTSpace frame
 (T, B = w N x T, N) into the unit's frame of the same interpolated N, re-encodes it, and pads
 the borders of the UV islands so that bilinear lookups near an island's edge read converted
@@ -13,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from models.axes import from_unit_axes, to_unit_axes
 from .mesh import decode_normal_map, encode_normal_map
 from .raster import rasterize
 
@@ -29,16 +31,21 @@ class ConvertedMap:
     texels : (h, w, 3) uint8, the map in the unit's frame (scale already applied)
     covered : (h, w) bool, texels whose centre lies on the mesh (the rest is padding, or
         the flat normal where no island is near)
+    axis : str, the reference axis whose frame the texels are in
     """
 
     texels: np.ndarray
     covered: np.ndarray
+    axis: str = "y"
 
 
-def unit_frame(n):
-    """The unit's T and B for unit normals ``n`` (k, 3): the implicit frame, and where
-    1 - Ny^2 is 0 (the pole) its limit with azimuth 0, T = (1, 0, 0) (what the ``axis`` pole
-    policy outputs)."""
+def unit_frame(n, axis="y"):
+    """The unit's T and B for unit normals ``n`` (k, 3) and reference ``axis``: the implicit
+    frame, and where 1 - Ny^2 is 0 (the pole) its limit with azimuth 0, T = (1, 0, 0) in the
+    unit's order (what the ``axis`` pole policy outputs). World vectors."""
+    if axis != "y":
+        t, b = unit_frame(to_unit_axes(n, axis))
+        return from_unit_axes(t, axis), from_unit_axes(b, axis)
     nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
     h = nx * nx + nz * nz
     pole = h <= 0.0
@@ -50,15 +57,16 @@ def unit_frame(n):
     return t, b
 
 
-def to_unit_frame(vectors, n):
-    """World vectors (k, 3) in the unit's frame of ``n``."""
-    t, b = unit_frame(n)
+def to_unit_frame(vectors, n, axis="y"):
+    """World vectors (k, 3) in the unit's frame of ``n`` for reference ``axis``."""
+    t, b = unit_frame(n, axis)
     return np.stack([np.sum(vectors * t, 1), np.sum(vectors * b, 1), np.sum(vectors * n, 1)],
                     axis=1)
 
 
-def convert_normal_map(mesh, *, pad=PAD_TEXELS):
-    """The mesh's normal map rotated, texel by texel, into the unit's frame.
+def convert_normal_map(mesh, *, axis="y", pad=PAD_TEXELS):
+    """The mesh's normal map rotated, texel by texel, into the unit's frame for reference
+    ``axis``.
 
     A texel on the mesh is converted with the frame interpolated at its centre. A texel
     within ``pad`` rings of a UV island (the baker's padding, which a bilinear lookup near the
@@ -105,8 +113,8 @@ def convert_normal_map(mesh, *, pad=PAD_TEXELS):
     world = m[:, 0:1] * t + m[:, 1:2] * bt + m[:, 2:3] * n
     out = np.zeros((h * w, 3), dtype=np.uint8)
     out[:] = encode_normal_map(np.array([0.0, 0.0, 1.0]))
-    out[texels] = encode_normal_map(to_unit_frame(world, n))
-    return ConvertedMap(texels=out.reshape(h, w, 3), covered=covered.reshape(h, w))
+    out[texels] = encode_normal_map(to_unit_frame(world, n, axis))
+    return ConvertedMap(texels=out.reshape(h, w, 3), covered=covered.reshape(h, w), axis=axis)
 
 
 def _barycentric(points, corners):

@@ -14,7 +14,7 @@ from .shading import blinn_phong, classic_vectors, formula_vectors, model_vector
 from .streams import pixel_streams
 from .texture import sample_bilinear
 
-__all__ = ["Frame", "render", "shade", "image_error", "BACKGROUND"]
+__all__ = ["Frame", "render", "frame_axis", "shade", "image_error", "BACKGROUND"]
 
 #: The level of pixels no triangle covers.
 BACKGROUND = 0
@@ -55,18 +55,37 @@ def shade(scene, streams, vectors, texels, *, scale=1.0):
     return blinn_phong(_normals(texels, streams.uv, scale), lights, view, scene.intensities)
 
 
+def frame_axis(configs, converted=None):
+    """The reference axis a frame of ``configs`` is rendered about (theirs, one for all; the
+    converted map's, else the paper's y).
+
+    Raises
+    ------
+    ValueError
+        The configurations, or they and the map, name different axes.
+    """
+    axes = {c.axis for c in configs} | ({converted.axis} if converted is not None else set())
+    if len(axes) > 1:
+        raise ValueError(f"the configurations and map of one frame must share a reference "
+                         f"axis, not {', '.join(sorted(axes))}")
+    return axes.pop() if axes else "y"
+
+
 def render(scene, configs, *, size=512, converted=None):
     """Render ``scene`` at ``size`` x ``size`` the classic way, with formula (9), and through
-    the bit-exact model of each of ``configs``.
+    the bit-exact model of each of ``configs``, all about their reference axis (one for
+    all, :func:`frame_axis`), with ``converted`` (the map in that axis's frame; made here
+    when None).
 
     Returns
     -------
     Frame
     """
     seconds = {}
+    axis = frame_axis(configs, converted)
     if converted is None:
         start = time.perf_counter()
-        converted = convert_normal_map(scene.mesh)
+        converted = convert_normal_map(scene.mesh, axis=axis)
         seconds["convert"] = time.perf_counter() - start
     start = time.perf_counter()
     streams = pixel_streams(scene, size, size)
@@ -75,7 +94,7 @@ def render(scene, configs, *, size=512, converted=None):
     values = {
         "classic": shade(scene, streams, classic_vectors(streams), mesh.normal_map,
                          scale=mesh.normal_scale),
-        "formula": shade(scene, streams, formula_vectors(streams), converted.texels),
+        "formula": shade(scene, streams, formula_vectors(streams, axis), converted.texels),
     }
     for config in configs:
         start = time.perf_counter()

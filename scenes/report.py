@@ -6,8 +6,10 @@ import os
 
 import numpy as np
 
+from models.axes import axis_index
 from models.files import atomic_write_many, output_directory
 from .images import HEAT_LIMIT, heat_map, png_bytes
+from .mapcache import cached_normal_map
 from .render import image_error, render
 from .rtl_tile import rtl_tile
 from .shading import to_levels
@@ -31,12 +33,16 @@ def _error(values, reference):
     return {"psnr_db": None if psnr is None else round(psnr, 3), "worst_levels": worst}
 
 
-def scene_summary(scene, config, *, size=512, tile=64):
-    """Render and measure; returns ``(summary dict, frame, tile result or None)``."""
-    frame = render(scene, [config], size=size)
+def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache=True):
+    """Render and measure; returns ``(summary dict, frame, tile result or None)``. The map
+    converted for the configuration's axis is read from the map cache where it is there
+    (:mod:`scenes.mapcache`)."""
+    cached = cached_normal_map(scene.mesh, axis=config.axis, cache_dir=cache_dir,
+                               use_cache=use_cache)
+    frame = render(scene, [config], size=size, converted=cached.converted)
     classic = frame.values["classic"]
     streams = frame.streams
-    ny = np.abs(streams.normal[:, 1])
+    ny = np.abs(streams.normal[:, axis_index(config.axis)])
     summary = {
         "scene": scene.name,
         "config": config.name,
@@ -45,7 +51,8 @@ def scene_summary(scene, config, *, size=512, tile=64):
         **_error(frame.values[config.name], classic),
         "formula": _error(frame.values["formula"], classic),
         "ny_range": [round(float(ny.min()), 4), round(float(ny.max()), 4)] if len(ny) else None,
-        "seconds": {"convert": round(frame.seconds["convert"], 3),
+        "axis": config.axis,
+        "seconds": {"convert": round(cached.seconds, 3), "convert_cached": cached.hit,
                     "frame": round(frame.seconds[config.name], 3)},
     }
     result = None
@@ -60,10 +67,11 @@ def scene_summary(scene, config, *, size=512, tile=64):
     return summary, frame, result
 
 
-def write_scene(scene, config, output, *, size=512, tile=64):
+def write_scene(scene, config, output, *, size=512, tile=64, cache_dir=None, use_cache=True):
     """Write :data:`FILES` into the folder ``output`` (made if missing; every file through a
     temporary name, none written unless all could be made). Returns the summary."""
-    summary, frame, result = scene_summary(scene, config, size=size, tile=tile)
+    summary, frame, result = scene_summary(scene, config, size=size, tile=tile,
+                                           cache_dir=cache_dir, use_cache=use_cache)
     classic, model = frame.image("classic"), frame.image(config.name)
     covered = np.zeros(size * size, dtype=bool)
     covered[frame.streams.pixels] = True

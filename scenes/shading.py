@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from models.axes import axis_index
 from models.classic import classic_transform
 from models.fixed_model import transform_floats
 from models.reference import closed_form
@@ -90,13 +91,15 @@ def classic_vectors(streams):
     return _split(classic_transform(a, t, b, n), streams)
 
 
-def formula_vectors(streams):
-    """(ii): L and V through formula (9) in float64, the axis frame at |Ny| = 1."""
+def formula_vectors(streams, axis="y"):
+    """(ii): L and V through formula (9) in float64 about the reference ``axis``, the axis
+    frame at |Ny| = 1."""
     a = _vectors(streams)
     n = np.tile(streams.normal, (len(a) // len(streams.normal), 1))
-    out = closed_form(a, n)
-    pole = n[:, 0] ** 2 + n[:, 2] ** 2 <= 0.0
-    out[pole] = to_unit_frame(a[pole], n[pole])
+    out = closed_form(a, n, axis=axis)
+    across = [k for k in range(3) if k != axis_index(axis)]
+    pole = n[:, across[0]] ** 2 + n[:, across[1]] ** 2 <= 0.0
+    out[pole] = to_unit_frame(a[pole], n[pole], axis)
     return _split(out, streams)
 
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from models.axes import axis_index
 from models.budget import NoBound, error_bound
 from models.flags import Flag
 from models.reference import closed_form
@@ -30,15 +31,16 @@ def float_errors(a, n, codes, config, *, floats=None):
     Returns
     -------
     error : (m,) float64
-    ny : (m,) float64, |Ny| of the input the reference used
+    ny : (m,) float64, |Ny| of the input the reference used (N's component along the
+        configuration's reference axis)
     """
     if floats is None:
         af, nf = config.in_format.decode(a), config.in_format.decode(n)
     else:
         af, nf = floats[:, :3], floats[:, 3:]
-    ref = closed_form(af, nf)
+    ref = closed_form(af, nf, axis=config.axis)
     got = config.out_format.decode(codes)
-    return np.abs(got - ref).max(axis=1), np.abs(nf[:, 1])
+    return np.abs(got - ref).max(axis=1), np.abs(nf[:, axis_index(config.axis)])
 
 
 def _bounds(config, ny):

@@ -31,6 +31,8 @@ FIELD_HELP = {
     "rom_value": "which R a cell stores",
     "rom_rounding": "rounding of the stored R to rom_format",
     "pole_policy": "what happens past the last ROM cell (always at |Ny| = 1)",
+    "axis": "the world axis the frame is built around (the paper's y; Ny is the normal's "
+            "component along it, wiring only)",
     "schedule": "how the RTL spreads the products over multipliers and cycles",
     "timing": "the schedule as drawn, or timing-closed (registers after every step, DSP "
               "input and output registers, an output buffer)",

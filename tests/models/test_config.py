@@ -113,7 +113,7 @@ def test_from_dict_errors():
     with pytest.raises(ValueError, match=r"^unknown configuration field 'rom_entires'; "
                                          r"did you mean 'rom_entries'\?$"):
         Config.from_dict({**data, "rom_entires": 1024})
-    with pytest.raises(ValueError, match=r"^configuration `version` must be 2, not 99$"):
+    with pytest.raises(ValueError, match=r"^configuration `version` must be 3, not 99$"):
         Config.from_dict({**data, "version": 99})
     with pytest.raises(ValueError, match=r"^a configuration must be valid JSON: "):
         Config.from_json("{nope")
@@ -123,10 +123,29 @@ def test_from_dict_errors():
 
 def test_version_1_files_meant_the_paper_key():
     data = preset("accurate").to_dict()
-    del data["r_from"], data["timing"]
+    del data["r_from"], data["timing"], data["axis"]
     assert Config.from_dict({**data, "version": 1}) == preset("accurate")
-    with pytest.raises(UserError, match=r"^configuration lacks fields 'r_from', 'timing'$"):
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'r_from', 'axis', "
+                                        r"'timing'$"):
         Config.from_dict(data)
+
+
+def test_version_2_files_meant_the_paper_axis():
+    data = preset("accurate").replace(axis="z").to_dict()
+    del data["axis"]
+    assert Config.from_dict({**data, "version": 2}) == preset("accurate")
+    # A version 2 file that names an axis is not a version 2 file.
+    with pytest.raises(UserError, match=r"^configuration `version` must be 3, not 2$"):
+        Config.from_dict({**data, "version": 2, "axis": "z"})
+    with pytest.raises(UserError, match=r"^configuration lacks field 'axis'$"):
+        Config.from_dict(data)
+
+
+def test_axis_is_checked_and_kept():
+    with pytest.raises(ValueError, match=r"^`axis` must be one of 'x', 'y', 'z', not 'w'$"):
+        Config(axis="w")
+    c = preset("paper").replace(axis="x")
+    assert Config.from_json(c.to_json()) == c and c.to_dict()["axis"] == "x"
 
 
 def test_from_dict_refuses_missing_fields():

@@ -73,7 +73,7 @@ def test_without_the_conversion_the_pictures_part(monkeypatch):
     render_module = importlib.import_module("scenes.render")
     scene = load_scene("torus")
     monkeypatch.setattr(render_module, "convert_normal_map",
-                        lambda mesh: type("Map", (), {"texels": mesh.normal_map})())
+                        lambda mesh, axis: type("Map", (), {"texels": mesh.normal_map})())
     frame = render(scene, [], size=128)
     _, worst = image_error(frame.values["formula"], frame.values["classic"])
     assert worst > 20

@@ -1,0 +1,119 @@
+"""``tangent-unit fit``: fit the unit to a scene (a built-in one or a glTF binary file): the
+reference axis its pixels keep far from the pole, the cheapest ROM and widths whose picture
+stays within a budget of formula (9)'s, proved on the picture, its resources from synthesis,
+and the configuration saved as JSON."""
+
+import math
+import sys
+import warnings
+
+from fpga import TARGETS, ToolError, synthesize, target
+from models.files import atomic_write
+from scenes import SCENES, SceneWarning, load_scene
+from scenes.fit import DEFAULT_BUDGET, fit_scene
+from ..cli import CommandError
+from ._common import print_json
+from ._progress import add_quiet_argument, busy
+
+__all__ = ["HELP", "add_arguments", "run", "JSON_KEYS"]
+
+HELP = ("fit the unit to a scene (built-in or a .glb file): the reference axis, the cheapest "
+        "ROM and widths within an image-error budget, proved on the picture, saved as a "
+        "configuration")
+
+#: The keys ``--json`` prints first, in this order (more follow them).
+JSON_KEYS = ("scene", "config", "rom_bits", "paper_rom_bits", "dsp", "lut", "psnr_db",
+             "worst_levels")
+
+
+def _budget(text):
+    if text == "paper":
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not value > 0 or math.isinf(value):
+        raise ValueError
+    return value
+
+
+_budget.__name__ = "budget"       # argparse's message: "invalid budget value: 'x'"
+
+
+def add_arguments(parser):
+    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb",
+                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF binary file "
+                             f"with a normal map")
+    parser.add_argument("--budget", type=_budget, default=DEFAULT_BUDGET, metavar="LEVELS",
+                        help=f"8-bit levels any pixel may move from float64 formula (9) "
+                             f"(default: {DEFAULT_BUDGET}); 'paper': no pixel more and no more "
+                             f"root-mean-square than paper's picture moves on the scene")
+    parser.add_argument("-o", "--output", metavar="FILE.json",
+                        help="write the chosen configuration here (default: fit-SCENE.json)")
+    parser.add_argument("--size", type=int, default=512, metavar="PIXELS",
+                        help="the picture's width and height (default: 512)")
+    parser.add_argument("--target", default="ecp5-25k", metavar="|".join(TARGETS),
+                        help="the FPGA whose DSP and LUT counts are reported (default: "
+                             "ecp5-25k; synthesis results are cached)")
+    parser.add_argument("--no-synth", action="store_true",
+                        help="do not synthesize: dsp and lut are null")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_quiet_argument(parser)
+
+
+def run(args):
+    if not 16 <= args.size <= 2048:
+        args._parser.error(f"--size must be between 16 and 2048, not {args.size}")
+    try:
+        target(args.target)
+    except ValueError as error:
+        args._parser.error(str(error))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SceneWarning)
+        scene = load_scene(args.scene)
+    for warning in caught:
+        if issubclass(warning.category, SceneWarning):
+            print(f"tangent-unit fit: warning: {warning.message}", file=sys.stderr)
+        else:
+            warnings.warn_explicit(warning.message, warning.category, warning.filename,
+                                   warning.lineno)
+    output = args.output or f"fit-{scene.name}.json"
+    if not output.endswith(".json"):
+        args._parser.error(f"--output must end in .json, not {output!r}")
+    with busy(args, f"fitting {scene.name}"):
+        try:
+            result = fit_scene(scene, budget=args.budget, size=args.size)
+        except ValueError as error:
+            raise CommandError(str(error)) from None
+        summary = dict(result.summary)
+        if not args.no_synth:
+            try:
+                synth = synthesize(result.config, args.target)
+            except ToolError as error:
+                raise CommandError(str(error)) from None
+            summary.update(dsp=synth["dsp"], lut=synth["lut"], target=args.target)
+    atomic_write(output, result.config.to_json() + "\n")
+    summary["saved"] = output
+    if args.json:
+        print_json({**{k: summary[k] for k in JSON_KEYS}, **summary})
+        return 0
+    c = result.config
+    saving = 1 - summary["rom_bits"] / summary["paper_rom_bits"]
+    psnr = summary["psnr_db"]
+    print(f"{scene.name}: axis {summary['axis']} (|N| along it at the 99.9th percentile of the "
+          f"pixels: " + ", ".join(f"{a} {q:.4f}" for a, q in summary["axis_quantiles"].items())
+          + ")")
+    print(f"  chose {c.rom_index} ROM of {c.rom_entries} x {c.rom_format} = "
+          f"{summary['rom_bits']} bits ({saving:+.0%} against paper's "
+          f"{summary['paper_rom_bits']}), Axyz {c.dot_format}, numerators {c.num_format}")
+    print(f"  the picture moves at most {summary['unit_levels']:.3f} levels from formula (9) "
+          f"(budget {summary['limits']['worst_levels']:g}; paper "
+          f"{summary['paper_unit_levels']:.3f}); against the classic picture "
+          f"{'identical' if psnr is None else f'PSNR {psnr:.2f} dB'}, worst "
+          f"{summary['worst_levels']} levels (paper {summary['paper']['psnr_db']} dB, "
+          f"{summary['paper']['worst_levels']})")
+    if summary["dsp"] is not None:
+        print(f"  {args.target}: {summary['dsp']} DSP, {summary['lut']} LUT")
+    print(f"  saved -> {output}")
+    return 0
