@@ -26,3 +26,14 @@ def paper_runs(synth_cache):
                                 shipped=False)
         runs[name] = (result, list(calls))
     return runs
+
+
+@pytest.fixture(scope="session", autouse=True)
+def map_cache(tmp_path_factory):
+    """Converted normal maps go to a scratch folder for the session, not ~/.cache."""
+    from scenes.mapcache import MAP_CACHE_ENV
+    folder = tmp_path_factory.mktemp("map-cache")
+    patch = pytest.MonkeyPatch()
+    patch.setenv(MAP_CACHE_ENV, str(folder))
+    yield folder
+    patch.undo()

@@ -19,3 +19,5 @@ MIKKTSPACE_DEGREES = 0.05
 CONVERSION_PSNR_DB = 40.0
 CONVERSION_WORST_LEVELS = 8
 BEST_PRESET_PSNR_DB = 50.0
+#: Issue 10's saving of ROM bits against paper that tangent-unit fit must reach on the barrel.
+FIT_ROM_SAVING = 0.30

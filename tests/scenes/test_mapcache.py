@@ -1,0 +1,37 @@
+import numpy as np
+
+from scenes.convert import convert_normal_map
+from scenes.mapcache import cached_normal_map, map_key
+from scenes.scene import load_scene
+
+
+def test_a_map_is_converted_once_then_read(tmp_path):
+    mesh = load_scene("floor").mesh
+    first = cached_normal_map(mesh, axis="x", cache_dir=tmp_path)
+    again = cached_normal_map(mesh, axis="x", cache_dir=tmp_path)
+    assert not first.hit and again.hit and again.converted.axis == "x"
+    fresh = convert_normal_map(mesh, axis="x")
+    assert np.array_equal(again.converted.texels, fresh.texels)
+    assert np.array_equal(again.converted.covered, fresh.covered)
+    assert len(list(tmp_path.iterdir())) == 1
+
+
+def test_the_key_follows_the_axis_and_the_map(tmp_path):
+    mesh = load_scene("floor").mesh
+    other = type(mesh)(**{**mesh.__dict__, "normal_map": mesh.normal_map[::-1].copy()})
+    keys = {map_key(mesh, axis="x"), map_key(mesh, axis="y"), map_key(other, axis="x")}
+    assert len(keys) == 3
+
+
+def test_a_damaged_or_foreign_file_is_a_miss(tmp_path):
+    mesh = load_scene("floor").mesh
+    cached_normal_map(mesh, axis="z", cache_dir=tmp_path)
+    (path,) = tmp_path.iterdir()
+    path.write_bytes(b"not a zip")
+    again = cached_normal_map(mesh, axis="z", cache_dir=tmp_path)
+    assert not again.hit
+    # A file under this key that holds another key's map is not taken.
+    other = next(p for p in [tmp_path / "other.npz"])
+    path.rename(other)
+    other.rename(tmp_path / f"{map_key(mesh, axis='x')}.npz")
+    assert not cached_normal_map(mesh, axis="x", cache_dir=tmp_path).hit
