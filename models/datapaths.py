@@ -14,8 +14,9 @@ Formula (9) of the paper, with the quantization points named by the configuratio
 where the key is |Ny| (``r_from="ny"``, the paper) or h = nx*nx + nz*nz (``"nxz"``: two
 more products). The input ports are the world components; with ``config.axis`` other than
 ``"y"`` the formula's ax..nz read them through the cyclic permutation of :mod:`models.axes`
-(wiring: the ports feed other operands). Every ``q`` saturates and raises the SAT flag; the pole policy ``"axis"``
-replaces x, y by (ax, -sign(ny) az) where the key is beyond the last cell.
+(wiring: the ports feed other operands). Every ``q`` saturates and raises the SAT flag; the
+pole policy ``"axis"`` replaces x, y by (ax, -sign(ny) az) where the key is beyond the last
+cell.
 """
 
 from functools import lru_cache

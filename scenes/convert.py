@@ -3,11 +3,11 @@
 The unit brings L and V into the implicit frame of N alone, T = normalize(Y x N) =
 (Nz, 0, -Nx) R, B = N x T (shared/SPEC.md section 3), or with another reference axis E
 (``Config.axis``, :mod:`models.axes`) T = normalize(E x N), not the MikkTSpace frame the
-asset's map was baked in; the map is converted for one axis. :func:`convert_normal_map` re-bakes the map: it rasterizes the mesh in UV
-space and, per texel, rotates the decoded normal out of the interpolated MikkTSpace frame
-(T, B = w N x T, N) into the unit's frame of the same interpolated N, re-encodes it, and pads
-the borders of the UV islands so that bilinear lookups near an island's edge read converted
-texels.
+asset's map was baked in; the map is converted for one axis. :func:`convert_normal_map`
+re-bakes the map: it rasterizes the mesh in UV space and, per texel, rotates the decoded
+normal out of the interpolated MikkTSpace frame (T, B = w N x T, N) into the unit's frame of
+the same interpolated N, re-encodes it, and pads the borders of the UV islands so that
+bilinear lookups near an island's edge read converted texels.
 """
 
 from dataclasses import dataclass

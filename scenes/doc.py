@@ -7,23 +7,30 @@ machine's (the staleness test compares everything before :data:`TIME_HEADING`).
 
 import platform
 import sys
+import tempfile
 
 import numpy as np
 
 from models.config import preset
+from .fit import DEFAULT_BUDGET, POLE_QUANTILE, fit_scene
 from .images import HEAT_LIMIT
+from .mapcache import cached_normal_map
 from .render import image_error, render
 from .report import FILES
 from .rtl_tile import rtl_tile
 from .scene import SCENES, load_scene
 
-__all__ = ["DOC_PRESETS", "DOC_SIZE", "DOC_TILE", "measure", "render_doc", "TIME_HEADING"]
+__all__ = ["DOC_PRESETS", "DOC_SIZE", "DOC_TILE", "FIT_BUDGETS", "measure", "render_doc",
+           "TIME_HEADING"]
 
 #: The presets measured (paper-ii2 and paper-pipelined compute paper's outputs bit for bit).
 DOC_PRESETS = ("paper", "accurate", "nxz")
 DOC_SIZE = 512
 #: The side of the RTL tile in the doc (the command's default is 64).
 DOC_TILE = 16
+#: The budgets each scene is fitted with in the doc (the barrel also with a looser and with
+#: paper's own image error).
+FIT_BUDGETS = {"barrel": (DEFAULT_BUDGET, 1.0, "paper")}
 #: The heading of the last section, the only one that holds seconds (the staleness test
 #: compares the text before it).
 TIME_HEADING = "## Time"
@@ -40,6 +47,11 @@ def measure():
         ny = np.abs(frame.streams.normal[:, 1])
         vertex_ny = np.abs(scene.mesh.normals[:, 1])
         tile = rtl_tile(scene, frame, configs[0], size=DOC_TILE) if name == "barrel" else None
+        with tempfile.TemporaryDirectory() as folder:
+            cached_normal_map(scene.mesh, cache_dir=folder)
+            frame.seconds["cached"] = cached_normal_map(scene.mesh, cache_dir=folder).seconds
+        fits = [fit_scene(scene, budget=b, size=DOC_SIZE)
+                for b in FIT_BUDGETS.get(name, (DEFAULT_BUDGET,))]
         rows.append({
             "scene": name, "what": SCENES[name][0],
             "triangles": len(scene.mesh.triangles), "pixels": len(frame.streams.pixels),
@@ -48,9 +60,48 @@ def measure():
             "pixel_ny": (float(ny.min()), float(ny.max())),
             "errors": {way: image_error(frame.values[way], classic)
                        for way in ("formula", *DOC_PRESETS)},
-            "seconds": frame.seconds, "tile": tile,
+            "seconds": frame.seconds, "tile": tile, "fits": fits,
         })
     return rows
+
+
+def _fit_rows(rows):
+    out = []
+    for r in rows:
+        for fit in r["fits"]:
+            s, c = fit.summary, fit.config
+            q = s["axis_quantiles"]
+            budget = s["budget"] if s["budget"] == "paper" else f"{s['budget']:g}"
+            psnr, ppsnr = s["psnr_db"], s["paper"]["psnr_db"]
+            out.append(
+                f"| `{r['scene']}` | {budget} | {s['axis']} ({q['x']:.4f} / {q['y']:.4f} / "
+                f"{q['z']:.4f}) | {c.rom_index} {c.rom_entries} x {c.rom_format} | "
+                f"{s['rom_bits']} ({s['rom_bits'] / s['paper_rom_bits'] - 1:+.0%}) | "
+                f"{c.dot_format}, {c.num_format} | {s['unit_levels']:.2f} / "
+                f"{s['unit_rms_levels']:.3f} ({s['paper_unit_levels']:.2f} / "
+                f"{s['paper_unit_rms_levels']:.3f}) | {_db(psnr)} / {s['worst_levels']} "
+                f"({_db(ppsnr)} / {s['paper']['worst_levels']}) |")
+    return out
+
+
+def _fit_note(barrel):
+    """The paragraph on the barrel's fit, its numbers from the measurements."""
+    vn, pn = barrel["vertex_ny"], barrel["pixel_ny"]
+    saving = {f.summary["budget"]: 1 - f.summary["rom_bits"] / f.summary["paper_rom_bits"]
+              for f in barrel["fits"]}
+    loose = max(b for b in saving if b != "paper")
+    return [
+        f"The barrel's pixels use \\|Ny\\| from {pn[0]:.4f} to {pn[1]:.4f}, not the "
+        f"vertices' {vn[0]:.2f}..{vn[1]:.2f}: the rim tops carry the interpolated normal "
+        "through the pole, so no ROM range can be cut from the table there, and y keeps its "
+        "pixels farthest from a pole (the barrel's sides face the camera along x and z). The "
+        "saving comes from the index and the words instead: the segmented index spends its "
+        "cells where R grows; paper's uniform cells are fine at small \\|Ny\\|, where most "
+        "pixels are, and poor near the pole, so its picture's worst pixel moves far and its "
+        f"root-mean-square little. The issue asked for 30% fewer ROM bits at equal image "
+        f"error: with every pixel within {loose:g} level of formula (9) (paper's worst moves "
+        f"further) the fit saves {saving[loose]:.0%}; held to paper's root-mean-square as well "
+        f"(`paper`) it saves {saving['paper']:.0%}."]
 
 
 def _cell(text):
@@ -156,6 +207,29 @@ def render_doc(rows):
         f"The heat map (`heat.png`) shows |model - classic| from black (0) to white "
         f"({HEAT_LIMIT} levels or more).",
         "",
+        "## Fitting the unit to the scene",
+        "",
+        "`tangent-unit fit --scene NAME|PATH.glb [--budget LEVELS|paper] [-o FILE.json] "
+        "[--json]` (`scenes/fit.py`) chooses the reference axis from the pixels (the axis "
+        f"with the least \\|N\\| along it at the {POLE_QUANTILE:.1%} quantile of the covered "
+        "pixels; y on a tie) and then the cheapest ROM, in bits, and the narrowest Axyz and "
+        "numerators whose picture stays within the budget of float64 formula (9)'s with the "
+        "same converted map: every pixel within LEVELS before rounding (default "
+        f"{DEFAULT_BUDGET}), or with `paper`, no pixel and no root-mean-square further than "
+        "`paper`'s own picture. The candidates keep paper's datapath, five multipliers and "
+        "Figure 2's schedule, with a uniform or segmented minimax ROM of 16 to 4096 words, "
+        "and the `axis` pole policy. It saves the configuration; `tangent-unit scene "
+        "--config FILE.json` renders it, with its RTL tile. `--json` adds `dsp` and `lut` "
+        "from `tangent-unit synth`'s flow.",
+        "",
+        "| scene | budget | axis (\\|N\\| at the quantile: x / y / z) | ROM | ROM bits (paper "
+        "16384) | Axyz, numerators | worst / rms move from (9), levels (paper's) | "
+        "against classic: PSNR / worst (paper's) |",
+        "|---|---|---|---|---|---|---|---|",
+        *_fit_rows(rows),
+        "",
+        *_fit_note(barrel),
+        "",
         "## The RTL on a tile",
         "",
         f"`barrel`, `paper`, a {tile.region[2]}x{tile.region[2]} tile at column "
@@ -170,16 +244,23 @@ def render_doc(rows):
         f"Seconds on this machine ({platform.machine()}, Python "
         f"{platform.python_version()}, NumPy {np.__version__}; shared, so they vary). A frame "
         f"is the rasterization, the bit-exact model on every pixel's vectors, the map lookups "
-        f"and the shading; the map's conversion is made once per asset.",
+        f"and the shading; the map's conversion is made once per asset and cached on disk "
+        f"under the digest of the mesh, its map, the axis and the conversion's code "
+        f"(`scenes/mapcache.py`; `$TANGENT_UNIT_MAP_CACHE`, else `~/.cache/tangent-unit/maps`)"
+        f", so a frame of an asset seen before adds only the read.",
         "",
-        "| scene | convert the map | " + " | ".join(f"frame `{p}`" for p in DOC_PRESETS)
-        + " |",
-        "|---|---|" + "---|" * len(DOC_PRESETS),
+        "| scene | convert the map | read it from the cache | "
+        + " | ".join(f"frame `{p}`" for p in DOC_PRESETS) + " |",
+        "|---|---|---|" + "---|" * len(DOC_PRESETS),
     ]
     for r in rows:
         s = r["seconds"]
-        out.append(f"| `{r['scene']}` | {s['convert']:.2f} | "
+        out.append(f"| `{r['scene']}` | {s['convert']:.2f} | {s['cached']:.2f} | "
                    + " | ".join(f"{s[p]:.2f}" for p in DOC_PRESETS) + " |")
+    s = barrel["seconds"]
+    out += ["", f"The barrel at {DOC_SIZE}x{DOC_SIZE} through `paper`'s bit-exact model, end "
+            f"to end (the bar is 5 s): {s['paper'] + s['cached']:.2f} s with the map read from "
+            f"the cache, {s['paper'] + s['convert']:.2f} s with a fresh conversion."]
     return "\n".join(out) + "\n"
 
 

@@ -16,8 +16,10 @@ What a scene needs is measured on its own pixels:
   The candidates are the paper's datapath, multipliers and schedule with the ROM changed:
   uniform or segmented index, 16 to 4096 entries, minimax values, the fewest integer bits
   that hold them and 4 to 12 fraction bits, the ``axis`` pole policy (exact on the pole,
-  where the map was converted in the frame with azimuth 0); then narrower Axyz and
-  numerators where the budget still holds. Each candidate is run on every pixel (the
+  where the map was converted in the frame with azimuth 0); on the paper's s1.14 widths
+  first, and where none meets the budget (the input rounding's floor near the pole), on
+  wider inputs, outputs and intermediates, a bit at a time up to s1.16; then narrower Axyz
+  and numerators where the budget still holds. Each candidate is run on every pixel (the
   fraction bits by bisection), and the first that meets the budget in cost order wins.
 """
 
@@ -48,6 +50,11 @@ DEFAULT_BUDGET = 0.5
 #: The ROM depths and the stored values' fraction bits the fit tries.
 ROM_ENTRIES = tuple(1 << k for k in range(4, 13))
 ROM_FRACTION_BITS = (4, 12)
+#: Where no ROM meets the budget on the base's widths (the input rounding's floor near the
+#: pole), the inputs, outputs, Axyz and numerators are widened together, up to this many
+#: fraction bits.
+MAX_INPUT_FRAC = 16
+_WIDTH_FIELDS = ("in_format", "out_format", "dot_format", "num_format")
 #: The narrowest Axyz and numerator formats tried (fraction bits), below the paper's s1.14.
 MIN_INTERMEDIATE_FRAC = 10
 
@@ -243,12 +250,21 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
     judge.limits = ((paper_worst_move, paper_rms_move) if budget == "paper"
                     else (budget, math.inf))
     fitted = base.replace(name=f"fit-{scene.name}", axis=axis, pole_policy="axis")
-    chosen = _cheapest_rom(judge, fitted)
+    chosen = None
+    for frac in range(fitted.in_format.frac_bits, MAX_INPUT_FRAC + 1):
+        fmt = FixedFormat(True, 1, frac)
+        wider = fitted.replace(**{name: max(getattr(fitted, name), fmt,
+                                            key=lambda f: f.frac_bits)
+                                  for name in _WIDTH_FIELDS})
+        chosen = _cheapest_rom(judge, wider)
+        if chosen is not None:
+            break
     if chosen is None:
-        best = _rom_config(fitted, "segmented", ROM_ENTRIES[-1], ROM_FRACTION_BITS[1])
+        best = _rom_config(wider, "segmented", ROM_ENTRIES[-1], ROM_FRACTION_BITS[1])
         raise ValueError(f"no configuration the fit tries keeps {scene.name!r} within "
-                         f"{judge.limits[0]:g} levels of formula (9); the most accurate ROM "
-                         f"it tries reaches {judge.moves(best)[0]:.3g}")
+                         f"{judge.limits[0]:g} levels of formula (9); the most accurate it "
+                         f"tries ({wider.in_format} inputs) reaches "
+                         f"{judge.moves(best)[0]:.3g}")
     chosen = _narrowest_intermediates(judge, chosen)
     worst_move, rms_move = judge.moves(chosen)
     # The proof on the picture, as `tangent-unit scene` measures it: against the classic
