@@ -34,14 +34,15 @@ OUTPUTS = ("x", "y", "z", "flags")
 def input_names(config):
     """The input ports of ``config``'s unit, in order: its datapath graph's input nodes
     (:data:`INPUTS` for formula (9); A, T, B, N for the classic baseline)."""
-    return tuple(node.name for node in datapath(config).inputs)
+    return tuple(node.params.get("port", node.name) for node in datapath(config).inputs)
 
 
 def input_layout(config):
     """Payload of the input stream: the graph's inputs (ax, ay, az, nx, ny, nz for formula
     (9)), each in its format."""
-    return data.StructLayout({node.name: value_shape(datapath(config).values[node.name])
-                              for node in datapath(config).inputs})
+    graph = datapath(config)
+    return data.StructLayout({node.params.get("port", node.name):
+                              value_shape(graph.values[node.name]) for node in graph.inputs})
 
 
 def output_layout(config):
@@ -146,7 +147,7 @@ class _Builder:
         self.registers = {r.value: r for r in self.plan.registers}
         self._make_multipliers()
         for node in graph.inputs:
-            self._define(node.name, unit.i.payload[node.name])
+            self._define(node.name, unit.i.payload[node.params.get("port", node.name)])
         for node in self.plan.nodes:
             getattr(self, "_op_" + node.op)(node)
         self._drive_multipliers()
