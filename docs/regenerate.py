@@ -27,7 +27,8 @@ sys.path.insert(0, str(DOCS.parent))
 
 from bench.growth import GROWTH_TARGET                                  # noqa: E402
 from bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
-from fpga import synthesize                                            # noqa: E402
+from fpga import TARGETS, synthesize                                   # noqa: E402
+from models.baseline import CLASSIC_PRESETS                             # noqa: E402
 from fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
 from fpga.flow import result_key                                       # noqa: E402
 from fpga.baseline_doc import collect_baseline, render_baseline_synth    # noqa: E402
@@ -113,6 +114,11 @@ def main_(argv=None):
             print(f"fpga/results.json: {config.name} on {GROWTH_TARGET}", file=sys.stderr)
             result = synthesize(config, GROWTH_TARGET, seed=1)
             entries.append((result_key(config, GROWTH_TARGET, 1), result))
+        # The baseline's runs (docs/baseline.md), which the benchmark reads too.
+        for config in CLASSIC_PRESETS.values():
+            for target in TARGETS:
+                result = synthesize(config, target, seed=1)
+                entries.append((result_key(config, target, 1), result))
         atomic_write(SHIPPED_FILE, shipped_text(entries))
 
 

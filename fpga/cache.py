@@ -1,15 +1,16 @@
 """The cache of synthesis results, so a benchmark (or a second ``tangent-unit synth``) reuses
 a place-and-route run instead of repeating it.
 
-A result is stored under the SHA-256 of its key: the configuration's JSON, the target, the
-seed, the tool versions, the flow's version and a digest of the exported Verilog (the
-datapath can change under the same configuration, and then the result must too). Each file
-holds its key and is written atomically; a file whose key differs, or that is not valid JSON,
-is a miss.
+A result is stored under the SHA-256 of its key (``fpga.flow._key``): a digest of the
+exported Verilog and ROM contents (the hardware itself: the datapath can change under the same
+configuration, and then the result must too; a configuration renamed, or given a field that
+leaves the hardware as it was, keeps its results), the target, the seed, the tool versions and
+the flow's version. Each file holds its key and is written atomically; a file whose key
+differs, or that is not valid JSON, is a miss.
 
 The project ships the results behind ``docs/fpga.md`` in :data:`SHIPPED_FILE` (written by
 ``docs/regenerate.py``), each with its key: where a run's key is one of them (the same
-configuration, Verilog, target, seed and tool versions), that measured result is reused, so a
+Verilog and ROM, target, seed and tool versions), that measured result is reused, so a
 fresh checkout does not place and route again what the doc already measured.
 """
 

@@ -186,11 +186,15 @@ def _overflow(cost, target, unit_run):
 
 
 def _key(config, target, seed, files):
+    """What a result is a function of: the design (the exported Verilog and ROM contents,
+    which fix the ports, the latency and the II too), the target, the seed, the tool
+    versions and the flow. Not the configuration's text: a renamed configuration, or a new
+    configuration field that leaves the hardware as it was, reuses the result."""
     digest = hashlib.sha256()
     for name in (VERILOG_FILE, ROM_FILE):
         digest.update(files[name].encode())
-    return {"flow": FLOW_VERSION, "config": config.to_dict(), "target": target.name,
-            "seed": seed, "tools": tool_versions(target), "design": digest.hexdigest()}
+    return {"flow": FLOW_VERSION, "target": target.name, "seed": seed,
+            "tools": tool_versions(target), "design": digest.hexdigest()}
 
 
 def result_key(config, target, seed=1, *, files=None):
@@ -345,7 +349,8 @@ def synthesize(config, target, *, seed=1, cache=True, cache_dir=None, shipped=Tr
         if hit is None and shipped:
             hit = load_shipped(key)
         if hit is not None:
-            return hit
+            # The same hardware, perhaps made by a configuration of another name.
+            return {**hit, "config": config.name, "config_json": config.to_dict()}
     work = tempfile.mkdtemp(prefix=f"tangent-unit-synth-{config.name}-{spec.name}-")
     # A ToolError leaves ``work`` in place: its message names a log in it.
     meta, shape, runs = _measure(config, spec, seed, files, work, timeout)

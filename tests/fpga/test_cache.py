@@ -70,7 +70,13 @@ def test_synthesize_takes_a_shipped_result_without_tools(tmp_path, monkeypatch):
     def refuse(*args, **kwargs):
         raise RuntimeError("a tool ran")
     monkeypatch.setattr(fpga.flow, "run_tool", refuse)
-    assert synthesize(config, "ecp5-25k", cache_dir=tmp_path / "c") == {"fmax_mhz": 1.5}
+    hit = synthesize(config, "ecp5-25k", cache_dir=tmp_path / "c")
+    assert hit == {"fmax_mhz": 1.5, "config": "paper", "config_json": config.to_dict()}
+    # The key is the hardware: the same design under another name is the same result, told
+    # under the name asked for.
+    renamed = config.replace(name="mine")
+    assert result_key(renamed, "ecp5-25k", 1) == key
+    assert synthesize(renamed, "ecp5-25k", cache_dir=tmp_path / "c")["config"] == "mine"
     with pytest.raises(RuntimeError, match="a tool ran"):
         synthesize(config, "ecp5-25k", cache_dir=tmp_path / "c", shipped=False)
     with pytest.raises(RuntimeError, match="a tool ran"):
