@@ -1,7 +1,8 @@
 """The benchmark's tables, as text (Markdown), from :func:`bench.run.run_bench`'s result."""
 
 __all__ = ["format_report", "error_table", "hardware_table", "software_table", "render_doc",
-           "growth_tables", "GOALS", "GOAL_BAND", "claim_rows", "claim_table", "DSP_BAR"]
+           "growth_tables", "GOALS", "GOAL_BAND", "claim_rows", "claim_table", "DSP_BAR",
+           "headline_table"]
 
 
 def _e(value):
@@ -253,4 +254,27 @@ def claim_table(result, baseline="classic-closed"):
                             f"{r['fmax_mhz']:.1f} ({r['fmax_baseline']:.1f})",
                             ", ".join(r["worse_bands"]) or "none",
                             "yes" if r["meets"] else "no"]))
+    return lines
+
+
+def headline_table(result):
+    """The README's table: each preset's and the baseline's timing-closed form, worst error
+    at |Ny| <= 0.9 and 0.999, and per target DSPs, LUT4s, Fmax and ns per vector."""
+    targets = result["targets"]
+    head = ["configuration", "worst error \\|Ny\\| <= 0.9", "<= 0.999"]
+    for t in targets:
+        head += [f"{t} DSP", "LUT4", "MHz", "ns/vector"]
+    lines = _header(head)
+    for entry in result["configs"]:
+        if entry["timing"] != "closed":
+            continue
+        cells = [f"`{entry['name']}`", _e(entry["error"]["0.9"]["worst"]),
+                 _e(entry["error"]["0.999"]["worst"])]
+        for t in targets:
+            if entry["fits"][t]:
+                cells += [str(entry["dsp"][t]), str(entry["lut"][t]),
+                          _n(entry["fmax_mhz"][t]), _n(entry["ns_per_vector"][t])]
+            else:
+                cells += [f"{entry['dsp'][t]}: does not fit", "-", "-", "-"]
+        lines.append(_line(cells))
     return lines
