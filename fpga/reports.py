@@ -99,10 +99,14 @@ _SUFFIX = re.compile(r"(_(TRELLIS|SB|MULT18X18D|DP16KD|CCU2C|LUT4|PFUMX|L6MUX21)
 _PACKED = re.compile(r"(_LC|_DSP|_RAM|_DFFLC)$")
 
 
-def _short(cell):
+def _short(cell, prefix="dut."):
     """A placed cell's name without the packing suffixes; the design under test's cells
-    without their ``dut.`` prefix, the harness's with ``harness.``."""
-    name = cell[4:] if cell.startswith("dut.") else f"harness.{cell}"
+    without their ``prefix``, the harness's with ``harness.`` (where ``prefix`` is empty,
+    every cell is the design's)."""
+    if prefix:
+        name = cell[len(prefix):] if cell.startswith(prefix) else f"harness.{cell}"
+    else:
+        name = cell
     return _SUFFIX.sub("", name) or name
 
 
@@ -111,8 +115,10 @@ def _cell_types(netlist):
             for name, cell in module["cells"].items()}
 
 
-def critical_path(report, netlist, target):
-    """The slowest register-to-register path of the clock, in words and numbers.
+def critical_path(report, netlist, target, *, prefix="dut."):
+    """The slowest register-to-register path of the clock, in words and numbers (the names
+    of cells under ``prefix`` without it, the others as the harness's; an empty ``prefix``:
+    every cell as it is named).
 
     Returns
     -------
@@ -142,7 +148,7 @@ def critical_path(report, netlist, target):
 
     def typed(cell):
         found = types.get(cell) or types.get(_PACKED.sub("", cell))
-        return f"{found} {_short(cell)}" if found else _short(cell)
+        return f"{found} {_short(cell, prefix)}" if found else _short(cell, prefix)
     middle = "".join(f" -> {typed(cell)}" for _, cell in through)
     logic_steps = sum(1 for s in steps if s["type"] == "logic")
     summary = (f"{typed(source)}{middle} -> {typed(sink)}: {logic + routing:.1f} ns "
