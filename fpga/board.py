@@ -37,7 +37,7 @@ from .selftest import SelfTest
 from .stimulus import DEFAULT_SEED
 from .targets import target as find_target
 
-__all__ = ["build_board", "board_config", "BOARD_FLOW_VERSION", "DEFAULT_VECTORS", "DESIGN",
+__all__ = ["build_board", "board_config", "check_clock", "BOARD_FLOW_VERSION", "DEFAULT_VECTORS", "DESIGN",
            "RESULT_FILE", "board_tool_versions"]
 
 #: Bumped whenever the flow or the meaning of a result changes (part of the cache key).
@@ -214,10 +214,7 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
     result = _measure(work, spec, config, seed=seed, dsp=dsp, vectors=vectors,
                       expected=selftest.expected, tools=tools)
     result["clock_mhz"] = clock_mhz
-    if result["fmax_mhz"] < clock_mhz:
-        raise ToolError(f"the {config.name} self-test reaches {result['fmax_mhz']} MHz on "
-                        f"{spec.name}, below its {clock_mhz:g} MHz clock; no bitstream "
-                        f"written; see {os.path.join(work, DESIGN + '.tim')}")
+    check_clock(result, os.path.join(work, f"{DESIGN}.tim"))
     built = os.path.join(work, bitstream_name)
     result["bitstream_sha256"] = _digest_of(built)
     os.makedirs(directory, exist_ok=True)
@@ -233,6 +230,20 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
 def _bytes(path):
     with open(path, "rb") as file:
         return file.read()
+
+
+def check_clock(result, log):
+    """Refuse a build whose Fmax is below the board's clock (it would not run reliably).
+
+    Raises
+    ------
+    fpga.ToolError
+        Naming both frequencies and nextpnr's ``log``.
+    """
+    if result["fmax_mhz"] < result["clock_mhz"]:
+        raise ToolError(f"the {result['config']} self-test reaches {result['fmax_mhz']:g} MHz "
+                        f"on {result['board']}, below its {result['clock_mhz']:g} MHz clock; "
+                        f"no bitstream written; see {log}")
 
 
 def _digest_of(path):

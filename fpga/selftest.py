@@ -68,12 +68,17 @@ class SelfTest(wiring.Component):
         The CRC of the last finished run.
     """
 
-    def __init__(self, config, *, vectors, seed=DEFAULT_SEED, expected=None, unit=None):
+    def __new__(cls, config, *, vectors, seed=DEFAULT_SEED, **kwargs):
+        # Refuse bad arguments before the Elaboratable exists: Amaranth warns about one that
+        # was created and never used.
         if (not isinstance(vectors, int) or isinstance(vectors, bool)
                 or not 1 <= vectors <= MAX_VECTORS):
             raise ValueError(f"`vectors` must be an integer between 1 and {MAX_VECTORS}, "
                              f"not {vectors!r}")
         lfsr.states(seed, 0)                # refuses a seed the LFSR cannot start from
+        return super().__new__(cls, config, vectors=vectors, seed=seed, **kwargs)
+
+    def __init__(self, config, *, vectors, seed=DEFAULT_SEED, expected=None, unit=None):
         self.config = config
         self.vectors = vectors
         self.seed = seed
