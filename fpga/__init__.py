@@ -14,7 +14,7 @@ from .flow import (FLOW_VERSION, MAX_SEED, RESULT_KEYS, check_seed, ceiling_shap
 from .harness import MulShape, Port, harness_verilog, multiplier_verilog, rom_verilog
 from .targets import RESOURCES, TARGETS, Target, target
 from .boards import BOARDS, Board, BoardTop, board
-from .board import DEFAULT_VECTORS, board_config, build_board, check_clock
+from .bitstream import DEFAULT_VECTORS, board_config, build_board, check_clock
 from .selftest import MAX_VECTORS, SelfTest
 
 __all__ = ["synthesize", "RESULT_KEYS", "FLOW_VERSION", "MAX_SEED", "check_seed",

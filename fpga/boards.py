@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import difflib
 
 from amaranth.hdl import Elaboratable, Module, Signal
+from amaranth.lib import io
 
 __all__ = ["Board", "BOARDS", "board", "led_pins", "BoardTop", "HEARTBEAT_HZ"]
 
@@ -124,8 +125,10 @@ class BoardTop(Elaboratable):
     def elaborate(self, platform):
         m = Module()
         m.submodules.selftest = test = self.selftest
-        leds = {role: platform.request(name, number)
-                for role, (name, number) in self.spec.leds.items()}
+        leds = {}
+        for role, (name, number) in self.spec.leds.items():
+            m.submodules[f"{role}_led"] = leds[role] = io.Buffer(
+                "o", platform.request(name, number, dir="-"))
         half = max(1, round(platform.default_clk_frequency / (2 * HEARTBEAT_HZ)))
         count = Signal(range(half))
         beat = Signal()

@@ -25,3 +25,19 @@ def paper_runs(synth_cache):
             result = synthesize(preset("paper"), name, seed=1, cache_dir=synth_cache)
         runs[name] = (result, list(calls))
     return runs
+
+
+@pytest.fixture(scope="session")
+def board_run(synth_cache, tmp_path_factory):
+    """``(result, script runs)`` of ``paper``'s timing-closed self-test built for real for the
+    iCEBreaker (the cheapest board build), into the session's scratch cache."""
+    if not TOOLS_INSTALLED:
+        pytest.skip("the YoWASP tools are not installed")
+    from fpga import board_config, build_board
+    from models.config import preset
+    from tests.fpga.runs import counting_board_builds
+    out = tmp_path_factory.mktemp("board-out")
+    with counting_board_builds() as calls:
+        result = build_board(board_config(preset("paper")), "icebreaker", out_dir=str(out),
+                             cache_dir=synth_cache)
+    return result, list(calls)

@@ -7,7 +7,8 @@ import pytest
 from fpga import ToolError
 from fpga._tools import launcher
 
-__all__ = ["TOOLS_INSTALLED", "counting_tools", "needs_tools", "requires_tools"]
+__all__ = ["TOOLS_INSTALLED", "counting_tools", "counting_board_builds", "needs_tools",
+           "requires_tools"]
 
 
 def _installed():
@@ -39,4 +40,19 @@ def counting_tools():
         return real(name, *args, **kwargs)
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(fpga.flow, "run_tool", counted)
+        yield calls
+
+
+@contextlib.contextmanager
+def counting_board_builds():
+    """Record each run of Amaranth's build script by :mod:`fpga.bitstream` (the board's
+    name)."""
+    import fpga.bitstream
+    calls, real = [], fpga.bitstream._run_script
+
+    def counted(work, spec, *args):
+        calls.append(spec.name)
+        return real(work, spec, *args)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(fpga.bitstream, "_run_script", counted)
         yield calls

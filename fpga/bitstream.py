@@ -37,7 +37,7 @@ from .selftest import SelfTest
 from .stimulus import DEFAULT_SEED
 from .targets import target as find_target
 
-__all__ = ["build_board", "board_config", "check_clock", "BOARD_FLOW_VERSION", "DEFAULT_VECTORS", "DESIGN",
+__all__ = ["build_board", "board_plan", "board_config", "check_clock", "BOARD_FLOW_VERSION", "DEFAULT_VECTORS", "DESIGN",
            "RESULT_FILE", "board_tool_versions"]
 
 #: Bumped whenever the flow or the meaning of a result changes (part of the cache key).
@@ -98,10 +98,10 @@ def _text(path):
         return ""
 
 
-def _run_script(work, spec, timeout):
+def _run_script(work, spec, timeout, env):
     """Run Amaranth's build script in ``work``; a failure names the step and its log."""
     try:
-        done = subprocess.run(["sh", f"build_{DESIGN}.sh"], cwd=work, env=_environment(spec),
+        done = subprocess.run(["sh", f"build_{DESIGN}.sh"], cwd=work, env=env,
                               capture_output=True, text=True, timeout=timeout,
                               stdin=subprocess.DEVNULL)
     except subprocess.TimeoutExpired:
@@ -150,6 +150,25 @@ def _measure(work, spec, config, *, seed, dsp, vectors, expected, tools):
     }
 
 
+def board_plan(config, board, *, vectors=DEFAULT_VECTORS, seed=1, dsp=True):
+    """Amaranth's build plan of the self-test on ``board`` (nothing runs yet).
+
+    Returns
+    -------
+    plan : amaranth.build.run.BuildPlan
+    platform : the board's platform, prepared
+    selftest : SelfTest, the design (its ``expected`` CRC)
+    """
+    from .flow import check_seed
+    spec = find_board(board)
+    check_seed(seed)
+    selftest = SelfTest(config, vectors=vectors)
+    platform = spec.platform()
+    plan = platform.prepare(BoardTop(selftest, spec), name=DESIGN,
+                            **_options(find_target(spec.target), seed, dsp))
+    return plan, platform, selftest
+
+
 def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=True,
                 cache=True, cache_dir=None, timeout=TOOL_TIMEOUT_S, keep=False):
     """Build the self-test of ``config`` for ``board``; write its bitstream and result.
@@ -188,14 +207,8 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
         A tool is missing or failed, or the design is slower than the board's clock (the
         message names the log, which is kept).
     """
-    from .flow import check_seed
     spec = find_board(board)
-    check_seed(seed)
-    target = find_target(spec.target)
-    selftest = SelfTest(config, vectors=vectors)
-    platform = spec.platform()
-    plan = platform.prepare(BoardTop(selftest, spec), name=DESIGN,
-                            **_options(target, seed, dsp))
+    plan, platform, selftest = board_plan(config, board, vectors=vectors, seed=seed, dsp=dsp)
     clock_mhz = round(platform.default_clk_frequency / 1e6, 3)
     tools = board_tool_versions(spec)
     key = {"flow": BOARD_FLOW_VERSION, "board": spec.name, "config": config.to_dict(),
@@ -207,10 +220,11 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
     result = load_result(directory, key) if cache else None
     if result is not None and _digest_of(stored) == result["bitstream_sha256"]:
         return _deliver(result, stored, out_dir, bitstream_name)
+    env = _environment(spec)            # a missing tool is refused before any folder exists
     work = tempfile.mkdtemp(prefix=f"tangent-unit-board-{config.name}-{spec.name}-")
     # A ToolError leaves ``work`` in place: its message names a log in it.
     plan.extract(work)
-    _run_script(work, spec, timeout)
+    _run_script(work, spec, timeout, env)
     result = _measure(work, spec, config, seed=seed, dsp=dsp, vectors=vectors,
                       expected=selftest.expected, tools=tools)
     result["clock_mhz"] = clock_mhz
