@@ -52,16 +52,17 @@ def format_result(result):
     placed = ", ".join(f"{u['used']}/{u['available']} {cells.placed[r]}"
                        for r, u in result["placed"].items() if r != "ff")
     pins = led_pins(spec)
-    leds = "; ".join(f"{role.upper() if role != 'heartbeat' else role} on "
-                     f"{spec.led_words[role]} (pin {pins[role]})" for role in spec.leds)
+    leds = "; ".join(f"{role.upper() if role != 'heartbeat' else role}: "
+                     f"{spec.led_words[role]} (FPGA pin {pins[role]})" for role in spec.leds)
     registered, total = result["dsp_registered_count"]
     lines = [
         f"{result['config']} on {result['board']} ({result['device']}), seed "
         f"{result['seed']}",
         f"  bitstream      {result['bitstream']} (program: "
         f"{spec.program.format(bitstream=result['bitstream'])})",
-        f"  self-test      {result['vectors']} vectors a run, expected CRC-32 "
-        f"{result['expected_crc']}; {leds}",
+        f"  self-test      {result['vectors']} vectors a run, again and again, expected "
+        f"CRC-32 {result['expected_crc']}",
+        f"  LEDs           {leds}",
         f"  resources      {resources} (Yosys, the whole design); placed {placed}",
         f"  fmax           {result['fmax_mhz']:.2f} MHz (the board's clock: "
         f"{result['clock_mhz']:g} MHz)",
