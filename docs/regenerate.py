@@ -6,7 +6,8 @@ the output of a command, so a reader can run the same command and see the same t
 ``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
 every target, seeds 1-5): they come from the result cache, and only the missing ones are
 placed and routed (after a change to the datapath, all of them: about 15 minutes on two
-cores). ``--skip-fpga`` leaves that file alone.
+cores). ``docs/board.md`` likewise, from ``tangent-unit board`` builds (about a minute
+each). ``--skip-fpga`` leaves both files alone.
 """
 
 import contextlib
@@ -14,10 +15,12 @@ import io
 from pathlib import Path
 import re
 import sys
+import tempfile
 
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
 
+from fpga.board_doc import collect as collect_boards, render_board_doc  # noqa: E402
 from fpga.doc import collect, render_fpga_doc                          # noqa: E402
 from models.config import preset                                        # noqa: E402
 from models.files import atomic_write                                  # noqa: E402
@@ -70,6 +73,10 @@ def main_(argv=None):
     if not skip_fpga:
         results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))
+        with tempfile.TemporaryDirectory() as folder:
+            boards = collect_boards(out_dir=folder, progress=lambda step: print(
+                f"board.md: {step}", file=sys.stderr))
+        atomic_write(DOCS / "board.md", render_board_doc(boards))
 
 
 if __name__ == "__main__":

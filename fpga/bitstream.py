@@ -37,8 +37,8 @@ from .selftest import SelfTest
 from .stimulus import DEFAULT_SEED
 from .targets import target as find_target
 
-__all__ = ["build_board", "board_plan", "board_config", "check_clock", "BOARD_FLOW_VERSION", "DEFAULT_VECTORS", "DESIGN",
-           "RESULT_FILE", "board_tool_versions"]
+__all__ = ["build_board", "board_plan", "board_config", "check_clock", "BOARD_FLOW_VERSION",
+           "DEFAULT_VECTORS", "DESIGN", "RESULT_FILE", "board_tool_versions"]
 
 #: Bumped whenever the flow or the meaning of a result changes (part of the cache key).
 BOARD_FLOW_VERSION = 1

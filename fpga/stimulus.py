@@ -11,8 +11,8 @@ scene:
 
 - A: half unit vectors, uniform on the sphere (the unit's normal use); half codes uniform
   over every code of the input format (|A| up to 2 sqrt(3)), which overflow the
-  quantization points and test the saturation logic and the SAT flag. The model is bit-exact on any codes, so
-  those outputs are predicted as exactly as the others.
+  quantization points and test the saturation logic and the SAT flag. The model is
+  bit-exact on any codes, so those outputs are predicted as exactly as the others.
 - N: unit normals rounded to codes (a meaningful frame), |Ny| stratified: half the table in
   equal steps over [0, 1) (every part of a uniform ROM), half in geometric steps of
   1 - |Ny| from 1/2 down to one code (the segmented ROMs' small cells near the pole, where
