@@ -108,7 +108,7 @@ class SelfTest(wiring.Component):
         state = Signal(lfsr.WIDTH, init=self.seed)
         issued = Signal(range(self.vectors + 1))
         fetched = Signal()              # the tables' ports hold a vector's words
-        signs = Signal(6, reset_less=True)      # its complement bits, beside them
+        flips = Signal(6, reset_less=True)      # its complement bits, beside them
         ready = Signal()                # the output register holds a vector
         payload = Signal.like(unit.i.payload, reset_less=True)
         advance = Signal()
@@ -128,12 +128,12 @@ class SelfTest(wiring.Component):
             m.d.sync += [fetched.eq(issued < self.vectors), ready.eq(fetched)]
             with m.If(issued < self.vectors):
                 m.d.sync += [issued.eq(issued + 1), state.eq(leaped),
-                             signs.eq(Cat(state[A_FLIP_BIT:A_FLIP_BIT + 3],
+                             flips.eq(Cat(state[A_FLIP_BIT:A_FLIP_BIT + 3],
                                           state[N_FLIP_BIT:N_FLIP_BIT + 3]))]
             for k, name in enumerate(INPUTS):
                 port, bit = ports[k // 3], k % 3
                 code = port.data[bit * width:(bit + 1) * width]
-                m.d.sync += payload[name].eq(code ^ signs[k].replicate(width))
+                m.d.sync += payload[name].eq(code ^ flips[k].replicate(width))
 
     def _sink(self, m, unit, restart):
         out = unit.o.payload
