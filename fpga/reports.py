@@ -11,7 +11,7 @@ from .harness import MulShape
 
 __all__ = ["module_cells", "count_resources", "multiplier_shapes", "widest_shape",
            "placed_fmax", "placed_utilization", "critical_path", "dsp_registration",
-           "log_errors"]
+           "log_errors", "log_utilisation"]
 
 
 def module_cells(stat, module):
@@ -193,6 +193,15 @@ def dsp_registration(netlist, target, *, prefix=""):
                 params = {k: _param(v) for k, v in cell["parameters"].items()}
                 registered += bool(check(params))
     return registered, total
+
+
+_UTILISATION = re.compile(r"^Info:\s+(\w+):\s+(\d+)/\s*(\d+)", re.M)
+
+
+def log_utilisation(text):
+    """``{placed resource: (used, available)}`` from a nextpnr log's utilisation lines."""
+    return {name: (int(used), int(available))
+            for name, used, available in _UTILISATION.findall(text)}
 
 
 def log_errors(text):

@@ -178,3 +178,15 @@ def test_a_failing_step_is_named_with_its_log(tmp_path):
                                         rf"self-test: Unable to place cell dsp, no BELs left; "
                                         rf"see {log}$"):
         _run_script(str(tmp_path), BOARDS["icebreaker"], 10, None)
+
+
+def test_a_design_too_big_for_the_fpga_says_what_overflowed(tmp_path):
+    from fpga.bitstream import _run_script
+    (tmp_path / f"build_{DESIGN}.sh").write_text(
+        f"printf 'Info: Device utilisation:\\nInfo:   ICESTORM_LC:  2000/  5280    37%%\\n"
+        f"Info:   ICESTORM_DSP:    10/     8   125%%\\nERROR: Unable to place cell\\n' "
+        f"> {DESIGN}.tim\nexit 1\n")
+    log = tmp_path / f"{DESIGN}.tim"
+    with pytest.raises(ToolError, match=rf"^the self-test does not fit the icebreaker's FPGA: "
+                                        rf"10 ICESTORM_DSP of 8; see {log}$"):
+        _run_script(str(tmp_path), BOARDS["icebreaker"], 10, None)

@@ -5,7 +5,7 @@ import pytest
 
 from fpga import MulShape, target
 from fpga.reports import (count_resources, critical_path, dsp_registration, log_errors,
-                          module_cells, placed_fmax, widest_shape)
+                          log_utilisation, module_cells, placed_fmax, widest_shape)
 
 ICE40, ECP5 = target("ice40-up5k"), target("ecp5-25k")
 
@@ -109,6 +109,17 @@ def test_critical_path_names_the_blocks_on_the_way():
                                "1 logic steps)")
     assert path["through"] == ["dut.unit.$64_MULT18X18D_P9"]
     assert critical_path({"critical_paths": []}, netlist, ECP5) is None
+    # A whole design (a board's): every cell named as it is, none as the harness's.
+    whole = critical_path(report, netlist, ECP5, prefix="")
+    assert whole["summary"] == ("TRELLIS_FF dut.unit.mul5_out -> MULT18X18D dut.unit.$64 -> "
+                                "TRELLIS_FF dut.unit.mul5_out: 7.5 ns (4.4 logic, 3.1 "
+                                "routing, 1 logic steps)")
+
+
+def test_log_utilisation():
+    text = ("Info: Device utilisation:\nInfo: \t         ICESTORM_LC:  2375/  5280    44%\n"
+            "Info: \t        ICESTORM_DSP:    10/     8   125%\n")
+    assert log_utilisation(text) == {"ICESTORM_LC": (2375, 5280), "ICESTORM_DSP": (10, 8)}
 
 
 def test_log_errors():
