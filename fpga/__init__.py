@@ -14,7 +14,7 @@ from .flow import (FLOW_VERSION, MAX_SEED, RESULT_KEYS, check_seed, ceiling_shap
 from .harness import MulShape, Port, harness_verilog, multiplier_verilog, rom_verilog
 from .targets import RESOURCES, TARGETS, Target, target
 from .boards import BOARDS, Board, BoardTop, board
-from .bitstream import DEFAULT_VECTORS, board_config, build_board, check_clock
+from .bitstream import DEFAULT_VECTORS, DoesNotFit, board_config, build_board, check_clock
 from .selftest import MAX_VECTORS, SelfTest
 
 __all__ = ["synthesize", "RESULT_KEYS", "FLOW_VERSION", "MAX_SEED", "check_seed",
@@ -22,5 +22,5 @@ __all__ = ["synthesize", "RESULT_KEYS", "FLOW_VERSION", "MAX_SEED", "check_seed"
            "ToolError", "TOOL_TIMEOUT_S", "CACHE_ENV", "default_cache_dir",
            "Target", "TARGETS", "RESOURCES", "target",
            "Port", "MulShape", "harness_verilog", "multiplier_verilog", "rom_verilog",
-           "build_board", "board_config", "check_clock", "DEFAULT_VECTORS", "BOARDS", "Board",
-           "BoardTop", "board", "SelfTest", "MAX_VECTORS"]
+           "build_board", "board_config", "check_clock", "DoesNotFit", "DEFAULT_VECTORS",
+           "BOARDS", "Board", "BoardTop", "board", "SelfTest", "MAX_VECTORS"]

@@ -38,7 +38,8 @@ from .selftest import SelfTest
 from .stimulus import DEFAULT_SEED
 from .targets import target as find_target
 
-__all__ = ["build_board", "board_plan", "board_config", "check_clock", "BOARD_FLOW_VERSION",
+__all__ = ["build_board", "board_plan", "board_config", "check_clock", "DoesNotFit",
+           "BOARD_FLOW_VERSION",
            "DEFAULT_VECTORS", "DESIGN", "RESULT_FILE", "board_tool_versions"]
 
 #: Bumped whenever the flow or the meaning of a result changes (part of the cache key).
@@ -126,8 +127,10 @@ def _run_script(work, spec, timeout, env):
             for name, (used, available) in log_utilisation(_text(pnr_log)).items()
             if used > available]
     if over:
-        raise ToolError(f"the self-test does not fit the {spec.name}'s FPGA: "
-                        f"{'; '.join(over)}; see {pnr_log}")
+        error = DoesNotFit(f"the self-test does not fit the {spec.name}'s FPGA: "
+                           f"{'; '.join(over)}; see {pnr_log}")
+        error.overflow = "; ".join(over)
+        raise error
     for tool, log in reversed(steps):
         path = os.path.join(work, log)
         errors = log_errors(_text(path))
@@ -143,27 +146,55 @@ def _pnr(spec):
     return next(v for v in spec.tools if v.startswith("NEXTPNR"))
 
 
-def _measure(work, spec, config, *, seed, dsp, vectors, expected, tools):
-    target = find_target(spec.target)
+class DoesNotFit(ToolError):
+    """The design needs more of a resource than the board's FPGA has (nextpnr could not
+    place it). ``result`` is what was measured: Yosys's counts, nextpnr's ``placed``
+    utilization and ``overflow`` (what overflowed, in words), no Fmax."""
+
+    result = None
+    overflow = None
+
+
+def _common(work, spec, config, *, seed, dsp, vectors, expected, tools, clock_mhz):
+    """The part of a result that synthesis alone gives."""
     stat = _read_json(os.path.join(work, f"{DESIGN}.stat.json"))
-    netlist = _read_json(os.path.join(work, f"{DESIGN}.json"))
-    report = _read_json(os.path.join(work, f"{DESIGN}.report.json"))
-    counts = count_resources(module_cells(stat, DESIGN), target)
-    registered, total = dsp_registration(netlist, target)
-    path = critical_path(report, netlist, target, prefix="")
     return {
         "board": spec.name, "config": config.name, "timing": config.timing, "seed": seed,
         "dsp_inference": dsp, "vectors": vectors, "lfsr_seed": DEFAULT_SEED,
-        "expected_crc": f"{expected:08x}", **counts,
-        "placed": placed_utilization(report, target),
-        "fmax_mhz": round(placed_fmax(report), 2),
-        "clock_mhz": None,                  # filled by the caller (the platform knows)
-        "critical_path": path["summary"] if path else None,
-        "dsp_registered_count": [registered, total],
+        "expected_crc": f"{expected:08x}",
+        **count_resources(module_cells(stat, DESIGN), find_target(spec.target)),
+        "clock_mhz": clock_mhz,
         "device": spec.description,
         "tools": {**tools, "yosys": stat.get("creator", "").split(" (")[0]},
         "config_json": config.to_dict(),
     }
+
+
+def _measure(work, spec, **common):
+    target = find_target(spec.target)
+    result = _common(work, spec, **common)
+    netlist = _read_json(os.path.join(work, f"{DESIGN}.json"))
+    report = _read_json(os.path.join(work, f"{DESIGN}.report.json"))
+    registered, total = dsp_registration(netlist, target)
+    path = critical_path(report, netlist, target, prefix="")
+    result.update({
+        "placed": placed_utilization(report, target),
+        "fmax_mhz": round(placed_fmax(report), 2),
+        "critical_path": path["summary"] if path else None,
+        "dsp_registered_count": [registered, total],
+    })
+    return result
+
+
+def _unplaced(work, spec, error, **common):
+    """The result of a design that did not fit: what synthesis and the packer measured."""
+    target = find_target(spec.target)
+    result = _common(work, spec, **common)
+    used = log_utilisation(_text(os.path.join(work, f"{DESIGN}.tim")))
+    result["placed"] = {resource: {"used": used[name][0], "available": used[name][1]}
+                        for resource, name in target.placed.items() if name in used}
+    result.update({"fmax_mhz": None, "overflow": error.overflow})
+    return result
 
 
 def board_plan(config, board, *, vectors=DEFAULT_VECTORS, seed=1, dsp=True):
@@ -219,6 +250,9 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
     ------
     ValueError
         ``board`` or ``seed`` is not one that exists, or ``vectors`` is out of range.
+    DoesNotFit
+        The design does not fit the board's FPGA (a :class:`fpga.ToolError`; its ``result``
+        says what was measured). Not cached: every call builds it again.
     fpga.ToolError
         A tool is missing or failed, or the design is slower than the board's clock (the
         message names the log, which is kept).
@@ -240,17 +274,20 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
     work = tempfile.mkdtemp(prefix=f"tangent-unit-board-{config.name}-{spec.name}-")
     # A ToolError leaves ``work`` in place: its message names a log in it. An interrupt
     # removes it.
+    common = dict(config=config, seed=seed, dsp=dsp, vectors=vectors,
+                  expected=selftest.expected, tools=tools, clock_mhz=clock_mhz)
     try:
         plan.extract(work)
         _run_script(work, spec, timeout, env)
+    except DoesNotFit as error:
+        error.result = _unplaced(work, spec, error, **common)
+        raise
     except ToolError:
         raise
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
         raise
-    result = _measure(work, spec, config, seed=seed, dsp=dsp, vectors=vectors,
-                      expected=selftest.expected, tools=tools)
-    result["clock_mhz"] = clock_mhz
+    result = _measure(work, spec, **common)
     check_clock(result, os.path.join(work, f"{DESIGN}.tim"))
     built = os.path.join(work, bitstream_name)
     result["bitstream_sha256"] = _digest_of(built)

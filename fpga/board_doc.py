@@ -10,7 +10,7 @@ row equals the build the default test run makes anyway.
 import sys
 
 from models.config import preset
-from .bitstream import DEFAULT_VECTORS, board_config, build_board
+from .bitstream import DEFAULT_VECTORS, DoesNotFit, board_config, build_board
 from .boards import BOARDS, led_pins
 from .stimulus import DEFAULT_SEED
 from .targets import target
@@ -38,15 +38,20 @@ BOARD_HEADER = ("configuration", "board", "synthesis", "DSP", "LUT4", "carry", "
 
 def collect(*, rows=BOARD_ROWS, out_dir, cache_dir=None, progress=None):
     """``[result]`` of :func:`~fpga.build_board` for every row (cached results are reused,
-    the rest are built: about a minute each), bitstreams into ``out_dir/BOARD-CONFIG``."""
+    the rest are built: about a minute each), bitstreams into ``out_dir/BOARD-CONFIG``; a
+    design that does not fit gives the result of :class:`~fpga.bitstream.DoesNotFit`
+    (built again every time)."""
     results = []
     for name, timing, board, dsp in rows:
         config = board_config(preset(name), timing=timing)
         if progress:
             progress(f"{config.name} on {board}" + ("" if dsp else " without DSPs"))
         folder = f"{out_dir}/{board}-{config.name}" + ("" if dsp else "-nodsp")
-        results.append(build_board(config, board, out_dir=folder, cache_dir=cache_dir,
-                                   dsp=dsp))
+        try:
+            results.append(build_board(config, board, out_dir=folder, cache_dir=cache_dir,
+                                       dsp=dsp))
+        except DoesNotFit as error:
+            results.append(error.result)
     return results
 
 
@@ -58,16 +63,18 @@ def _synthesis(result):
 
 
 def _placed(result, resource):
-    used = result["placed"][resource]
-    return f"{used['used']}/{used['available']}"
+    used = result["placed"].get(resource)
+    return f"{used['used']}/{used['available']}" if used else "-"
 
 
 def row_cells(result):
     """The cells of one result's row."""
+    fmax = (f"{result['fmax_mhz']:.1f}" if result["fmax_mhz"] is not None
+            else f"does not fit: {result['overflow']}")
     return [result["config"], result["board"], _synthesis(result),
             *(str(result[r]) for r in ("dsp", "lut", "carry", "ff", "bram")),
             _placed(result, "dsp"), _placed(result, "lut"), _placed(result, "bram"),
-            f"{result['fmax_mhz']:.1f}", f"{result['clock_mhz']:g}", result["expected_crc"]]
+            fmax, f"{result['clock_mhz']:g}", result["expected_crc"]]
 
 
 def _line(cells):
@@ -94,11 +101,14 @@ def _dsp_effect(results):
         used = r["placed"]["lut"]
         return f"{used['used']} of {used['available']} logic cells " \
                f"({100 * used['used'] / used['available']:.0f} %)"
+
+    def speed(r):
+        return (f"closes at {r['fmax_mhz']:.1f} MHz" if r["fmax_mhz"] is not None
+                else "does not fit the device")
     return [f"Measured: the drawn `paper` unit's self-test built the way Amaranth's iCE40 "
-            f"flow does by default takes {off['dsp']} SB_MAC16 and {logic(off)} and closes "
-            f"at {off['fmax_mhz']:.1f} MHz; with `synth_opts=\"-dsp\"` it takes "
-            f"{on['dsp']} SB_MAC16 and {logic(on)} and closes at {on['fmax_mhz']:.1f} MHz.",
-            ""]
+            f"flow does by default takes {off['dsp']} SB_MAC16 and {logic(off)} and "
+            f"{speed(off)}; with `synth_opts=\"-dsp\"` it takes {on['dsp']} SB_MAC16 and "
+            f"{logic(on)} and {speed(on)}.", ""]
 
 
 def _leds():
@@ -185,6 +195,10 @@ def render_board_doc(results):
         "",
     ]
     for result in results:
+        if result["fmax_mhz"] is None:
+            lines.append(f"- `{result['config']}` on {result['board']} "
+                         f"({_synthesis(result)}): does not fit ({result['overflow']})")
+            continue
         registered, total = result["dsp_registered_count"]
         lines.append(f"- `{result['config']}` on {result['board']} ({_synthesis(result)}): "
                      f"{result['critical_path']}; {registered} of {total} DSP blocks use "

@@ -190,3 +190,43 @@ def test_a_design_too_big_for_the_fpga_says_what_overflowed(tmp_path):
     with pytest.raises(ToolError, match=rf"^the self-test does not fit the icebreaker's FPGA: "
                                         rf"10 ICESTORM_DSP of 8; see {log}$"):
         _run_script(str(tmp_path), BOARDS["icebreaker"], 10, None)
+
+
+def test_a_design_that_does_not_fit_reports_what_was_measured(monkeypatch, tmp_path):
+    """The result of a build nextpnr could not place: Yosys's counts and the packer's
+    utilization, no Fmax and no bitstream; and it is not cached."""
+    import fpga.bitstream
+    from fpga import DoesNotFit
+    calls = []
+
+    def overflow(work, spec, *args):
+        calls.append(work)
+        stat = {"creator": "Yosys 0.70 (git sha1 x)", "modules": {"\\selftest": {
+            "num_cells_by_type": {"SB_LUT4": 5000, "SB_CARRY": 300, "SB_DFF": 900,
+                                  "SB_RAM40_4K": 10}}}}
+        with open(os.path.join(work, f"{DESIGN}.stat.json"), "w", encoding="utf-8") as file:
+            json.dump(stat, file)
+        with open(os.path.join(work, f"{DESIGN}.tim"), "w", encoding="utf-8") as file:
+            file.write("Info: Device utilisation:\nInfo: \t ICESTORM_LC:  5379/  5280   101%\n"
+                       "Info: \t ICESTORM_RAM:    10/    30    33%\n")
+        error = DoesNotFit(f"the self-test does not fit the icebreaker's FPGA: 5379 "
+                           f"ICESTORM_LC of 5280; see {work}/{DESIGN}.tim")
+        error.overflow = "5379 ICESTORM_LC of 5280"
+        raise error
+    monkeypatch.setattr(fpga.bitstream, "_run_script", overflow)
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))     # the kept build folders
+    kwargs = dict(out_dir=str(tmp_path / "out"), vectors=8, cache_dir=str(tmp_path / "cache"),
+                  dsp=False)
+    for attempt in (1, 2):
+        with pytest.raises(DoesNotFit) as caught:
+            build_board(preset("paper"), "icebreaker", **kwargs)
+        assert len(calls) == attempt                    # not served from the cache
+    result = caught.value.result
+    assert (result["dsp"], result["lut"], result["carry"], result["ff"], result["bram"]) == \
+        (0, 5000, 300, 900, 10)
+    assert result["placed"] == {"lut": {"used": 5379, "available": 5280},
+                                "ff": {"used": 5379, "available": 5280},
+                                "bram": {"used": 10, "available": 30}}
+    assert result["fmax_mhz"] is None and result["overflow"] == "5379 ICESTORM_LC of 5280"
+    assert result["dsp_inference"] is False and result["tools"]["yosys"] == "Yosys 0.70"
+    assert not (tmp_path / "out").exists()

@@ -32,8 +32,9 @@ def test_every_row():
     assert [tuple(cells[:2]) for cells in rows] == want, STALE
     for cells, (_, _, _, dsp) in zip(rows, BOARD_ROWS):
         assert len(cells) == len(BOARD_HEADER)
-        assert float(cells[BOARD_HEADER.index("Fmax MHz")]) >= float(
-            cells[BOARD_HEADER.index("clock MHz")])
+        fmax = cells[BOARD_HEADER.index("Fmax MHz")]
+        if not fmax.startswith("does not fit: "):
+            assert float(fmax) >= float(cells[BOARD_HEADER.index("clock MHz")])
         assert ("-dsp" in cells[2] or "synth_ecp5" == cells[2]) == dsp, STALE
 
 
