@@ -24,7 +24,8 @@ def test_ctrl_c_in_any_command_is_one_line_and_130(name, monkeypatch, capsys):
 
     monkeypatch.setattr(_module(name), "run", interrupted)
     argv = {"model": ["model", "in.npy", "out.npz"], "verilog": ["verilog", "-o", "d"],
-            "synth": ["synth", "--target", "ecp5-25k"]}
+            "synth": ["synth", "--target", "ecp5-25k"],
+            "board": ["board", "--board", "icebreaker", "-o", "d"]}
     assert main(argv.get(name, [name])) == 130
     captured = capsys.readouterr()
     assert captured.err == f"tangent-unit {name}: interrupted\n" and captured.out == ""
