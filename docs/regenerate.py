@@ -13,7 +13,8 @@ placed and routed (after a change to the datapath, all of them: about 15 minutes
 cores). The same runs, each with its cache key, and the benchmark's growth configurations go
 to ``fpga/results.json``, which ``tangent-unit synth`` and ``bench`` reuse on a fresh checkout
 where a run's key matches.
-``--skip-fpga`` leaves both files alone.
+``docs/board.md`` likewise, from ``tangent-unit board`` builds (about a minute
+each). ``--skip-fpga`` leaves these files alone.
 """
 
 import contextlib
@@ -21,6 +22,7 @@ import io
 from pathlib import Path
 import re
 import sys
+import tempfile
 
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
@@ -32,6 +34,7 @@ from models.baseline import CLASSIC_PRESETS                             # noqa: 
 from fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
 from fpga.flow import result_key                                       # noqa: E402
 from fpga.baseline_doc import collect_baseline, render_baseline_synth    # noqa: E402
+from fpga.board_doc import collect as collect_boards, render_board_doc  # noqa: E402
 from fpga.doc import collect, render_fpga_doc, shipped_entries         # noqa: E402
 from models.baseline_choices import choice_table                      # noqa: E402
 from models.config import preset                                        # noqa: E402
@@ -120,6 +123,10 @@ def main_(argv=None):
                 result = synthesize(config, target, seed=1)
                 entries.append((result_key(config, target, 1), result))
         atomic_write(SHIPPED_FILE, shipped_text(entries))
+        with tempfile.TemporaryDirectory() as folder:
+            boards = collect_boards(out_dir=folder, progress=lambda step: print(
+                f"board.md: {step}", file=sys.stderr))
+        atomic_write(DOCS / "board.md", render_board_doc(boards))
 
 
 if __name__ == "__main__":
