@@ -14,7 +14,10 @@ every ``ii`` cycles. The shared multipliers' operand multiplexers select the pro
 cycle that holds a valid vector.
 """
 
-from amaranth.hdl import Cat, Const, Module, Mux, ResetSignal, Shape, Signal, signed, unsigned
+from typing import NamedTuple
+
+from amaranth.hdl import (Cat, Const, Fragment, Module, Mux, ResetSignal, Shape, Signal, signed,
+                          unsigned)
 from amaranth.lib import data, fifo, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
@@ -24,8 +27,8 @@ from ._arith import rom_address, saturate
 from models.graph import COMBINATIONAL
 from ._dataflow import plan
 
-__all__ = ["TangentUnit", "input_layout", "output_layout", "output_buffer_depth", "INPUTS",
-           "OUTPUTS"]
+__all__ = ["TangentUnit", "Carrier", "carriers", "input_layout", "output_layout",
+           "output_buffer_depth", "INPUTS", "OUTPUTS"]
 
 #: Fields of the output payload, in order (the input's are :data:`INPUTS`).
 OUTPUTS = ("x", "y", "z", "flags")
@@ -60,6 +63,33 @@ def output_buffer_depth(plan):
     full throughput (one every ``ii`` cycles through the pipeline and the buffer's own
     cycle), and one more."""
     return -(-(plan.latency + 1) // plan.ii) + 1
+
+
+class Carrier(NamedTuple):
+    """A named signal of the unit that holds graph value ``value`` of the vector in stage
+    ``cycle`` (``signal``: its name under ``unit.`` in the export; ``width``, ``signed``: its
+    shape, which may be wider than the value's, as a shared multiplier's operand)."""
+
+    value: str
+    cycle: int
+    signal: str
+    width: int
+    signed: bool
+
+
+def carriers(config):
+    """Every :class:`Carrier` of the unit of ``config``: the signals the builder made for
+    each value in each cycle it exists (registers and named wires), and a timing-closed
+    unit's multiplier operand registers (the operands of the vector one stage after its
+    product's slot).
+
+    Returns
+    -------
+    tuple of Carrier
+    """
+    unit = TangentUnit(config)
+    Fragment.get(unit, None)
+    return unit.carriers
 
 
 def _label(name):
@@ -103,7 +133,10 @@ class TangentUnit(wiring.Component):
                           "o": Out(stream.Signature(output_layout(config)))})
 
     def elaborate(self, platform):
-        return _Builder(self).m
+        builder = _Builder(self)
+        #: Where each value lives (:func:`carriers`), known once the unit is elaborated.
+        self.carriers = builder.carriers()
+        return builder.m
 
 
 class _Builder:
@@ -146,6 +179,14 @@ class _Builder:
         for name, value in zip(("x", "y", "z"), out.params["values"]):
             m.d.comb += self.out_payload[name].eq(self.values[value, latency])
         m.d.comb += self.out_payload.flags.eq(self.values[out.params["flags"], latency])
+
+    def carriers(self):
+        """The named signals that hold each value in each cycle (see :func:`carriers`)."""
+        found = [(value, cycle, signal) for (value, cycle), signal in self.values.items()
+                 if isinstance(signal, Signal)]
+        found += self.operand_carriers
+        return tuple(Carrier(value, cycle, signal.name, signal.shape().width,
+                             signal.shape().signed) for value, cycle, signal in found)
 
     def _output_buffer(self, blocked, in_reset):
         """Timing-closed control: the pipeline never stalls; its results go into a FIFO that
@@ -234,6 +275,8 @@ class _Builder:
         products = graph.products
         schedule = self.plan.schedule
         self.mults = {}
+        self.operand_registers = {}
+        self.operand_carriers = []
         for k in range(1, schedule.multipliers + 1):
             slots = schedule.on(k)
             left = _unify([shapes[products[s.product][0]] for s in slots])
@@ -248,6 +291,7 @@ class _Builder:
                 with self.m.If(self.advance):
                     self.m.d.sync += [a_reg.eq(a), b_reg.eq(b)]
                 product = a_reg * b_reg
+                self.operand_registers[k] = (a_reg, b_reg)
             # A timing-closed product register is kept whole (as the DSP block's output
             # register): Yosys's iCE40 DSP packing would otherwise fold the following sum
             # into the block's adder.
@@ -262,6 +306,10 @@ class _Builder:
         a, b, out, uses = self.mults[slot.multiplier]
         left, right = node.inputs
         uses.append((slot.cycle, self._get(left, slot.cycle), self._get(right, slot.cycle)))
+        if slot.multiplier in self.operand_registers:
+            # The operand registers hold this product's operands one stage after its slot.
+            a_reg, b_reg = self.operand_registers[slot.multiplier]
+            self.operand_carriers += [(left, slot.cycle + 1, a_reg), (right, slot.cycle + 1, b_reg)]
         self._define(node.name, out)
 
     def _drive_multipliers(self):

@@ -1,5 +1,7 @@
 """The float check: every output against the float64 reference, within the error budget."""
 
+from typing import NamedTuple
+
 import numpy as np
 
 from models.budget import NoBound, error_bound
@@ -11,7 +13,7 @@ from .results import Mismatch
 from .timing import closed_timing_errors, timing_errors
 
 __all__ = ["float_errors", "budget_violations", "compare_outputs", "timing_mismatches",
-           "stream_timing_mismatches", "BOUND_BINS"]
+           "stream_timing_mismatches", "stream_reference", "StreamReference", "BOUND_BINS"]
 
 #: |Ny| is split into this many bins; a vector is held to the bound of the largest |Ny| in its
 #: bin (the bound grows with |Ny|), so the bound is computed at most this many times.
@@ -156,16 +158,44 @@ def compare_outputs(a, n, codes, flags, exp_codes, exp_flags, seq, flushed, acce
     return mismatches
 
 
+class StreamReference(NamedTuple):
+    """The timing reference a unit's streams are held to (:mod:`sim.timing`).
+
+    Attributes
+    ----------
+    closed : bool, the timing-closed form (a never-stalling pipeline and an output FIFO)
+    stages : int, the reference pipeline's stages (the unit's latency, without a
+        timing-closed unit's output buffer cycle)
+    forbidden : frozenset of int, the forbidden distances of the schedule the RTL runs (a
+        timing-closed one is re-timed)
+    depth : int or None, the output buffer's depth (the credit), timing-closed only
+    """
+
+    closed: bool
+    stages: int
+    forbidden: frozenset
+    depth: object
+
+
+def stream_reference(config):
+    """The :class:`StreamReference` of ``config``'s unit: the one source of the reference's
+    parameters for the simulations (:func:`stream_timing_mismatches`) and the formal proof's
+    shadow (:mod:`sim.formal`)."""
+    timing = plan(config)
+    return StreamReference(timing.closed, timing.latency, frozenset(timing.schedule.forbidden),
+                           output_buffer_depth(timing) if timing.closed else None)
+
+
 def stream_timing_mismatches(record, config, latency):
     """:func:`timing_mismatches` of a run of ``config``'s unit, against the reference its
     form needs: the lockstep pipeline of ``latency`` stages (the unit's) for the drawn form,
     the never-stalling pipeline and output FIFO for the timing-closed one; the forbidden
     distances are those of the schedule the RTL runs (a timing-closed one is re-timed)."""
-    timing = plan(config)
-    if timing.closed:
-        return timing_mismatches(record, timing.latency, timing.schedule.forbidden,
-                                 closed_depth=output_buffer_depth(timing))
-    return timing_mismatches(record, latency, timing.schedule.forbidden)
+    reference = stream_reference(config)
+    if reference.closed:
+        return timing_mismatches(record, reference.stages, reference.forbidden,
+                                 closed_depth=reference.depth)
+    return timing_mismatches(record, latency, reference.forbidden)
 
 
 def timing_mismatches(record, latency, forbidden, *, closed_depth=None):
