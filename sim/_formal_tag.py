@@ -91,9 +91,10 @@ def tag_functions(config):
         known.update(zip(node.outputs, out))
     z = graph.output.params["values"][2]
     if known[z] != (1, 0):
+        what = (f"z = {known[z][0]} * az + {known[z][1]}" if known[z] else
+                "z is no exact function of az alone")
         raise TagPathError(f"with N = (0, 0, 1) the output z of {config.name!r} is not az "
-                           f"({known[z] or 'it depends on ax or ay'}): the scoreboard's tag "
-                           f"does not ride on z")
+                           f"({what}): the scoreboard's tag does not ride on z")
     return known
 
 

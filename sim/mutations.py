@@ -17,8 +17,8 @@ class NotApplicable(ValueError):
     """The mutation's target is not in this Verilog."""
 
 
-def _sub(pattern, replacement, text, name, *, count=None):
-    new, found = re.subn(pattern, replacement, text)
+def _sub(pattern, replacement, text, name, *, count=None, first=False):
+    new, found = re.subn(pattern, replacement, text, count=1 if first else 0)
     if found == 0 or (count is not None and found != count):
         raise NotApplicable(f"mutation {name!r}: {found} matches of {pattern!r}, expected "
                             f"{count or 'some'}")
@@ -28,10 +28,20 @@ def _sub(pattern, replacement, text, name, *, count=None):
 _TEMP = r"\\\$flatten\\unit\.\$\d+"      # a Yosys temporary of the flattened unit
 
 
-def _hold_broken(text):
-    """The output z register loads in every cycle, also while the output is stalled."""
-    return _sub(r"= \\unit\.advance  \? (\\unit\.z ) : out_z;", r"= \1;", text,
-                "hold-broken", count=1)
+def _hold_broken(field, name):
+    """The output register of ``field`` loads in every cycle, also while the output is
+    stalled."""
+    return lambda text: _sub(r"= \\unit\.advance  \? ([^;?]*) : out_" + field + ";", r"= \1;",
+                             text, name, count=1)
+
+
+_BUFFER = r"\\\$flatten\\unit\.\\output_buffer\.\$\d+ "      # a temporary of the output FIFO
+
+
+def _frozen(pointer, name):
+    """The output FIFO's ``pointer`` register never moves (nor resets)."""
+    return lambda text: _sub(r"(\\unit\.output_buffer\." + pointer + r"  <= )[^;]*;",
+                             r"\1\\unit.output_buffer." + pointer + " ;", text, name, count=1)
 
 
 MUTATIONS = {
@@ -60,7 +70,26 @@ MUTATIONS = {
     # Reset clears no valid bit: vectors in flight survive it.
     "no-reset": lambda t: _sub(r"= rst \? 1'h0 : ", "= 1'h0 ? 1'h0 : ", t, "no-reset"),
     # The stalled output's z changes.
-    "hold-broken": _hold_broken,
+    "hold-broken": _hold_broken("z", "hold-broken"),
+    # The stalled output's x, or its flags, change.
+    "hold-broken-x": _hold_broken("x", "hold-broken-x"),
+    "hold-broken-flags": _hold_broken("flags", "hold-broken-flags"),
+    # A stage register of the sum S (z's path) loads while the pipeline stalls: the vector
+    # behind overwrites the one in it.
+    "stage-loads-while-stalled": lambda t: _sub(
+        r"= \\unit\.advance  \? (\\unit\.S_\d+ ) : \\unit\.S_\d+ ;", r"= \1;", t,
+        "stage-loads-while-stalled", count=None, first=True),
+    # Timing-closed: in_ready ignores the credit count (the output FIFO can overflow).
+    "ignore-credit": lambda t: _sub(r"= \\unit\.in_flight  < \d+'h\w+;", "= 1'h1;", t,
+                                    "ignore-credit", count=1),
+    # Timing-closed: the FIFO's write pointer is stuck (a write overwrites an unread entry).
+    "fifo-overwrite": _frozen("produce", "fifo-overwrite"),
+    # Timing-closed: the FIFO's read pointer is stuck (an entry is read again).
+    "fifo-reread": _frozen("consume", "fifo-reread"),
+    # Timing-closed: the FIFO's read pointer moves while the output is stalled.
+    "fifo-read-while-stalled": lambda t: _sub(
+        r"= " + _BUFFER + r"( \? [^;]*: \\unit\.output_buffer\.consume ;)", r"= out_valid \1", t,
+        "fifo-read-while-stalled", count=1),
 }
 
 

@@ -1,3 +1,4 @@
+import dataclasses
 import json
 
 import numpy as np
@@ -11,7 +12,7 @@ from models.rom import rom_address as model_rom_address
 from rtl._arith import rom_address
 from rtl._dataflow import plan
 from rtl.export import write_export
-from rtl.tangent_unit import TangentUnit
+from rtl.tangent_unit import TangentUnit, _label, carriers
 from sim.harness import simulate
 from .inputs import mixed_inputs
 from .yosys import YOSYS, run_yosys
@@ -241,3 +242,33 @@ def test_in_ready_reaches_out_ready_only_when_drawn(name, timing):
     sim.add_testbench(bench)
     sim.run()
     assert any(follows) == (timing == "drawn")
+
+
+@pytest.mark.parametrize("timing", ["drawn", "closed"])
+@pytest.mark.parametrize("name", PRESETS)
+def test_carriers_name_every_register_of_the_plan(name, timing):
+    """The carriers (what the formal lemmas read) are the plan's registers, by the names and
+    widths the builder gives them, and a timing-closed unit's operand registers hold each
+    product's operands one stage after its slot."""
+    config = dataclasses.replace(preset(name), timing=timing)
+    timing_plan = plan(config)
+    found = {(c.value, c.cycle, c.signal): c for c in carriers(config)}
+    for reg in timing_plan.registers:
+        label = _label(reg.value)
+        for k in range(reg.first, reg.last + 1):
+            signal = f"{label}_held" if reg.shared else f"{label}_{k}"
+            carrier = found[reg.value, k, signal]
+            value = timing_plan.graph.values[reg.value]
+            # a product keeps its multiplier's width (shared: the widest of its operands)
+            product = reg.value in timing_plan.graph.products
+            assert carrier.signed == value.signed
+            assert carrier.width >= value.width if product else carrier.width == value.width
+    operands = {(c.value, c.cycle, c.signal) for c in found.values() if c.signal.endswith("_r")
+                and c.signal.startswith("mul")}
+    expected = set()
+    if timing_plan.closed:
+        for slot in timing_plan.schedule.slots:
+            left, right = timing_plan.graph[slot.product].inputs
+            expected |= {(left, slot.cycle + 1, f"mul{slot.multiplier}_a_r"),
+                         (right, slot.cycle + 1, f"mul{slot.multiplier}_b_r")}
+    assert operands == expected
