@@ -42,6 +42,15 @@ def verilog_names(text):
     return found
 
 
+def _declared(names, name):
+    """The width of ``unit.name`` in the Verilog, or a ValueError that says it is gone."""
+    try:
+        return names[name]
+    except KeyError:
+        raise ValueError(f"the exported Verilog has no unit.{name}: the formal probes follow "
+                         f"the builder's names (sim/_formal_wrapper.py)") from None
+
+
 def _popcount(bits, first, last):
     """A Verilog expression: how many of ``bits[first..last]`` are set."""
     terms = [f"{bits}[{k}]" for k in range(first, last + 1)]
@@ -89,9 +98,8 @@ def wrapper(config, reference, verilog, props):
     ----------
     reference : sim.checks.StreamReference
     verilog : str, the exported ``tangent_unit.v`` (its declared names bound the probes)
-    props : the task's properties: only their probes are made (Yosys removes every cell that
-        no assertion sees before the probes are connected, so a probe of the datapath in a
-        task that does not read it would find nothing)
+    props : the task's properties: only their probes are made (a probe keeps what it reads
+        in the problem: the timing task's has no datapath in it)
 
     Returns
     -------
@@ -112,14 +120,14 @@ def wrapper(config, reference, verilog, props):
     tracked = "scoreboard" in props
     words = []
     if closed:
-        probes += [Probe("p_in_flight", "dut.unit.in_flight", names["in_flight"]),
+        probes += [Probe("p_in_flight", "dut.unit.in_flight", _declared(names, "in_flight")),
                    Probe("p_level", "dut.unit.output_buffer.level",
-                         names["output_buffer.level"])]
+                         _declared(names, "output_buffer.level"))]
     if closed and data:
         probes += [Probe("p_produce", "dut.unit.output_buffer.produce",
-                         names["output_buffer.produce"]),
+                         _declared(names, "output_buffer.produce")),
                    Probe("p_consume", "dut.unit.output_buffer.consume",
-                         names["output_buffer.consume"])]
+                         _declared(names, "output_buffer.consume"))]
     if closed and tracked:
         width = sum(f.shape.width for _, f in output_layout(config))
         words = [Probe(f"p_word_{k}", f"dut.unit.output_buffer.storage[{k}]", width)

@@ -13,6 +13,7 @@ from models.config import preset
 from models.fixed_model import transform_codes
 from rtl.export import VERILOG_FILE, export_files
 from sim import formal
+from sim.checks import stream_reference
 from sim._formal_tag import TagPathError, tag_functions
 from sim.mutations import mutate
 from ._tools import require
@@ -119,3 +120,13 @@ def test_a_task_names_known_properties(tmp_path):
                        r"prove them in two tasks$"):
         formal.prove(preset("paper"), tmp_path, mode="bmc", depth=4,
                      props=["hold", "scoreboard"])
+
+
+def test_a_probe_the_export_lost_is_named():
+    from sim._formal_wrapper import _expected, wrapper
+    config = _config("paper", "closed")
+    with pytest.raises(ValueError, match=r"^the exported Verilog has no unit\.in_flight: the "
+                       r"formal probes follow the builder's names \(sim/_formal_wrapper\.py\)$"):
+        wrapper(config, stream_reference(config), "", ["timing"])
+    with pytest.raises(ValueError, match=r"^tag function 3 \* tag \+ 0 is not a shift$"):
+        _expected(3, 0, 16)

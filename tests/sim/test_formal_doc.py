@@ -3,8 +3,10 @@ writes for the code as it is: every preset in both forms, every task, the code's
 
 from pathlib import Path
 
+import pytest
+
 from sim import formal
-from sim.formal_doc import END, expected_keys, render, table_keys
+from sim.formal_doc import END, expected_keys, main, render, table_keys
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "verification.md"
 STALE = "docs/verification.md's formal table is stale: run `python -m sim.formal_doc --write`"
@@ -30,3 +32,11 @@ def test_the_table_says_what_passed():
     assert text.endswith(END + "\n")
     assert table_keys(text) == {("paper", "drawn", ", ".join(p), formal.INDUCTION_DEPTH)
                                 for p in formal.TASKS}
+
+
+def test_write_needs_every_preset(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["--write", "--config", "paper"])
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.splitlines()[-1] == \
+        "python -m sim.formal_doc: error: --write needs every preset: leave out --config"
