@@ -2,7 +2,7 @@
 
 __all__ = ["format_report", "error_table", "hardware_table", "software_table", "render_doc",
            "growth_tables", "GOALS", "GOAL_BAND", "claim_rows", "claim_table", "DSP_BAR",
-           "headline_table"]
+           "headline_table", "claim_summary"]
 
 
 def _e(value):
@@ -278,3 +278,26 @@ def headline_table(result):
                 cells += [f"{entry['dsp'][t]}: does not fit", "-", "-", "-"]
         lines.append(_line(cells))
     return lines
+
+
+def claim_summary(result, *, preset="paper-pipelined-closed", target="ecp5-25k",
+                  baseline="classic-closed"):
+    """The README's paragraph on the paper's claim, from the run's numbers."""
+    rows = {(r["target"], r["config"]): r for r in claim_rows(result, baseline)}
+    r = rows[(target, preset)]
+    floor = result["floor"]["s1.14"]["floor"]
+    base = next(e for e in result["configs"] if e["name"] == baseline)
+    worse = ("every band" if len(r["worse_bands"]) == 4 else
+             "the bands " + ", ".join(r["worse_bands"])) if r["worse_bands"] else "no band"
+    return (f"What the benchmark says about the paper's claim: at equal throughput on the "
+            f"{target}, `{preset}` takes {r['dsp_ratio']:.2f} of the baseline's DSPs "
+            f"({r['dsp']} of {base['dsp'][target]}), {r['lut']} LUT4s against "
+            f"{r['lut_baseline']} and {r['fmax_mhz']:.1f} MHz against "
+            f"{r['fmax_baseline']:.1f}, but its error is larger in {worse}, and no datapath "
+            f"that sees only the rounded N can close that: with s1.14 inputs, exact "
+            f"arithmetic on the rounded A and N, N renormalized, is already at "
+            f"{floor['0.99']['worst']:.1e} for \\|Ny\\| <= 0.99 and "
+            f"{floor['0.999']['worst']:.1e} for 0.999, against the baseline's "
+            f"{base['error']['0.999']['worst']:.1e} (it is handed the interpolated tangent "
+            f"frame, nine more inputs). The unit wins on cost; on accuracy near the pole it "
+            f"cannot, at equal input format.")

@@ -30,3 +30,19 @@ def test_doc_links_its_picture():
     for name, alt in (("bench.png", "error against cost"), ("growth.png", "growth with the work")):
         assert f"![{alt}]({name})" in text
         assert (DOC.parent / name).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_readme_headline_is_the_bench_json_s():
+    import json
+
+    from bench.report import claim_summary, headline_table
+
+    result = json.loads((DOC.parent / "bench.json").read_text(encoding="utf-8"))
+    readme = (DOC.parents[1] / "README.md").read_text(encoding="utf-8")
+    assert "\n".join(headline_table(result)) in readme, (
+        "the README's headline table is stale: paste bench.report.headline_table of "
+        "docs/bench.json")
+    assert claim_summary(result) in readme, "the README's claim paragraph is stale"
+    # The JSON and the doc come from one run.
+    text = DOC.read_text(encoding="utf-8")
+    assert f"{result['vectors']['random']:,} random unit vector pairs" in text
