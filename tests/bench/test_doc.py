@@ -46,3 +46,18 @@ def test_readme_headline_is_the_bench_json_s():
     # The JSON and the doc come from one run.
     text = DOC.read_text(encoding="utf-8")
     assert f"{result['vectors']['random']:,} random unit vector pairs" in text
+
+
+def test_cheap_is_ten_times_under_paper_near_the_pole():
+    """The README's words on `cheap` (issue 9's bar: at least 10x under paper's worst error
+    over |Ny| <= 0.999 with the same 1024 words and at most one more multiplier)."""
+    import json
+
+    from models.config import preset
+
+    result = json.loads((DOC.parent / "bench.json").read_text(encoding="utf-8"))
+    error = {e["preset"]: e["error"] for e in result["configs"]}
+    assert error["cheap"]["0.999"]["worst"] * 10 <= error["paper"]["0.999"]["worst"]
+    assert error["cheap"]["0.5"]["worst"] > error["paper"]["0.5"]["worst"]
+    cheap, paper = preset("cheap"), preset("paper")
+    assert cheap.rom_entries == paper.rom_entries and cheap.multipliers <= paper.multipliers + 1
