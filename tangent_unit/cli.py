@@ -48,7 +48,7 @@ __all__ = ["main", "COMMANDS", "CommandError", "Terminated", "command_table", "v
 
 #: Subcommands in the order ``--help`` lists them; each is ``tangent_unit.commands.<name>``.
 COMMANDS = ("config", "model", "model-bench", "rom", "budget", "stress", "verilog", "simulate",
-            "synth")
+            "synth", "mutate")
 
 
 class CommandError(Exception):

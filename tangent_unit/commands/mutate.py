@@ -1,0 +1,62 @@
+"""``tangent-unit mutate``: the source mutants of the datapath's code against the default test
+run (:mod:`sim.source_mutants`, :mod:`sim.mutation_runner`)."""
+
+import json
+import sys
+
+from sim.mutation_runner import DEFAULT_TIMEOUT_S, SELECTION, render_markdown, run_mutants
+from sim.source_mutants import MUTANTS
+from ..cli import CommandError
+from ._common import atomic_write
+
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = ("plant each single-point bug of the datapath's source table in a copy of the tree, run "
+        "the tests on it and report which test killed it, with the score")
+
+
+def add_arguments(parser):
+    parser.add_argument("--only", action="append", metavar="ID", default=[],
+                        help="run only this mutant (repeat for several; default: all "
+                             f"{len(MUTANTS)})")
+    parser.add_argument("--tests", action="append", metavar="PATH", default=[],
+                        help="a test file or folder each mutant runs against (repeat for "
+                             f"several; default: {' '.join(SELECTION)})")
+    parser.add_argument("--timeout", type=int, default=DEFAULT_TIMEOUT_S, metavar="S",
+                        help=f"seconds one mutant's tests may take (default: "
+                             f"{DEFAULT_TIMEOUT_S}); past it the mutant counts as killed")
+    parser.add_argument("--json", metavar="FILE", help="write the report as JSON to FILE")
+    parser.add_argument("--list", action="store_true",
+                        help="list the mutants (id, file, kind, fault) and run nothing")
+
+
+def _line(m, outcome):
+    name = m.id if m is not None else "(unmutated tree)"
+    where = f" by {outcome.killer}" if outcome.killer else ""
+    return f"{name}: {outcome.status}{where} ({outcome.seconds:.0f} s)"
+
+
+def run(args):
+    known = {m.id: m for m in MUTANTS}
+    for name in args.only:
+        if name not in known:
+            args._parser.error(f"argument --only: unknown mutant {name!r}; `tangent-unit "
+                               f"mutate --list` lists them")
+    if args.timeout < 1:
+        args._parser.error(f"--timeout must be at least 1 second, not {args.timeout}")
+    if args.list:
+        for m in MUTANTS:
+            print(f"{m.id}\t{m.path}\t{m.kind}\t{m.fault}")
+        return 0
+    mutants = [known[name] for name in dict.fromkeys(args.only)] if args.only else MUTANTS
+    report = run_mutants(mutants, selection=tuple(args.tests) or SELECTION,
+                         timeout=args.timeout,
+                         progress=lambda m, o: print(_line(m, o), file=sys.stderr, flush=True))
+    if args.json:
+        atomic_write(args.json, json.dumps(report, indent=2) + "\n")
+    print(render_markdown(report), end="")
+    survived = report["score"]["survived"]
+    if survived:
+        raise CommandError(f"{len(survived)} mutant{'s' if len(survived) > 1 else ''} "
+                           f"survived: {', '.join(survived)}")
+    return 0
