@@ -3,6 +3,10 @@
 The tests fail when any of these parts is stale; this puts them back in step. Each part is
 the output of a command, so a reader can run the same command and see the same text.
 
+``docs/verification.md``'s table of source mutants is rendered from ``docs/mutants.json``, the
+report of ``tangent-unit mutate --json docs/mutants.json`` (run it after changing the mutants or
+the code they mutate: the better part of an hour on two cores).
+
 ``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
 every target, seeds 1-5): they come from the result cache, and only the missing ones are
 placed and routed (after a change to the datapath, all of them: about 15 minutes on two
@@ -11,6 +15,7 @@ cores). ``--skip-fpga`` leaves that file alone.
 
 import contextlib
 import io
+import json
 from pathlib import Path
 import re
 import sys
@@ -23,6 +28,7 @@ from models.config import preset                                        # noqa: 
 from models.files import atomic_write                                  # noqa: E402
 from models.stress import format_report, run_stress                    # noqa: E402
 from rtl.schedule_doc import render_schedule_doc                        # noqa: E402
+from sim.mutation_runner import with_report                             # noqa: E402
 from tangent_unit.cli import main                                      # noqa: E402
 from tangent_unit.commands.config import render_markdown               # noqa: E402
 from tangent_unit.commands.rom import render_table                     # noqa: E402
@@ -59,9 +65,17 @@ def _stress(text):
                   flags=re.S)
 
 
+def _mutants(text):
+    # The run itself takes the better part of an hour: `tangent-unit mutate --json
+    # docs/mutants.json` makes the report, this only renders it.
+    report = json.loads((DOCS / "mutants.json").read_text(encoding="utf-8"))
+    return with_report(text, report)
+
+
 def main_(argv=None):
     skip_fpga = "--skip-fpga" in (sys.argv[1:] if argv is None else argv)
-    parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress}
+    parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress,
+             "verification.md": _mutants}
     for name, rewrite in parts.items():
         path = DOCS / name
         atomic_write(path, rewrite(path.read_text(encoding="utf-8")))

@@ -29,10 +29,11 @@ import tempfile
 import time
 
 from models.errors import ToolError
-from .source_mutants import MUTANTS, mutated_text
+from .source_mutants import MUTANTS, mutant, mutated_text
 
 __all__ = ["SELECTION", "PYTEST_ARGS", "DEFAULT_TIMEOUT_S", "Outcome", "repository_root",
-           "source_files", "run_tests", "run_mutants", "score", "render_markdown"]
+           "source_files", "run_tests", "run_mutants", "score", "render_markdown",
+           "with_report", "DOC_BEGIN", "DOC_END"]
 
 #: The tests each mutant runs against: part of the default test run, about 80 s on two
 #: cores when nothing fails (the model's tests, the RTL's and the Amaranth simulations).
@@ -44,6 +45,10 @@ PYTEST_ARGS = ("-x", "-q", "-p", "no:cacheprovider")
 DEFAULT_TIMEOUT_S = 1200
 #: Verdicts of one run.
 STATUSES = ("killed", "timeout", "survived")
+
+#: The block of ``docs/verification.md`` that :func:`with_report` rewrites.
+DOC_BEGIN = "<!-- tangent-unit mutate --json docs/mutants.json -->\n"
+DOC_END = "<!-- end of tangent-unit mutate -->"
 
 _FAILED = re.compile(r"^(?:FAILED|ERROR) (\S+)", re.M)
 
@@ -159,7 +164,7 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFA
     -------
     dict, the report: the run's facts (date, commit, versions, selection), the unmutated
     tree's outcome and each mutant's (its table entry with ``status``, ``killer``,
-    ``seconds``), and the :func:`score`
+    ``seconds``); :func:`score` scores it
 
     Raises
     ------
@@ -193,14 +198,13 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFA
             if progress:
                 progress(m, outcome)
             results.append({"id": m.id, "path": m.path, "kind": m.kind, "fault": m.fault,
-                            "old": m.old, "new": m.new, "equivalent": m.equivalent,
-                            "status": outcome.status, "killer": outcome.killer,
-                            "seconds": round(outcome.seconds, 1)})
+                            "old": m.old, "new": m.new, "status": outcome.status,
+                            "killer": outcome.killer, "seconds": round(outcome.seconds, 1)})
     return {"command": "tangent-unit mutate", "date": datetime.date.today().isoformat(),
             "commit": _commit(root), "versions": _versions(), "selection": list(selection),
             "pytest_args": list(PYTEST_ARGS), "timeout_s": timeout,
             "unmutated": {"status": baseline.status, "seconds": round(baseline.seconds, 1)},
-            "mutants": results, "score": score(results)}
+            "mutants": results}
 
 
 def _commit(root):
@@ -219,12 +223,18 @@ def _versions():
     return versions
 
 
+def _equivalent(result):
+    """The table's argument that the mutant of ``result`` cannot change a result, or ''."""
+    return mutant(result["id"]).equivalent
+
+
 def score(results):
-    """Killed mutants over the mutants that can be killed (all but the survivors shown
-    equivalent); a timeout counts as killed."""
+    """Killed mutants over the mutants that can be killed (all but the survivors the table
+    shows equivalent: the argument is the table's, the verdict the run's); a timeout counts
+    as killed."""
     killed = sum(r["status"] != "survived" for r in results)
-    equivalent = sum(r["status"] == "survived" and bool(r["equivalent"]) for r in results)
-    survived = [r["id"] for r in results if r["status"] == "survived" and not r["equivalent"]]
+    equivalent = sum(r["status"] == "survived" and bool(_equivalent(r)) for r in results)
+    survived = [r["id"] for r in results if r["status"] == "survived" and not _equivalent(r)]
     killable = len(results) - equivalent
     return {"mutants": len(results), "killed": killed, "equivalent": equivalent,
             "survived": survived,
@@ -236,9 +246,9 @@ def _cell(text):
 
 
 def render_markdown(report):
-    """The report as the Markdown of ``docs/verification.md``: the run's facts, the table and
-    the score."""
-    v, s = report["versions"], report["score"]
+    """The report as the Markdown of ``docs/verification.md``: the run's facts, the table,
+    the score and the arguments for the survivors shown equivalent."""
+    v, s = report["versions"], score(report["mutants"])
     lines = [
         f"`{report['command']}` on {report['date']} (commit {report['commit']}), Python "
         f"{v['python']}, pytest {v['pytest']}, Hypothesis {v['hypothesis']}, NumPy "
@@ -252,11 +262,21 @@ def render_markdown(report):
     ]
     for r in report["mutants"]:
         verdict = r["status"] + (" (equivalent)" if r["status"] == "survived" and
-                                 r["equivalent"] else "")
+                                 _equivalent(r) else "")
         lines.append(f"| `{r['id']}` | `{r['path']}` | {r['kind']} | {_cell(r['fault'])} | "
                      f"{verdict} | {_cell(r['killer']) and '`' + _cell(r['killer']) + '`'} | "
                      f"{r['seconds']:.0f} |")
     lines += ["", f"**Score: {s['killed']} of {s['mutants'] - s['equivalent']} killable "
                   f"mutants killed ({s['percent']:g}%)**, {s['equivalent']} shown equivalent"
                   + (f"; survivors: {', '.join(s['survived'])}." if s["survived"] else ".")]
+    shown = [r for r in report["mutants"] if r["status"] == "survived" and _equivalent(r)]
+    if shown:
+        lines += ["", "Why the survivors are equivalent:", ""]
+        lines += [f"- `{r['id']}`: {_equivalent(r)}" for r in shown]
     return "\n".join(lines) + "\n"
+
+
+def with_report(text, report):
+    """``text`` (``docs/verification.md``) with its report block rendered from ``report``."""
+    head, rest = text.split(DOC_BEGIN, 1)
+    return head + DOC_BEGIN + render_markdown(report) + DOC_END + rest.split(DOC_END, 1)[1]

@@ -4,7 +4,7 @@ run (:mod:`sim.source_mutants`, :mod:`sim.mutation_runner`)."""
 import json
 import sys
 
-from sim.mutation_runner import DEFAULT_TIMEOUT_S, SELECTION, render_markdown, run_mutants
+from sim.mutation_runner import DEFAULT_TIMEOUT_S, SELECTION, render_markdown, run_mutants, score
 from sim.source_mutants import MUTANTS
 from ..cli import CommandError
 from ._common import atomic_write
@@ -55,7 +55,7 @@ def run(args):
     if args.json:
         atomic_write(args.json, json.dumps(report, indent=2) + "\n")
     print(render_markdown(report), end="")
-    survived = report["score"]["survived"]
+    survived = score(report["mutants"])["survived"]
     if survived:
         raise CommandError(f"{len(survived)} mutant{'s' if len(survived) > 1 else ''} "
                            f"survived: {', '.join(survived)}")

@@ -1,0 +1,160 @@
+"""The source mutants of the datapath's Python (sim/source_mutants.py), their runner
+(sim/mutation_runner.py, ``tangent-unit mutate``) and the table of their run in
+docs/verification.md."""
+
+import ast
+import json
+from pathlib import Path
+import subprocess
+
+import pytest
+
+from models.errors import ToolError
+from sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants, score,
+                                 source_files, with_report)
+from sim.source_mutants import KINDS, MUTANTS, NotApplicable, SourceMutant, mutant, mutated_text
+from tangent_unit.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+DOC = ROOT / "docs" / "verification.md"
+REPORT = ROOT / "docs" / "mutants.json"
+STALE = ("docs/mutants.json is stale: run `tangent-unit mutate --json docs/mutants.json`, then "
+         "`python docs/regenerate.py --skip-fpga`")
+
+
+def test_the_table_covers_the_datapath_code():
+    """At least 25 mutants, one name each, across the RTL arithmetic and builder, the ROM
+    generator, the model's shared pieces and the flags, of every kind the table names."""
+    assert len(MUTANTS) >= 25
+    assert len({m.id for m in MUTANTS}) == len(MUTANTS)
+    assert {m.kind for m in MUTANTS} == set(KINDS)
+    assert {"rtl/_arith.py", "rtl/tangent_unit.py", "rtl/_dataflow.py", "models/rom.py",
+            "models/graph.py", "models/datapaths.py", "models/evaluate.py", "models/fixed.py",
+            "models/flags.py"} == {m.path for m in MUTANTS}
+    assert set(m.path for m in MUTANTS) <= set(source_files(ROOT))
+
+
+@pytest.mark.parametrize("m", MUTANTS, ids=lambda m: m.id)
+def test_each_mutant_is_one_change_that_still_parses(m):
+    """The old text is in its file exactly once (the table cannot rot into a mutant that plants
+    nothing), and the mutated file differs and is still Python: a fault in what the code
+    computes, not a syntax error."""
+    text = (ROOT / m.path).read_text(encoding="utf-8")
+    mutated = mutated_text(m, ROOT)
+    assert mutated != text and m.new in mutated
+    ast.parse(mutated, m.path)
+
+
+def test_a_mutant_whose_text_is_gone_or_repeated_is_refused(tmp_path):
+    (tmp_path / "f.py").write_text("a = 1\nb = a + a\n")
+    gone = SourceMutant("gone", "f.py", "c = 1", "c = 2", "sign", "nothing")
+    with pytest.raises(NotApplicable, match=r"^mutant 'gone': its old text is 0 times in f\.py, "
+                                            r"expected once: 'c = 1'$"):
+        mutated_text(gone, tmp_path)
+    once = SourceMutant("once", "f.py", "a + a", "a - a", "sign", "x")
+    assert mutated_text(once, tmp_path) == "a = 1\nb = a - a\n"
+    with pytest.raises(NotApplicable, match=r"^mutant 'thrice': its old text is 3 times in "
+                                            r"f\.py, expected once: 'a'$"):
+        mutated_text(SourceMutant("thrice", "f.py", "a", "c", "sign", "x"), tmp_path)
+    with pytest.raises(ValueError, match=r"^unknown mutant 'nope'; expected one of "
+                                         r"fixed-max-code, "):
+        mutant("nope")
+
+
+def test_the_tests_of_the_mutated_room_run_first():
+    """A model mutant meets the model's own tests first (so the killing test named is one of
+    the model against the reference, not against the RTL); an RTL mutant meets them last."""
+    assert _ordered(SELECTION, "models/rom.py")[0] == "tests/models"
+    assert _ordered(SELECTION, "rtl/_arith.py") == ["tests/rtl/test_tangent_unit.py",
+                                                    "tests/sim/test_unit_sim.py",
+                                                    "tests/models"]
+
+
+def test_score_counts_survivors_shown_equivalent_apart():
+    runs = [{"id": "fixed-max-code", "status": "killed"}, {"id": "xn-sign", "status": "timeout"},
+            {"id": "yn-sign", "status": "survived"}]
+    assert score(runs) == {"mutants": 3, "killed": 2, "equivalent": 0, "survived": ["yn-sign"],
+                           "percent": 66.7}
+
+
+def test_the_runner_says_killed_and_survived(tmp_path, capsys):
+    """End to end through the command line, on a small selection: the unmutated copy passes;
+    the bad largest code of every format is killed by the format test; the RTL's saturation
+    flag at the largest code survives the format test (it cannot see the RTL), and a survivor
+    fails the command."""
+    out = tmp_path / "report.json"
+    status = main(["mutate", "--only", "fixed-max-code", "--only", "rtl-sat-high-bound",
+                   "--tests", "tests/models/test_fixed.py", "--json", str(out)])
+    captured = capsys.readouterr()
+    assert status == 1
+    assert captured.err.strip().splitlines()[-1] == \
+        "tangent-unit mutate: error: 1 mutant survived: rtl-sat-high-bound"
+    report = json.loads(out.read_text())
+    assert report["unmutated"]["status"] == "survived"
+    assert report["selection"] == ["tests/models/test_fixed.py"]
+    verdicts = {r["id"]: (r["status"], r["killer"]) for r in report["mutants"]}
+    assert verdicts == {
+        "fixed-max-code": ("killed", "tests/models/test_fixed.py::test_parse_and_properties"),
+        "rtl-sat-high-bound": ("survived", "")}
+    assert captured.out == render_markdown(report)
+    assert "(unmutated tree): survived" in captured.err
+
+
+def _tree(root, test):
+    """A small checkout whose one test is ``test``."""
+    for package in ("models", "rtl", "sim", "tangent_unit", "tests"):
+        (root / package).mkdir(parents=True)
+        (root / package / "__init__.py").write_text("")
+    (root / "tests" / "test_one.py").write_text(test)
+    subprocess.run(["git", "init", "-q", str(root)], check=True)
+
+
+def test_an_unmutated_tree_that_fails_its_tests_stops_the_run(tmp_path):
+    """Otherwise every mutant would be reported killed by a test that fails anyway."""
+    _tree(tmp_path, "def test_fails():\n    assert False\n")
+    with pytest.raises(ToolError, match=r"^the unmutated tree fails the selection \(killed: "
+                                        r"tests/test_one\.py::test_fails\); fix that before "
+                                        r"running mutants$"):
+        run_mutants([], root=tmp_path, selection=("tests/test_one.py",))
+
+
+def test_a_copy_that_imports_another_checkout_stops_the_run(tmp_path):
+    """The copy must test its own (mutated) code, not an installed one."""
+    _tree(tmp_path, "def test_passes():\n    pass\n")
+    (tmp_path / "rtl" / "__init__.py").unlink()     # rtl then comes from elsewhere, or not at all
+    with pytest.raises(ToolError, match=r"^the copied tree at .* does not import its own "
+                                        r"packages: "):
+        run_mutants([], root=tmp_path, selection=("tests/test_one.py",))
+
+
+def test_a_selection_the_tree_lacks_is_refused(tmp_path):
+    _tree(tmp_path, "def test_passes():\n    pass\n")
+    with pytest.raises(ToolError, match=r"^the test selection names tests/nothing\.py, which "):
+        run_mutants([], root=tmp_path, selection=("tests/nothing.py",))
+
+
+def test_usage_errors(capsys):
+    from tests.tangent_unit._cli import usage_error
+    assert usage_error(["mutate", "--only", "nope"], capsys) == (
+        "tangent-unit mutate: error: argument --only: unknown mutant 'nope'; `tangent-unit "
+        "mutate --list` lists them")
+    assert usage_error(["mutate", "--timeout", "0"], capsys) == (
+        "tangent-unit mutate: error: --timeout must be at least 1 second, not 0")
+
+
+def test_list(capsys):
+    assert main(["mutate", "--list"]) == 0
+    rows = [line.split("\t") for line in capsys.readouterr().out.splitlines()]
+    assert rows == [[m.id, m.path, m.kind, m.fault] for m in MUTANTS]
+
+
+def test_the_doc_is_the_report_of_this_table():
+    """docs/mutants.json holds a run of every mutant of the table as it is now, and
+    docs/verification.md shows that run; every mutant is killed or shown equivalent."""
+    report = json.loads(REPORT.read_text(encoding="utf-8"))
+    ran = [(r["id"], r["path"], r["old"], r["new"]) for r in report["mutants"]]
+    assert ran == [(m.id, m.path, m.old, m.new) for m in MUTANTS], STALE
+    text = DOC.read_text(encoding="utf-8")
+    assert with_report(text, report) == text, STALE
+    assert score(report["mutants"])["survived"] == []
+    assert report["unmutated"]["status"] == "survived"
