@@ -1,7 +1,9 @@
 """Drives the RTL cycle by cycle and compares it with the models: bit for bit with the
 fixed-point model, within the error budget with the float reference; runs the exported
 Verilog under Verilator (:mod:`sim.verilator`) and Icarus (:mod:`sim.icarus`) and proves its
-stream interface with SymbiYosys (:mod:`sim.formal`)."""
+stream interface with SymbiYosys (:mod:`sim.formal`); plants bugs in the exported Verilog
+(:mod:`sim.mutations`) and in the Python that generates the model and the RTL
+(:mod:`sim.source_mutants`, run against the tests by :mod:`sim.mutation_runner`)."""
 
 from .harness import CLOCK_PERIOD, simulate
 from .results import MISMATCH_KINDS, Mismatch, SimResult

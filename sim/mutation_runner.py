@@ -174,7 +174,7 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFA
     """
     root = Path(root or repository_root())
     files = source_files(root)
-    missing = [test for test in selection if not (root / test).exists()]
+    missing = [test for test in selection if not (root / test.split("::")[0]).exists()]
     if missing:
         raise ToolError(f"the test selection names {', '.join(missing)}, which {root} does "
                         f"not have")

@@ -102,6 +102,19 @@ def test_saturation_is_flagged():
     assert result.codes[0, 2] == 32767
 
 
+def test_a_saturated_dot_product_alone_raises_sat():
+    """D's own saturation raises SAT where no later one does. In ``paper`` a saturated D
+    always saturates z too (both quantize S to the same range), so a narrower dot format
+    shows it: A = N = (1, 0, 0) gives S = 1, beyond s0.14, with Xn = Yn = 0 and z = 1 in range.
+    Planted: D's flag left out of the flags word (mutant ``sat-d-unflagged``)."""
+    c = Config(name="narrow-dot", dot_format="s0.14")
+    v = np.array([[16384, 0, 0]])
+    result = transform_codes(v, v, c)
+    assert result.codes.tolist() == [[0, 0, 16384]]
+    assert result.flags.tolist() == [Flag.SAT]
+    assert scalar_transform(v[0], v[0], c) == ((0, 0, 16384), int(Flag.SAT))
+
+
 def test_pole_policies():
     a = np.array([[3000, 5000, -7000], [3000, 5000, -7000]])
     n = np.array([[0, 16384, 0], [0, -16384, 0]])
