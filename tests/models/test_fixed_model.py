@@ -4,6 +4,7 @@ from hypothesis import given, settings, strategies as st
 
 from models.budget import error_bound
 from models.config import Config, PRESETS, preset
+from models.datapaths import datapath
 from models.fixed_model import (transform_codes, transform_columns, transform_floats,
                                 encode_inputs)
 from models.flags import Flag
@@ -113,6 +114,23 @@ def test_a_saturated_dot_product_alone_raises_sat():
     assert result.codes.tolist() == [[0, 0, 16384]]
     assert result.flags.tolist() == [Flag.SAT]
     assert scalar_transform(v[0], v[0], c) == ((0, 0, 16384), int(Flag.SAT))
+
+
+def test_a_one_sided_saturation_still_clips():
+    """Rounding to nearest can carry a range one code past the top of its format and no
+    further at the bottom (Xn, s1.14 products rounded to s3.12: -32767..32768 in
+    -32768..32767): the evaluator must clip it all the same. A = (-2, 0, -2), N = (2 - ulp, 0,
+    -2) gives Xn = 32768, clipped to 32767, x = 32767 * R(0) in a format wide enough to show
+    it. Planted: no clip where one side of the range fits (mutant ``model-clip-skipped``)."""
+    c = Config(name="one-sided", num_format="s3.12", num_rounding="nearest",
+               out_format="s3.14")
+    xn = datapath(c).values["Xn.q"]
+    assert (xn.lo, xn.hi) == (c.num_format.min_code + 1, c.num_format.max_code + 1)
+    a, n = np.array([[-32768, 0, -32768]]), np.array([[32767, 0, -32768]])
+    result = transform_codes(a, n, c)
+    assert result.codes[0, 0] == (32767 * rom_codes(c)[0]) >> 9
+    assert result.flags.tolist() == [Flag.SAT]
+    assert scalar_transform(a[0], n[0], c) == (tuple(result.codes[0]), int(Flag.SAT))
 
 
 def test_pole_policies():
