@@ -286,7 +286,10 @@ class _Run:
             if ready and sensed & out_valid_bit:
                 outputs.append(sensed & out_mask)
                 delivered_at.append(cycle)
-                moved = True
+                # Progress only where it answers a vector taken: outputs with none in flight
+                # (a unit that takes input without in_ready floods them) end the run after
+                # its patience, not never.
+                moved = moved or len(outputs) <= len(expected)
             cycle += 1
             done = k == count and len(outputs) >= len(expected)
             if done and cycle >= reset_end:

@@ -1,9 +1,11 @@
 """Planted bugs: wrappers with a unit's ports around a working unit, each wrong in one way the
 harness must notice (a value, a lost, duplicated or reordered output, input no longer taken,
 a reset that does not flush, a stalled output that does not hold, an input sampled without
-valid, a pipeline that advances only when the consumer is ready)."""
+valid, a pipeline that advances only when the consumer is ready, outputs that keep coming
+with no vector in flight)."""
 
-from amaranth.hdl import ClockDomain, ClockSignal, DomainRenamer, EnableInserter, Module, Signal
+from amaranth.hdl import (ClockDomain, ClockSignal, DomainRenamer, EnableInserter, Module, Mux,
+                          Signal)
 from amaranth.lib import wiring
 
 __all__ = ["FAULTS", "make_fault"]
@@ -115,6 +117,27 @@ class Stuck(_Wrap):
         return m
 
 
+class Flood(_Wrap):
+    """Stops taking input after its first vector, then sends its last output again whenever
+    the consumer is ready: outputs keep coming with no vector in flight (as from a unit that
+    takes its input whether or not in_ready is high: the copies keep its in_ready low)."""
+
+    def elaborate(self, platform):
+        m = Module()
+        self._through(m, output=False)
+        taken, sent = Signal(), Signal()
+        held = Signal.like(self.inner.o.payload)
+        with m.If(self.i.valid & self.i.ready):
+            m.d.sync += taken.eq(1)
+        with m.If(taken):
+            m.d.comb += [self.i.ready.eq(0), self.inner.i.valid.eq(0)]
+        m.d.comb += [self.inner.o.ready.eq(1), self.o.valid.eq(sent | self.inner.o.valid),
+                     self.o.payload.eq(Mux(self.inner.o.valid, self.inner.o.payload, held))]
+        with m.If(self.inner.o.valid):
+            m.d.sync += [held.eq(self.inner.o.payload), sent.eq(1)]
+        return m
+
+
 class NoReset(_Wrap):
     """The unit runs in a domain on the same clock without a reset: a reset flushes nothing."""
 
@@ -174,7 +197,7 @@ class AdvanceOnReady(_Wrap):
 FAULTS = {"flip-bit": FlipBit, "drop-under-stall": DropUnderStall, "duplicate": Duplicate,
           "swap-pairs": SwapPairs, "stuck": Stuck, "no-reset": NoReset,
           "change-under-stall": ChangeUnderStall, "sample-without-valid": SampleWithoutValid,
-          "advance-on-ready": AdvanceOnReady}
+          "advance-on-ready": AdvanceOnReady, "flood": Flood}
 
 
 def make_fault(name, inner):

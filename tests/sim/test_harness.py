@@ -120,6 +120,20 @@ def test_a_unit_that_stops_taking_input_is_reported(stream):
     assert len(timing) == 1 and timing[0].note.endswith("(a throughput loss)")
 
 
+def test_outputs_with_no_vector_in_flight_do_not_keep_the_run_alive(stream):
+    """A unit that stops taking input but keeps sending outputs: the outputs are no progress
+    (the run used to go on for ever), so the run ends after its patience and reports them.
+    Seen with the source mutant ``rtl-transfer-without-ready`` (the RTL takes a vector
+    whenever in_valid is high), which hung the default run instead of failing it."""
+    a, n, floats = stream
+    result = simulate(a[:20], n[:20], CONFIG, floats=floats[:20], seed=12, p_in=STALL,
+                      p_out=STALL, unit=make_fault("flood", TangentUnit(CONFIG)))
+    assert len(result.accepted) == 1
+    kinds = {m.kind for m in result.mismatches}
+    assert {"missing", "extra"} <= kinds
+    assert result.cycles < 1000
+
+
 def test_outputs_surviving_a_reset_are_reported(stream):
     result = _run(stream, unit=make_fault("no-reset", TangentUnit(CONFIG)), p_out=0.9,
                   reset_at=200)
