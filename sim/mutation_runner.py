@@ -23,6 +23,7 @@ from pathlib import Path
 import platform
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -126,21 +127,36 @@ def run_tests(tree, selection, *, timeout=DEFAULT_TIMEOUT_S):
     """Run ``pytest -x`` on ``selection`` (paths in ``tree``) in ``tree``; an :class:`Outcome`."""
     command = [sys.executable, "-m", "pytest", *PYTEST_ARGS, *selection]
     start = time.monotonic()
-    try:
-        done = subprocess.run(command, cwd=tree, env=_env(tree), capture_output=True,
-                              text=True, timeout=timeout, check=False)
-    except subprocess.TimeoutExpired:
-        return Outcome("timeout", f"no result after {timeout} s", time.monotonic() - start)
+    # A session of its own, so that a timeout or Ctrl-C ends the tests' own children too
+    # (the tools some tests run) and none is left behind.
+    with subprocess.Popen(command, cwd=tree, env=_env(tree), stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, start_new_session=True) as proc:
+        try:
+            output, _ = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            _kill(proc)
+            return Outcome("timeout", f"no result after {timeout} s", time.monotonic() - start)
+        except BaseException:
+            _kill(proc)
+            raise
     seconds = time.monotonic() - start
-    if done.returncode == 0:
+    if proc.returncode == 0:
         return Outcome("survived", "", seconds)
-    output = done.stdout + done.stderr
     failed = _FAILED.findall(output)
     if failed:
         return Outcome("killed", failed[0], seconds)
     lines = [line for line in output.strip().splitlines() if line.strip()]
-    return Outcome("killed", f"pytest exit {done.returncode}: "
+    return Outcome("killed", f"pytest exit {proc.returncode}: "
                    f"{lines[-1].strip() if lines else 'no output'}", seconds)
+
+
+def _kill(proc):
+    """End ``proc`` and everything it started (its session)."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.communicate()
 
 
 def _ordered(selection, path):

@@ -62,8 +62,8 @@ _FIXED, _GRAPH, _PATHS = "models/fixed.py", "models/graph.py", "models/datapaths
 _ROM, _EVAL, _FLAGS = "models/rom.py", "models/evaluate.py", "models/flags.py"
 _ARITH, _UNIT, _PLAN = "rtl/_arith.py", "rtl/tangent_unit.py", "rtl/_dataflow.py"
 #: The comment between SAT and POLE in models/flags.py (the swap spans it).
-_POLE_DOC = ("    #: |Ny| fell beyond the last ROM cell (the pole, |Ny| = 1, or a non-unit N past it);\n"
-             "    #: the configuration's ``pole_policy`` decided the output.\n    ")
+_POLE_DOC = ("    #: |Ny| fell beyond the last ROM cell (the pole, |Ny| = 1, or a non-unit N "
+             "past it);\n    #: the configuration's ``pole_policy`` decided the output.\n    ")
 
 MUTANTS = (
     # -- the formats and the graph (shared by the model and the RTL) --------------------------

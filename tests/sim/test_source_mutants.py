@@ -10,8 +10,8 @@ import subprocess
 import pytest
 
 from models.errors import ToolError
-from sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants, score,
-                                 source_files, with_report)
+from sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants, run_tests,
+                                 score, source_files, with_report)
 from sim.source_mutants import KINDS, MUTANTS, NotApplicable, SourceMutant, mutant, mutated_text
 from tangent_unit.cli import main
 
@@ -125,6 +125,27 @@ def test_a_copy_that_imports_another_checkout_stops_the_run(tmp_path):
     with pytest.raises(ToolError, match=r"^the copied tree at .* does not import its own "
                                         r"packages: "):
         run_mutants([], root=tmp_path, selection=("tests/test_one.py",))
+
+
+def _running(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as file:
+            return file.read().rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+    except FileNotFoundError:
+        return False
+
+
+def test_a_run_past_its_timeout_ends_with_everything_it_started(tmp_path):
+    """A hanging mutant is a timeout, and the tools its tests started do not outlive it."""
+    _tree(tmp_path, "import subprocess, time\n"
+                    "def test_hangs():\n"
+                    "    child = subprocess.Popen(['sleep', '300'])\n"
+                    "    open('child.pid', 'w').write(str(child.pid))\n"
+                    "    time.sleep(300)\n")
+    outcome = run_tests(tmp_path, ("tests/test_one.py",), timeout=5)
+    assert (outcome.status, outcome.killer) == ("timeout", "no result after 5 s")
+    assert outcome.seconds < 60
+    assert not _running(int((tmp_path / "child.pid").read_text()))
 
 
 def test_a_selection_the_tree_lacks_is_refused(tmp_path):
