@@ -283,12 +283,13 @@ def render_markdown(report):
                      f"{verdict} | {_cell(r['killer']) and '`' + _cell(r['killer']) + '`'} | "
                      f"{r['seconds']:.0f} |")
     lines += ["", f"**Score: {s['killed']} of {s['mutants'] - s['equivalent']} killable "
-                  f"mutants killed ({s['percent']:g}%)**, {s['equivalent']} shown equivalent"
+                  f"mutants killed ({s['percent']:g}%)**; {s['mutants']} mutants, "
+                  f"{s['equivalent']} shown equivalent"
                   + (f"; survivors: {', '.join(s['survived'])}." if s["survived"] else ".")]
     shown = [r for r in report["mutants"] if r["status"] == "survived" and _equivalent(r)]
     if shown:
         lines += ["", "Why the survivors are equivalent:", ""]
-        lines += [f"- `{r['id']}`: {_equivalent(r)}" for r in shown]
+        lines += [f"- `{r['id']}`: {_equivalent(r)}." for r in shown]
     return "\n".join(lines) + "\n"
 
 
