@@ -7,6 +7,10 @@ the output of a command, so a reader can run the same command and see the same t
 baseline`` report and its ``tangent-unit synth`` rows (from the cache; ``--skip-fpga``
 leaves those rows alone).
 
+``docs/verification.md``'s table of source mutants is rendered from ``docs/mutants.json``, the
+report of ``tangent-unit mutate --json docs/mutants.json`` (run it after changing the mutants or
+the code they mutate: the better part of an hour on two cores).
+
 ``docs/fpga.md`` is made of place-and-route results (``tangent-unit synth``, every preset on
 every target, seeds 1-5): they come from the result cache, and only the missing ones are
 placed and routed (after a change to the datapath, all of them: about 15 minutes on two
@@ -19,6 +23,7 @@ each). ``--skip-fpga`` leaves these files alone.
 
 import contextlib
 import io
+import json
 from pathlib import Path
 import re
 import sys
@@ -42,6 +47,7 @@ from models.files import atomic_write                                  # noqa: E
 from models.stress import format_report, run_stress                    # noqa: E402
 from rtl.schedule_doc import render_schedule_doc                        # noqa: E402
 from scenes.doc import measure as measure_scenes, render_doc as render_scenes_doc  # noqa: E402
+from sim.mutation_runner import with_report                             # noqa: E402
 from tangent_unit.cli import main                                      # noqa: E402
 from tangent_unit.commands.config import render_markdown               # noqa: E402
 from tangent_unit.commands.rom import render_table                     # noqa: E402
@@ -97,10 +103,18 @@ def _baseline(text, *, fpga=True):
     return text
 
 
+def _mutants(text):
+    # The run itself takes the better part of an hour: `tangent-unit mutate --json
+    # docs/mutants.json` makes the report, this only renders it.
+    report = json.loads((DOCS / "mutants.json").read_text(encoding="utf-8"))
+    return with_report(text, report)
+
+
 def main_(argv=None):
     skip_fpga = "--skip-fpga" in (sys.argv[1:] if argv is None else argv)
     parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress,
-             "baseline.md": lambda text: _baseline(text, fpga=not skip_fpga)}
+             "baseline.md": lambda text: _baseline(text, fpga=not skip_fpga),
+             "verification.md": _mutants}
     for name, rewrite in parts.items():
         path = DOCS / name
         atomic_write(path, rewrite(path.read_text(encoding="utf-8")))
