@@ -36,7 +36,7 @@ def test_quick_run_writes_table_json_plot_and_doc(paper_runs, synth_cache, capsy
     text = capsys.readouterr().out
     data = json.loads((out / "b.json").read_text())
     names = [c["name"] for c in data["configs"]]
-    assert names == ["paper", "paper-closed"]
+    assert names == ["paper", "paper-closed", "classic", "classic-closed", "classic-table"]
     paper = data["configs"][0]
     assert set(paper["error"]) == {"0.5", "0.9", "0.99", "0.999", "1"}
     for target in ("ecp5-25k", "ice40-up5k"):
