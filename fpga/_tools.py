@@ -6,13 +6,15 @@ the folder that holds its files, with relative paths.
 """
 
 import importlib.metadata
+import json
 import os
 import subprocess
 
 from models.errors import ToolError
 from rtl import find_tool
 
-__all__ = ["ToolError", "launcher", "run_tool", "package_versions", "TOOL_TIMEOUT_S"]
+__all__ = ["ToolError", "launcher", "run_tool", "package_versions", "TOOL_TIMEOUT_S",
+           "read_json", "read_text"]
 
 #: The longest one tool run may take (the largest preset places and routes in under a minute).
 TOOL_TIMEOUT_S = 900
@@ -61,3 +63,18 @@ def run_tool(name, args, *, cwd, log, timeout=TOOL_TIMEOUT_S):
     with open(os.path.join(cwd, f"{log}.out"), "w", encoding="utf-8") as file:
         file.write(done.stdout + done.stderr)
     return done.returncode
+
+
+def read_json(path):
+    """A tool's JSON output file."""
+    with open(path, encoding="utf-8") as file:
+        return json.load(file)
+
+
+def read_text(path):
+    """A tool's log, or "" where it wrote none (undecodable bytes replaced)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as file:
+            return file.read()
+    except OSError:
+        return ""
