@@ -18,6 +18,7 @@ from rtl.export import export_files, VERILOG_FILE
 from rtl.schedule import schedule_for
 from tests.rtl.inputs import mixed_inputs
 from ._tools import require
+from .external_doc import doc_row, run_stream
 
 pytestmark = [pytest.mark.slow, pytest.mark.sim]
 
@@ -76,12 +77,12 @@ def test_verilator_bit_exact_under_stalls(name, tmp_path, record_property):
         _, _, used = rom_ny_cells(config)
         address, _ = rom_address(rom_key(n, config), config)
         assert set(np.flatnonzero(used)) <= set(np.unique(address).tolist())
-    run = run_external(verilator, a, n, config, tmp_path, p_in=P_IN, p_out=P_OUT,
-                       mean_stall=MEAN_STALL, seed=25)
+    run = run_stream(verilator, name, tmp_path)
     _report(run, name, record_property)
     _assert_all_out(run, len(a))
     # The stalls were real: the run took more cycles than a vector every II cycles.
     assert run.result.cycles > len(a) * schedule_for(config).ii
+    _check_doc(name, 0, run)
 
 
 @pytest.mark.parametrize("name", ["paper", "paper-pipelined"])
@@ -100,10 +101,20 @@ def test_icarus_bit_exact_under_stalls(name, tmp_path, record_property):
     require(icarus.available(), "Icarus Verilog (iverilog)")
     config = preset(name)
     a, n = _stream(config, ICARUS_VECTORS, sweep=False)
-    run = run_external(icarus, a, n, config, tmp_path, p_in=P_IN, p_out=P_OUT,
-                       mean_stall=MEAN_STALL, seed=26)
+    run = run_stream(icarus, name, tmp_path)
     _report(run, name, record_property)
     _assert_all_out(run, len(a))
+    _check_doc(name, 2, run)
+
+
+def _check_doc(name, column, run):
+    """docs/verification.md's table gives this run's vectors and cycles (they follow from the
+    stream's seeds; the speeds are the machine's)."""
+    row = doc_row(name)
+    assert row is not None and row[column:column + 2] == (len(run.result.codes),
+                                                          run.result.cycles), (
+        f"docs/verification.md's simulator table is stale for {name}: run python -m "
+        f"tests.sim.external_doc --write")
 
 
 #: Planted bugs in the exported text and the kinds of mismatch each must raise.
