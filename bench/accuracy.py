@@ -19,7 +19,7 @@ import numpy as np
 
 from models.fixed_model import transform_codes
 from models.reference import normalize, polar_rotation
-from models.stress import stress_cases
+from models.stress import UNIT_INPUT_TOLERANCE, stress_cases
 
 __all__ = ["BANDS", "band_key", "bench_vectors", "reference", "errors_by_band", "model_errors",
            "floor_errors", "float32_formula9", "unit_stress_vectors", "QUANTILE"]
@@ -77,8 +77,8 @@ def unit_stress_vectors(config):
     """The stress cases' vectors whose intended A and N are unit vectors (float64)."""
     a, n = [], []
     for case in stress_cases(config):
-        keep = (np.abs(np.linalg.norm(case.a_float, axis=1) - 1.0) < 1e-12) & (
-            np.abs(np.linalg.norm(case.n_float, axis=1) - 1.0) < 1e-12)
+        keep = ((np.abs(np.linalg.norm(case.a_float, axis=1) - 1.0) <= UNIT_INPUT_TOLERANCE)
+                & (np.abs(np.linalg.norm(case.n_float, axis=1) - 1.0) <= UNIT_INPUT_TOLERANCE))
         a.append(case.a_float[keep])
         n.append(case.n_float[keep])
     return np.concatenate(a), np.concatenate(n)

@@ -19,7 +19,7 @@ from models.baseline_model import classic_codes, classic_model_errors, frames_ab
 from models.config import PRESETS
 from models.fixed import FixedFormat
 from . import accuracy, growth, speed
-from .hardware import hardware, rom_bits
+from .hardware import HARDWARE_KEYS, hardware, rom_bits
 
 __all__ = ["SIZES", "BASELINES", "BASELINE_CONFIGS", "run_bench", "machine", "error_side",
            "baseline_error_side", "accuracy_side", "growth_errors"]
@@ -129,6 +129,12 @@ def growth_errors(a, n, *, progress=None):
             "floor": floors}
 
 
+def _by_target(hw):
+    """``{key: {target: value}}`` of :func:`bench.hardware.hardware`'s ``{target: {key:
+    value}}``, the shape of a benchmark entry."""
+    return {key: {t: row[key] for t, row in hw.items()} for key in HARDWARE_KEYS}
+
+
 def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, seed=0,
               progress=None):
     """Measure every preset (both timing forms) on ``targets``.
@@ -172,11 +178,7 @@ def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, se
             "in_format": str(config.in_format), "rom_words": config.rom_entries,
             "rom_bits": rom_bits(config), "error": errors[base],
         }
-        hw = hardware(config, targets=targets, progress=say)
-        for key in ("dsp", "lut", "ff", "bram", "fmax_mhz", "ns_per_vector", "units_per_chip",
-                    "mvec_per_s_chip", "fits", "overflow", "ii", "latency", "ratio",
-                    "dsp_registered"):
-            entry[key] = {t: hw[t][key] for t in targets}
+        entry.update(_by_target(hardware(config, targets=targets, progress=say)))
         entry["model_vectors_per_s"] = model_speeds[base]
         if size["simulate_all"] or config.name == "paper":
             k = size["amaranth"]
@@ -195,11 +197,7 @@ def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, se
             "rom_words": config.rsqrt_entries, "rom_bits": rom_bits(config),
             "error": errors[base],
         }
-        hw = hardware(config, targets=targets, progress=say)
-        for key in ("dsp", "lut", "ff", "bram", "fmax_mhz", "ns_per_vector", "units_per_chip",
-                    "mvec_per_s_chip", "fits", "overflow", "ii", "latency", "ratio",
-                    "dsp_registered"):
-            entry[key] = {t: hw[t][key] for t in targets}
+        entry.update(_by_target(hardware(config, targets=targets, progress=say)))
         if base not in model_speeds:
             say(f"model speed of {base}")
             frames = frames_about(sa, sn)

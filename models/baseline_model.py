@@ -21,11 +21,7 @@ from cos(spread) to 1 long (:func:`frame_inputs` says why), the error budget's c
 
 import numpy as np
 
-from .baseline import CLASSIC_INPUTS
-from .datapaths import datapath
-from .evaluate import compile_graph
-from .fixed_model import CHUNK, FixedResult, as_codes
-from .flags import Flag
+from .fixed_model import CHUNK, as_codes, run_vectors
 from .reference import normalize, random_unit_pairs, tbn_transform
 
 __all__ = ["classic_codes", "classic_reference", "classic_errors_of", "classic_model_errors",
@@ -54,28 +50,7 @@ def classic_codes(a, t, b, n, config, *, chunk=CHUNK):
     if len(shapes) != 1:
         raise ValueError(f"`a`, `t`, `b` and `n` must have the same shape, not "
                          f"{', '.join(str(v.shape) for v in vectors)}")
-    program = compile_graph(datapath(config))
-    count = len(vectors[0])
-    fmt = config.in_format
-    flags = np.zeros(count, dtype=np.int64)
-    codes = np.empty((count, 3), dtype=np.int64)
-    size = max(min(chunk, count), 1)
-    cols = np.empty((len(CLASSIC_INPUTS), size), dtype=np.int64)
-    outs = np.empty((3, size), dtype=np.int64)
-    work = np.empty((program.columns, size), dtype=np.int64)
-    for start in range(0, count, chunk):
-        stop = min(start + chunk, count)
-        k = stop - start
-        c, o, f = cols[:, :k], outs[:, :k], flags[start:stop]
-        for j, v in enumerate(vectors):
-            c[3 * j:3 * j + 3] = v[start:stop].T
-        if c.min() < fmt.min_code or c.max() > fmt.max_code:
-            over = ((c < fmt.min_code) | (c > fmt.max_code)).any(axis=0)
-            f[over] |= int(Flag.CLIP)
-            np.clip(c, fmt.min_code, fmt.max_code, out=c)
-        program.run(c, o, f, work[:, :k])
-        codes[start:stop] = o.T
-    return FixedResult(codes=codes, flags=flags)
+    return run_vectors(vectors, config, chunk=chunk)
 
 
 def classic_reference(a, t, b, n):

@@ -14,8 +14,8 @@ from .datapaths import datapath
 from .evaluate import compile_graph
 from .flags import Flag
 
-__all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "transform_floats",
-           "encode_inputs", "CHUNK"]
+__all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "run_vectors",
+           "transform_floats", "encode_inputs", "CHUNK"]
 
 #: Vectors per chunk: the dozen int64 columns of one chunk stay in a 2 MiB cache
 #: (measured fastest on this machine among 1024..16384).
@@ -93,28 +93,41 @@ def transform_codes(a, n, config, *, chunk=CHUNK):
     n = as_codes(n, "n")
     if a.shape != n.shape:
         raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
+    return run_vectors([a, n], config, chunk=chunk)
+
+
+def run_vectors(vectors, config, *, chunk=CHUNK):
+    """The datapath of ``config`` on its input vectors as (m, 3) int64 code arrays of one
+    shape, in port order (A, N for formula (9); A, T, B, N for the classic baseline): chunk by
+    chunk, out-of-format codes clipped and flagged :data:`~models.flags.Flag.CLIP`.
+
+    Returns
+    -------
+    FixedResult
+    """
     program = _program(config)
-    count = a.shape[0]
+    count = len(vectors[0])
     fmt = config.in_format
     flags = np.zeros(count, dtype=np.int64)
     codes = np.empty((count, 3), dtype=np.int64)
     size = min(chunk, count)
-    cols = np.empty((6, size), dtype=np.int64)
+    cols = np.empty((3 * len(vectors), size), dtype=np.int64)
     outs = np.empty((3, size), dtype=np.int64)
     work = np.empty((program.columns, size), dtype=np.int64)
     for start in range(0, count, chunk):
         stop = min(start + chunk, count)
         k = stop - start
-        c6, o3, f = cols[:, :k], outs[:, :k], flags[start:stop]
-        # Transposing a block that sits in cache is cheap; a strided pass over all of a is not.
-        c6[:3] = a[start:stop].T
-        c6[3:] = n[start:stop].T
-        if c6.min() < fmt.min_code or c6.max() > fmt.max_code:
-            over = ((c6 < fmt.min_code) | (c6 > fmt.max_code)).any(axis=0)
+        c, o, f = cols[:, :k], outs[:, :k], flags[start:stop]
+        # Transposing a block that sits in cache is cheap; a strided pass over all of a
+        # vector is not.
+        for j, v in enumerate(vectors):
+            c[3 * j:3 * j + 3] = v[start:stop].T
+        if c.min() < fmt.min_code or c.max() > fmt.max_code:
+            over = ((c < fmt.min_code) | (c > fmt.max_code)).any(axis=0)
             f[over] |= int(Flag.CLIP)
-            np.clip(c6, fmt.min_code, fmt.max_code, out=c6)
-        program.run(c6, o3, f, work[:, :k])
-        codes[start:stop] = o3.T
+            np.clip(c, fmt.min_code, fmt.max_code, out=c)
+        program.run(c, o, f, work[:, :k])
+        codes[start:stop] = o.T
     return FixedResult(codes=codes, flags=flags)
 
 

@@ -76,15 +76,9 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
     bound : float, the largest bound used (nan if none)
     note : str, which outputs went unchecked because the budget has no bound there, or ""
     """
-    pole = int(Flag.POLE)
-    valid = indices >= 0
-    check = valid.copy()
-    check[valid] = (exp_flags[indices[valid]] & pole) == 0
-    check &= (flags & pole) == 0
-    positions = np.flatnonzero(check)
+    positions, idx = _unflagged(indices, exp_flags, flags, Flag.POLE)
     if positions.size == 0:
         return [], float("nan"), float("nan"), ""
-    idx = indices[positions]
     error, ny = float_errors(a[idx], n[idx], codes[positions], config,
                              floats=None if floats is None else floats[idx])
     bound, reason = _bounds(config, ny)
@@ -96,13 +90,8 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
                 f"budget there ({reason})")
     if not bounded.any():
         return [], float("nan"), float("nan"), note
-    mismatches = []
-    for j in np.flatnonzero(~(error <= bound)).tolist():
-        pos, i = int(positions[j]), int(idx[j])
-        got = (*(int(v) for v in codes[pos]), int(flags[pos]))
-        mismatches.append(Mismatch("budget", i, pos, tuple(a[i].tolist()), tuple(n[i].tolist()),
-                                   None, got, f"error {error[j]:.3g} > bound {bound[j]:.3g} "
-                                   f"at |Ny| = {ny[j]:.6f}"))
+    mismatches = _over_bound(a, n, codes, flags, positions, idx, error, bound,
+                             lambda j: f" at |Ny| = {ny[j]:.6f}")
     return mismatches, float(error[bounded].max()), float(bound[bounded].max()), note
 
 
@@ -117,15 +106,9 @@ def classic_budget_violations(a, frame, config, codes, flags, indices, exp_flags
     a : (k, 3) int64, frame : (k, 9) int64, t, b, n side by side
     floats : (k, 12) float64, the unrounded a, t, b, n (default: the decoded codes)
     """
-    sat = int(Flag.SAT)
-    valid = indices >= 0
-    check = valid.copy()
-    check[valid] = (exp_flags[indices[valid]] & sat) == 0
-    check &= (flags & sat) == 0
-    positions = np.flatnonzero(check)
+    positions, idx = _unflagged(indices, exp_flags, flags, Flag.SAT)
     if positions.size == 0:
         return [], float("nan"), float("nan"), ""
-    idx = indices[positions]
     if floats is None:
         x = config.in_format.decode(np.concatenate([a, frame], axis=1)[idx])
     else:
@@ -141,13 +124,30 @@ def classic_budget_violations(a, frame, config, codes, flags, indices, exp_flags
         return [], float("nan"), float("nan"), f"float check skipped: no error budget ({error})"
     got = config.out_format.decode(codes[positions])
     error = np.abs(got - classic_reference(fa, ft, fb, fn)).max(axis=1)
-    mismatches = []
-    for j in np.flatnonzero(~(error <= bound)).tolist():
-        pos, i = int(positions[j]), int(idx[j])
-        mismatches.append(Mismatch("budget", i, pos, tuple(a[i].tolist()),
-                                   tuple(frame[i].tolist()), None, _row(codes, flags, pos),
-                                   f"error {error[j]:.3g} > bound {bound:.3g}"))
+    mismatches = _over_bound(a, frame, codes, flags, positions, idx, error,
+                             np.full(len(error), bound), lambda j: "")
     return mismatches, float(error.max()), bound, ""
+
+
+def _unflagged(indices, exp_flags, flags, flag):
+    """Output positions that belong to a vector and carry ``flag`` neither in the model's
+    flags nor in the unit's, and the vector of each."""
+    flag = int(flag)
+    valid = indices >= 0
+    check = valid.copy()
+    check[valid] = (exp_flags[indices[valid]] & flag) == 0
+    check &= (flags & flag) == 0
+    positions = np.flatnonzero(check)
+    return positions, indices[positions]
+
+
+def _over_bound(a, other, codes, flags, positions, idx, error, bound, where):
+    """A ``"budget"`` mismatch for each checked output whose error is not within its bound
+    (NaN included); ``other`` is the rest of the vector's inputs, ``where(j)`` a note's tail."""
+    return [Mismatch("budget", int(idx[j]), int(positions[j]), tuple(a[idx[j]].tolist()),
+                     tuple(other[idx[j]].tolist()), None, _row(codes, flags, int(positions[j])),
+                     f"error {error[j]:.3g} > bound {bound[j]:.3g}{where(j)}")
+            for j in np.flatnonzero(~(error <= bound)).tolist()]
 
 
 def _row(codes, flags, i):

@@ -4,16 +4,15 @@ stays within a budget of formula (9)'s, proved on the picture, its resources fro
 and the configuration saved as JSON."""
 
 import math
-import sys
-import warnings
 
 from fpga import TARGETS, ToolError, synthesize, target
 from models.files import atomic_write
-from scenes import SCENES, SceneWarning, load_scene
+from scenes import SCENES
 from scenes.fit import DEFAULT_BUDGET, fit_scene
 from ..cli import CommandError
 from ._common import print_json
 from ._progress import add_quiet_argument, busy
+from .scene import MAX_SIZE, load_scene_telling
 
 __all__ = ["HELP", "add_arguments", "run", "JSON_KEYS"]
 
@@ -63,21 +62,13 @@ def add_arguments(parser):
 
 
 def run(args):
-    if not 16 <= args.size <= 2048:
-        args._parser.error(f"--size must be between 16 and 2048, not {args.size}")
+    if not 16 <= args.size <= MAX_SIZE:
+        args._parser.error(f"--size must be between 16 and {MAX_SIZE}, not {args.size}")
     try:
         target(args.target)
     except ValueError as error:
         args._parser.error(str(error))
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", SceneWarning)
-        scene = load_scene(args.scene)
-    for warning in caught:
-        if issubclass(warning.category, SceneWarning):
-            print(f"tangent-unit fit: warning: {warning.message}", file=sys.stderr)
-        else:
-            warnings.warn_explicit(warning.message, warning.category, warning.filename,
-                                   warning.lineno)
+    scene = load_scene_telling(args.scene, "fit")
     output = args.output or f"fit-{scene.name}.json"
     if not output.endswith(".json"):
         args._parser.error(f"--output must end in .json, not {output!r}")

@@ -10,7 +10,7 @@ from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
 from ._progress import add_quiet_argument, busy
 
-__all__ = ["HELP", "add_arguments", "run"]
+__all__ = ["HELP", "add_arguments", "run", "load_scene_telling", "MAX_SIZE"]
 
 HELP = ("render a scene (built-in or a .glb file) the classic way and through a configuration "
         "(a tile through the RTL too): pictures, an error heat map and DIR/scene.json")
@@ -35,6 +35,22 @@ def add_arguments(parser):
     add_quiet_argument(parser)
 
 
+def load_scene_telling(name, command):
+    """:func:`scenes.load_scene`, each :class:`scenes.SceneWarning` (tangents made here, and
+    the like) told as one line ``tangent-unit COMMAND: warning: ...`` on stderr; other
+    warnings go on as they were."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SceneWarning)
+        scene = load_scene(name)
+    for warning in caught:
+        if issubclass(warning.category, SceneWarning):
+            print(f"tangent-unit {command}: warning: {warning.message}", file=sys.stderr)
+        else:
+            warnings.warn_explicit(warning.message, warning.category, warning.filename,
+                                   warning.lineno)
+    return scene
+
+
 def run(args):
     if not 16 <= args.size <= MAX_SIZE:
         args._parser.error(f"--size must be between 16 and {MAX_SIZE}, not {args.size}")
@@ -42,15 +58,7 @@ def run(args):
         args._parser.error(f"--rtl-tile must be between 0 and --size ({args.size}), "
                            f"not {args.rtl_tile}")
     config = config_from_args(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", SceneWarning)
-        scene = load_scene(args.scene)
-    for warning in caught:
-        if issubclass(warning.category, SceneWarning):
-            print(f"tangent-unit scene: warning: {warning.message}", file=sys.stderr)
-        else:
-            warnings.warn_explicit(warning.message, warning.category, warning.filename,
-                                   warning.lineno)
+    scene = load_scene_telling(args.scene, "scene")
     with busy(args, f"rendering {scene.name}"):
         summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile)
     psnr = summary["psnr_db"]
