@@ -28,7 +28,7 @@ from .axes import AXES
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUES",
-           "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "CONFIG_VERSION"]
+           "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "SKIPS", "CONFIG_VERSION"]
 
 #: Where R comes from (:mod:`models.rom`): ``"ny"``, a ROM indexed by |Ny| (the paper,
 #: R = 1 / sqrt(1 - Ny^2)); ``"nxz"``, a ROM indexed by h = Nx^2 + Nz^2 of the rounded normal
@@ -62,11 +62,19 @@ SCHEDULES = ("figure2", "ii2", "pipelined")
 #: credit-counted output buffer, so that ``out_ready`` reaches no logic but the buffer's.
 #: Outputs are the same bit for bit; the latency grows, the initiation interval stays.
 TIMINGS = ("drawn", "closed")
+#: Run-time skip: ``"none"``, every vector takes the whole datapath; ``"facing"``, the unit
+#: has a one-bit input ``cull`` beside A and N, and a vector with ``cull`` set whose
+#: A . N <= 0 (a light behind the surface, known after the first three products) takes a
+#: short path: x = y = 0, z = A . N, flag SKIP, and the shared multiplier's later slots go
+#: to the next vector (a new vector sooner than the initiation interval). The RTL refuses
+#: it on a schedule where the short path frees nothing (:func:`rtl._dataflow.plan`).
+SKIPS = ("none", "facing")
 #: Bumped whenever a field changes meaning or is added; JSON of another version is refused,
-#: except version 1 (before ``r_from``, ``timing`` and ``axis``), which meant ``r_from =
-#: "ny"``, ``timing = "drawn"`` and ``axis = "y"``, and version 2 (before ``axis``), which
-#: meant ``axis = "y"``.
-CONFIG_VERSION = 3
+#: except the older versions, each of which meant the defaults of the fields added since:
+#: version 1 (before ``r_from``, ``timing``, ``axis`` and ``skip``) ``r_from = "ny"``,
+#: ``timing = "drawn"``, ``axis = "y"``, ``skip = "none"``; version 2 (before ``axis``)
+#: ``axis = "y"``, ``skip = "none"``; version 3 (before ``skip``) ``skip = "none"``.
+CONFIG_VERSION = 4
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
 MAX_IN_FRAC_BITS = 22
 
@@ -77,6 +85,7 @@ _CHOICE_FIELDS = {
     "rom_index": ROM_INDEXES,
     "rom_value": ROM_VALUES,
     "pole_policy": POLE_POLICIES, "axis": AXES, "schedule": SCHEDULES, "timing": TIMINGS,
+    "skip": SKIPS,
 }
 
 
@@ -114,6 +123,7 @@ class Config:
     schedule: str = "figure2"
     timing: str = "drawn"
     multipliers: int = 5
+    skip: str = "none"
 
     def __post_init__(self):
         check_name(self)
@@ -216,12 +226,15 @@ class Config:
             raise UserError(f"a configuration must be a JSON object, not {type(data).__name__}")
         data = dict(data)
         version = data.pop("version", None)
-        if version == 1 and not {"r_from", "timing", "axis"} & set(data):
+        if version == 1 and not {"r_from", "timing", "axis", "skip"} & set(data):
             # Version 1 had only the paper's ROM key, the schedules as drawn and its y axis.
-            data.update(r_from="ny", timing="drawn", axis="y")
-        elif version == 2 and "axis" not in data:
+            data.update(r_from="ny", timing="drawn", axis="y", skip="none")
+        elif version == 2 and not {"axis", "skip"} & set(data):
             # Version 2 had only the paper's reference axis.
-            data.update(axis="y")
+            data.update(axis="y", skip="none")
+        elif version == 3 and "skip" not in data:
+            # Version 3 had no run-time skip.
+            data.update(skip="none")
         elif version != CONFIG_VERSION:
             raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
         names = [f.name for f in fields(cls)]

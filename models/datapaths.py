@@ -16,21 +16,46 @@ more products). The input ports are the world components; with ``config.axis`` o
 ``"y"`` the formula's ax..nz read them through the cyclic permutation of :mod:`models.axes`
 (wiring: the ports feed other operands). Every ``q`` saturates and raises the SAT flag; the
 pole policy ``"axis"`` replaces x, y by (ax, -sign(ny) az) where the key is beyond the last
-cell.
+cell. Run-time skip (``config.skip = "facing"``) adds the one-bit input ``cull`` and::
+
+    skip = cull and S <= 0                          after the first three products
+    x, y = 0, 0 where skip                          Xn*R, Yn*R need not run
+    SAT, POLE of x and y cleared where skip; SKIP set
 """
 
 from functools import lru_cache
+
+from typing import NamedTuple
 
 from .axes import unit_order
 from .flags import Flag
 from .graph import GraphBuilder
 from .rom import rom_codes
 
-__all__ = ["datapath", "INPUTS", "OUTPUTS", "FORMULA9_PRODUCTS"]
+__all__ = ["datapath", "INPUTS", "OUTPUTS", "FORMULA9_PRODUCTS", "CULL", "CULL_FORMAT",
+           "SKIP_VALUE"]
 
 #: The input values, in port order, and the output values.
 INPUTS = ("ax", "ay", "az", "nx", "ny", "nz")
 OUTPUTS = ("x", "y", "z")
+#: The input port of run-time skip (after the six of :data:`INPUTS`), its format (one bit),
+#: and the graph value that decides the short path.
+CULL = "cull"
+
+
+class _Bit(NamedTuple):
+    """The format of a one-bit input (a FixedFormat has at least two bits)."""
+
+    frac_bits: int = 0
+    min_code: int = 0
+    max_code: int = 1
+
+    def __str__(self):
+        return "u1.0"
+
+
+CULL_FORMAT = _Bit()
+SKIP_VALUE = "skip"
 #: The eight products of formula (9): name -> (left, right) operands.
 FORMULA9_PRODUCTS = {
     "ax*nx": ("ax", "nx"), "ay*ny": ("ay", "ny"), "az*nz": ("az", "nz"),
@@ -64,6 +89,9 @@ def datapath(config):
     for port in INPUTS:
         vector, k = port[0], "xyz".index(port[1])
         g.input(vector + "xyz"[order.index(k)], c.in_format, port=port)
+    skipping = c.skip != "none"
+    if skipping:
+        g.input(CULL, CULL_FORMAT)
     # R: the key, its ROM address and the pole flag, the ROM read.
     if c.r_from == "nxz":
         g.step = "h"
@@ -81,6 +109,12 @@ def datapath(config):
         g.mul(name, *FORMULA9_PRODUCTS[name])
     g.step = "S"
     g.add("S", [(1, "ax*nx"), (1, "ay*ny"), (1, "az*nz")])
+    if skipping:
+        # A . N > 0 is -S < 0; the short path is taken where cull is set and it is not.
+        g.step = "skip"
+        g.negate("-S", "S")
+        g.is_negative("lit", "-S")
+        g.clear(SKIP_VALUE, "lit", CULL)
     g.step = "D"
     g.quantize("D", "S", 2 * fin, c.dot_format, c.dot_rounding, term="round_d", flag="sat_d")
     g.step = "Xn"
@@ -113,9 +147,20 @@ def datapath(config):
         g.shift("y.axis", "y.axis_src", fin - fout, c.out_rounding)
         x = g.select("x.pole", "pole", "x.axis", x)
         y = g.select("y.pole", "pole", "y.axis", y)
+    pole = "pole"
+    sats = ["sat_d", "sat_xn", "sat_yn", "sat_x", "sat_y", "sat_z"]
+    if skipping:
+        # The short path's x and y are 0, whatever its multipliers did; the flags that speak
+        # of them are cleared.
+        x = g.clear("x.skip", SKIP_VALUE, x)
+        y = g.clear("y.skip", SKIP_VALUE, y)
+        pole = g.clear("pole.live", SKIP_VALUE, "pole")
+        sats[:3] = [g.clear(f"{s}.live", SKIP_VALUE, s) for s in sats[:3]]
     outs = []
     for name, value in zip(OUTPUTS, (x, y, z)):
         outs.append(g.saturate(name, value, c.out_format, flag=f"sat_{name}")[0])
-    sats = ["sat_d", "sat_xn", "sat_yn", "sat_x", "sat_y", "sat_z"]
-    g.output(outs, g.pack("flags", [(Flag.POLE, "pole"), *((Flag.SAT, s) for s in sats)]))
+    flags = [(Flag.POLE, pole), *((Flag.SAT, s) for s in sats)]
+    if skipping:
+        flags.append((Flag.SKIP, SKIP_VALUE))
+    g.output(outs, g.pack("flags", flags))
     return g.build()

@@ -88,6 +88,19 @@ def _emit(graph, node, var, buffer, consts):
         return lines + [f"if {args[0]} is not None:",
                         f"    np.copyto({o}, {args[1]}, where={args[0]})",
                         f"{r} = {o}"]
+    if op == "clear":
+        if _one_bit_clear(graph, node):
+            # A one-bit value: a boolean array, or None where none is set.
+            return [f"if {args[1]} is None:",
+                    f"    {r} = None",
+                    f"elif {args[0]} is None:",
+                    f"    {r} = np.not_equal({args[1]}, 0)",
+                    "else:",
+                    f"    {r} = np.not_equal({args[1]}, 0) & ~{args[0]}"]
+        lines = [] if args[1] == o else [f"np.copyto({o}, {args[1]})"]
+        return lines + [f"if {args[0]} is not None:",
+                        f"    np.copyto({o}, 0, where={args[0]})",
+                        f"{r} = {o}"]
     if op == "pack":
         # The flags column is the packed word: each set bit is OR-ed in where it is set.
         lines = []
@@ -95,6 +108,14 @@ def _emit(graph, node, var, buffer, consts):
             lines += [f"if {arg} is not None:", f"    flags[{arg}] |= {int(bit)}"]
         return lines
     raise ValueError(f"node {node.name!r}: the evaluator cannot run a {op}")   # pragma: no cover
+
+
+def _one_bit_clear(graph, node):
+    """A ``clear`` of a one-bit value (a flag): a boolean array, like ``is_negative``'s."""
+    if node.op != "clear":
+        return False
+    x = graph.values[node.inputs[1]]
+    return 0 <= x.lo and x.hi <= 1
 
 
 def _is_noop(line):
@@ -107,7 +128,7 @@ def _is_noop(line):
 #: (an add writes its first operand's column before reading the others; a select overwrites
 #: only where its condition holds, so it may take the ``otherwise`` column).
 _REUSE = {"mul": (0, 1), "add": (0,), "shift": (0,), "saturate": (0,), "negate": (0,),
-          "rom_index": (0,), "rom": (0,), "select": (2,)}
+          "rom_index": (0,), "rom": (0,), "select": (2,), "clear": (1,)}
 
 
 class Program:
@@ -160,7 +181,7 @@ class Program:
         inputs_of_graph = {n.outputs[0] for n in graph.inputs}
         for k, node in enumerate(main):
             result = node.outputs[0]
-            if node.op in ("is_negative", "pack"):
+            if node.op in ("is_negative", "pack") or _one_bit_clear(graph, node):
                 slot = None                 # a boolean array of its own, no column
             elif result in slot_of:
                 slot = slot_of[result]
@@ -279,7 +300,7 @@ class Program:
         lines = [] if otherwise == out else [f"np.copyto({out}, {otherwise})"]
         lines += [f"if {cond} is not None:", "    _i = np.flatnonzero(" + cond + ")"]
         for inner in group:
-            if inner.op in ("is_negative", "pack"):
+            if inner.op in ("is_negative", "pack") or _one_bit_clear(graph, inner):
                 emitted = _emit(graph, inner, sub, None, consts)
             else:
                 emitted = ["t = np.empty(len(_i), dtype=np.int64)"] + \

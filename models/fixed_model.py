@@ -15,7 +15,7 @@ from .evaluate import compile_graph
 from .flags import Flag
 
 __all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "run_vectors",
-           "transform_floats", "encode_inputs", "CHUNK"]
+           "transform_floats", "encode_inputs", "cull_bits", "cull_column", "CHUNK"]
 
 #: Vectors per chunk: the dozen int64 columns of one chunk stay in a 2 MiB cache
 #: (measured fastest on this machine among 1024..16384).
@@ -51,7 +51,8 @@ def _program(config):
 
 
 def transform_columns(columns, config, *, chunk=CHUNK):
-    """The model's core on six contiguous int64 columns ax, ay, az, nx, ny, nz.
+    """The model's core on six contiguous int64 columns ax, ay, az, nx, ny, nz (and a
+    seventh, ``cull``, for a unit with run-time skip; 0 where it is left out).
 
     Parameters
     ----------
@@ -64,6 +65,9 @@ def transform_columns(columns, config, *, chunk=CHUNK):
     flags : (n,) int64
     """
     columns = np.ascontiguousarray(columns, dtype=np.int64)
+    if getattr(config, "skip", "none") != "none" and len(columns) == 6:
+        # A unit with run-time skip has a seventh port, cull: 0 (nothing skipped).
+        columns = np.concatenate([columns, np.zeros((1, columns.shape[1]), dtype=np.int64)])
     program = _program(config)
     count = columns.shape[1]
     flags = np.zeros(count, dtype=np.int64)
@@ -76,7 +80,7 @@ def transform_columns(columns, config, *, chunk=CHUNK):
     return out, flags
 
 
-def transform_codes(a, n, config, *, chunk=CHUNK):
+def transform_codes(a, n, config, *, cull=None, chunk=CHUNK):
     """Run the unit on integer codes.
 
     Parameters
@@ -84,6 +88,8 @@ def transform_codes(a, n, config, *, chunk=CHUNK):
     a, n : (n, 3) integer, codes of ``config.in_format``. Codes outside the format are clipped
         to it and flagged :data:`~models.flags.Flag.CLIP` (the RTL's ports cannot carry them).
     config : Config
+    cull : (n,) of 0 and 1, the ``cull`` input of a unit with run-time skip
+        (``config.skip``; :func:`cull_bits`); None: 0 for every vector (nothing skipped)
 
     Returns
     -------
@@ -93,13 +99,38 @@ def transform_codes(a, n, config, *, chunk=CHUNK):
     n = as_codes(n, "n")
     if a.shape != n.shape:
         raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
-    return run_vectors([a, n], config, chunk=chunk)
+    return run_vectors([a, n, *cull_column(cull, len(a), config)], config, chunk=chunk)
+
+
+def cull_bits(cull, count):
+    """``cull`` as (count,) int64 zeros and ones, or a ValueError that names it."""
+    bits = np.asarray(cull)
+    if bits.shape != (count,):
+        raise ValueError(f"`cull` must have shape ({count},), one bit a vector, not {bits.shape}")
+    if bits.dtype != bool and not np.issubdtype(bits.dtype, np.integer):
+        raise ValueError(f"`cull` must hold 0 and 1, not {bits.dtype} values")
+    if count and (bits.min() < 0 or bits.max() > 1):
+        bad = bits[(bits < 0) | (bits > 1)][0]
+        raise ValueError(f"`cull` must hold 0 and 1, not {int(bad)}")
+    return bits.astype(np.int64)
+
+
+def cull_column(cull, count, config):
+    """The ``cull`` port's column for :func:`run_vectors`: ``[]`` for a unit without it
+    (where ``cull`` must be None), else ``[bits]`` (zeros for None)."""
+    if getattr(config, "skip", "none") == "none":
+        if cull is not None:
+            raise ValueError(f"`cull` is an input only of a unit with run-time skip; "
+                             f"configuration {config.name!r} has `skip` 'none'")
+        return []
+    return [np.zeros(count, dtype=np.int64) if cull is None else cull_bits(cull, count)]
 
 
 def run_vectors(vectors, config, *, chunk=CHUNK):
     """The datapath of ``config`` on its input vectors as (m, 3) int64 code arrays of one
-    shape, in port order (A, N for formula (9); A, T, B, N for the classic baseline): chunk by
-    chunk, out-of-format codes clipped and flagged :data:`~models.flags.Flag.CLIP`.
+    length, in port order (A, N for formula (9); A, T, B, N for the classic baseline), and
+    after them any one-bit port as an (m,) column of 0 and 1 (``cull``): chunk by chunk,
+    out-of-format codes clipped and flagged :data:`~models.flags.Flag.CLIP`.
 
     Returns
     -------
@@ -111,7 +142,9 @@ def run_vectors(vectors, config, *, chunk=CHUNK):
     flags = np.zeros(count, dtype=np.int64)
     codes = np.empty((count, 3), dtype=np.int64)
     size = min(chunk, count)
-    cols = np.empty((3 * len(vectors), size), dtype=np.int64)
+    triples = [v for v in vectors if v.ndim == 2]
+    bits = [v for v in vectors if v.ndim == 1]
+    cols = np.empty((3 * len(triples) + len(bits), size), dtype=np.int64)
     outs = np.empty((3, size), dtype=np.int64)
     work = np.empty((program.columns, size), dtype=np.int64)
     for start in range(0, count, chunk):
@@ -120,12 +153,15 @@ def run_vectors(vectors, config, *, chunk=CHUNK):
         c, o, f = cols[:, :k], outs[:, :k], flags[start:stop]
         # Transposing a block that sits in cache is cheap; a strided pass over all of a
         # vector is not.
-        for j, v in enumerate(vectors):
+        for j, v in enumerate(triples):
             c[3 * j:3 * j + 3] = v[start:stop].T
-        if c.min() < fmt.min_code or c.max() > fmt.max_code:
-            over = ((c < fmt.min_code) | (c > fmt.max_code)).any(axis=0)
+        codes_of = c[:3 * len(triples)]
+        if codes_of.min() < fmt.min_code or codes_of.max() > fmt.max_code:
+            over = ((codes_of < fmt.min_code) | (codes_of > fmt.max_code)).any(axis=0)
             f[over] |= int(Flag.CLIP)
-            np.clip(c, fmt.min_code, fmt.max_code, out=c)
+            np.clip(codes_of, fmt.min_code, fmt.max_code, out=codes_of)
+        for j, v in enumerate(bits):
+            c[3 * len(triples) + j] = v[start:stop]
         program.run(c, o, f, work[:, :k])
         codes[start:stop] = o.T
     return FixedResult(codes=codes, flags=flags)
@@ -149,8 +185,9 @@ def encode_inputs(vectors, config):
     return codes[:, :3], codes[:, 3:], clipped.any(axis=1)
 
 
-def transform_floats(vectors, config):
-    """Float (n, 6) in, like ``tangent-unit model``: encode, run, decode.
+def transform_floats(vectors, config, *, cull=None):
+    """Float (n, 6) in, like ``tangent-unit model``: encode, run, decode (``cull``: as
+    :func:`transform_codes` takes it).
 
     Returns
     -------
@@ -158,7 +195,7 @@ def transform_floats(vectors, config):
     result : FixedResult (``flags`` include :data:`~models.flags.Flag.CLIP` from encoding)
     """
     a, n, clipped = encode_inputs(vectors, config)
-    result = transform_codes(a, n, config)
+    result = transform_codes(a, n, config, cull=cull)
     flags = result.flags | np.where(clipped, int(Flag.CLIP), 0)
     result = FixedResult(codes=result.codes, flags=flags)
     return config.out_format.decode(result.codes), result

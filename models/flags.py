@@ -2,7 +2,7 @@
 
 import enum
 
-__all__ = ["Flag", "RTL_FLAG_BITS"]
+__all__ = ["Flag", "RTL_FLAG_BITS", "rtl_flag_bits"]
 
 
 class Flag(enum.IntFlag):
@@ -16,7 +16,18 @@ class Flag(enum.IntFlag):
     #: An input was outside the input format and was clipped before it reached the unit.
     #: Only the model's input conversion sets it: the RTL's ports cannot carry such a value.
     CLIP = 4
+    #: The vector took the short path of a unit with run-time skip (``Config.skip``): its
+    #: ``cull`` bit was set and A . N <= 0, so x and y are 0 (not computed) and z is A . N;
+    #: the vector's other flags are cleared (they would speak of x and y).
+    SKIP = 8
 
 
-#: The flags the RTL computes itself (``out_flags`` is this many bits wide).
+#: The flags the RTL of a unit without run-time skip computes itself (``out_flags`` is this
+#: many bits wide): SAT and POLE.
 RTL_FLAG_BITS = 2
+
+
+def rtl_flag_bits(config):
+    """Bits of ``out_flags`` of ``config``'s unit: :data:`RTL_FLAG_BITS`, or four where the
+    unit skips at run time (bit 3 is SKIP; bit 2, CLIP, is never set by the RTL)."""
+    return 4 if getattr(config, "skip", "none") != "none" else RTL_FLAG_BITS

@@ -38,6 +38,9 @@ The operations (``Node.op``):
 ``rom``                 the ROM word at an address (``params["table"]``, read synchronously in
                         hardware)
 ``select``              ``inputs[1]`` where ``inputs[0]`` is 1, else ``inputs[2]``
+``clear``               0 where ``inputs[0]`` is 1, else ``inputs[1]`` (a value the short
+                        path of run-time skip does not compute, or a flag that would speak
+                        of it)
 ``pack``                the flags word: each 1-bit input sets the bit ``params["bits"][k]``
                         (a :class:`~models.flags.Flag`) where it is 1 (inputs with the same
                         bit are OR-ed)
@@ -55,12 +58,12 @@ __all__ = ["OPS", "Node", "Value", "Graph", "GraphBuilder", "GraphError", "MAX_B
 MAX_BITS = 62
 
 OPS = ("input", "mul", "add", "shift", "saturate", "negate", "is_negative", "rom_index", "rom",
-       "select", "pack", "output")
+       "select", "clear", "pack", "output")
 
 #: Operations that become combinational logic in hardware (``mul`` and ``rom`` have a
 #: register of their own; ``input`` and ``output`` are ports).
 COMBINATIONAL = ("add", "shift", "saturate", "negate", "is_negative", "rom_index", "select",
-                 "pack")
+                 "clear", "pack")
 
 
 class GraphError(ValueError):
@@ -271,6 +274,11 @@ class Graph:
             same_point(v[1:])
             lo, hi = min(v[1].lo, v[2].lo), max(v[1].hi, v[2].hi)
             return [(v[1].frac, lo, hi, (lo, hi))]
+        if op == "clear":
+            need(2)
+            x = v[1]
+            lo, hi = min(x.lo, 0), max(x.hi, 0)
+            return [(x.frac, lo, hi, (lo, hi))]
         if op == "pack":
             if len(p["bits"]) != len(v):
                 raise GraphError(f"node {node.name!r} of {self.name}: {len(p['bits'])} bits "
@@ -431,6 +439,10 @@ class GraphBuilder:
 
     def select(self, name, cond, then, otherwise):
         return self._node(name, "select", (cond, then, otherwise))
+
+    def clear(self, name, cond, x):
+        """0 where the 1-bit ``cond`` is set, else ``x``."""
+        return self._node(name, "clear", (cond, x))
 
     def pack(self, name, flags):
         """``flags``: sequence of (Flag, 1-bit value); returns the flags word."""

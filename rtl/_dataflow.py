@@ -19,15 +19,25 @@ product (a product exists two cycles after its slot), and the schedule's product
 their multipliers and order but move to the first cycle their operands exist whose phase
 modulo the initiation interval is free on their multiplier (a modulo list schedule), so the
 initiation interval stays. The step registers of the output step are the output registers.
+
+Run-time skip (``Config.skip``): the value ``skip`` of the datapath decides a vector's short
+path. A product is *cancelled* on the short path when nothing but the values that
+``skip`` clears depends on it and its slot comes after the cycle in which ``skip`` is made
+(so that the slot's multiplexer reads ``skip`` from a register). A distance at which a new
+vector would collide with a vector in flight only on that vector's cancelled slots is
+*soft*: the new vector may enter there when the one in flight is on its short path (its
+``skip`` register says so). Every other forbidden distance is *hard*. A schedule where a
+skipped vector lets the next one in no sooner than the initiation interval gains nothing,
+and is refused.
 """
 
 from dataclasses import dataclass
 
-from models.datapaths import datapath
+from models.datapaths import SKIP_VALUE, datapath
 from models.graph import COMBINATIONAL
 from .schedule import schedule_for
 
-__all__ = ["Register", "Plan", "plan"]
+__all__ = ["Register", "SkipPlan", "Plan", "plan"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +59,28 @@ class Register:
 
 
 @dataclass(frozen=True)
+class SkipPlan:
+    """The timing of run-time skip (see the module's docstring).
+
+    Attributes
+    ----------
+    value : str, the graph value that is 1 on the short path
+    decided : int, the cycle the value is made in (from the next one it is in a register)
+    cancelled : frozenset of str, the products the short path does not run
+    hard, soft : frozenset of int, the forbidden distances: always, and unless the vector in
+        flight at that distance is on its short path
+    min_distance : int, the nearest a vector may follow one on its short path
+    """
+
+    value: str
+    decided: int
+    cancelled: frozenset
+    hard: frozenset
+    soft: frozenset
+    min_distance: int
+
+
+@dataclass(frozen=True)
 class Plan:
     """The timing of every value under a schedule.
 
@@ -66,6 +98,7 @@ class Plan:
     rom_hold : bool, the ROM read port itself holds R until its last use (it reads only
         when a vector enters; no two vectors are ever in those cycles at once)
     closed : bool, the timing-closed form (``Config.timing == "closed"``)
+    skip : SkipPlan, or None for a unit without run-time skip
     """
 
     graph: object
@@ -78,10 +111,17 @@ class Plan:
     latency: int
     rom_hold: bool
     closed: bool = False
+    skip: object = None
 
     @property
     def ii(self):
         return self.schedule.ii
+
+    @property
+    def min_distance(self):
+        """The nearest two vectors ever enter, in cycles: the initiation interval, or less
+        after a vector on the short path of run-time skip."""
+        return self.skip.min_distance if self.skip else self.ii
 
     def register_count(self):
         """Data registers besides the multipliers' output registers and the ROM port."""
@@ -167,9 +207,11 @@ def plan(config):
     for name in out.inputs:
         uses[name] = latency
     forbidden = schedule.forbidden
+    skip = _skip_plan(config, graph, schedule, cycle, uses) if getattr(config, "skip", "none") != "none" else None
+    always = skip.hard if skip else forbidden
 
     def alone(first, last):         # no two vectors are ever in cycles first..last at once
-        return all(d in forbidden for d in range(1, last - first + 1))
+        return all(d in always for d in range(1, last - first + 1))
 
     roms = [n.outputs[0] for n in nodes if n.op == "rom"]
     rom_hold = bool(roms) and all(uses[r] > ready[r] and alone(ready[r], uses[r]) for r in roms)
@@ -179,4 +221,47 @@ def plan(config):
         if last >= first and not (name in roms and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
     return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
-                closed)
+                closed, skip)
+
+
+def _skip_plan(config, graph, schedule, cycle, uses):
+    """The :class:`SkipPlan` of ``schedule`` (``uses`` gains the cycles that read the skip
+    register: the cancelled slots' multiplexers and the soft distances' checks).
+
+    Raises
+    ------
+    ValueError
+        The short path lets no vector in sooner than the initiation interval.
+    """
+    decided = cycle[graph.maker(SKIP_VALUE).name]
+    dead = set()
+    for node in reversed(graph.nodes):
+        for value in node.outputs:
+            readers = graph.consumers(value)
+            if readers and all((r.op == "clear" and r.inputs == (SKIP_VALUE, value))
+                               or all(o in dead for o in r.outputs) and r.outputs
+                               for r in readers):
+                dead.add(value)
+    slots = {s.product: s for s in schedule.slots}
+    cancelled = frozenset(p for p, s in slots.items() if p in dead and s.cycle > decided)
+    hard = set()
+    for d in schedule.forbidden:
+        if d <= decided:
+            hard.add(d)     # the vector in flight has not decided yet
+            continue
+        for m in range(1, schedule.multipliers + 1):
+            mine = schedule.on(m)
+            if any(b.cycle - a.cycle == d and b.product not in cancelled
+                   for a in mine for b in mine):
+                hard.add(d)
+    soft = frozenset(schedule.forbidden) - hard
+    min_distance = next(d for d in range(1, schedule.ii + 1) if d not in hard)
+    if min_distance >= schedule.ii:
+        form = "timing-closed" if config.timing == "closed" else "as drawn"
+        raise ValueError(f"`skip` {config.skip!r} gains nothing on schedule "
+                         f"{config.schedule!r} {form}: a vector decides its short path in cycle "
+                         f"{decided}, and the next may enter no sooner than the initiation "
+                         f"interval {schedule.ii} after it")
+    reads = [slots[p].cycle for p in cancelled] + list(soft)
+    uses[SKIP_VALUE] = max([uses.get(SKIP_VALUE, 0), *reads])
+    return SkipPlan(SKIP_VALUE, decided, cancelled, frozenset(hard), soft, min_distance)

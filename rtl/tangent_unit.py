@@ -22,7 +22,7 @@ from amaranth.lib import data, fifo, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
 from models.datapaths import INPUTS, datapath
-from models.flags import RTL_FLAG_BITS
+from models.flags import rtl_flag_bits
 from ._arith import rom_address, saturate, window_address
 from models.graph import COMBINATIONAL
 from ._dataflow import plan
@@ -51,8 +51,8 @@ def input_layout(config):
 def output_layout(config):
     """Payload of the output stream: x, y, z in ``config.out_format`` and the flags."""
     width = config.out_format.width
-    return data.StructLayout({name: unsigned(RTL_FLAG_BITS) if name == "flags" else signed(width)
-                              for name in OUTPUTS})
+    return data.StructLayout({name: unsigned(rtl_flag_bits(config)) if name == "flags"
+                              else signed(width) for name in OUTPUTS})
 
 
 def _unify(shapes):
@@ -69,9 +69,9 @@ def value_shape(value):
 
 def output_buffer_depth(plan):
     """Vectors the timing-closed output buffer holds: every vector that can be in the unit at
-    full throughput (one every ``ii`` cycles through the pipeline and the buffer's own
-    cycle), and one more."""
-    return -(-(plan.latency + 1) // plan.ii) + 1
+    full throughput (one every ``plan.min_distance`` cycles through the pipeline and the
+    buffer's own cycle), and one more."""
+    return -(-(plan.latency + 1) // plan.min_distance) + 1
 
 
 class Carrier(NamedTuple):
@@ -161,7 +161,9 @@ class _Builder:
         self.advance = Signal()
         self.transfer = Signal()
         self.valid = [self.transfer] + [Signal(name=f"valid_{k}") for k in range(1, latency + 1)]
-        blocked = Cat(self.valid[d] for d in sorted(self.plan.schedule.forbidden)).any()
+        # A vector in flight at a forbidden distance holds the next one off (driven once the
+        # values exist: run-time skip reads each vector's skip register).
+        blocked = Signal()
         # Nothing is accepted while reset is held (it would be dropped).
         in_reset = ResetSignal("sync", allow_reset_less=True)
         if self.plan.closed:
@@ -184,10 +186,21 @@ class _Builder:
         for node in self.plan.nodes:
             getattr(self, "_op_" + node.op)(node)
         self._drive_multipliers()
+        m.d.comb += blocked.eq(self._blocked())
         out = graph.output
         for name, value in zip(("x", "y", "z"), out.params["values"]):
             m.d.comb += self.out_payload[name].eq(self.values[value, latency])
         m.d.comb += self.out_payload.flags.eq(self.values[out.params["flags"], latency])
+
+    def _blocked(self):
+        """A vector in flight is at a forbidden distance: any at a hard one, or one not on
+        its short path at a soft one (run-time skip)."""
+        skip = self.plan.skip
+        if skip is None:
+            return Cat(self.valid[d] for d in sorted(self.plan.schedule.forbidden)).any()
+        terms = [self.valid[d] for d in sorted(skip.hard)]
+        terms += [self.valid[d] & ~self.values[skip.value, d] for d in sorted(skip.soft)]
+        return Cat(*terms).any()
 
     def carriers(self):
         """The named signals that hold each value in each cycle (see :func:`carriers`)."""
@@ -314,7 +327,13 @@ class _Builder:
         slot = self.plan.schedule.slot(node.name)
         a, b, out, uses = self.mults[slot.multiplier]
         left, right = node.inputs
-        uses.append((slot.cycle, self._get(left, slot.cycle), self._get(right, slot.cycle)))
+        # The slot holds its vector where that is valid and, for a product the short path
+        # of run-time skip cancels, not on the short path.
+        holds = self.valid[slot.cycle]
+        if self.plan.skip and node.name in self.plan.skip.cancelled:
+            holds = holds & ~self._get(self.plan.skip.value, slot.cycle)
+        uses.append((slot.cycle, self._get(left, slot.cycle), self._get(right, slot.cycle),
+                     holds))
         if slot.multiplier in self.operand_registers:
             # The operand registers hold this product's operands one stage after its slot.
             a_reg, b_reg = self.operand_registers[slot.multiplier]
@@ -331,8 +350,8 @@ class _Builder:
             # The latest cycle first; at most one of them holds a valid vector. The earliest
             # is the default, so a vector entering in cycle 0 needs no valid bit.
             first = True
-            for cycle, left, right in reversed(uses[1:]):
-                with (m.If if first else m.Elif)(self.valid[cycle]):
+            for cycle, left, right, holds in reversed(uses[1:]):
+                with (m.If if first else m.Elif)(holds):
                     m.d.comb += [a.eq(left), b.eq(right)]
                 first = False
             with m.Else():
@@ -404,10 +423,14 @@ class _Builder:
     def _op_select(self, node):
         self._result(node, Mux(*self._args(node)))
 
+    def _op_clear(self, node):
+        cond, x = self._args(node)
+        self._result(node, Mux(cond, 0, x))
+
     def _op_pack(self, node):
         bits = {}
         for bit, value in zip(node.params["bits"], self._args(node)):
             bits.setdefault(int(bit), []).append(value)
         word = Cat(*(Cat(*bits[1 << k]).any() if 1 << k in bits else Const(0, 1)
-                     for k in range(RTL_FLAG_BITS)))
+                     for k in range(rtl_flag_bits(self.config))))
         self._result(node, word)

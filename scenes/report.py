@@ -13,6 +13,7 @@ from .mapcache import cached_normal_map
 from .render import image_error, render
 from .rtl_tile import rtl_tile
 from .shading import to_levels
+from .skip import SKIP_PIXELS, skip_figures, skip_partner
 
 __all__ = ["scene_summary", "write_scene", "FILES"]
 
@@ -33,13 +34,16 @@ def _error(values, reference):
     return {"psnr_db": None if psnr is None else round(psnr, 3), "worst_levels": worst}
 
 
-def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache=True):
+def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache=True,
+                  skip_pixels=SKIP_PIXELS):
     """Render and measure; returns ``(summary dict, frame, tile result or None)``. The map
     converted for the configuration's axis is read from the map cache where it is there
-    (:mod:`scenes.mapcache`)."""
+    (:mod:`scenes.mapcache`). The run-time skip figures (:func:`scenes.skip.skip_figures`)
+    are measured on ``skip_pixels`` of the frame's pixels (none where 0)."""
     cached = cached_normal_map(scene.mesh, axis=config.axis, cache_dir=cache_dir,
                                use_cache=use_cache)
-    frame = render(scene, [config], size=size, converted=cached.converted)
+    partner = [c for c in skip_partner(config) if c.name != config.name]
+    frame = render(scene, [config, *partner], size=size, converted=cached.converted)
     classic = frame.values["classic"]
     streams = frame.streams
     ny = np.abs(streams.normal[:, axis_index(config.axis)])
@@ -64,14 +68,18 @@ def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache
                           "cycles": result.cycles, "mismatches": result.mismatches,
                           "bit_exact": result.mismatches == 0,
                           "worst_levels_vs_model": result.worst_levels}
+    if skip_pixels:
+        summary["skip"] = skip_figures(frame, config, pixels=skip_pixels)
     return summary, frame, result
 
 
-def write_scene(scene, config, output, *, size=512, tile=64, cache_dir=None, use_cache=True):
+def write_scene(scene, config, output, *, size=512, tile=64, cache_dir=None, use_cache=True,
+                skip_pixels=SKIP_PIXELS):
     """Write :data:`FILES` into the folder ``output`` (made if missing; every file through a
     temporary name, none written unless all could be made). Returns the summary."""
     summary, frame, result = scene_summary(scene, config, size=size, tile=tile,
-                                           cache_dir=cache_dir, use_cache=use_cache)
+                                           cache_dir=cache_dir, use_cache=use_cache,
+                                           skip_pixels=skip_pixels)
     classic, model = frame.image("classic"), frame.image(config.name)
     covered = np.zeros(size * size, dtype=bool)
     covered[frame.streams.pixels] = True

@@ -7,9 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.fixed_model import encode_inputs, transform_codes
+from models.flags import Flag
 from sim import simulate
 from .render import shade
-from .shading import to_levels
+from .shading import cull_bits, to_levels
 
 __all__ = ["TileResult", "tile_region", "rtl_tile"]
 
@@ -23,6 +24,8 @@ class TileResult:
     values : (j,) float64, the tile's covered pixels shaded from the RTL's outputs
     vectors : int, vectors the RTL transformed (each light's and the view's, per pixel)
     cycles : int, clock cycles the simulation ran (no stalls)
+    cycles_per_vector : float, the mean distance of two input transfers (the steady rate)
+    skipped : int, vectors that took the short path of run-time skip (flag SKIP)
     mismatches : int, outputs that differ from the bit-exact model (or are missing)
     worst_levels : int, the largest difference of the tile's picture from the model's
     """
@@ -32,6 +35,8 @@ class TileResult:
     values: np.ndarray
     vectors: int
     cycles: int
+    cycles_per_vector: float
+    skipped: int
     mismatches: int
     worst_levels: int
 
@@ -46,8 +51,10 @@ def tile_region(streams, size):
     return c, r, size
 
 
-def rtl_tile(scene, frame, config, *, size=64):
-    """Run the tile's (A, N) stream through the RTL of ``config`` and shade it.
+def rtl_tile(scene, frame, config, *, size=64, cull=True):
+    """Run the tile's (A, N) stream through the RTL of ``config`` and shade it (with
+    run-time skip, the lights culled where ``cull``: :func:`~scenes.shading.cull_bits`;
+    else nothing culled).
 
     Returns
     -------
@@ -62,8 +69,11 @@ def rtl_tile(scene, frame, config, *, size=64):
     a = np.concatenate([*tile.lights, tile.view])
     n = np.tile(tile.normal, (m + 1, 1))
     a_codes, n_codes, _ = encode_inputs(np.concatenate([a, n], axis=1), config)
-    result = simulate(a_codes, n_codes, config, check_budget=False)
-    expected = transform_codes(a_codes, n_codes, config).codes
+    bits = None
+    if config.skip != "none":
+        bits = cull_bits(tile) if cull else np.zeros(len(a), dtype=np.int64)
+    result = simulate(a_codes, n_codes, config, check_budget=False, cull=bits)
+    expected = transform_codes(a_codes, n_codes, config, cull=bits).codes
     codes = np.zeros_like(expected)
     arrived = result.indices >= 0
     codes[result.indices[arrived]] = result.codes[arrived]
@@ -75,5 +85,9 @@ def rtl_tile(scene, frame, config, *, size=64):
                    frame.converted.texels)
     model = frame.values[config.name][keep]
     worst = int(np.abs(to_levels(values).astype(np.int64) - to_levels(model)).max()) if k else 0
+    gaps = np.diff(result.accepted_at)
     return TileResult(region=(c, r, size), keep=keep, values=values, vectors=len(a),
-                      cycles=result.cycles, mismatches=mismatches, worst_levels=worst)
+                      cycles=result.cycles,
+                      cycles_per_vector=float(gaps.mean()) if len(gaps) else float("nan"),
+                      skipped=int(np.count_nonzero(result.flags & int(Flag.SKIP))),
+                      mismatches=mismatches, worst_levels=worst)

@@ -19,7 +19,7 @@ from models.reference import closed_form
 from .convert import to_unit_frame
 
 __all__ = ["Material", "MATERIAL", "blinn_phong", "classic_vectors", "formula_vectors",
-           "model_vectors", "to_levels"]
+           "model_vectors", "cull_bits", "to_levels"]
 
 
 @dataclass(frozen=True)
@@ -103,8 +103,18 @@ def formula_vectors(streams, axis="y"):
     return _split(out, streams)
 
 
+def cull_bits(streams):
+    """The ``cull`` bit of each vector of a pixel stream (:func:`_vectors`' order) for a unit
+    with run-time skip: 1 for the lights (a light behind the surface lights nothing: the
+    self-shadowing factor is 0 wherever A . N <= 0, so its x and y are never needed), 0 for
+    the view (the specular half vector needs all of V wherever some light shines)."""
+    m, k = streams.lights.shape[:2]
+    return np.concatenate([np.ones(m * k, dtype=np.int64), np.zeros(k, dtype=np.int64)])
+
+
 def model_vectors(streams, config):
-    """(iii): L and V through the bit-exact model of ``config``.
+    """(iii): L and V through the bit-exact model of ``config`` (with run-time skip, the
+    lights culled: :func:`cull_bits`).
 
     Returns
     -------
@@ -112,5 +122,6 @@ def model_vectors(streams, config):
     """
     a = _vectors(streams)
     n = np.tile(streams.normal, (len(a) // len(streams.normal), 1))
-    out, _ = transform_floats(np.concatenate([a, n], axis=1), config)
+    cull = cull_bits(streams) if config.skip != "none" else None
+    out, _ = transform_floats(np.concatenate([a, n], axis=1), config, cull=cull)
     return _split(out, streams)

@@ -66,8 +66,9 @@ def _bounds(config, ny):
 def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=None):
     """Mismatches of kind ``"budget"``: outputs whose float error is above the bound.
 
-    Outputs that belong to no vector (``indices`` -1) and pole-flagged vectors (by the model
-    or the unit) are not checked.
+    Outputs that belong to no vector (``indices`` -1), pole-flagged vectors (by the model
+    or the unit) and those on the short path of run-time skip (flag SKIP: x and y are 0 by
+    design, checked bit for bit against the model) are not checked.
 
     Returns
     -------
@@ -76,7 +77,7 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
     bound : float, the largest bound used (nan if none)
     note : str, which outputs went unchecked because the budget has no bound there, or ""
     """
-    positions, idx = _unflagged(indices, exp_flags, flags, Flag.POLE)
+    positions, idx = _unflagged(indices, exp_flags, flags, Flag.POLE | Flag.SKIP)
     if positions.size == 0:
         return [], float("nan"), float("nan"), ""
     error, ny = float_errors(a[idx], n[idx], codes[positions], config,
@@ -218,12 +219,15 @@ class StreamReference(NamedTuple):
     forbidden : frozenset of int, the forbidden distances of the schedule the RTL runs (a
         timing-closed one is re-timed)
     depth : int or None, the output buffer's depth (the credit), timing-closed only
+    soft : frozenset of int, run-time skip's soft distances (forbidden unless the vector in
+        flight there takes the short path; not in ``forbidden``), empty without skip
     """
 
     closed: bool
     stages: int
     forbidden: frozenset
     depth: object
+    soft: frozenset = frozenset()
 
 
 def stream_reference(config):
@@ -231,30 +235,39 @@ def stream_reference(config):
     parameters for the simulations (:func:`stream_timing_mismatches`) and the formal proof's
     shadow (:mod:`sim.formal`)."""
     timing = plan(config)
-    return StreamReference(timing.closed, timing.latency, frozenset(timing.schedule.forbidden),
-                           output_buffer_depth(timing) if timing.closed else None)
+    soft = timing.skip.soft if timing.skip else frozenset()
+    return StreamReference(timing.closed, timing.latency,
+                           frozenset(timing.schedule.forbidden) - soft,
+                           output_buffer_depth(timing) if timing.closed else None, soft)
 
 
-def stream_timing_mismatches(record, config, latency):
+def stream_timing_mismatches(record, config, latency, *, skips=None):
     """:func:`timing_mismatches` of a run of ``config``'s unit, against the reference its
     form needs: the lockstep pipeline of ``latency`` stages (the unit's) for the drawn form,
     the never-stalling pipeline and output FIFO for the timing-closed one; the forbidden
-    distances are those of the schedule the RTL runs (a timing-closed one is re-timed)."""
+    distances are those of the schedule the RTL runs (a timing-closed one is re-timed).
+    ``skips``: for a unit with run-time skip, one bool per input transfer of the record, in
+    order: that vector took the short path (its soft distances then do not hold the next
+    one off)."""
     reference = stream_reference(config)
     if reference.closed:
         return timing_mismatches(record, reference.stages, reference.forbidden,
-                                 closed_depth=reference.depth)
-    return timing_mismatches(record, latency, reference.forbidden)
+                                 closed_depth=reference.depth, soft=reference.soft,
+                                 skips=skips)
+    return timing_mismatches(record, latency, reference.forbidden, soft=reference.soft,
+                             skips=skips)
 
 
-def timing_mismatches(record, latency, forbidden, *, closed_depth=None):
+def timing_mismatches(record, latency, forbidden, *, closed_depth=None, soft=(), skips=None):
     """Mismatches of kind ``"timing"``: cycles where ``in_ready`` or ``out_valid`` leave the
     lockstep pipeline's timing (:func:`sim.timing.timing_errors`), or, given the output
     buffer's ``closed_depth``, a timing-closed unit's (:func:`sim.timing.closed_timing_errors`,
-    ``latency`` then the pipeline's own, without the buffer's cycle)."""
+    ``latency`` then the pipeline's own, without the buffer's cycle); ``soft`` and
+    ``skips`` as :func:`sim.timing.timing_errors` takes them."""
     if closed_depth is None:
-        errors = timing_errors(record, latency, forbidden)
+        errors = timing_errors(record, latency, forbidden, soft=soft, skips=skips)
     else:
-        errors = closed_timing_errors(record, latency, forbidden, closed_depth)
+        errors = closed_timing_errors(record, latency, forbidden, closed_depth, soft=soft,
+                                      skips=skips)
     return [Mismatch("timing", -1, -1, (), (), None, None, f"cycle {cycle}: {message}")
             for cycle, message in errors]

@@ -20,8 +20,8 @@ import numpy as np
 from amaranth.sim import Simulator
 
 from models.files import atomic_output
-from models.fixed_model import as_codes, transform_codes
-from models.flags import RTL_FLAG_BITS
+from models.fixed_model import as_codes, cull_column, transform_codes
+from models.flags import Flag, rtl_flag_bits
 from models.baseline_model import classic_codes
 from rtl.tangent_unit import OUTPUTS, TangentUnit, input_names
 from ._bench import Bench, pack_fields, unpack_fields
@@ -35,7 +35,6 @@ __all__ = ["simulate", "simulate_classic", "CLOCK_PERIOD"]
 
 #: Simulated clock period in seconds (only the VCD's time axis depends on it).
 CLOCK_PERIOD = 1e-8
-_RTL_FLAG_MASK = (1 << RTL_FLAG_BITS) - 1
 #: Random stall decisions are drawn this many cycles at a time.
 _DRAW_BLOCK = 4096
 #: Random payloads offered while the input's valid is low (cycled through).
@@ -99,7 +98,7 @@ def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles, mean_
 
 def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_stall=None,
              idle="random", seed=0, vcd=None, reset_at=None, reset_cycles=1,
-             model=transform_codes, check_budget=True, check_timing=True):
+             model=transform_codes, check_budget=True, check_timing=True, cull=None):
     """Run a stream of vectors through the unit, cycle by cycle, and check every output.
 
     Parameters
@@ -129,7 +128,11 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
         where the budget has a bound (``SimResult.budget_note`` says what went unchecked)
     check_timing : bool, check every cycle's ``in_ready`` and ``out_valid`` against the
         lockstep pipeline of ``unit.latency`` stages and the schedule's forbidden distances
-        (:mod:`sim.timing`): mismatches of kind ``"timing"``
+        (:mod:`sim.timing`; with run-time skip, which vectors take the short path is the
+        model's SKIP flag): mismatches of kind ``"timing"``
+    cull : (k,) of 0 and 1, the ``cull`` input of a unit with run-time skip
+        (``config.skip``), passed to ``model`` too; None: 0 for every vector. Outputs on
+        the short path are checked bit for bit, not against the budget.
 
     Returns
     -------
@@ -138,8 +141,9 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
     a, n, floats, p_in, p_out = _check_args(a, n, config, floats, p_in, p_out, reset_at,
                                             reset_cycles, mean_stall, idle)
     unit = TangentUnit(config) if unit is None else unit
-    expected = model(a, n, config)
-    out = _stream(unit, config, [*a.T, *n.T], a, n, expected, p_in=p_in, p_out=p_out,
+    extra = cull_column(cull, len(a), config)
+    expected = model(a, n, config) if cull is None else model(a, n, config, cull=cull)
+    out = _stream(unit, config, [*a.T, *n.T, *extra], a, n, expected, p_in=p_in, p_out=p_out,
                   mean_stall=mean_stall, idle=idle, seed=seed, vcd=vcd, reset_at=reset_at,
                   reset_cycles=reset_cycles, check_timing=check_timing)
     max_error = bound = float("nan")
@@ -201,7 +205,7 @@ def _stream(unit, config, columns, a, n, expected, *, p_in, p_out, mean_stall, i
     elapsed = run.simulate(vcd)
     got = unpack_fields(run.outputs, o_layout, OUTPUTS)
     codes, flags = np.ascontiguousarray(got[:3].T), got[3]
-    exp_flags = expected.flags & _RTL_FLAG_MASK
+    exp_flags = expected.flags & ((1 << rtl_flag_bits(config)) - 1)
     seq = np.array(run.expected, dtype=np.int64)
     indices = np.full(len(codes), -1, dtype=np.int64)
     indices[:min(len(seq), len(codes))] = seq[:len(codes)]
@@ -212,7 +216,10 @@ def _stream(unit, config, columns, a, n, expected, *, p_in, p_out, mean_stall, i
                    for cycle, position in run.unheld]
     record = np.frombuffer(bytes(run.record), dtype=np.uint8)
     if check_timing:
-        mismatches += stream_timing_mismatches(record, config, operator.index(unit.latency))
+        # Which of the vectors accepted took the short path of run-time skip (in order).
+        skips = (expected.flags[np.array(run.accepted, dtype=np.int64)] & int(Flag.SKIP)) != 0
+        mismatches += stream_timing_mismatches(record, config, operator.index(unit.latency),
+                                               skips=skips)
     return {"run": run, "codes": codes, "flags": flags, "indices": indices,
             "exp_flags": exp_flags, "mismatches": mismatches, "record": record,
             "elapsed": elapsed}

@@ -26,8 +26,9 @@ __all__ = ["IN_VALID", "OUT_READY", "IN_READY", "OUT_VALID", "RESET", "timing_er
 IN_VALID, OUT_READY, IN_READY, OUT_VALID, RESET = 1, 2, 4, 8, 16
 
 
-def _segment(record, latency, forbidden, start):
-    """Errors in one stretch of cycles that starts with an empty pipeline."""
+def _segment(record, latency, forbidden, start, soft=(), skips=None):
+    """Errors in one stretch of cycles that starts with an empty pipeline (``skips``: one
+    bool per input transfer of the stretch)."""
     in_valid = (record & IN_VALID) != 0
     out_ready = (record & OUT_READY) != 0
     in_ready = (record & IN_READY) != 0
@@ -37,16 +38,22 @@ def _segment(record, latency, forbidden, start):
     position = before[:-1]
     occupied = np.zeros(int(before[-1]) + latency + 2, dtype=bool)
     occupied[position[in_valid & in_ready]] = True              # the advance count at entry
+    # Vectors in flight that are not on the short path of run-time skip.
+    whole = occupied.copy()
+    if len(soft):
+        whole[position[in_valid & in_ready][np.asarray(skips, dtype=bool)]] = False
 
-    def at(distance):
-        """A vector sits ``distance`` stages in, in each cycle."""
+    def at(distance, where=occupied):
+        """A vector (of ``where``) sits ``distance`` stages in, in each cycle."""
         index = position - distance
-        return np.where(index >= 0, occupied[np.maximum(index, 0)], False)
+        return np.where(index >= 0, where[np.maximum(index, 0)], False)
 
     want_valid = at(latency)
     blocked = np.zeros(len(record), dtype=bool)
     for distance in forbidden:
         blocked |= at(distance)
+    for distance in soft:
+        blocked |= at(distance, whole)
     want_ready = advance & ~blocked
     errors = []
     for t in np.flatnonzero(out_valid != want_valid)[:1].tolist():
@@ -61,7 +68,7 @@ def _segment(record, latency, forbidden, start):
     return errors
 
 
-def timing_errors(record, latency, forbidden):
+def timing_errors(record, latency, forbidden, *, soft=(), skips=None):
     """Cycles where the record leaves the lockstep pipeline's timing.
 
     Parameters
@@ -71,6 +78,10 @@ def timing_errors(record, latency, forbidden):
         pipeline is empty in cycle 0
     latency : int, the stage of the output
     forbidden : iterable of int, the schedule's forbidden distances
+    soft : iterable of int, distances forbidden unless the vector in flight there takes the
+        short path of run-time skip (:class:`rtl._dataflow.SkipPlan`)
+    skips : (transfers,) bool, for ``soft``: each input transfer of the record, in order,
+        took the short path
 
     Returns
     -------
@@ -78,32 +89,39 @@ def timing_errors(record, latency, forbidden):
     in each stretch between resets, in cycle order
     """
     record = np.asarray(record, dtype=np.int64)
-    forbidden = sorted(forbidden)
+    forbidden, soft = sorted(forbidden), sorted(soft)
+    taken = ((record & IN_VALID) != 0) & ((record & IN_READY) != 0)
+    if soft and (skips is None or len(skips) != np.count_nonzero(taken)):
+        raise ValueError(f"`skips` must give each of the record's "
+                         f"{np.count_nonzero(taken)} input transfers")
+    before = np.concatenate([[0], np.cumsum(taken)])          # transfers before each cycle
     in_reset = (record & RESET) != 0
     errors = [(int(t), "in_ready 1 while reset is held")
               for t in np.flatnonzero(in_reset & ((record & IN_READY) != 0))[:1]]
     # Stretches between resets; the pipeline is empty after a reset cycle.
     edges = np.flatnonzero(np.diff(np.concatenate([[1], in_reset.astype(np.int8), [1]])))
     for start, stop in zip(edges[::2], edges[1::2]):
-        errors += _segment(record[start:stop], latency, forbidden, int(start))
+        part = None if not soft else np.asarray(skips)[before[start]:before[stop]]
+        errors += _segment(record[start:stop], latency, forbidden, int(start), soft, part)
     return sorted(errors)
 
 
-def closed_timing_errors(record, latency, forbidden, depth):
+def closed_timing_errors(record, latency, forbidden, depth, *, soft=(), skips=None):
     """As :func:`timing_errors`, for a timing-closed unit (``Config.timing = "closed"``): its
     pipeline of ``latency`` stages never stalls and writes each result into an output FIFO;
     ``out_valid`` is the FIFO's "not empty" (a result is readable the cycle after it is
     written), and ``in_ready`` holds exactly where fewer than ``depth`` vectors are in the
     unit (accepted and not yet delivered), no vector sits at a forbidden distance, and reset
-    is not held.
+    is not held (``soft``, ``skips``: as :func:`timing_errors` takes them).
 
     Returns
     -------
     list of (cycle, message): the first disagreement of ``out_valid`` and of ``in_ready``
     """
     record = np.asarray(record, dtype=np.int64)
-    forbidden = sorted(forbidden)
-    entered = []                    # cycles of the accepted vectors still in the pipeline
+    forbidden, soft = set(forbidden), set(soft)
+    skips = iter(() if skips is None else np.asarray(skips, dtype=bool).tolist())
+    entered = []                    # (cycle, short path) of the vectors still in the pipeline
     stored = inside = 0
     errors, seen = [], set()
     for t, bits in enumerate(record.tolist()):
@@ -114,7 +132,8 @@ def closed_timing_errors(record, latency, forbidden, depth):
             entered, stored, inside = [], 0, 0
             continue
         out_valid = stored > 0
-        blocked = any(t - a in forbidden for a in entered)
+        blocked = any(t - a in forbidden or (t - a in soft and not short)
+                      for a, short in entered)
         in_ready = inside < depth and not blocked
         if bool(bits & OUT_VALID) != out_valid and "valid" not in seen:
             errors.append((t, f"out_valid {int(bool(bits & OUT_VALID))}, the output buffer "
@@ -130,10 +149,10 @@ def closed_timing_errors(record, latency, forbidden, depth):
             seen.add("ready")
         taken = bits & IN_VALID and bits & IN_READY
         delivered = bits & OUT_VALID and bits & OUT_READY
-        written = sum(1 for a in entered if t - a == latency)
-        entered = [a for a in entered if t - a < latency]
+        written = sum(1 for a, _ in entered if t - a == latency)
+        entered = [(a, short) for a, short in entered if t - a < latency]
         if taken:
-            entered.append(t)
+            entered.append((t, next(skips, False)))
         stored += written - bool(delivered)
         inside += bool(taken) - bool(delivered)
     return sorted(errors)

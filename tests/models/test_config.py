@@ -113,7 +113,7 @@ def test_from_dict_errors():
     with pytest.raises(ValueError, match=r"^unknown configuration field 'rom_entires'; "
                                          r"did you mean 'rom_entries'\?$"):
         Config.from_dict({**data, "rom_entires": 1024})
-    with pytest.raises(ValueError, match=r"^configuration `version` must be 3, not 99$"):
+    with pytest.raises(ValueError, match=r"^configuration `version` must be 4, not 99$"):
         Config.from_dict({**data, "version": 99})
     with pytest.raises(ValueError, match=r"^a configuration must be valid JSON: "):
         Config.from_json("{nope")
@@ -123,22 +123,38 @@ def test_from_dict_errors():
 
 def test_version_1_files_meant_the_paper_key():
     data = preset("accurate").to_dict()
-    del data["r_from"], data["timing"], data["axis"]
+    del data["r_from"], data["timing"], data["axis"], data["skip"]
     assert Config.from_dict({**data, "version": 1}) == preset("accurate")
     with pytest.raises(UserError, match=r"^configuration lacks fields 'r_from', 'axis', "
-                                        r"'timing'$"):
+                                        r"'timing', 'skip'$"):
         Config.from_dict(data)
 
 
 def test_version_2_files_meant_the_paper_axis():
     data = preset("accurate").replace(axis="z").to_dict()
-    del data["axis"]
+    del data["axis"], data["skip"]
     assert Config.from_dict({**data, "version": 2}) == preset("accurate")
     # A version 2 file that names an axis is not a version 2 file.
-    with pytest.raises(UserError, match=r"^configuration `version` must be 3, not 2$"):
+    with pytest.raises(UserError, match=r"^configuration `version` must be 4, not 2$"):
         Config.from_dict({**data, "version": 2, "axis": "z"})
-    with pytest.raises(UserError, match=r"^configuration lacks field 'axis'$"):
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'axis', 'skip'$"):
         Config.from_dict(data)
+
+
+def test_version_3_files_meant_no_skip():
+    data = preset("paper").replace(skip="facing").to_dict()
+    del data["skip"]
+    assert Config.from_dict({**data, "version": 3}) == preset("paper")
+    with pytest.raises(UserError, match=r"^configuration `version` must be 4, not 3$"):
+        Config.from_dict({**data, "version": 3, "skip": "facing"})
+    with pytest.raises(UserError, match=r"^configuration lacks field 'skip'$"):
+        Config.from_dict(data)
+
+
+def test_skip_is_checked():
+    with pytest.raises(ValueError, match=r"^`skip` must be one of 'none', 'facing', not "
+                                         r"'always'$"):
+        preset("paper").replace(skip="always")
 
 
 def test_axis_is_checked_and_kept():

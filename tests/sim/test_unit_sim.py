@@ -121,3 +121,87 @@ def test_reset_in_the_middle_of_a_stream(name):
     kept = np.setdiff1d(np.arange(RESET_VECTORS), result.flushed)
     np.testing.assert_array_equal(result.indices, kept)
     assert result.flushed.min() > 0 and result.flushed.max() < RESET_VECTORS - 1
+
+
+# -- run-time skip -------------------------------------------------------------------------
+
+#: The paper's unit with run-time skip (``Config.skip``): a skipped vector frees MUL5's
+#: last two slots, so the next one may follow two cycles after it instead of four.
+SKIP = preset("paper").replace(name="paper-skip", skip="facing")
+SKIP_VECTORS = 3_000
+
+
+def _skip_stream(count, seed):
+    a, n, floats = random_vectors(count, SKIP, seed=seed)
+    cull = np.random.default_rng(seed).integers(0, 2, count)
+    return a, n, floats, cull
+
+
+def test_skip_bit_exact_under_stalls_and_reset():
+    a, n, floats, cull = _skip_stream(SKIP_VECTORS, 11)
+    result = simulate(a, n, SKIP, floats=floats, cull=cull, p_in=STALL, p_out=STALL, seed=12)
+    _assert_ok(result, SKIP_VECTORS)
+    assert np.any(result.flags & int(Flag.SKIP)) and 0 < result.max_error <= result.error_bound
+    pressure = simulate(a, n, SKIP, floats=floats, cull=cull, p_in=STALL, p_out=HEAVY_STALL,
+                        mean_stall=MEAN_STALL, seed=13, reset_at=2 * SKIP_VECTORS,
+                        reset_cycles=2)
+    assert pressure.ok, pressure.summary()
+    assert len(pressure.flushed) > 0
+
+
+def test_skip_lets_the_next_vector_in_sooner():
+    a, n, floats, cull = _skip_stream(SKIP_VECTORS, 14)
+    spacing = {}
+    for name, bits in (("skip", cull), ("none", 0 * cull), ("all", 1 + 0 * cull)):
+        result = simulate(a, n, SKIP, floats=floats, cull=bits, seed=15)
+        _assert_ok(result, SKIP_VECTORS)
+        skipped = (result.flags & int(Flag.SKIP)) != 0
+        gaps = np.diff(result.accepted_at)
+        # A vector follows a skipped one after 2 cycles, any other after 4 (the II).
+        np.testing.assert_array_equal(gaps, np.where(skipped[:-1], 2, 4))
+        spacing[name] = gaps.mean()
+    assert spacing["none"] == 4.0 and spacing["skip"] < 3.6 and spacing["all"] < 3.1
+
+
+def _planted(monkeypatch, fault):
+    """The unit of :data:`SKIP` built with one fault in its run-time skip."""
+    import rtl.tangent_unit as tu
+
+    if fault == "soft-as-hard":         # never lets a vector in sooner: a throughput loss
+        monkeypatch.setattr(tu._Builder, "_blocked", lambda self: tu.Cat(
+            self.valid[d] for d in sorted(self.plan.schedule.forbidden)).any())
+    elif fault == "soft-ignored":       # lets one in after a vector that did not skip
+        monkeypatch.setattr(tu._Builder, "_blocked", lambda self: tu.Cat(
+            self.valid[d] for d in sorted(self.plan.skip.hard)).any())
+    elif fault == "mux-ignores-skip":   # a skipped vector's slots keep MUL5's operands
+        real = tu._Builder._op_mul
+
+        def op_mul(self, node):
+            skip, self.plan = self.plan.skip, _without_skip(self.plan)
+            try:
+                real(self, node)
+            finally:
+                self.plan = _with_skip(self.plan, skip)
+        monkeypatch.setattr(tu._Builder, "_op_mul", op_mul)
+    return tu.TangentUnit(SKIP)
+
+
+def _without_skip(plan):
+    from dataclasses import replace
+    return replace(plan, skip=None)
+
+
+def _with_skip(plan, skip):
+    from dataclasses import replace
+    return replace(plan, skip=skip)
+
+
+@pytest.mark.parametrize("fault, kind", [("soft-as-hard", "timing"),
+                                         ("soft-ignored", "timing"),
+                                         ("mux-ignores-skip", "bits")])
+def test_skip_faults_are_caught(monkeypatch, fault, kind):
+    a, n, floats, cull = _skip_stream(400, 16)
+    result = simulate(a, n, SKIP, unit=_planted(monkeypatch, fault), floats=floats, cull=cull,
+                      seed=17)
+    assert not result.ok
+    assert kind in {m.kind for m in result.mismatches}, result.summary()
