@@ -19,9 +19,10 @@ from .render import image_error, render
 from .report import FILES
 from .rtl_tile import rtl_tile
 from .scene import SCENES, load_scene
+from .skip import skip_figures, skip_partner
 
-__all__ = ["DOC_PRESETS", "DOC_SIZE", "DOC_TILE", "FIT_BUDGETS", "measure", "render_doc",
-           "TIME_HEADING"]
+__all__ = ["DOC_PRESETS", "DOC_SIZE", "DOC_TILE", "FIT_BUDGETS", "SKIP_SCENES", "SKIP_DOC_PIXELS",
+           "measure", "render_doc", "TIME_HEADING"]
 
 #: The presets measured (paper-ii2 and paper-pipelined compute paper's outputs bit for bit).
 DOC_PRESETS = ("paper", "accurate", "nxz")
@@ -31,6 +32,10 @@ DOC_TILE = 16
 #: The budgets each scene is fitted with in the doc (the barrel also with a looser and with
 #: paper's own image error).
 FIT_BUDGETS = {"barrel": (DEFAULT_BUDGET, 1.0, "paper")}
+#: The scenes whose run-time skip the doc measures, and on how many of their pixels (the
+#: command's default is scenes.skip.SKIP_PIXELS).
+SKIP_SCENES = ("barrel", "sphere", "floor")
+SKIP_DOC_PIXELS = 512
 #: The heading of the last section, the only one that holds seconds (the staleness test
 #: compares the text before it).
 TIME_HEADING = "## Time"
@@ -40,9 +45,10 @@ def measure():
     """Render every built-in scene through :data:`DOC_PRESETS`; one dict per scene."""
     rows = []
     configs = [preset(name) for name in DOC_PRESETS]
+    short = skip_partner(configs[0])[1]
     for name in SCENES:
         scene = load_scene(name)
-        frame = render(scene, configs, size=DOC_SIZE)
+        frame = render(scene, [*configs, short], size=DOC_SIZE)
         classic = frame.values["classic"]
         ny = np.abs(frame.streams.normal[:, 1])
         vertex_ny = np.abs(scene.mesh.normals[:, 1])
@@ -61,6 +67,8 @@ def measure():
             "errors": {way: image_error(frame.values[way], classic)
                        for way in ("formula", *DOC_PRESETS)},
             "seconds": frame.seconds, "tile": tile, "fits": fits,
+            "skip": (skip_figures(frame, configs[0], pixels=SKIP_DOC_PIXELS)
+                     if name in SKIP_SCENES else None),
         })
     return rows
 
@@ -102,6 +110,60 @@ def _fit_note(barrel):
         f"error: with every pixel within {loose:g} level of formula (9) (paper's worst moves "
         f"further) the fit saves {saving[loose]:.0%}; held to paper's root-mean-square as well "
         f"(`paper`) it saves {saving['paper']:.0%}."]
+
+
+def _skip_section(rows):
+    """The run-time skip paragraph and table, from the measurements."""
+    measured = [r for r in rows if r["skip"] is not None]
+    short = measured[0]["skip"]["config"]
+    out = [
+        "Three ways, each measured:",
+        "",
+        "- **Fit the unit to the scene** (the section above): the ROM and widths the picture "
+        "needs, and the reference axis.",
+        "- **Move the pole away**: the reference axis is a configuration field (`axis`); the "
+        "floor, whose every normal is on the paper's pole, is correct with the `axis` pole "
+        "policy or another axis (the table above, `accurate` and `nxz` on `floor`).",
+        "- **Skip work at run time** (`Config.skip = \"facing\"`, `scenes/skip.py`): the unit "
+        "gets a one-bit input `cull` beside A and N. A vector with `cull` set whose A . N <= 0 "
+        "takes a short path: the unit knows A . N after its first three products (cycle 1 "
+        "of Figure 2), outputs x = y = 0 and z = A . N with flag SKIP, and does not run "
+        "Xn\\*R and Yn\\*R, so MUL5's last two slots go to the next vector, which may enter 2 "
+        "cycles after a skipped one instead of 4. The scene sets `cull` on each light's "
+        "vector: a light behind the surface lights nothing (the self-shadowing factor is 0 "
+        "wherever the geometric N.L <= 0), so the picture does not change at all. It leaves "
+        "`cull` clear on the view vector, whose x and y the specular half vector needs "
+        "wherever some light shines. A pixel that no light reaches needs no view vector at "
+        "all (`unlit pixels`: the driver can leave it out), and background pixels send "
+        "nothing. A flat map texel (no normal-map detail) saves nothing here: Blinn-Phong's "
+        "N.H still needs all of L + V. The schedules with more multipliers (`ii2`, "
+        "`pipelined`) and the timing-closed forms gain nothing (their II is already what a "
+        "skipped vector would free, or the decision comes after the freed slot), and the RTL "
+        "refuses skip there with that reason.",
+        "",
+        f"Measured on `{short}` (`paper`'s arithmetic and schedule with skip): the frame's "
+        f"vectors through the bit-exact model, and {SKIP_DOC_PIXELS} of its pixels, evenly "
+        "spread over the covered ones, through the RTL cycle by cycle (every light's vector "
+        "and the view's), once with the lights culled and once with nothing culled; cycles "
+        "per vector is the mean distance of two input transfers, no stalls.",
+        "",
+        "| scene | vectors skipped (frame) | unlit pixels | background | skipped in the RTL run "
+        "| cycles / vector with skip | without | throughput gained | picture changed (levels) "
+        "| RTL bit-exact |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in measured:
+        k = r["skip"]
+        out.append(f"| `{r['scene']}` | {k['frame_fraction']:.1%} | {k['unlit_pixels']:.1%} | "
+                   f"{k['background']:.1%} | {k['fraction']:.1%} of {k['vectors']} | "
+                   f"{k['cycles_per_vector']:.3f} | {k['cycles_per_vector_without_skip']:.3f} | "
+                   f"{k['speedup'] - 1:+.1%} | {k['worst_levels_vs_without']} | "
+                   f"{'yes' if k['bit_exact'] else 'NO'} |")
+    out += ["", "The floor's light is above it everywhere: nothing to skip. The gain is the "
+            "fraction of lights behind the surface, at most half the cycles of a skipped "
+            "vector; `tangent-unit scene` puts these figures in `scene.json` under `skip` "
+            "(`--skip-pixels`)."]
+    return out
 
 
 def _cell(text):
@@ -229,6 +291,10 @@ def render_doc(rows):
         *_fit_rows(rows),
         "",
         *_fit_note(barrel),
+        "",
+        "## Skipping what a scene does not need",
+        "",
+        *_skip_section(rows),
         "",
         "## The RTL on a tile",
         "",

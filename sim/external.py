@@ -3,7 +3,8 @@
 One stream format for every simulator: the bench (a C++ one for Verilator,
 :mod:`sim.verilator`; a Verilog one for Icarus, :mod:`sim.icarus`) reads
 
-- ``stim.hex``: the six input codes of each vector (ax ay az nx ny nz), one hex word each;
+- ``stim.hex``: the input codes of each vector in port order (ax ay az nx ny nz, and
+  ``cull`` for a unit with run-time skip), one hex word each;
 - ``pattern.hex``: one hex digit per cycle, cycled through: bit 0 lets the bench offer the
   next vector (once offered it stays valid until taken), bit 1 is ``out_ready``;
 
@@ -25,8 +26,8 @@ import time
 
 import numpy as np
 
-from models.fixed_model import transform_codes
-from models.flags import RTL_FLAG_BITS
+from models.fixed_model import cull_column, transform_codes
+from models.flags import Flag, rtl_flag_bits
 from rtl.export import JSON_FILE, VERILOG_FILE, write_export
 from .checks import compare_outputs, stream_timing_mismatches
 from .harness import _check_codes
@@ -56,6 +57,7 @@ class Bench:
     ----------
     count : int, vectors
     in_width, out_width, flag_bits : int, port widths
+    inputs : tuple of (name, width), the input payload's ports in order (``in_NAME``)
     latency, ii : int
     pattern_cycles : int, length of the stall pattern
     patience : int, cycles with something that could move and nothing moving: a hang
@@ -69,6 +71,7 @@ class Bench:
     latency: int
     ii: int
     pattern_cycles: int
+    inputs: tuple = tuple((name, 16) for name in ("ax", "ay", "az", "nx", "ny", "nz"))
 
     @property
     def patience(self):
@@ -110,12 +113,13 @@ def _write_hex(path, words, digits):
 
 
 def write_stream(directory, a, n, config, *, p_in, p_out, mean_stall, seed,
-                 pattern_cycles=PATTERN_CYCLES):
+                 pattern_cycles=PATTERN_CYCLES, cull=None):
     """Write ``stim.hex`` and ``pattern.hex`` beside an export of ``config``; returns the
     :class:`Bench`."""
     width = config.in_format.width
     mask = (1 << width) - 1
-    codes = np.concatenate([a, n], axis=1) & mask
+    extra = [bits[:, None] for bits in cull_column(cull, len(a), config)]
+    codes = np.concatenate([a, n, *extra], axis=1) & mask
     _write_hex(os.path.join(directory, STIM_FILE), codes, -(-width // 4))
     rng = np.random.default_rng(seed)
     offer = ~stall_pattern(pattern_cycles, p_in, rng, mean_stall=mean_stall)
@@ -124,9 +128,12 @@ def write_stream(directory, a, n, config, *, p_in, p_out, mean_stall, seed,
     # The latency and II of the exported unit, from its sheet.
     with open(os.path.join(directory, JSON_FILE)) as file:
         sheet = json.load(file)
+    inputs = tuple((name[3:], info["width"]) for name, info in sheet["ports"].items()
+                   if info["direction"] == "in" and name.startswith("in_")
+                   and name != "in_valid")
     return Bench(count=len(a), in_width=width, out_width=config.out_format.width,
-                 flag_bits=RTL_FLAG_BITS, latency=sheet["latency"], ii=sheet["ii"],
-                 pattern_cycles=pattern_cycles)
+                 flag_bits=rtl_flag_bits(config), latency=sheet["latency"], ii=sheet["ii"],
+                 pattern_cycles=pattern_cycles, inputs=inputs)
 
 
 def _hex_columns(raw, widths):
@@ -166,17 +173,18 @@ def read_outputs(directory, bench):
     return codes, fields[3].copy(), record
 
 
-def check_run(a, n, config, codes, flags, record, bench, elapsed):
+def check_run(a, n, config, codes, flags, record, bench, elapsed, cull=None):
     """Compare a run's outputs with the model and its record with the lockstep timing."""
-    expected = transform_codes(a, n, config)
-    exp_flags = expected.flags & ((1 << RTL_FLAG_BITS) - 1)
+    expected = transform_codes(a, n, config, cull=cull)
+    exp_flags = expected.flags & ((1 << rtl_flag_bits(config)) - 1)
     taken = ((record & IN_VALID) != 0) & ((record & IN_READY) != 0)
     delivered = ((record & OUT_VALID) != 0) & ((record & OUT_READY) != 0)
     accepted = int(taken.sum())
     seq = np.arange(accepted, dtype=np.int64)
     mismatches = compare_outputs(a, n, codes, flags, expected.codes, exp_flags, seq,
                                  np.zeros(0, dtype=np.int64), accepted)
-    mismatches += stream_timing_mismatches(record, config, bench.latency)
+    skips = (expected.flags[seq] & int(Flag.SKIP)) != 0
+    mismatches += stream_timing_mismatches(record, config, bench.latency, skips=skips)
     indices = np.full(len(codes), -1, dtype=np.int64)
     indices[:min(len(codes), accepted)] = seq[:len(codes)]
     return SimResult(codes=codes, flags=flags, indices=indices, accepted=seq,
@@ -187,10 +195,10 @@ def check_run(a, n, config, codes, flags, record, bench, elapsed):
 
 
 def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mean_stall=20,
-                 seed=0, verilog=None):
+                 seed=0, verilog=None, cull=None):
     """Export ``config`` (or take ``verilog``, the text of a ``tangent_unit.v``), simulate the
     stream under ``simulator`` (:mod:`sim.verilator` or :mod:`sim.icarus`) in ``directory``
-    and check it.
+    and check it (``cull``: the ``cull`` bits of a unit with run-time skip).
 
     Returns
     -------
@@ -204,7 +212,7 @@ def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mea
         with open(os.path.join(directory, VERILOG_FILE), "w") as file:
             file.write(verilog)
     bench = write_stream(directory, a, n, config, p_in=p_in, p_out=p_out,
-                         mean_stall=mean_stall, seed=seed)
+                         mean_stall=mean_stall, seed=seed, cull=cull)
     start = time.perf_counter()
     warnings = simulator.build(directory, bench)
     build_s = time.perf_counter() - start
@@ -217,6 +225,6 @@ def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mea
     if loop:
         elapsed = float(loop.group(1))
     codes, flags, record = read_outputs(directory, bench)
-    result = check_run(a, n, config, codes, flags, record, bench, elapsed)
+    result = check_run(a, n, config, codes, flags, record, bench, elapsed, cull=cull)
     return ExternalRun(simulator=simulator.version(), result=result, build_s=build_s,
                        warnings=warnings)

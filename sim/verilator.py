@@ -42,9 +42,10 @@ static std::vector<uint32_t> read_hex(const char *path) {
 
 int main(int argc, char **argv) {
     const long N = {count}, P = {pattern_cycles}, PATIENCE = {patience}, TAIL = {tail};
-    const uint32_t MASK = {in_mask}u;
+    const int F = {fields};
+    const uint32_t MASK[F] = {{in_masks}};
     std::vector<uint32_t> stim = read_hex("stim.hex"), pat = read_hex("pattern.hex");
-    if ((long)stim.size() != 6 * N || (long)pat.size() != P) {
+    if ((long)stim.size() != F * N || (long)pat.size() != P) {
         std::fprintf(stderr, "bad stimulus files\n"); return 2;
     }
     FILE *out = std::fopen("out.hex", "w"), *rec = std::fopen("record.hex", "w");
@@ -64,15 +65,14 @@ int main(int argc, char **argv) {
     for (;;) {
         uint32_t p = pat[cycle % P];
         if (!offering && k < N && (p & 1)) offering = true;
-        const uint32_t *v = &stim[6 * (offering ? k : 0)];
-        uint32_t fields[6];
-        for (int j = 0; j < 6; j++) {
+        const uint32_t *v = &stim[F * (offering ? k : 0)];
+        uint32_t fields[F];
+        for (int j = 0; j < F; j++) {
             junk ^= junk << 13; junk ^= junk >> 17; junk ^= junk << 5;
-            fields[j] = offering ? v[j] : (junk & MASK);
+            fields[j] = (offering ? v[j] : junk) & MASK[j];
         }
         top->in_valid = offering;
-        top->in_ax = fields[0]; top->in_ay = fields[1]; top->in_az = fields[2];
-        top->in_nx = fields[3]; top->in_ny = fields[4]; top->in_nz = fields[5];
+{assign}
         bool ready = (p >> 1) & 1;
         top->out_ready = ready;
         top->eval();
@@ -121,8 +121,12 @@ def version():
 def bench_cpp(bench):
     """The C++ bench for a :class:`~sim.external.Bench`."""
     dx, df = bench.out_digits
+    assign = "\n".join(f"        top->in_{name} = fields[{j}];"
+                       for j, (name, _) in enumerate(bench.inputs))
+    masks = ", ".join(f"{(1 << width) - 1}u" for _, width in bench.inputs)
     return _fill(_BENCH, count=bench.count, pattern_cycles=bench.pattern_cycles,
-                 patience=bench.patience, tail=bench.tail, in_mask=(1 << bench.in_width) - 1,
+                 patience=bench.patience, tail=bench.tail, fields=len(bench.inputs),
+                 in_masks=masks, assign=assign,
                  out_mask=(1 << bench.out_width) - 1, reset_cycles=RESET_CYCLES, dx=dx, df=df)
 
 

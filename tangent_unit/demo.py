@@ -124,6 +124,10 @@ def run_demo(output, *, progress=None):
             "scene": DEMO_SCENE,
             "scenes": {name: {k: s[k] for k in ("psnr_db", "worst_levels")}
                        | {"rtl_mismatches": (s.get("rtl") or {}).get("mismatches")}
+                       | {"skip": {k: v for k, v in (s.get("skip") or {}).items()
+                                   if k in ("available", "fraction", "cycles_per_vector",
+                                            "cycles_per_vector_without_skip",
+                                            "image_unchanged")}}
                        for name, s in scenes.items()},
             "stress_status": stress_status, "waveform": wave,
         })
@@ -182,6 +186,15 @@ def render_html(summary, *, budget, stress, bench, scenes):
             f"mismatches</h3><p>"
             + " ".join(img(f"scene-{name}/{f}", f, "24%") for f in
                        ("classic.png", "model.png", "heat.png", "rtl-tile.png")) + "</p>")
+        skip = s.get("skip") or {}
+        if skip.get("available"):
+            scene_rows.append(
+                f"<p>Run-time skip (<code>{html.escape(skip['config'])}</code>, a light behind "
+                f"the surface takes the short path): {skip['fraction']:.1%} of "
+                f"{skip['vectors']} vectors skipped in the RTL, {skip['cycles_per_vector']:.2f} "
+                f"cycles a vector against {skip['cycles_per_vector_without_skip']:.2f} "
+                f"without, the picture "
+                f"{'unchanged' if skip['image_unchanged'] else 'CHANGED'}.</p>")
     stress_verdict = stress.strip().splitlines()[-1] if stress.strip() else ""
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'><title>tangent-unit demo</title>",

@@ -37,6 +37,8 @@ FIELD_HELP = {
     "timing": "the schedule as drawn, or timing-closed (registers after every step, DSP "
               "input and output registers, an output buffer)",
     "multipliers": "multiplier blocks the RTL is given",
+    "skip": "run-time skip: none, or facing (a one-bit input cull; a vector with cull set and "
+            "A.N <= 0 outputs x = y = 0 and frees the shared multiplier's last slots)",
 }
 
 

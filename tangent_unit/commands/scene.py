@@ -6,6 +6,7 @@ import sys
 import warnings
 
 from scenes import SCENES, SceneWarning, load_scene, write_scene
+from scenes.skip import SKIP_PIXELS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
 from ._progress import add_quiet_argument, busy
@@ -32,6 +33,10 @@ def add_arguments(parser):
     parser.add_argument("--rtl-tile", type=int, default=64, metavar="PIXELS",
                         help="the side of the square tile run through the RTL, cycle by cycle "
                              "(default: 64, about 15 s; 0: none)")
+    parser.add_argument("--skip-pixels", type=int, default=SKIP_PIXELS, metavar="PIXELS",
+                        help=f"pixels of the frame, evenly spread, whose vectors run through "
+                             f"the RTL with and without run-time skip for scene.json's skip "
+                             f"figures (default: {SKIP_PIXELS}, about 6 s; 0: none)")
     add_quiet_argument(parser)
 
 
@@ -57,10 +62,14 @@ def run(args):
     if not 0 <= args.rtl_tile <= args.size:
         args._parser.error(f"--rtl-tile must be between 0 and --size ({args.size}), "
                            f"not {args.rtl_tile}")
+    if not 0 <= args.skip_pixels <= args.size * args.size:
+        args._parser.error(f"--skip-pixels must be between 0 and the picture's "
+                           f"{args.size * args.size} pixels, not {args.skip_pixels}")
     config = config_from_args(args)
     scene = load_scene_telling(args.scene, "scene")
     with busy(args, f"rendering {scene.name}"):
-        summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile)
+        summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile,
+                              skip_pixels=args.skip_pixels)
     psnr = summary["psnr_db"]
     print(f"{scene.name} through {config.name}: {summary['pixels']} pixels, "
           f"{'identical to' if psnr is None else f'PSNR {psnr:.2f} dB against'} the classic "
@@ -73,4 +82,23 @@ def run(args):
         if rtl["mismatches"]:
             raise CommandError(f"the RTL differs from the bit-exact model on "
                                f"{rtl['mismatches']} of {rtl['vectors']} vectors of the tile")
+    skip = summary.get("skip")
+    if skip is not None:
+        change = ("the picture unchanged" if skip["image_unchanged"] else
+                  f"the picture {skip['worst_levels_vs_without']} levels off")
+        if not skip["available"]:
+            print(f"run-time skip: {skip['frame_fraction']:.1%} of the frame's vectors could take "
+                  f"the short path, {change}; {skip['why']}")
+        else:
+            print(f"run-time skip ({skip['config']}): {skip['fraction']:.1%} of "
+                  f"{skip['vectors']} vectors took the short path, "
+                  f"{skip['cycles_per_vector']:.3f} cycles a vector against "
+                  f"{skip['cycles_per_vector_without_skip']:.3f} without "
+                  f"({skip['speedup']:.3f}x), {change}")
+            if not skip["bit_exact"]:
+                raise CommandError("the RTL with run-time skip differs from the bit-exact "
+                                   "model")
+        if not skip["image_unchanged"]:
+            raise CommandError(f"run-time skip changed the picture by up to "
+                               f"{skip['worst_levels_vs_without']} levels")
     return 0

@@ -15,7 +15,8 @@ from rtl.export import TOP_NAME, TangentUnitTop, VERILOG_FILE, WAIVER_FILE, writ
 VERILATOR = shutil.which("verilator")
 CONFIGS = [preset(name) for name in PRESETS] + [
     preset(name).replace(name=f"{name}-closed", timing="closed")
-    for name in ("paper", "paper-pipelined", "accurate")] + list(CLASSIC_PRESETS.values())
+    for name in ("paper", "paper-pipelined", "accurate")] + list(CLASSIC_PRESETS.values()) + [
+    preset("paper").replace(name="paper-skip", skip="facing")]
 
 
 def _lint(directory, *extra):

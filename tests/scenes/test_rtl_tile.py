@@ -33,8 +33,8 @@ def test_a_model_the_rtl_does_not_match_is_counted(sphere_frame, monkeypatch):
     module = importlib.import_module("scenes.rtl_tile")
     real = module.transform_codes
 
-    def off_by_one(a, n, config):
-        result = real(a, n, config)
+    def off_by_one(a, n, config, **kwargs):
+        result = real(a, n, config, **kwargs)
         codes = result.codes.copy()
         codes[::2, 0] += 1
         return type(result)(codes=codes, flags=result.flags)

@@ -151,3 +151,27 @@ def test_a_mutation_that_does_not_apply_says_so():
         mutate(text, "ignore-schedule")
     with pytest.raises(ValueError, match=r"^unknown mutation 'x'; expected one of "):
         mutate(text, "x")
+
+
+#: The paper's unit with run-time skip: its extra input ``in_cull`` and its variable spacing.
+SKIP = preset("paper").replace(name="paper-skip", skip="facing")
+
+
+@pytest.mark.parametrize("sim", ["verilator", "icarus"])
+def test_run_time_skip_under_both_simulators(sim, tmp_path):
+    simulator = {"verilator": verilator, "icarus": icarus}[sim]
+    require(simulator.available(), sim)
+    a, n = _stream(SKIP, 20_000 if sim == "verilator" else 5_000, sweep=False)
+    cull = np.random.default_rng(28).integers(0, 2, len(a))
+    run = run_external(simulator, a, n, SKIP, tmp_path / "skip", p_in=P_IN, p_out=P_OUT,
+                       mean_stall=MEAN_STALL, seed=29, cull=cull)
+    _assert_all_out(run, len(a))
+    assert np.count_nonzero(run.result.flags & 8) > len(a) // 8        # SKIP taken
+    # The bench must really drive in_cull: checked against cull bits it did not drive, the
+    # same run fails (a seen-to-fail check of the port's wiring).
+    from sim.external import check_run, read_outputs, write_stream
+    bench = write_stream(tmp_path / "skip", a, n, SKIP, p_in=P_IN, p_out=P_OUT,
+                         mean_stall=MEAN_STALL, seed=29, cull=cull)
+    codes, flags, record = read_outputs(tmp_path / "skip", bench)
+    wrong = check_run(a, n, SKIP, codes, flags, record, bench, 0.0, cull=1 - cull)
+    assert {m.kind for m in wrong.mismatches} >= {"bits", "timing"}

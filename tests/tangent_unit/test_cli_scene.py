@@ -23,6 +23,27 @@ def test_scene_writes_pictures_and_json(tmp_path, capsys):
     assert line[0].startswith("sphere through accurate: ")
     assert line[1] == (f"RTL tile 4x4: 48 vectors, {data['rtl']['cycles']} cycles, "
                        f"0 mismatches against the model")
+    # accurate's schedule (ii2) gains nothing from run-time skip: said, not measured.
+    skip = data["skip"]
+    assert skip["available"] is False and skip["image_unchanged"] is True
+    assert line[2] == (f"run-time skip: {skip['frame_fraction']:.1%} of the frame's vectors "
+                       f"could take the short path, the picture unchanged; {skip['why']}")
+
+
+def test_scene_measures_run_time_skip(tmp_path, capsys):
+    out = tmp_path / "sphere"
+    assert main(["scene", "--scene", "sphere", "-o", str(out), "--size", "64",
+                 "--rtl-tile", "0", "--skip-pixels", "200"]) == 0
+    skip = json.loads((out / "scene.json").read_text())["skip"]
+    assert skip["config"] == "paper-skip" and skip["available"] and skip["bit_exact"]
+    assert skip["pixels"] == 200 and skip["vectors"] == 600
+    assert skip["image_unchanged"] and skip["worst_levels_vs_without"] == 0
+    assert skip["cycles_per_vector_without_skip"] == 4.0
+    assert 0 < skip["fraction"] < 0.5 and skip["cycles_per_vector"] < 4.0
+    assert capsys.readouterr().out.splitlines()[1] == (
+        f"run-time skip (paper-skip): {skip['fraction']:.1%} of 600 vectors took the short "
+        f"path, {skip['cycles_per_vector']:.3f} cycles a vector against 4.000 without "
+        f"({skip['speedup']:.3f}x), the picture unchanged")
 
 
 def test_scene_without_a_tile(tmp_path):
@@ -73,6 +94,8 @@ def barrel_without_tangents(tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["--size", "8"], "--size must be between 16 and 2048, not 8"),
     (["--size", "32", "--rtl-tile", "33"], "--rtl-tile must be between 0 and --size (32), not 33"),
+    (["--size", "16", "--rtl-tile", "0", "--skip-pixels", "257"],
+     "--skip-pixels must be between 0 and the picture's 256 pixels, not 257"),
 ])
 def test_bad_sizes_are_usage_errors(argv, message, capsys, tmp_path):
     assert usage_error(["scene", "--scene", "sphere", "-o", str(tmp_path), *argv], capsys) == \

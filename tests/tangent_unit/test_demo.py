@@ -22,6 +22,9 @@ def test_demo_makes_the_whole_folder(tmp_path, capsys):
     for name in ("paper", demo.BEST_PRESET):
         assert summary["scenes"][name]["rtl_mismatches"] == 0
     assert summary["waveform"]["mismatches"] == 0
+    skip = summary["scenes"]["paper"]["skip"]
+    assert skip["available"] and skip["image_unchanged"]
+    assert skip["cycles_per_vector"] < skip["cycles_per_vector_without_skip"] == 4.0
     report = (out / "report.html").read_text()
     links = re.findall(r"(?:src|href)=['\"]([^'\"]+)['\"]", report)
     assert len(links) >= 14
