@@ -37,7 +37,9 @@ def _family_fields(family, width):
     if family == "cheap":
         return PRESETS["cheap"], fields
     if family == "accurate":
-        return PRESETS["accurate"], fields
+        # The family keeps the five multipliers of schedule ii2 it was measured with (the
+        # preset moved to ii2-4: the same bits on four).
+        return PRESETS["accurate"].replace(schedule="ii2", multipliers=5), fields
     raise ValueError(f"`family` must be one of {', '.join(FAMILIES)}, not {family!r}")
 
 

@@ -53,8 +53,9 @@ POLE_POLICIES = ("clamp", "axis")
 #: bands) is N's component along it. The inputs are permuted cyclically: wiring only.
 #: How the RTL schedules the eight products: ``"figure2"`` (the paper's 5 multipliers, MUL5
 #: shared through two multiplexers), ``"ii2"`` (5 multipliers, a new vector every 2 cycles),
-#: ``"pipelined"`` (8 multipliers, a new vector every cycle).
-SCHEDULES = ("figure2", "ii2", "pipelined")
+#: ``"ii2-4"`` (4 multipliers, a new vector every 2 cycles), ``"pipelined"`` (8 multipliers, a
+#: new vector every cycle).
+SCHEDULES = ("figure2", "ii2", "ii2-4", "pipelined")
 #: How the RTL times the schedule: ``"drawn"``, as the schedule is drawn (a sum, its rounding
 #: and saturation and the next multiplier's operand in one cycle, the whole pipeline stalling
 #: under back-pressure); ``"closed"``, timing-closed: a register after every combinational
@@ -288,12 +289,13 @@ PRESETS = {
     # The same arithmetic on eight multipliers, a vector every cycle.
     "paper-pipelined": Config(name="paper-pipelined", schedule="pipelined", multipliers=8),
     # The ROM fixed near the pole: a segmented index on 1 - |Ny| (cells shrink as R grows),
-    # minimax cell values, wider intermediates, rounding to nearest, the axis frame at the pole.
+    # minimax cell values, wider intermediates, rounding to nearest, the axis frame at the pole;
+    # four multipliers at II = 2, the products by R on one of them (seven UP5K SB_MAC16).
     "accurate": Config(
         name="accurate", dot_format="s1.16", num_format="s1.16",
         dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
         rom_index="segmented", rom_entries=4096, rom_format="u7.10", rom_value="minimax",
-        pole_policy="axis", schedule="ii2"),
+        pole_policy="axis", schedule="ii2-4", multipliers=4),
     # R from a ROM on h = Nx^2 + Nz^2 of the rounded normal (two more products), segmented
     # in floating-point style: the datapath that only the graph describes (no code of its
     # own in the model or the RTL), one multiplier per product.

@@ -122,6 +122,15 @@ SCHEDULE_TABLE = {
         ("ax*nx", 1, 0), ("ay*ny", 2, 0), ("az*nz", 3, 0), ("ax*nz", 4, 0), ("az*nx", 5, 0),
         ("ny*D", 1, 1), ("Xn*R", 4, 1), ("Yn*R", 5, 3)),
         "five multipliers, three shared between an even and an odd cycle"),
+    # Four multipliers, every one shared between an even and an odd cycle: eight slots for
+    # eight products at II = 2, one multiplier fewer than ii2. The products by R (the widest
+    # operands where the numerators are wider than the inputs) share one multiplier and
+    # ny*D another, so that wide formats cost as few DSP blocks as they can: with 18-bit
+    # numerators the iCE40 UP5K's eight SB_MAC16 hold the unit.
+    "ii2-4": Schedule("ii2-4", _slots(
+        ("ax*nx", 1, 0), ("ay*ny", 2, 0), ("az*nz", 3, 0), ("az*nx", 1, 1),
+        ("ax*nz", 2, 1), ("ny*D", 3, 1), ("Xn*R", 4, 3), ("Yn*R", 4, 4)),
+        "four multipliers, each shared between an even and an odd cycle"),
     # One multiplier per product, a new vector every cycle.
     "pipelined": Schedule("pipelined", _slots(
         ("ax*nx", 1, 0), ("ay*ny", 2, 0), ("az*nz", 3, 0), ("ax*nz", 4, 0), ("az*nx", 5, 0),

@@ -161,9 +161,12 @@ class _Builder:
         self.advance = Signal()
         self.transfer = Signal()
         self.valid = [self.transfer] + [Signal(name=f"valid_{k}") for k in range(1, latency + 1)]
-        # A vector in flight at a forbidden distance holds the next one off (driven once the
-        # values exist: run-time skip reads each vector's skip register).
-        blocked = Signal()
+        # A vector in flight at a forbidden distance holds the next one off. Run-time skip
+        # reads each vector's skip register: a signal driven once the values exist.
+        if self.plan.skip is None:
+            blocked = self._blocked()
+        else:
+            blocked = Signal(name="blocked")
         # Nothing is accepted while reset is held (it would be dropped).
         in_reset = ResetSignal("sync", allow_reset_less=True)
         if self.plan.closed:
@@ -186,7 +189,8 @@ class _Builder:
         for node in self.plan.nodes:
             getattr(self, "_op_" + node.op)(node)
         self._drive_multipliers()
-        m.d.comb += blocked.eq(self._blocked())
+        if self.plan.skip is not None:
+            m.d.comb += blocked.eq(self._blocked())
         out = graph.output
         for name, value in zip(("x", "y", "z"), out.params["values"]):
             m.d.comb += self.out_payload[name].eq(self.values[value, latency])

@@ -56,7 +56,7 @@ def test_formats_from_strings():
      r"^`rom_index` must be one of 'uniform', 'segmented', not 'segmentd'; "
      r"did you mean 'segmented'\?$"),
     (dict(schedule="fig2"),
-     r"^`schedule` must be one of 'figure2', 'ii2', 'pipelined', not 'fig2'; "
+     r"^`schedule` must be one of 'figure2', 'ii2', 'ii2-4', 'pipelined', not 'fig2'; "
      r"did you mean 'figure2'\?$"),
     (dict(out_rounding="round"),
      r"^`out_rounding` must be one of 'truncate', 'nearest', not 'round'$"),

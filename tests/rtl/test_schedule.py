@@ -96,5 +96,5 @@ def test_an_unknown_schedule_is_refused_by_name():
     config = preset("paper").replace()
     object.__setattr__(config, "schedule", "zigzag")      # past Config's own check
     with pytest.raises(ValueError, match=r"^unknown schedule 'zigzag'; expected one of "
-                                         r"figure2, ii2, pipelined$"):
+                                         r"figure2, ii2, ii2-4, pipelined$"):
         schedule_for(config)
