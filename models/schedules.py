@@ -129,7 +129,7 @@ SCHEDULE_TABLE = {
     # numerators the iCE40 UP5K's eight SB_MAC16 hold the unit.
     "ii2-4": Schedule("ii2-4", _slots(
         ("ax*nx", 1, 0), ("ay*ny", 2, 0), ("az*nz", 3, 0), ("az*nx", 1, 1),
-        ("ax*nz", 2, 1), ("ny*D", 3, 1), ("Xn*R", 4, 3), ("Yn*R", 4, 4)),
+        ("ax*nz", 2, 1), ("ny*D", 3, 1), ("Xn*R", 4, 2), ("Yn*R", 4, 3)),
         "four multipliers, each shared between an even and an odd cycle"),
     # One multiplier per product, a new vector every cycle.
     "pipelined": Schedule("pipelined", _slots(
