@@ -23,6 +23,8 @@ BOARD_ROWS = (
     ("paper", "closed", "icebreaker", True),
     ("paper-ii2", "closed", "icebreaker", True),
     ("paper-pipelined", "closed", "icebreaker", True),
+    ("accurate", "closed", "icebreaker", True),
+    ("cheap", "closed", "icebreaker", True),
     ("paper", "drawn", "icebreaker", True),
     ("paper", "drawn", "icebreaker", False),
     ("paper", "closed", "ulx3s-25f", True),
@@ -30,6 +32,8 @@ BOARD_ROWS = (
     ("paper-pipelined", "closed", "ulx3s-25f", True),
     ("accurate", "closed", "ulx3s-25f", True),
     ("nxz", "closed", "ulx3s-25f", True),
+    ("cheap", "closed", "ulx3s-25f", True),
+    ("wide", "closed", "ulx3s-25f", True),
 )
 BOARD_HEADER = ("configuration", "board", "synthesis", "DSP", "LUT4", "carry", "FF", "BRAM",
                 "placed DSP", "placed logic", "placed BRAM", "Fmax MHz", "clock MHz",
