@@ -33,7 +33,11 @@ __all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUE
 #: Where R comes from (:mod:`models.rom`): ``"ny"``, a ROM indexed by |Ny| (the paper,
 #: R = 1 / sqrt(1 - Ny^2)); ``"nxz"``, a ROM indexed by h = Nx^2 + Nz^2 of the rounded normal
 #: (R = 1 / sqrt(h); two more products, no R^2 growth of the input rounding near the pole).
-R_SOURCES = ("ny", "nxz")
+#: ``"rsqrt"``, computed from h of the rounded normal (:mod:`models.rsqrt`): h normalized by
+#: an even shift into m in [1, 4), an interpolated table of 1 - 1/sqrt(m) (each word holds
+#: the cell's offset in ``rom_format`` and its rise), the numerators scaled by the same shift,
+#: and N renormalized to first order (15 products instead of 8).
+R_SOURCES = ("ny", "nxz", "rsqrt")
 #: ``"uniform"``: index = |Ny| with its low bits dropped (``index_rounding``), entries at
 #: Ny = k / rom_entries. ``"segmented"``: index on u = 1 - |Ny| in floating-point style,
 #: the position of its leading one (the segment) and the bits below it (the mantissa), small
@@ -136,6 +140,11 @@ class Config:
             raise ValueError(f"`rom_index` must be 'segmented' when `r_from` is 'nxz' (R = "
                              f"1 / sqrt(h) needs cells that shrink as h goes to 0), not "
                              f"{self.rom_index!r}")
+        if self.r_from == "rsqrt" and (self.rom_index, self.rom_value) != ("uniform", "minimax"):
+            raise ValueError(f"`rom_index` and `rom_value` must be 'uniform' and 'minimax' when "
+                             f"`r_from` is 'rsqrt' (cells on the normalized m, each centred "
+                             f"for its interpolation), not {self.rom_index!r} and "
+                             f"{self.rom_value!r}")
         if self.r_from == "ny" and self.rom_index == "uniform" and self.rom_index_bits > self.in_format.frac_bits:
             raise ValueError(f"`rom_entries` must be at most 2**{self.in_format.frac_bits} "
                              f"for a uniform index on {self.in_format} inputs, not {entries}")
@@ -178,6 +187,14 @@ class Config:
         return max(fits, default=0)
 
     def _check_rom_range(self):
+        if self.r_from == "rsqrt":
+            from .rsqrt import rsqrt_tables
+            c0, _ = rsqrt_tables(self)
+            if self.rom_format.frac_bits < 8 or self.rom_format.int_bits != 0:
+                raise ValueError(f"`rom_format` must be u0.F with F >= 8 when `r_from` is "
+                                 f"'rsqrt' (c = 1 - 1/sqrt(m) is in [0, 0.5)), not "
+                                 f"{self.rom_format}")
+            return
         # Imported here: rom.py builds on this module.
         from .rom import rom_codes, rom_real_values
         if rom_codes(self).max() > self.rom_format.max_code:
@@ -304,6 +321,15 @@ PRESETS = {
         num_format="s1.16", dot_rounding="nearest", num_rounding="nearest",
         out_rounding="nearest", rom_index="segmented", rom_entries=4096, rom_format="u8.10",
         rom_value="minimax", pole_policy="axis", schedule="ii2"),
+    # At the floor of its s1.14 inputs: R = 1/sqrt(h) of the rounded normal's own h through
+    # an even-shift normalization and a linearly interpolated 1024-word table (models.rsqrt),
+    # the numerators scaled by the same shift, N renormalized to first order, every
+    # intermediate rounded to nearest in 16 bits, one rounding at the end: 15 products, all
+    # 16 x 16, on 8 multipliers at II = 2 (a modulo schedule made from the graph).
+    "floor": Config(
+        name="floor", dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
+        r_from="rsqrt", rom_entries=1024, rom_format="u0.16", rom_value="minimax",
+        pole_policy="axis", schedule="ii2", multipliers=8),
 }
 
 

@@ -55,6 +55,9 @@ def datapath(config):
     if is_classic(config):
         from .baseline_datapath import classic_datapath
         return classic_datapath(config)
+    if config.r_from == "rsqrt":
+        from .rsqrt import rsqrt_datapath
+        return rsqrt_datapath(config)
     c = config
     fin = c.in_format.frac_bits
     g = GraphBuilder(f"the datapath of configuration {c.name!r}")

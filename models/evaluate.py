@@ -38,7 +38,18 @@ def _emit(graph, node, var, buffer, consts):
         for k, (sign, term) in enumerate(zip(signs[1:], args[1:])):
             fn = "np.add" if sign > 0 else "np.subtract"
             lines.append(f"{fn}({first if k == 0 else o}, {term}, out={o})")
+        if p.get("offset", 0):
+            lines.append(f"np.add({o}, {int(p['offset'])}, out={o})")
         return lines + [f"{r} = {o}"]
+    if op == "normalize":
+        # The count first (a fresh array): the shifted value may overwrite x's column.
+        step, x, k = p["step"], args[0], out[1]
+        lines = [f"{k} = np.zeros_like({x})"]
+        for j in range(1, p["limit"] + 1):
+            lines.append(f"{k} += {x} < {1 << max(p['bits'] - step * j, 0)}")
+        return lines + [f"{r} = np.left_shift({x}, {k} * {step}, out={o})"]
+    if op == "scale":
+        return [f"{r} = np.left_shift({args[0]}, {args[1]} * {p['step']}, out={o})"]
     if op == "shift":
         k, rounding = p["shift"], p["rounding"]
         if k < 0:
@@ -107,7 +118,7 @@ def _is_noop(line):
 #: (an add writes its first operand's column before reading the others; a select overwrites
 #: only where its condition holds, so it may take the ``otherwise`` column).
 _REUSE = {"mul": (0, 1), "add": (0,), "shift": (0,), "saturate": (0,), "negate": (0,),
-          "rom_index": (0,), "rom": (0,), "select": (2,)}
+          "rom_index": (0,), "rom": (0,), "select": (2,), "normalize": (0,), "scale": (0,)}
 
 
 class Program:

@@ -17,7 +17,7 @@ __all__ = ["FixedFormat", "ROUNDINGS"]
 #: ``"nearest"`` adds half an output ulp first (round half up).
 ROUNDINGS = ("truncate", "nearest")
 
-_FORMAT_RE = re.compile(r"^([su])(\d+)\.(\d+)$")
+_FORMAT_RE = re.compile(r"^([su])(-?\d+)\.(\d+)$")
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,9 @@ class FixedFormat:
     signed : bool
         Two's complement with a sign bit (``s``) or unsigned (``u``).
     int_bits, frac_bits : int
-        Integer and fraction bits, not counting the sign bit.
+        Integer and fraction bits, not counting the sign bit. ``int_bits`` may be negative
+        (``s-14.29``: 16 bits whose largest value is below ``2**-14``), for intermediates
+        known to be small.
     """
 
     signed: bool
@@ -37,10 +39,11 @@ class FixedFormat:
     frac_bits: int
 
     def __post_init__(self):
-        for field in ("int_bits", "frac_bits"):
+        for field, low in (("int_bits", -40), ("frac_bits", 0)):
             value = getattr(self, field)
-            if not isinstance(value, int) or isinstance(value, bool) or not 0 <= value <= 40:
-                raise ValueError(f"`{field}` must be an integer between 0 and 40, not {value!r}")
+            if not isinstance(value, int) or isinstance(value, bool) or not low <= value <= 40:
+                raise ValueError(f"`{field}` must be an integer between {low} and 40, "
+                                 f"not {value!r}")
         if not isinstance(self.signed, bool):
             raise ValueError(f"`signed` must be a bool, not {self.signed!r}")
         if self.width < 2 or self.width > 48:

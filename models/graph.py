@@ -20,7 +20,10 @@ The operations (``Node.op``):
 ``mul``                 the exact product of two values (``params["square"]``: the same
                         value twice, so the range starts at 0)
 ``add``                 the exact sum of its inputs, each with a sign from ``params["signs"]``
-                        (all inputs have the same binary point)
+                        (all inputs have the same binary point), plus the constant code
+                        ``params["offset"]`` (0 where absent); ``params["frac"]``, where
+                        given, is the result's binary point (the code read with ``j`` more
+                        fraction bits is the sum divided by ``2**j``)
 ``shift``               drop ``params["shift"]`` fraction bits with ``params["rounding"]``
                         (a negative shift appends zero bits, exactly); ``params["term"]`` names
                         the error-budget term of the rounding (or None)
@@ -35,6 +38,13 @@ The operations (``Node.op``):
                         clipped to ``params["low"]`` .. ``params["entries"] - 1``, the 1-bit
                         flag that it clipped, and the ``params["fraction_bits"]`` bits of the
                         key below the address (the position inside the cell, a fraction)
+``normalize``           the leading-zero normalization of an unsigned value x by a shift of
+                        ``params["step"]`` bits at a time: two outputs, ``x << (step * k)``
+                        (same binary point; below ``2**params["bits"]`` unless x is) and the
+                        count k, the number of j in 1 .. ``params["limit"]`` with
+                        ``x << (step * j) < 2**bits`` (so ``limit`` for x = 0)
+``scale``               ``inputs[0] << (params["step"] * inputs[1])``, exact (a barrel
+                        shifter: ``inputs[1]`` is a count, such as a ``normalize``'s)
 ``rom``                 the ROM word at an address (``params["table"]``, read synchronously in
                         hardware)
 ``select``              ``inputs[1]`` where ``inputs[0]`` is 1, else ``inputs[2]``
@@ -55,12 +65,12 @@ __all__ = ["OPS", "Node", "Value", "Graph", "GraphBuilder", "GraphError", "MAX_B
 MAX_BITS = 62
 
 OPS = ("input", "mul", "add", "shift", "saturate", "negate", "is_negative", "rom_index", "rom",
-       "select", "pack", "output")
+       "select", "pack", "normalize", "scale", "output")
 
 #: Operations that become combinational logic in hardware (``mul`` and ``rom`` have a
 #: register of their own; ``input`` and ``output`` are ports).
 COMBINATIONAL = ("add", "shift", "saturate", "negate", "is_negative", "rom_index", "select",
-                 "pack")
+                 "pack", "normalize", "scale")
 
 
 class GraphError(ValueError):
@@ -220,9 +230,32 @@ class Graph:
                 raise GraphError(f"node {node.name!r} of {self.name}: {len(signs)} signs for "
                                  f"{len(v)} inputs")
             same_point(v)
-            lo = sum(x.lo if s > 0 else -x.hi for s, x in zip(signs, v))
-            hi = sum(x.hi if s > 0 else -x.lo for s, x in zip(signs, v))
-            return [(v[0].frac, lo, hi, (lo, hi))]
+            offset = p.get("offset", 0)
+            lo = sum(x.lo if s > 0 else -x.hi for s, x in zip(signs, v)) + offset
+            hi = sum(x.hi if s > 0 else -x.lo for s, x in zip(signs, v)) + offset
+            return [(p.get("frac", v[0].frac), lo, hi, (lo, hi))]
+        if op == "normalize":
+            need(1)
+            (x,), step, limit, top = v, p["step"], p["limit"], p["bits"]
+            if x.lo < 0:
+                raise GraphError(f"node {node.name!r} of {self.name}: normalize needs a value "
+                                 f"that is never negative, not {x.lo}..{x.hi}")
+            if step < 1 or limit < 1:
+                raise GraphError(f"node {node.name!r} of {self.name}: `step` and `limit` must "
+                                 f"be at least 1, not {step} and {limit}")
+            # Where k > 0 the shifted value is below 2**bits; where k = 0 it is x itself.
+            shifts = x.lo << step < (1 << top)
+            hi = max(x.hi, (1 << top) - 1) if shifts else x.hi
+            return [(x.frac, x.lo, hi, (x.lo, hi)), (0, 0, limit, (0, limit))]
+        if op == "scale":
+            need(2)
+            x, k = v
+            if k.lo < 0:
+                raise GraphError(f"node {node.name!r} of {self.name}: a scale count must "
+                                 f"never be negative, not {k.lo}..{k.hi}")
+            most = p["step"] * k.hi
+            lo, hi = min(x.lo, x.lo << most), max(x.hi, x.hi << most)
+            return [(x.frac, lo, hi, (lo, hi))]
         if op == "shift":
             need(1)
             (x,), k, rounding = v, p["shift"], p["rounding"]
@@ -395,9 +428,23 @@ class GraphBuilder:
         """``a * a``, known to be non-negative (a ``mul`` with ``params["square"]``)."""
         return self._node(name, "mul", (a, a), square=True)
 
-    def add(self, name, terms):
-        """``terms``: sequence of (sign, value), sign +1 or -1."""
-        return self._node(name, "add", [v for _, v in terms], signs=tuple(s for s, _ in terms))
+    def add(self, name, terms, *, offset=0, frac=None):
+        """``terms``: sequence of (sign, value), sign +1 or -1; ``offset``: a constant code
+        added to the sum; ``frac``: the result's binary point, if not the terms'."""
+        params = {"offset": int(offset)} if offset else {}
+        if frac is not None:
+            params["frac"] = frac
+        return self._node(name, "add", [v for _, v in terms], signs=tuple(s for s, _ in terms),
+                          **params)
+
+    def normalize(self, name, x, *, count, step, limit, bits):
+        """The normalization of the unsigned ``x``: returns (shifted value, count)."""
+        return self._node(name, "normalize", (x,), (name, count), step=step, limit=limit,
+                          bits=bits)
+
+    def scale(self, name, x, count, *, step=1):
+        """``x << (step * count)``, exact."""
+        return self._node(name, "scale", (x, count), step=step)
 
     def shift(self, name, x, shift, rounding="truncate", *, term=None):
         return self._node(name, "shift", (x,), shift=shift, rounding=rounding, term=term)

@@ -5,7 +5,9 @@ A schedule is a list of :class:`Slot` (pure data, here in ``models`` so that a
 (:mod:`rtl.tangent_unit`) consumes it, so the schedules share every line of arithmetic. The
 three named schedules of formula (9) are tables; for any other datapath graph (one with
 other products), ``"pipelined"`` is made from the graph itself: one multiplier per product,
-each in the first cycle its operands exist.
+each in the first cycle its operands exist, and ``"ii2"`` too: a modulo list schedule of the
+products on ``Config.multipliers`` multipliers at an initiation interval of 2
+(:func:`modulo_schedule`).
 Cycles count from the input transfer (cycle 0). A product started in cycle ``c`` is read from
 its multiplier's output register in cycle ``c + 1``.
 
@@ -23,7 +25,7 @@ from .datapaths import FORMULA9_PRODUCTS, datapath
 from .graph import COMBINATIONAL
 
 __all__ = ["PRODUCTS", "Slot", "Schedule", "SCHEDULE_TABLE", "schedule_for",
-           "asap_schedule"]
+           "asap_schedule", "modulo_schedule"]
 
 #: The eight products of formula (9): name -> (left operand, right operand).
 #: ``D`` is Axyz quantized, ``Xn``/``Yn`` the quantized numerators, ``R`` the ROM value.
@@ -149,6 +151,81 @@ def asap_schedule(graph, name="pipelined"):
                     tuple(p.product for p in slots))
 
 
+def _unified(shapes):
+    """(signed, width) that holds every (signed, width) of ``shapes`` (as the RTL's
+    operand multiplexer widens them)."""
+    if any(sg for sg, _ in shapes):
+        return True, max(w + (not sg) for sg, w in shapes)
+    return False, max(w for _, w in shapes)
+
+
+def _growth(group, shapes):
+    """The bits the operand multiplexers of ``group`` (lists of left and right operand
+    shapes) would need beyond the widest operand each carries alone, with ``shapes`` added
+    (a 16-bit signed and a 16-bit unsigned operand need 17 bits, more than an iCE40 DSP block
+    takes)."""
+    return sum(_unified(old + [new])[1] - max(w for _, w in old + [new])
+               for old, new in zip(group, shapes))
+
+
+def modulo_schedule(graph, ii, multipliers, name="ii2"):
+    """A modulo list schedule of the products of ``graph`` at initiation interval ``ii`` on
+    at most ``multipliers`` multipliers.
+
+    The products are first grouped so that no multiplier's operands widen: a product joins
+    the first group whose operand shapes hold its own (:func:`_growth` 0), else starts one;
+    each group gets ``ceil(size / ii)`` multipliers. Then, in graph order, each product goes
+    to the first cycle its operands exist (as :func:`asap_schedule` times them) or up to
+    ``ii - 1`` cycles later, on the first of its group's multipliers whose phase (cycle
+    modulo ``ii``) is free then.
+
+    Raises
+    ------
+    ValueError
+        The groups need more than ``multipliers`` multipliers.
+    """
+    products = [n for n in graph.nodes if n.op == "mul"]
+    shape = {v.name: (v.signed, v.width) for v in graph.values.values()}
+    groups, member = [], {}
+    for node in products:
+        shapes = tuple(shape[v] for v in node.inputs)
+        for k, group in enumerate(groups):
+            if _growth(group["sides"], shapes) == 0:
+                break
+        else:
+            k = len(groups)
+            groups.append({"sides": ([], []), "size": 0})
+        groups[k]["sides"][0].append(shapes[0])
+        groups[k]["sides"][1].append(shapes[1])
+        groups[k]["size"] += 1
+        member[node.name] = k
+    need = [-(-g["size"] // ii) for g in groups]
+    if sum(need) > multipliers:
+        raise ValueError(f"{graph.name} needs {sum(need)} multipliers at an initiation "
+                         f"interval of {ii} ({len(products)} products in {len(groups)} "
+                         f"groups of operand shapes), more than {multipliers}")
+    first = [sum(need[:k]) + 1 for k in range(len(groups))]
+    ready = {n.outputs[0]: 0 for n in graph.inputs}
+    taken = {k: set() for k in range(1, multipliers + 1)}
+    slots = []
+    for node in graph.nodes:
+        if node.op in ("input", "output"):
+            continue
+        start = max((ready[v] for v in node.inputs), default=0)
+        if node.op == "mul":
+            g = member[node.name]
+            start, k = min((cycle, k) for cycle in range(start, start + ii)
+                           for k in range(first[g], first[g] + need[g])
+                           if cycle % ii not in taken[k])
+            taken[k].add(start % ii)
+            slots.append(Slot(node.name, k, start))
+        delay = 0 if node.op in COMBINATIONAL else 1
+        for value in node.outputs:
+            ready[value] = start + delay
+    return Schedule(name, tuple(slots), f"a modulo schedule at II = {ii} on "
+                    f"{sum(need)} multipliers", tuple(s.product for s in slots))
+
+
 def schedule_for(config, graph=None):
     """The schedule of ``config`` for its datapath ``graph`` (by default
     :func:`models.datapaths.datapath` of ``config``), checked against the graph's products and
@@ -160,13 +237,16 @@ def schedule_for(config, graph=None):
                          f"{', '.join(SCHEDULE_TABLE)}")
     schedule = SCHEDULE_TABLE[config.schedule]
     if set(graph.products) != set(schedule.products):
-        if config.schedule != "pipelined":
+        if config.schedule == "ii2":
+            schedule = modulo_schedule(graph, 2, config.multipliers)
+        elif config.schedule != "pipelined":
             missing = sorted(set(graph.products) - set(schedule.products))
             extra = sorted(set(schedule.products) - set(graph.products))
             what = (f"it has no slot for product {missing[0]}" if missing
                     else f"its slot for {extra[0]} has no product in the graph")
             raise ValueError(f"schedule {config.schedule!r} cannot run {graph.name}: {what}")
-        schedule = asap_schedule(graph)
+        else:
+            schedule = asap_schedule(graph)
     if config.multipliers < schedule.multipliers:
         raise ValueError(f"schedule {schedule.name!r} needs {schedule.multipliers} multipliers, "
                          f"but `multipliers` is {config.multipliers}")

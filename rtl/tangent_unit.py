@@ -377,7 +377,26 @@ class _Builder:
                 total = term if sign > 0 else -term
             else:
                 total = total + term if sign > 0 else total - term
+        offset = node.params.get("offset", 0)
+        if offset:
+            total = total + Const(offset)
         self._result(node, total)
+
+    def _op_normalize(self, node):
+        (x,), p = self._args(node), node.params
+        # The count: one comparator per step, x below the threshold of that many steps
+        # (x == 0 where the threshold is 1); the conditions are nested, so their sum is the
+        # number of steps that keep x << (step * k) below 2**bits.
+        below = [x < (1 << max(p["bits"] - p["step"] * j, 0)) for j in range(1, p["limit"] + 1)]
+        count = Signal(value_shape(self.graph.values[node.outputs[1]]),
+                       name=f"{_label(node.outputs[1])}")
+        self.m.d.comb += count.eq(sum(below[1:], below[0]))
+        self._result(node, x << (count * p["step"]))
+        self._define(node.outputs[1], count)
+
+    def _op_scale(self, node):
+        x, count = self._args(node)
+        self._result(node, x << (count * node.params["step"]))
 
     def _op_shift(self, node):
         (x,), k, rounding = self._args(node), node.params["shift"], node.params["rounding"]

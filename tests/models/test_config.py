@@ -68,7 +68,7 @@ def test_formats_from_strings():
     (dict(in_format="s1.23"),
      r"^`in_format` must have between 4 and 22 fraction bits, not s1\.23$"),
     (dict(in_format="s41.1"),
-     r"^`in_format`: `int_bits` must be an integer between 0 and 40, not 41$"),
+     r"^`in_format`: `int_bits` must be an integer between -40 and 40, not 41$"),
     (dict(in_format="x1.14"),
      r"^`in_format`: a fixed-point format must look like 's1\.14' or 'u5\.11', not 'x1\.14'$"),
     (dict(num_format="s7.40", rom_format="u7.20"),
@@ -103,7 +103,7 @@ def test_minimax_last_cell_needs_more_integer_bits():
 def test_unknown_preset():
     with pytest.raises(ValueError, match=r"^unknown configuration 'papr'; expected one of "
                                          r"paper, paper-ii2, paper-pipelined, accurate, nxz, "
-                                         r"cheap, wide; "
+                                         r"cheap, wide, floor; "
                                          r"did you mean 'paper'\?$"):
         preset("papr")
 

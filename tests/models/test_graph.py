@@ -76,8 +76,10 @@ def test_a_graph_needs_one_output():
 @pytest.mark.parametrize("name", PRESETS)
 def test_op_count_is_the_graphs(name):
     count = datapath(preset(name)).op_count()
-    assert count["multiplications"] == (10 if preset(name).r_from == "nxz" else 8)
-    assert count["rom_reads"] == 1
+    products = {"ny": 8, "nxz": 10, "rsqrt": 15}[preset(name).r_from]
+    assert count["multiplications"] == products
+    # The rsqrt table's word is read as its two fields, C0 and D.
+    assert count["rom_reads"] == (2 if preset(name).r_from == "rsqrt" else 1)
 
 
 def test_a_schedule_that_cannot_run_the_graph_is_refused():
