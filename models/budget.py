@@ -198,6 +198,12 @@ def bound_terms(config, ny_max):
         A format of ``config`` could saturate for a band vector.
     """
     ny_max = _check_ny_max(ny_max)
+    if config.r_from == "rsqrt":
+        # The renormalizing datapath has a bound of its own (other terms).
+        from .rsqrt_budget import rsqrt_bound
+        bound = rsqrt_bound(config, ny_max)
+        _check_no_saturation(config, bound.bound)
+        return bound
     cells = _cells(config, ny_max)
     per = _component_terms(config, cells)
     best = None
@@ -268,6 +274,10 @@ def budget_table(config, bands=BANDS, *, random=1_000_000, seed=0, per_point=64,
     for name, value in (("random", random), ("per_point", per_point), ("search", search)):
         if isinstance(value, bool) or not isinstance(value, int) or value < 0:
             raise ValueError(f"`{name}` must be a non-negative integer, not {value!r}")
+    if config.r_from == "rsqrt":
+        # No ROM cell per |Ny| to aim at: random vectors of every band and the stress cases.
+        from .rsqrt_budget import rsqrt_budget_table
+        return rsqrt_budget_table(config, bands, random=random, seed=seed)
     ulp = config.out_format.ulp
     a, n = adversary.adversarial_inputs(config, bands, per_point=max(per_point, 1), seed=seed)
     error, flags = adversary.errors_of(a, n, config)

@@ -189,11 +189,10 @@ class Config:
     def _check_rom_range(self):
         if self.r_from == "rsqrt":
             from .rsqrt import rsqrt_tables
-            c0, _ = rsqrt_tables(self)
-            if self.rom_format.frac_bits < 8 or self.rom_format.int_bits != 0:
-                raise ValueError(f"`rom_format` must be u0.F with F >= 8 when `r_from` is "
-                                 f"'rsqrt' (c = 1 - 1/sqrt(m) is in [0, 0.5)), not "
-                                 f"{self.rom_format}")
+            if self.rom_format.frac_bits < 8 or self.rom_format.int_bits not in (-1, 0):
+                raise ValueError(f"`rom_format` must be u0.F or u-1.F with F >= 8 when "
+                                 f"`r_from` is 'rsqrt' (c = 1 - 1/sqrt(m) is in [0, 0.5)), "
+                                 f"not {self.rom_format}")
             return
         # Imported here: rom.py builds on this module.
         from .rom import rom_codes, rom_real_values
@@ -328,7 +327,7 @@ PRESETS = {
     # 16 x 16, on 8 multipliers at II = 2 (a modulo schedule made from the graph).
     "floor": Config(
         name="floor", dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
-        r_from="rsqrt", rom_entries=1024, rom_format="u0.16", rom_value="minimax",
+        r_from="rsqrt", rom_entries=1024, rom_format="u-1.17", rom_value="minimax",
         pole_policy="axis", schedule="ii2", multipliers=8),
 }
 

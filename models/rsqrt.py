@@ -6,7 +6,7 @@ For the rounded inputs (codes with F fraction bits, every product exact with 2F)
 
     h  = nx^2 + nz^2,  n2 = h + ny^2,  P = ax nx + az nz,  S = P + ay ny,  Xn = ax nz - az nx
     m, k = normalize(h)               m = h 4^k in [1, 4) (k <= limit; k = limit, m = 0 at h = 0)
-    c  = C0[m] + round(D[m] f / 2^W)  c ~ 1 - 1/sqrt(m), rom_format (u0.16): one interpolation
+    c  = C0[m] + round(D[m] f / 2^W)  c ~ 1 - 1/sqrt(m), rom_format (u-1.17): one interpolation
     Xk = Xn 2^k,  Hk = h 2^k,  Pk = P 2^k          exact (barrel shifters)
     x  = Xk - q(Xk) c                 = Xn / sqrt(h)
     Yk = ay q(Hk) - ny q(Pk)          = 2^k (ay |N|^2 - ny S)
@@ -80,6 +80,8 @@ def rsqrt_tables(config):
     ideal = np.concatenate([scale * (1 - 1 / np.sqrt(m)) - corr,
                             scale * (1 - 1 / np.sqrt(m + step)) - corr], axis=1)
     c0 = np.floor((ideal.max(axis=1) + ideal.min(axis=1)) / 2 + 0.5).astype(np.int64)
+    # c = C0 + correction stays a code of rom_format (c reaches 0.5 only as m reaches 4).
+    c0 = np.minimum(c0, fmt.max_code - corr.max(axis=1))
     return np.clip(c0, fmt.min_code, fmt.max_code), d
 
 
