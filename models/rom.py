@@ -207,7 +207,11 @@ def rom_real_values(config):
 
 def rom_codes(config):
     """The ROM contents: (rom_entries,) int64 codes of ``config.rom_format``, rounded as
-    ``config.rom_rounding`` says (not saturated: the configuration checks that they fit)."""
+    ``config.rom_rounding`` says (not saturated: the configuration checks that they fit); for
+    ``r_from = "rsqrt"`` the table's words, C0 and D packed (:func:`models.rsqrt.rsqrt_words`)."""
+    if config.r_from == "rsqrt":
+        from .rsqrt import rsqrt_words
+        return rsqrt_words(config)[0]
     values = rom_real_values(config) * (1 << config.rom_format.frac_bits)
     if config.rom_rounding == "nearest":
         values += 0.5

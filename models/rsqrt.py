@@ -6,7 +6,8 @@ For the rounded inputs (codes with F fraction bits, every product exact with 2F)
 
     h  = nx^2 + nz^2,  n2 = h + ny^2,  P = ax nx + az nz,  S = P + ay ny,  Xn = ax nz - az nx
     m, k = normalize(h)               m = h 4^k in [1, 4) (k <= limit; k = limit, m = 0 at h = 0)
-    c  = C0[m] + round(D[m] f / 2^W)  c ~ 1 - 1/sqrt(m), rom_format (u-1.17): one interpolation
+    c  = C0[m] + round(D[m] f / 2^W)  c ~ 1 - 1/sqrt(m), rom_format (u-1.17, clipped): one
+                                      interpolation
     Xk = Xn 2^k,  Hk = h 2^k,  Pk = P 2^k          exact (barrel shifters)
     x  = Xk - q(Xk) c                 = Xn / sqrt(h)
     Yk = ay q(Hk) - ny q(Pk)          = 2^k (ay |N|^2 - ny S)
@@ -20,8 +21,10 @@ rounds to nearest and saturates (SAT); the outputs are rounded once. Products: 1
 16 x 16 bits or less (one iCE40 SB_MAC16 each).
 
 The table: m in [1, 4) in cells of 2^-a (a = log2(rom_entries) - 2; cells below m = 1 are
-never read, the address is clipped to them and flags the pole, h = 0), each with C0 and the
-rise D of c over the cell; W fraction bits of m below the address interpolate.
+never read), each with C0 and the rise D of c over the cell; W fraction bits of m below the
+address interpolate. The address is clipped to the table where m is outside [1, 4), which
+raises the POLE flag and applies the pole policy: at the pole (h = 0) and where h >= 4 (N
+at least 2 long, no unit vector rounded).
 """
 
 from functools import lru_cache
@@ -80,8 +83,6 @@ def rsqrt_tables(config):
     ideal = np.concatenate([scale * (1 - 1 / np.sqrt(m)) - corr,
                             scale * (1 - 1 / np.sqrt(m + step)) - corr], axis=1)
     c0 = np.floor((ideal.max(axis=1) + ideal.min(axis=1)) / 2 + 0.5).astype(np.int64)
-    # c = C0 + correction stays a code of rom_format (c reaches 0.5 only as m reaches 4).
-    c0 = np.minimum(c0, fmt.max_code - corr.max(axis=1))
     return np.clip(c0, fmt.min_code, fmt.max_code), d
 
 
@@ -90,7 +91,8 @@ def c_of_cells(config):
     int64 codes of ``rom_format``."""
     c0, d = rsqrt_tables(config)
     _, w, _ = rsqrt_layout(config)
-    return c0[:, None] + _corrections(d, w)
+    fmt = config.rom_format
+    return np.clip(c0[:, None] + _corrections(d, w), fmt.min_code, fmt.max_code)
 
 
 def rsqrt_words(config):
@@ -147,7 +149,10 @@ def rsqrt_datapath(config):
     g.mul("D*frac", "D", "frac")
     g.step = "c"
     g.shift("corr", "D*frac", w, "nearest", term="rsqrt_round")
-    g.add("c", [(1, "C0"), (1, "corr")])
+    g.add("c.sum", [(1, "C0"), (1, "corr")])
+    # c reaches 0.5 only as m reaches 4: the clip there is part of the table's error (the
+    # budget's table term counts it), not an overflow, so it raises no flag.
+    g.saturate("c", "c.sum", c.rom_format, flag="c.clip")
     for name, left, right in (("ax*nx", "ax", "nx"), ("ay*ny", "ay", "ny"),
                               ("az*nz", "az", "nz"), ("ax*nz", "ax", "nz"),
                               ("az*nx", "az", "nx")):

@@ -121,6 +121,13 @@ def _rom_sheet(config):
                  "file_format": "$readmemh, one word a line",
                  "note": note.replace("its ROM", "its tables") + " (one word a cell)"},
                 rsqrt_contents(config))
+    if config.r_from == "rsqrt":
+        from models.rsqrt import rsqrt_words
+        _, width, layout = rsqrt_words(config)
+        return ({"entries": config.rom_entries, "width": width, "format": layout,
+                 "file_format": "$readmemh, one word a line",
+                 "note": note.replace("its ROM", "its tables") + " (one word a cell)"},
+                rom_contents(config, "hex"))
     return ({"entries": config.rom_entries, "width": config.rom_format.width,
              "format": str(config.rom_format), "file_format": "$readmemh, one word a line",
              "note": note}, rom_contents(config, "hex"))

@@ -47,6 +47,9 @@ def _address(mag, c):
 
 def scalar_transform(a, n, c, rom=None):
     """(x, y, z), flags for one vector of in-range integer codes."""
+    if c.r_from == "rsqrt":
+        from ._rsqrt_scalar import rsqrt_scalar
+        return rsqrt_scalar(a, n, c)
     rom = rom_codes(c) if rom is None else rom
     ax, ay, az = (int(v) for v in a)
     nx, ny, nz = (int(v) for v in n)

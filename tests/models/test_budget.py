@@ -21,7 +21,9 @@ EXTRA = [
     Config(name="narrow-mid", dot_format="s1.10", num_format="s1.12", out_format="s1.12",
            rom_entries=256),
 ]
-CONFIGS = list(PRESETS.values()) + EXTRA
+#: Formula (9)'s presets (the renormalizing datapath has a bound of its own, with other
+#: terms: tests/models/test_rsqrt.py).
+CONFIGS = [c for c in PRESETS.values() if c.r_from != "rsqrt"] + EXTRA
 IDS = [c.name for c in CONFIGS]
 
 

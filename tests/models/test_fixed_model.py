@@ -64,7 +64,8 @@ _code = st.integers(-32768, 32767)
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.sampled_from(CONFIGS[:4] + CONFIGS[-2:]), st.lists(_code, min_size=6, max_size=6))
+@given(st.sampled_from(CONFIGS[:4] + CONFIGS[-2:] + [preset("floor")]),
+       st.lists(_code, min_size=6, max_size=6))
 def test_matches_scalar_model_on_any_codes(c, v):
     result = transform_codes(np.array([v[:3]]), np.array([v[3:]]), c)
     codes, flags = scalar_transform(v[:3], v[3:], c)
