@@ -36,7 +36,8 @@ from .fixed import FixedFormat
 from .flags import Flag
 from .graph import GraphBuilder
 
-__all__ = ["rsqrt_datapath", "rsqrt_tables", "rsqrt_words", "rsqrt_layout", "c_of_cells"]
+__all__ = ["rsqrt_datapath", "rsqrt_tables", "rsqrt_words", "rsqrt_layout", "c_of_cells",
+           "rsqrt_address"]
 
 #: Inputs and outputs, as formula (9)'s (:mod:`models.datapaths`).
 _INPUTS = ("ax", "ay", "az", "nx", "ny", "nz")
@@ -61,6 +62,21 @@ def _cell_edges(config):
 def _corrections(d, w):
     f = np.arange(1 << w, dtype=np.int64)
     return (d[:, None] * f[None, :] + (1 << (w - 1))) >> w
+
+
+def rsqrt_address(n, config):
+    """The table address each normal reads and the normalization count: (m, 3) int64 codes
+    -> address, k (int64 arrays) and pole (bool: m outside the table, h = 0 or h >= 4)."""
+    n = np.asarray(n, dtype=np.int64)
+    fin = config.in_format.frac_bits
+    a, _, low = rsqrt_layout(config)
+    h = n[:, 0] * n[:, 0] + n[:, 2] * n[:, 2]
+    k = np.zeros_like(h)
+    for j in range(1, fin + 1):
+        k += h < 1 << max(2 * fin + 2 - 2 * j, 0)
+    address = (h << (2 * k)) >> (2 * fin - a)
+    pole = (address < low) | (address >= config.rom_entries)
+    return np.clip(address, low, config.rom_entries - 1), k, pole
 
 
 @lru_cache(maxsize=16)

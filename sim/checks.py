@@ -9,7 +9,7 @@ from models.baseline_budget import Contract, classic_bound
 from models.baseline_model import classic_reference
 from models.budget import NoBound, error_bound
 from models.flags import Flag
-from models.reference import closed_form
+from models.reference import closed_form, normalize
 from rtl._dataflow import plan
 from rtl.tangent_unit import output_buffer_depth
 from .results import Mismatch
@@ -43,6 +43,11 @@ def float_errors(a, n, codes, config, *, floats=None):
         af, nf = config.in_format.decode(a), config.in_format.decode(n)
     else:
         af, nf = floats[:, :3], floats[:, 3:]
+    if getattr(config, "r_from", None) == "rsqrt":
+        # The renormalizing datapath treats N as a unit vector whatever its rounding (its
+        # bound is against the frame of N / |N|); formula (9) in float64 would turn that
+        # frame by (|N| - 1) R^2 where the decoded codes are not unit.
+        nf = normalize(nf)
     ref = closed_form(af, nf, axis=config.axis)
     got = config.out_format.decode(codes)
     return np.abs(got - ref).max(axis=1), np.abs(nf[:, axis_index(config.axis)])

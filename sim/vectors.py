@@ -41,6 +41,8 @@ def rom_cell_vectors(config, *, seed=0):
     a, n : (2 * cells, 3) int64 codes
     address : (2 * cells,) int64, the ROM entry each vector reads
     """
+    if config.r_from == "rsqrt":
+        return _rsqrt_cell_vectors(config, seed=seed)
     lo, hi, used = rom_ny_cells(config)
     rng = np.random.default_rng(seed)
     fmt = config.in_format
@@ -71,6 +73,36 @@ def rom_cell_vectors(config, *, seed=0):
     a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
     # The entry each vector is built to read (the tests check the ROM index agrees).
     return a, n, np.repeat(np.flatnonzero(used), 2)
+
+
+def _rsqrt_cell_vectors(config, *, seed=0):
+    """:func:`rom_cell_vectors` for ``r_from = "rsqrt"``: the table is on m = h 4^k, so each
+    cell is reached at its smallest and largest m through a normalization count k drawn
+    from 1 .. 3 (h = m 4^-k down to 1/64, where the squares of Nz are still closer together
+    than a cell is wide); Nx, Nz as for the h
+    key, Ny the code that makes N nearest unit length."""
+    from models.rsqrt import rsqrt_layout
+    rng = np.random.default_rng(seed)
+    fmt = config.in_format
+    one = 1 << fmt.frac_bits
+    a_bits, _, low = rsqrt_layout(config)
+    cells = np.arange(low, config.rom_entries)
+    shift = 2 * fmt.frac_bits - a_bits
+    k = np.repeat(rng.integers(1, 4, len(cells)), 2)
+    ends = np.stack([cells << shift, ((cells + 1) << shift) - 1], axis=1).reshape(-1)
+    target = (ends >> (2 * k)).astype(np.float64)
+    count = len(target)
+    beta = rng.uniform(-np.pi, np.pi, count)
+    nx = np.trunc(np.sqrt(target) * np.sin(beta))
+    rest = target - nx * nx
+    low_end = np.arange(count) % 2 == 0
+    nz = np.where(low_end, np.ceil(np.sqrt(rest)), np.floor(np.sqrt(rest)))
+    nz *= np.where(np.cos(beta) < 0, -1, 1)
+    ny = np.round(np.sqrt(np.maximum(one * one - target, 0.0)))
+    ny *= rng.choice(np.array([-1, 1]), count)
+    n = np.stack([nx, ny, nz], axis=1).astype(np.int64)
+    a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
+    return a, n, np.repeat(cells, 2)
 
 
 def ny_sweep_vectors(config, *, seed=0):

@@ -15,7 +15,7 @@ pytestmark = pytest.mark.sim
 #: Random unit vectors per configuration: 10,000 for the paper's schedule and the pipelined
 #: one (required), fewer for the other two (the same arithmetic as one of them).
 RANDOM_VECTORS = {"paper": 10_000, "paper-pipelined": 10_000, "paper-ii2": 5_000,
-                  "accurate": 5_000, "nxz": 5_000}
+                  "accurate": 5_000, "nxz": 5_000, "floor": 3_000}
 #: Chance that input valid or output ready is withheld in a cycle, in the ordinary runs ...
 STALL = 0.25
 #: ... and in the back-pressure runs.
@@ -55,11 +55,18 @@ def test_random_unit_vectors_bit_exact_under_stalls(name):
 def test_every_rom_cell_at_both_ends(name):
     config = preset(name)
     a, n, address = rom_cell_vectors(config, seed=3)
-    _lo, _hi, used = rom_ny_cells(config)
+    if config.r_from == "rsqrt":
+        # The table is on the normalized m: every cell from m = 1 up.
+        from models.rsqrt import rsqrt_address, rsqrt_layout
+        used = np.arange(config.rom_entries) >= rsqrt_layout(config)[2]
+        got, _, pole = rsqrt_address(n, config)
+        pole = pole.any() or None
+    else:
+        _lo, _hi, used = rom_ny_cells(config)
+        got, pole = rom_address(rom_key(n, config), config)
     # Every cell unit normals reach, at its smallest and its largest key, reaches its own
     # entry.
     assert np.array_equal(np.unique(address), np.flatnonzero(used))
-    got, pole = rom_address(rom_key(n, config), config)
     assert pole is None and np.array_equal(got, address)
     if name == "paper":
         assert used.all() and len(address) == 2 * 1024
