@@ -272,3 +272,46 @@ def test_carriers_name_every_register_of_the_plan(name, timing):
             expected |= {(left, slot.cycle + 1, f"mul{slot.multiplier}_a_r"),
                          (right, slot.cycle + 1, f"mul{slot.multiplier}_b_r")}
     assert operands == expected
+
+
+# -- the renormalizing datapath's ops in hardware ----------------------------------------
+
+def _broken_normalize(self, node):
+    # Planted: the count's comparisons are off by one (x <= threshold).
+    from amaranth.hdl import Signal
+    from rtl.tangent_unit import value_shape
+    (x,), p = self._args(node), node.params
+    below = [x <= (1 << max(p["bits"] - p["step"] * j, 0)) for j in range(1, p["limit"] + 1)]
+    count = Signal(value_shape(self.graph.values[node.outputs[1]]))
+    self.m.d.comb += count.eq(sum(below[1:], below[0]))
+    self._result(node, x << (count * p["step"]))
+    self._define(node.outputs[1], count)
+
+
+def _broken_scale(self, node):
+    # Planted: the barrel shifter loses the top bit of its count.
+    x, count = self._args(node)
+    self._result(node, x << (count[:3] * node.params["step"]))
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("timing", ["drawn", "closed"])
+def test_floor_is_bit_exact_at_every_normalization_count(timing):
+    from tests.models.test_rsqrt import every_count_vectors
+    config = preset("floor").replace(timing=timing)
+    a, n = every_count_vectors(config, per=6)
+    result = simulate(a, n, config, p_in=0.2, p_out=0.2, seed=12, check_budget=False)
+    assert result.ok, result.summary()
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("fault", [_broken_normalize, _broken_scale],
+                         ids=["normalize-threshold", "scale-short"])
+def test_planted_faults_in_the_new_ops_are_caught(fault, monkeypatch):
+    from rtl import tangent_unit
+    from tests.models.test_rsqrt import every_count_vectors
+    monkeypatch.setattr(tangent_unit._Builder, "_op_" + fault.__name__.split("_")[-1], fault)
+    config = preset("floor")
+    a, n = every_count_vectors(config, per=6)
+    result = simulate(a, n, config, seed=12, check_budget=False)
+    assert not result.ok and result.mismatches
