@@ -13,7 +13,7 @@ For the rounded inputs (codes with F fraction bits, every product exact with 2F)
     Yk = ay q(Hk) - ny q(Pk)          = 2^k (ay |N|^2 - ny S)
     Y  = Yk - q(Yk) c                 = (ay |N|^2 - ny S) / sqrt(h)
     d  = q((1 - n2) / 2)              g = 1 + d ~ 1/|N| (3e-9 off where |N|^2 - 1 < 2e-4)
-    z  = S + q(S) d,   y = Y + q(Y) d
+    z  = S + q(q(S) d),   y = Y + q(q(Y) d)
 
 x is homogeneous of degree 0 in N (no renormalization needed); the frame is exact for the
 rounded N's own azimuth, so no error grows like R^2 near the pole. Every q to 16 bits
@@ -180,7 +180,9 @@ def rsqrt_datapath(config):
     g.step = "Xn"
     g.add("Xn", [(1, "ax*nz"), (-1, "az*nx")])
     g.step = "Xk"
-    g.scale("Xk", "Xn", "k")
+    wide = FixedFormat(True, 1, f2)          # X', P' below 2 (H' unsigned): saturated so
+    g.scale("Xk.wide", "Xn", "k")            # that the interval of a shifted value stays narrow
+    g.saturate("Xk", "Xk.wide", wide, flag="sat_xk")
     g.quantize("Xkq", "Xk", f2, num, c.num_rounding, term="round_xq", flag="sat_xq")
     g.step = "Xkq*c"
     g.mul("Xkq*c", "Xkq", "c")
@@ -190,10 +192,12 @@ def rsqrt_datapath(config):
     g.add("x.sum", [(1, "Xk.aligned"), (-1, "Xkq*c")])
     g.step = "Hk"
     hfmt = _small(num)
-    g.scale("Hk", "h", "k")
+    g.scale("Hk.wide", "h", "k")
+    g.saturate("Hk", "Hk.wide", FixedFormat(False, 1, f2), flag="sat_hk")
     g.quantize("Hkq", "Hk", f2, hfmt, c.num_rounding, term="round_hq", flag="sat_hq")
     g.step = "Pk"
-    g.scale("Pk", "P", "k")
+    g.scale("Pk.wide", "P", "k")
+    g.saturate("Pk", "Pk.wide", wide, flag="sat_pk")
     g.quantize("Pkq", "Pk", f2, num, c.num_rounding, term="round_pq", flag="sat_pq")
     g.step = "ay*Hkq"
     g.mul("ay*Hkq", "ay", "Hkq")
@@ -225,13 +229,17 @@ def rsqrt_datapath(config):
     g.step = "out"
     fd = c.dot_format.frac_bits + dfmt.frac_bits     # the g products' binary point
     fout = c.out_format.frac_bits
-    g.shift("S.aligned", "S", f2 - fd)
-    g.add("z.sum", [(1, "S.aligned"), (1, "Sq*d")])
-    g.shift("Y.aligned", "Y", fx - fd)
-    g.add("y.sum", [(1, "Y.aligned"), (1, "Yq*d")])
+    # The renormalizing products are small (|d| < 2^-F): rounded to two guard bits below S's
+    # binary point (Y's already has three) before they are added.
+    fz = f2 + 2
+    g.shift("Sq*d.q", "Sq*d", fd - fz, "nearest", term="round_gz")
+    g.shift("S.aligned", "S", f2 - fz)
+    g.add("z.sum", [(1, "S.aligned"), (1, "Sq*d.q")])
+    g.shift("Yq*d.q", "Yq*d", fd - fx, "nearest", term="round_gy")
+    g.add("y.sum", [(1, "Y"), (1, "Yq*d.q")])
     x = g.shift("x.q", "x.sum", fx - fout, c.out_rounding, term="round_out")
-    y = g.shift("y.q", "y.sum", fd - fout, c.out_rounding, term="round_out")
-    z = g.shift("z.q", "z.sum", fd - fout, c.out_rounding, term="round_out")
+    y = g.shift("y.q", "y.sum", fx - fout, c.out_rounding, term="round_out")
+    z = g.shift("z.q", "z.sum", fz - fout, c.out_rounding, term="round_out")
     if c.pole_policy == "axis":
         g.shift("x.axis", "ax", fin - fout, c.out_rounding)
         g.is_negative("ny<0", "ny")
@@ -243,7 +251,8 @@ def rsqrt_datapath(config):
     outs = []
     for name, value in zip(("x", "y", "z"), (x, y, z)):
         outs.append(g.saturate(name, value, c.out_format, flag=f"sat_{name}")[0])
-    sats = ["sat_xq", "sat_hq", "sat_pq", "sat_yq", "sat_y1", "sat_g", "sat_d",
+    sats = ["sat_xk", "sat_hk", "sat_pk", "sat_xq", "sat_hq", "sat_pq", "sat_yq", "sat_y1",
+            "sat_g", "sat_d",
             "sat_x", "sat_y", "sat_z"]
     g.output(outs, g.pack("flags", [(Flag.POLE, "pole"), *((Flag.SAT, s) for s in sats)]))
     return g.build()

@@ -26,7 +26,7 @@ largest lengths of rounded unit vectors, m in [1, 4) the normalized h and c the 
 - ``round_yk``: the roundings of H' and P' in Y' = ay H'q - ny P'q, A_max e_H + N_max e_P;
 - ``renorm``: |(3 - n2)/2 - 1/sqrt(n2)| over the n2 = |N-hat|^2 of rounded unit normals,
   times |S|, |Y| <= A_max N_max; ``round_g``: the roundings of S and Y before they are
-  multiplied by d, times the largest |d|;
+  multiplied by d, times the largest |d|, and of the products q(S) d, q(Y) d;
 - ``round_out``: the output rounding.
 
 Every number follows from the configuration's formats, roundings and table; none is typed
@@ -57,7 +57,8 @@ RSQRT_TERM_HELP = {
     "round_xq": "rounding of X' and Y' to 16 bits, times the largest c",
     "round_yk": "roundings of H' and P' in Y' = ay H'q - ny P'q",
     "renorm": "the first-order 1/|N| = (3 - |N|^2)/2 against the exact one",
-    "round_g": "roundings of S and Y before the renormalizing products, times |d|",
+    "round_g": "roundings of S and Y before the renormalizing products, times |d|, and of "
+               "the products",
     "round_out": "rounding of the output to out_format",
 }
 
@@ -126,9 +127,11 @@ def rsqrt_bound(config, ny_max):
              round_xq=y_terms["round_yq"] * c_max * (1 + d_max),
              round_yk=(a_max * y_terms["round_hq"] + n_max * y_terms["round_pq"]) * (1 + d_max),
              renorm=renorm,
-             round_g=y_terms["round_y"] * d_max, round_out=y_terms["round_out"])
+             round_g=y_terms["round_y"] * d_max + y_terms["round_gy"],
+             round_out=y_terms["round_out"])
     z = dict(input_a=math.sqrt(3) * h_q, input_n=turn_n, renorm=renorm,
-             round_g=z_terms["round_d"] * d_max, round_out=z_terms["round_out"])
+             round_g=z_terms["round_d"] * d_max + z_terms["round_gz"],
+             round_out=z_terms["round_out"])
     best = None
     for comp, terms in (("x", x), ("y", y), ("z", z)):
         total = sum(terms.values())

@@ -10,7 +10,7 @@ from amaranth.hdl import Cat, Const, Mux, Signal, signed, unsigned
 
 from models.rom import pole_address, rom_key_bits, rom_scheme
 
-__all__ = ["saturate", "rom_address", "window_address"]
+__all__ = ["saturate", "rom_address", "window_address", "barrel_shift"]
 
 
 def saturate(m, x, fmt, source=None, *, name):
@@ -126,3 +126,15 @@ def window_address(m, key, params):
         fraction.eq(key[shift - w:shift]),
     ]
     return address, below | above, fraction
+
+
+def barrel_shift(m, x, count, step, shape, most, *, name):
+    """``x << (step * count)`` in ``shape`` (which the graph's range analysis says holds it),
+    for counts 0 .. ``most``: a chain of multiplexers of the constant shifts, each picked by
+    an equality (no variable-shift cell, whose operand widths Verilator would warn about)."""
+    out = Signal(shape, name=name)
+    value = x
+    for k in range(1, most + 1):
+        value = Mux(count == k, x << (step * k), value)
+    m.d.comb += out.eq(value)
+    return out

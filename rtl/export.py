@@ -112,7 +112,8 @@ def export_files(config):
 
 def _rom_sheet(config):
     """The sheet's ``rom`` entry and the contents file's text: R's table for formula (9),
-    the rsqrt table (its words packed) for the classic baseline."""
+    the rsqrt table (its words packed) for the classic baseline and for the renormalizing
+    datapath (``r_from = "rsqrt"``: C0 and D)."""
     note = ("tangent_unit.v initializes its ROM inline; the file is the same table for "
             "designs that instantiate their own")
     if is_classic(config):
@@ -122,8 +123,8 @@ def _rom_sheet(config):
                  "note": note.replace("its ROM", "its tables") + " (one word a cell)"},
                 rsqrt_contents(config))
     if config.r_from == "rsqrt":
-        from models.rsqrt import rsqrt_words
-        _, width, layout = rsqrt_words(config)
+        from models import rsqrt
+        _, width, layout = rsqrt.rsqrt_words(config)
         return ({"entries": config.rom_entries, "width": width, "format": layout,
                  "file_format": "$readmemh, one word a line",
                  "note": note.replace("its ROM", "its tables") + " (one word a cell)"},

@@ -23,7 +23,7 @@ from amaranth.lib.wiring import In, Out
 
 from models.datapaths import INPUTS, datapath
 from models.flags import RTL_FLAG_BITS
-from ._arith import rom_address, saturate, window_address
+from ._arith import barrel_shift, rom_address, saturate, window_address
 from models.graph import COMBINATIONAL
 from ._dataflow import plan
 
@@ -391,12 +391,19 @@ class _Builder:
         count = Signal(value_shape(self.graph.values[node.outputs[1]]),
                        name=f"{_label(node.outputs[1])}")
         self.m.d.comb += count.eq(sum(below[1:], below[0]))
-        self._result(node, x << (count * p["step"]))
+        self._shifted(node, x, count, p["step"])
         self._define(node.outputs[1], count)
 
     def _op_scale(self, node):
         x, count = self._args(node)
-        self._result(node, x << (count * node.params["step"]))
+        self._shifted(node, x, count, node.params["step"])
+
+    def _shifted(self, node, x, count, step):
+        shape = value_shape(self.graph.values[node.outputs[0]])
+        most = self.graph.values[node.inputs[-1] if node.op == "scale"
+                                 else node.outputs[1]].hi
+        self._result(node, barrel_shift(self.m, x, count, step, shape, most,
+                                        name=f"{_label(node.outputs[0])}_shifted"))
 
     def _op_shift(self, node):
         (x,), k, rounding = self._args(node), node.params["shift"], node.params["rounding"]

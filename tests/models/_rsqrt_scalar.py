@@ -48,14 +48,19 @@ def rsqrt_scalar(a, n, c):
     cc = int(c0[address]) + _q(int(d[address]) * frac, w)
     cc = min(cc, c.rom_format.max_code)
     # x = X' - q(X') c
-    xk = xn << k
+    xk, f = _sat(xn << k, f2 + 2)                          # s1.2F
+    sat |= f
     xq, f = _sat(_q(xk, f2 - fn), wn)
     sat |= f
     x = _q((xk << (fn + fc - f2)) - xq * cc, fn + fc - fo, c.out_rounding)
     # Y' = ay q(H') - ny q(P'), H' unsigned one bit finer
-    hq, f = _sat(_q(h << k, f2 - fn - 1), wn, signed=False)
+    hk, f = _sat(h << k, f2 + 1, signed=False)             # u1.2F
     sat |= f
-    pq, f = _sat(_q(p << k, f2 - fn), wn)
+    pk, f = _sat(p << k, f2 + 2)
+    sat |= f
+    hq, f = _sat(_q(hk, f2 - fn - 1), wn, signed=False)
+    sat |= f
+    pq, f = _sat(_q(pk, f2 - fn), wn)
     sat |= f
     yk = ay * hq - ((ny * pq) << 1)                          # fi + fn + 1 fraction bits
     yq, f = _sat(_q(yk, fi + 1), wn)
@@ -69,9 +74,9 @@ def rsqrt_scalar(a, n, c):
     sat |= f
     sq, f = _sat(_q(s, f2 - fd), c.dot_format.width)
     sat |= f
-    fg = fd + f2 + 1
-    z = _q((s << (fg - f2)) + sq * dd, fg - fo, c.out_rounding)
-    y = _q((big << (fg - fn - fc)) + ybq * dd, fg - fo, c.out_rounding)
+    fg = fd + f2 + 1                                        # the products q(S) d, q(Y) d
+    z = _q((s << 2) + _q(sq * dd, fg - f2 - 2), f2 + 2 - fo, c.out_rounding)
+    y = _q(big + _q(ybq * dd, fg - fn - fc), fn + fc - fo, c.out_rounding)
     if pole and c.pole_policy == "axis":
         x = _q(ax, fi - fo, c.out_rounding)
         y = _q((1 if ny < 0 else -1) * az, fi - fo, c.out_rounding)
