@@ -148,6 +148,15 @@ def rsqrt_datapath(config):
     for port in _INPUTS:
         vector, k = port[0], "xyz".index(port[1])
         g.input(vector + "xyz"[order.index(k)], c.in_format, port=port)
+    if c.pole_policy == "axis":
+        # The limit of the frame with azimuth 0, (ax, -sign(ny) az), made at once so that
+        # only these two are carried to the output (not ax, az and ny).
+        g.step = "axis"
+        g.shift("x.axis", "ax", fin - c.out_format.frac_bits, c.out_rounding)
+        g.is_negative("ny<0", "ny")
+        g.negate("-az", "az")
+        g.select("y.axis_src", "ny<0", "az", "-az")
+        g.shift("y.axis", "y.axis_src", fin - c.out_format.frac_bits, c.out_rounding)
     g.step = "h"
     g.square("nx*nx", "nx")
     g.square("nz*nz", "nz")
@@ -186,10 +195,17 @@ def rsqrt_datapath(config):
     g.quantize("Xkq", "Xk", f2, num, c.num_rounding, term="round_xq", flag="sat_xq")
     g.step = "Xkq*c"
     g.mul("Xkq*c", "Xkq", "c")
-    g.step = "x.sum"
+    g.step = "x"
     fx = num.frac_bits + fc
+    fout = c.out_format.frac_bits
     g.shift("Xk.aligned", "Xk", f2 - fx)
     g.add("x.sum", [(1, "Xk.aligned"), (-1, "Xkq*c")])
+    # Each output is rounded and saturated as soon as its sum exists (16 bits are carried
+    # to the output, not the sum).
+    x = g.shift("x.q", "x.sum", fx - fout, c.out_rounding, term="round_out")
+    if c.pole_policy == "axis":
+        x = g.select("x.pole", "pole", "x.axis", x)
+    g.saturate("x", x, c.out_format, flag="sat_x")
     g.step = "Hk"
     hfmt = _small(num)
     g.scale("Hk.wide", "h", "k")
@@ -218,6 +234,7 @@ def rsqrt_datapath(config):
     g.step = "n2"
     g.square("ny*ny", "ny")
     dfmt = FixedFormat(True, -fin, f2 + 1)
+    fd = c.dot_format.frac_bits + dfmt.frac_bits     # the g products' binary point
     g.add("d.sum", [(-1, "h"), (-1, "ny*ny")], offset=1 << f2, frac=f2 + 1)
     g.saturate("d", "d.sum", dfmt, flag="sat_g")
     g.step = "D"
@@ -226,33 +243,26 @@ def rsqrt_datapath(config):
     g.mul("Sq*d", "Sq", "d")
     g.step = "Yq*d"
     g.mul("Yq*d", "Yq", "d")
-    g.step = "out"
-    fd = c.dot_format.frac_bits + dfmt.frac_bits     # the g products' binary point
-    fout = c.out_format.frac_bits
-    # The renormalizing products are small (|d| < 2^-F): rounded to two guard bits below S's
-    # binary point (Y's already has three) before they are added.
+    # The renormalizing products are small (|d| < 2^-F): rounded to guard bits below the
+    # binary point of the value they correct (Y: three, S: two) before they are added.
+    g.step = "y"
+    g.shift("Yq*d.q", "Yq*d", fd - fx, "nearest", term="round_gy")
+    g.add("y.sum", [(1, "Y"), (1, "Yq*d.q")])
+    y = g.shift("y.q", "y.sum", fx - fout, c.out_rounding, term="round_out")
+    if c.pole_policy == "axis":
+        y = g.select("y.pole", "pole", "y.axis", y)
+    g.saturate("y", y, c.out_format, flag="sat_y")
+    g.step = "z"
     fz = f2 + 2
     g.shift("Sq*d.q", "Sq*d", fd - fz, "nearest", term="round_gz")
     g.shift("S.aligned", "S", f2 - fz)
     g.add("z.sum", [(1, "S.aligned"), (1, "Sq*d.q")])
-    g.shift("Yq*d.q", "Yq*d", fd - fx, "nearest", term="round_gy")
-    g.add("y.sum", [(1, "Y"), (1, "Yq*d.q")])
-    x = g.shift("x.q", "x.sum", fx - fout, c.out_rounding, term="round_out")
-    y = g.shift("y.q", "y.sum", fx - fout, c.out_rounding, term="round_out")
     z = g.shift("z.q", "z.sum", fz - fout, c.out_rounding, term="round_out")
-    if c.pole_policy == "axis":
-        g.shift("x.axis", "ax", fin - fout, c.out_rounding)
-        g.is_negative("ny<0", "ny")
-        g.negate("-az", "az")
-        g.select("y.axis_src", "ny<0", "az", "-az")
-        g.shift("y.axis", "y.axis_src", fin - fout, c.out_rounding)
-        x = g.select("x.pole", "pole", "x.axis", x)
-        y = g.select("y.pole", "pole", "y.axis", y)
-    outs = []
-    for name, value in zip(("x", "y", "z"), (x, y, z)):
-        outs.append(g.saturate(name, value, c.out_format, flag=f"sat_{name}")[0])
+    g.saturate("z", z, c.out_format, flag="sat_z")
+    g.step = "out"
     sats = ["sat_xk", "sat_hk", "sat_pk", "sat_xq", "sat_hq", "sat_pq", "sat_yq", "sat_y1",
             "sat_g", "sat_d",
             "sat_x", "sat_y", "sat_z"]
-    g.output(outs, g.pack("flags", [(Flag.POLE, "pole"), *((Flag.SAT, s) for s in sats)]))
+    g.output(["x", "y", "z"],
+             g.pack("flags", [(Flag.POLE, "pole"), *((Flag.SAT, s) for s in sats)]))
     return g.build()

@@ -130,11 +130,12 @@ def window_address(m, key, params):
 
 def barrel_shift(m, x, count, step, shape, most, *, name):
     """``x << (step * count)`` in ``shape`` (which the graph's range analysis says holds it),
-    for counts 0 .. ``most``: a chain of multiplexers of the constant shifts, each picked by
-    an equality (no variable-shift cell, whose operand widths Verilator would warn about)."""
+    for counts 0 .. ``most``: a logarithmic shifter, one multiplexer per bit of the count
+    between constant shifts (no variable-shift cell, whose operand widths Verilator would
+    warn about)."""
     out = Signal(shape, name=name)
     value = x
-    for k in range(1, most + 1):
-        value = Mux(count == k, x << (step * k), value)
+    for b in range(max(most, 1).bit_length()):
+        value = Mux(count[b], value << (step << b), value)
     m.d.comb += out.eq(value)
     return out
