@@ -163,7 +163,6 @@ def rsqrt_datapath(config):
     g.add("h", [(1, "nx*nx"), (1, "nz*nz")])
     g.step = "norm"
     g.normalize("m", "h", count="k", step=2, limit=limit, bits=f2 + 2)
-    g.step = "addr"
     g.window_index("addr", "m", flag="pole", fraction="frac", shift=f2 - a_bits, low=low,
                    entries=c.rom_entries, fraction_bits=w)
     c0, d = rsqrt_tables(c)
