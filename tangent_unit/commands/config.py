@@ -23,11 +23,13 @@ FIELD_HELP = {
     "dot_rounding": "rounding of Axyz to dot_format",
     "num_rounding": "rounding of the numerators to num_format",
     "out_rounding": "rounding of the outputs to out_format",
-    "r_from": "the ROM key: |Ny| (the paper) or Nx^2 + Nz^2 (two more products)",
+    "r_from": "the ROM key: |Ny| (the paper) or Nx^2 + Nz^2 (two more products); rsqrt: "
+              "R computed from Nx^2 + Nz^2 normalized by an even shift, an interpolated "
+              "table, N renormalized (15 products)",
     "rom_index": "how the key picks a ROM entry",
     "rom_entries": "ROM depth (a power of two)",
     "index_rounding": "uniform index: |Ny| truncated or rounded to the entry grid",
-    "rom_format": "the stored R values",
+    "rom_format": "the stored R values (rsqrt: c = 1 - 1/sqrt(m))",
     "rom_value": "which R a cell stores",
     "rom_rounding": "rounding of the stored R to rom_format",
     "pole_policy": "what happens past the last ROM cell (always at |Ny| = 1)",
