@@ -43,13 +43,16 @@ def _emit(graph, node, var, buffer, consts):
         return lines + [f"{r} = {o}"]
     if op == "normalize":
         # The count first (a fresh array): the shifted value may overwrite x's column.
+        # k counts the thresholds 2**max(bits - step j, 0), j = 1 .. limit, above x: the
+        # negated thresholds (ascending) below -x.
         step, x, k = p["step"], args[0], out[1]
-        lines = [f"{k} = np.zeros_like({x})"]
-        for j in range(1, p["limit"] + 1):
-            lines.append(f"{k} += {x} < {1 << max(p['bits'] - step * j, 0)}")
-        return lines + [f"{r} = np.left_shift({x}, {k} * {step}, out={o})"]
+        consts[f"thresholds_{r}"] = np.sort(np.array(
+            [-(1 << max(p["bits"] - step * j, 0)) for j in range(1, p["limit"] + 1)],
+            dtype=np.int64))
+        return [f"{k} = np.searchsorted(thresholds_{r}, np.negative({x}), side='left')",
+                f"{r} = np.left_shift({x}, {_times(k, step)}, out={o})"]
     if op == "scale":
-        return [f"{r} = np.left_shift({args[0]}, {args[1]} * {p['step']}, out={o})"]
+        return [f"{r} = np.left_shift({args[0]}, {_times(args[1], p['step'])}, out={o})"]
     if op == "shift":
         k, rounding = p["shift"], p["rounding"]
         if k < 0:
@@ -106,6 +109,14 @@ def _emit(graph, node, var, buffer, consts):
             lines += [f"if {arg} is not None:", f"    flags[{arg}] |= {int(bit)}"]
         return lines
     raise ValueError(f"node {node.name!r}: the evaluator cannot run a {op}")   # pragma: no cover
+
+
+def _times(count, step):
+    """``count * step`` for a shift amount: wiring where ``step`` is a power of two (the
+    instrumented operation count sees no multiplication)."""
+    if step & (step - 1) == 0:
+        return count if step == 1 else f"np.left_shift({count}, {step.bit_length() - 1})"
+    return f"{count} * {step}"
 
 
 def _is_noop(line):

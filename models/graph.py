@@ -370,8 +370,8 @@ class Graph:
         -------
         dict: ``multiplications``, ``additions`` (the adds' operands less one, plus one for
         each rounding adder), ``rounding_additions`` (the half-ulp adders of ``nearest``
-        shifts), ``rom_reads``, ``shifts`` (free wiring), ``index`` (ROM index steps),
-        ``saturations``, ``selects``
+        shifts and the constant offsets of adds), ``rom_reads``, ``shifts`` (free wiring),
+        ``index`` (ROM index steps), ``saturations``, ``selects``
         """
         count = dict.fromkeys(("multiplications", "additions", "rounding_additions",
                                "rom_reads", "shifts", "index", "saturations", "selects"), 0)
@@ -380,6 +380,8 @@ class Graph:
                 count["multiplications"] += 1
             elif n.op == "add":
                 count["additions"] += len(n.inputs) - 1
+                # An offset is a constant added, as a rounding adder's half ulp is.
+                count["rounding_additions"] += bool(n.params.get("offset"))
             elif n.op == "shift":
                 count["shifts"] += 1
                 if n.params["shift"] > 0 and n.params["rounding"] == "nearest":

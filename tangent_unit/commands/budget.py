@@ -83,12 +83,15 @@ def _print_tables(config, rows, pole, ops, args):
               f"{r['measured_ulps']:>10.1f}  {r['component']} (cell {r['cell']})")
     print()
     print("terms of the bound (at the cell and component that reach it):")
-    print(f"{'|Ny| <=':>8} " + " ".join(f"{t:>10}" for t in TERMS))
+    terms = list(rows[0]["terms"]) if rows else list(TERMS)      # rsqrt: terms of its own
+    print(f"{'|Ny| <=':>8} " + " ".join(f"{t:>10}" for t in terms))
     for r in rows:
-        print(f"{r['ny_max']:>8} " + " ".join(f"{r['terms'][t]:>10.3g}" for t in TERMS))
+        print(f"{r['ny_max']:>8} " + " ".join(f"{r['terms'][t]:>10.3g}" for t in terms))
     print()
-    print(f"measured: ratio = measured / bound, measured = the larger of 'cells' (every ROM "
-          f"cell, adversarial A and N at both ends, then a local search) and 'random' "
+    cells = ("the stress cases with unit inputs" if config.r_from == "rsqrt" else
+             "every ROM cell, adversarial A and N at both ends, then a local search")
+    print(f"measured: ratio = measured / bound, measured = the larger of 'cells' ({cells}) "
+          f"and 'random' "
           f"({args.random} random unit pairs, seed {args.seed}); {pole['random']} random and "
           f"{pole['cells']} adversarial vectors fell in the pole (POLE, outside every band)")
     m, c = ops["model"], ops["classic"]

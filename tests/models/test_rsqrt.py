@@ -203,12 +203,14 @@ def test_planted_model_faults_are_caught(fault, monkeypatch):
     def broken(graph, node, var, buffer, consts):
         lines = original(graph, node, var, buffer, consts)
         if fault == "normalize-threshold" and node.op == "normalize":
-            lines = [line.replace(" < ", " <= ") for line in lines]
+            # x on a threshold counts as below it (x <= t instead of x < t)
+            lines = [line.replace("side='left'", "side='right'") for line in lines]
         elif fault == "normalize-step" and node.op == "normalize":
-            lines[-1] = lines[-1].replace(f"* {node.params['step']}", "* 1")
+            count = var[node.outputs[1]]
+            lines[-1] = lines[-1].replace(f"np.left_shift({count}, 1)", count)
         elif fault == "scale-short" and node.op == "scale":
-            lines[-1] = lines[-1].replace(f"* {node.params['step']}",
-                                          f"* {node.params['step']} & 7")
+            count = var[node.inputs[1]]
+            lines[-1] = lines[-1].replace(f", {count}, out=", f", {count} & 7, out=")
         elif fault == "offset-dropped" and node.params.get("offset"):
             lines = [line for line in lines if str(node.params["offset"]) not in line]
         return lines
