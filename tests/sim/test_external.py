@@ -71,6 +71,12 @@ def test_verilator_bit_exact_under_stalls(name, tmp_path, record_property):
     if config.r_from == "ny":
         lo, hi, used = rom_cells(config)
         assert np.isin(np.concatenate([lo[used], hi[used]]), np.abs(n[:, 1])).all()
+    elif config.r_from == "rsqrt":
+        # The table on the normalized m: every cell from m = 1 up is read.
+        from models.rsqrt import rsqrt_address, rsqrt_layout
+        address, _, _ = rsqrt_address(n, config)
+        low = rsqrt_layout(config)[2]
+        assert set(range(low, config.rom_entries)) <= set(np.unique(address).tolist())
     else:
         # The h key: every cell unit normals reach is read (rom_cell_vectors puts h at both
         # ends of each).
