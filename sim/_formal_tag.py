@@ -77,7 +77,7 @@ def tag_functions(config):
                 out = [None]
             else:
                 out = [(sum(s * a[0] for s, a in zip(p["signs"], args)),
-                        sum(s * a[1] for s, a in zip(p["signs"], args)))]
+                        sum(s * a[1] for s, a in zip(p["signs"], args)) + p.get("offset", 0))]
         elif op == "shift":
             out = [_shift(args[0], p["shift"], p["rounding"])]
         elif op == "saturate":

@@ -19,7 +19,9 @@ from sim.mutations import mutate
 from ._tools import require
 
 #: Every preset (each runs one of the schedules: accurate the ii2 one with wider formats, nxz
-#: the pipelined one with ten multipliers), in both forms.
+#: the pipelined one with ten multipliers), in both forms. ``floor`` (its six proofs take
+#: about 40 s on two cores) is proved by ``python -m sim.formal_doc`` only, for the table in
+#: docs/verification.md; its tag walk is checked below.
 PRESETS = ["paper", "paper-ii2", "paper-pipelined", "accurate", "nxz"]
 FORMS = ["drawn", "closed"]
 #: Depth of the bounded runs that must find a planted bug from reset: the stalls, the
@@ -88,7 +90,7 @@ def test_each_property_fails_on_a_planted_bug(name, form, mutation, props, tmp_p
     assert not result.passed and result.status == "FAIL", result.log
 
 
-@pytest.mark.parametrize("name", PRESETS)
+@pytest.mark.parametrize("name", PRESETS + ["floor"])
 def test_the_tag_rides_on_z(name):
     """The walk of the graph says z = az with N = (0, 0, 1), and so does the bit-exact model
     for every az code (ax, ay random)."""
