@@ -19,10 +19,15 @@ HARDWARE_KEYS = ("fits", "overflow", "dsp", "lut", "carry", "ff", "bram", "fmax_
 
 def rom_bits(config):
     """Bits of the unit's ROM: entries x word width (the baseline's rsqrt table: R0 and D
-    side by side in a word)."""
+    side by side in a word; the renormalizing datapath's: C0 and D)."""
     from models.baseline import is_classic
     if is_classic(config):
         from models.baseline_datapath import rsqrt_words
+        words, width, _ = rsqrt_words(config)
+        return len(words) * width
+    if config.r_from == "rsqrt":
+        # The renormalizing datapath's table: C0 and D side by side in a word.
+        from models.rsqrt import rsqrt_words
         words, width, _ = rsqrt_words(config)
         return len(words) * width
     return config.rom_entries * config.rom_format.width
