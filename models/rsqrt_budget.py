@@ -32,7 +32,7 @@ largest lengths of rounded unit vectors, m in [1, 4) the normalized h and c the 
 Every number follows from the configuration's formats, roundings and table; none is typed
 in. The bound is not tight in the sense of :data:`models.budget.TIGHTNESS`: the floor part
 adds worst cases of A's and N's rounding that no single vector reaches together (the
-measured floor is about 0.55 of it), so the measured error is about half the bound.
+measured floor is about 0.55 of it), so the measured error is 0.4 to 0.7 of the bound.
 """
 
 from dataclasses import dataclass
