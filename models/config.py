@@ -189,8 +189,11 @@ class Config:
     def _check_rom_range(self):
         if self.r_from == "rsqrt":
             from .rsqrt import rsqrt_tables
-            if self.rom_format.frac_bits < 8 or self.rom_format.int_bits not in (-1, 0):
-                raise ValueError(f"`rom_format` must be u0.F or u-1.F with F >= 8 when "
+            # x = X' - q(X') c and Y = Y' - q(Y') c are exact before their one rounding: c
+            # has at least the fraction bits that X' has beyond q(X')'s.
+            least = max(8, 2 * self.in_format.frac_bits - self.num_format.frac_bits)
+            if self.rom_format.frac_bits < least or self.rom_format.int_bits not in (-1, 0):
+                raise ValueError(f"`rom_format` must be u0.F or u-1.F with F >= {least} when "
                                  f"`r_from` is 'rsqrt' (c = 1 - 1/sqrt(m) is in [0, 0.5)), "
                                  f"not {self.rom_format}")
             return

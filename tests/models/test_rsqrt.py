@@ -282,3 +282,34 @@ def test_at_the_floor_in_every_band():
         inside = np.abs(n[:, 1]) <= ny_max
         excess = (error[inside].max() - floor[inside].max()) / FLOOR.out_format.ulp
         assert excess <= FLOOR_SLACK_ULPS, (ny_max, excess)
+
+
+@pytest.mark.parametrize("changes, message", [
+    (dict(rom_index="segmented"),
+     r"^`rom_index` and `rom_value` must be 'uniform' and 'minimax' when `r_from` is 'rsqrt' "
+     r"\(cells on the normalized m, each centred for its interpolation\), not 'segmented' and "
+     r"'minimax'$"),
+    (dict(rom_format="u1.15"),
+     r"^`rom_format` must be u0\.F or u-1\.F with F >= 14 when `r_from` is 'rsqrt' \(c = "
+     r"1 - 1/sqrt\(m\) is in \[0, 0\.5\)\), not u1\.15$"),
+    (dict(rom_format="u0.12"),
+     r"^`rom_format` must be u0\.F or u-1\.F with F >= 14 when `r_from` is 'rsqrt' \(c = "
+     r"1 - 1/sqrt\(m\) is in \[0, 0\.5\)\), not u0\.12$"),
+    (dict(multipliers=7),
+     r"^the datapath of configuration 'floor' needs 8 multipliers at an initiation interval "
+     r"of 2 \(15 products in 2 groups of operand shapes\), more than 7$"),
+])
+def test_configurations_the_datapath_refuses(changes, message):
+    with pytest.raises(ValueError, match=message):
+        FLOOR.replace(**changes)
+
+
+def test_other_tables_and_formats_build_and_match_the_scalar_model():
+    """A smaller table (256 words) and c in u0.16 are other valid configurations: the model
+    still matches the scalar model and stays within its bound."""
+    for changes in (dict(rom_entries=256), dict(rom_format="u0.16")):
+        config = FLOOR.replace(name="variant", **changes)
+        a, n = every_count_vectors(config, per=4)
+        assert _scalar_mismatches(config, a, n) == []
+        rows, _ = budget_table(config, (0.9,), random=30_000, seed=1)
+        assert rows[0]["measured"] <= rows[0]["bound"]
