@@ -61,3 +61,20 @@ def test_cheap_is_ten_times_under_paper_near_the_pole():
     assert error["cheap"]["0.5"]["worst"] > error["paper"]["0.5"]["worst"]
     cheap, paper = preset("cheap"), preset("paper")
     assert cheap.rom_entries == paper.rom_entries and cheap.multipliers <= paper.multipliers + 1
+
+
+def test_floor_is_within_one_ulp_of_the_floor():
+    """Issue 9's bar for `floor`, on the full run of docs/bench.json: its worst error within
+    one output ulp of the renormalized floor of its inputs in every band up to 0.999, with at
+    most 1024 ROM words and 8 multipliers that fit the UP5K's DSP blocks."""
+    import json
+
+    from models.config import preset
+
+    result = json.loads((DOC.parent / "bench.json").read_text(encoding="utf-8"))
+    config = preset("floor")
+    floor = result["floor"][str(config.in_format)]["floor"]
+    error = {e["preset"]: e["error"] for e in result["configs"] if "preset" in e}["floor"]
+    for band in ("0.5", "0.9", "0.99", "0.999"):
+        assert error[band]["worst"] <= floor[band]["worst"] + config.out_format.ulp, band
+    assert config.rom_entries <= 1024 and config.multipliers <= 8
