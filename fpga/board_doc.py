@@ -34,6 +34,7 @@ BOARD_ROWS = (
     ("nxz", "closed", "ulx3s-25f", True),
     ("cheap", "closed", "ulx3s-25f", True),
     ("wide", "closed", "ulx3s-25f", True),
+    ("floor", "closed", "ulx3s-25f", True),
 )
 BOARD_HEADER = ("configuration", "board", "synthesis", "DSP", "LUT4", "carry", "FF", "BRAM",
                 "placed DSP", "placed logic", "placed BRAM", "Fmax MHz", "clock MHz",

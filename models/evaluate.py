@@ -38,7 +38,21 @@ def _emit(graph, node, var, buffer, consts):
         for k, (sign, term) in enumerate(zip(signs[1:], args[1:])):
             fn = "np.add" if sign > 0 else "np.subtract"
             lines.append(f"{fn}({first if k == 0 else o}, {term}, out={o})")
+        if p.get("offset", 0):
+            lines.append(f"np.add({o}, {int(p['offset'])}, out={o})")
         return lines + [f"{r} = {o}"]
+    if op == "normalize":
+        # The count first (a fresh array): the shifted value may overwrite x's column.
+        # k counts the thresholds 2**max(bits - step j, 0), j = 1 .. limit, above x: the
+        # negated thresholds (ascending) below -x.
+        step, x, k = p["step"], args[0], out[1]
+        consts[f"thresholds_{r}"] = np.sort(np.array(
+            [-(1 << max(p["bits"] - step * j, 0)) for j in range(1, p["limit"] + 1)],
+            dtype=np.int64))
+        return [f"{k} = np.searchsorted(thresholds_{r}, np.negative({x}), side='left')",
+                f"{r} = np.left_shift({x}, {_times(k, step)}, out={o})"]
+    if op == "scale":
+        return [f"{r} = np.left_shift({args[0]}, {_times(args[1], p['step'])}, out={o})"]
     if op == "shift":
         k, rounding = p["shift"], p["rounding"]
         if k < 0:
@@ -118,6 +132,14 @@ def _one_bit_clear(graph, node):
     return 0 <= x.lo and x.hi <= 1
 
 
+def _times(count, step):
+    """``count * step`` for a shift amount: wiring where ``step`` is a power of two (the
+    instrumented operation count sees no multiplication)."""
+    if step & (step - 1) == 0:
+        return count if step == 1 else f"np.left_shift({count}, {step.bit_length() - 1})"
+    return f"{count} * {step}"
+
+
 def _is_noop(line):
     """``w3 = w3``: an operation that worked in place names its result as its column."""
     left, eq, right = line.strip().partition(" = ")
@@ -128,7 +150,8 @@ def _is_noop(line):
 #: (an add writes its first operand's column before reading the others; a select overwrites
 #: only where its condition holds, so it may take the ``otherwise`` column).
 _REUSE = {"mul": (0, 1), "add": (0,), "shift": (0,), "saturate": (0,), "negate": (0,),
-          "rom_index": (0,), "rom": (0,), "select": (2,), "clear": (1,)}
+          "rom_index": (0,), "rom": (0,), "select": (2,), "clear": (1,), "normalize": (0,),
+          "scale": (0,)}
 
 
 class Program:
