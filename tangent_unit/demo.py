@@ -29,7 +29,7 @@ import time
 __all__ = ["DEMO_PRESETS", "BEST_PRESET", "DEMO_SCENE", "run_demo", "render_html"]
 
 #: The presets of the demo's benchmark, and the one shown on the scene beside ``paper``.
-DEMO_PRESETS = ("paper", "cheap", "accurate", "nxz")
+DEMO_PRESETS = ("paper", "cheap", "accurate", "nxz", "floor")
 BEST_PRESET = "accurate"
 DEMO_SCENE = "barrel"
 #: The picture size and the RTL tile of the demo's scenes (pixels).
