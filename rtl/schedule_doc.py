@@ -51,13 +51,13 @@ same five multipliers, twice the throughput of Figure 2 at the same latency.""",
     "ii2-4": """\
 Eight products on four multipliers fill a modulo-2 reservation table exactly: **2 cycles**
 per vector with one multiplier fewer than `ii2`. The three products of Axyz start in cycle 0
-(MUL1..MUL3, the even slots), and MUL1 and MUL2 take az\*nx and ax\*nz in cycle 1 (the
-odd slots), so Xn exists from cycle 2; MUL3 takes ny\*D in cycle 1, as soon as D exists.
+(MUL1..MUL3, the even slots), and MUL1 and MUL2 take az\\*nx and ax\\*nz in cycle 1 (the
+odd slots), so Xn exists from cycle 2; MUL3 takes ny\\*D in cycle 1, as soon as D exists.
 Both products by R go to MUL4, Xn\\*R in cycle 2 as soon as Xn exists and Yn\\*R in cycle
-3: the latency of `ii2`. Keeping the widest
-products (the numerators by R: 18 x 17 bits in `accurate`) on one multiplier, ny\*D on
-another and the 16 x 16 products of the inputs on the other two costs as few DSP blocks as
-the formats allow: seven iCE40 SB_MAC16, four ECP5 MULT18X18D (docs/fpga.md).""",
+3: the latency of `ii2`. Keeping the widest products (the numerators by R: 18 x 17 bits in
+`accurate`) on one multiplier, ny\\*D on another and the 16 x 16 products of the inputs on
+the other two costs as few DSP blocks as the formats allow: seven iCE40 SB_MAC16, four ECP5
+MULT18X18D (docs/fpga.md).""",
     "pipelined": """\
 One multiplier per product, no multiplexers: a new vector every cycle (II = 1). The
 critical path of the dependences sets the latency: the input products, then ny\\*D and Xn\\*R,

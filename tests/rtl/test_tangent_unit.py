@@ -17,7 +17,7 @@ from sim.harness import simulate
 from .inputs import mixed_inputs
 from .yosys import YOSYS, run_yosys
 
-MUL_CELLS = {"paper": 5, "paper-ii2": 5, "paper-pipelined": 8, "accurate": 5, "nxz": 10}
+MUL_CELLS = {"paper": 5, "paper-ii2": 5, "paper-pipelined": 8, "accurate": 4, "nxz": 10}
 
 #: Configurations beyond the presets: every index scheme, rounding, pole policy and schedule,
 #: formats whose shifts are zero or negative.
