@@ -271,13 +271,7 @@ MUTANTS = (
     _m("rtl-mux-default", _UNIT,
        "uses.sort(key=lambda use: use[0])",
        "uses.sort(key=lambda use: -use[0])",
-       "multiplexer select", "a shared multiplier's default is its latest product",
-       "at most one of a shared multiplier's uses holds a valid vector in any cycle (the "
-       "schedule's forbidden distances keep two vectors apart), so the If/Elif chain over "
-       "the others' valid bits picks that one whichever use is the default, and where none "
-       "holds a vector the product is never read. The order decides only which use needs no "
-       "valid bit: the earliest, so that no select depends on the input transfer (in a "
-       "cycle-0 use, valid[0] is in_valid & in_ready); a path, not a result"),
+       "multiplexer select", "a shared multiplier's default is its latest product"),
     _m("rtl-mux-select-stage", _UNIT,
        "holds = self.valid[slot.cycle]",
        "holds = self.valid[slot.cycle - 1]",
