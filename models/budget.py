@@ -42,7 +42,7 @@ from .reference import random_unit_pairs
 from .rom import cell_key_range, r_exact, r_of_key, rom_cells, rom_codes, rom_real_values
 
 __all__ = ["TERMS", "TERM_HELP", "BANDS", "Bound", "NoBound", "bound_terms", "error_bound",
-           "rounding_error", "budget_table", "TIGHTNESS"]
+           "rounding_error", "budget_table", "band_row", "TIGHTNESS"]
 
 #: The budget's promise besides holding: in every band the measured worst case is at least
 #: this fraction of the bound (issue 2: "tight: at least half the bound").
@@ -301,15 +301,22 @@ def budget_table(config, bands=BANDS, *, random=1_000_000, seed=0, per_point=64,
         measured_random = float(rand.worst[k])
         if measured_random > worst and rand.where[k] >= 0:
             wa, wn = ra[rand.where[k]], rn[rand.where[k]]
-        measured = max(worst, measured_random)
-        rows.append({
-            "ny_max": ny_max, "bound": b.bound, "measured": measured,
-            "ratio": measured / b.bound, "measured_cells": worst,
-            "measured_random": measured_random, "bound_ulps": b.bound / ulp,
-            "measured_ulps": measured / ulp, "component": b.component, "cell": b.cell,
-            "terms": b.terms, "vectors_cells": int(cells.count[k]),
-            "vectors_random": int(rand.count[k]),
-            "worst_a": None if wa is None else [float(v) for v in wa],
-            "worst_n": None if wn is None else [float(v) for v in wn],
-        })
+        rows.append(band_row(ny_max, b, worst, measured_random, ulp, int(cells.count[k]),
+                             int(rand.count[k]), wa, wn))
     return rows, {"cells": cells.pole, "random": rand.pole}
+
+
+def band_row(ny_max, bound, worst_cells, worst_random, ulp, count_cells, count_random, wa, wn):
+    """One band's row of a budget table: the :class:`Bound` ``bound`` beside the worst error
+    measured at the cells (and the stress vectors) and on random vectors, with the inputs
+    ``wa``, ``wn`` that reached it (or None)."""
+    measured = max(worst_cells, worst_random)
+    return {
+        "ny_max": ny_max, "bound": bound.bound, "measured": measured,
+        "ratio": measured / bound.bound, "measured_cells": worst_cells,
+        "measured_random": worst_random, "bound_ulps": bound.bound / ulp,
+        "measured_ulps": measured / ulp, "component": bound.component, "cell": bound.cell,
+        "terms": bound.terms, "vectors_cells": count_cells, "vectors_random": count_random,
+        "worst_a": None if wa is None else [float(v) for v in wa],
+        "worst_n": None if wn is None else [float(v) for v in wn],
+    }

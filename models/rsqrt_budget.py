@@ -168,6 +168,7 @@ def rsqrt_budget_table(config, bands, *, random=1_000_000, seed=0):
     kinds and of the stress cases whose inputs are unit vectors (outputs flagged POLE or SAT
     left out, as there)."""
     from .adversary import errors_of, measure_bands
+    from .budget import band_row
     from .stress import UNIT_INPUT_TOLERANCE, stress_cases
     config = config.replace(axis="y")
     a, n = band_vectors(max(random // 3, 1), seed=seed)
@@ -191,15 +192,6 @@ def rsqrt_budget_table(config, bands, *, random=1_000_000, seed=0):
             wa, wn = (a[rand.where[k]], n[rand.where[k]]) if rand.where[k] >= 0 else (None, None)
         else:
             wa, wn = stress_a[cells.where[k]], stress_n[cells.where[k]]
-        measured = max(worst, measured_random)
-        rows.append({
-            "ny_max": ny_max, "bound": b.bound, "measured": measured,
-            "ratio": measured / b.bound, "measured_cells": worst,
-            "measured_random": measured_random, "bound_ulps": b.bound / ulp,
-            "measured_ulps": measured / ulp, "component": b.component, "cell": b.cell,
-            "terms": b.terms, "vectors_cells": int(cells.count[k]),
-            "vectors_random": int(rand.count[k]),
-            "worst_a": None if wa is None else [float(v) for v in wa],
-            "worst_n": None if wn is None else [float(v) for v in wn],
-        })
+        rows.append(band_row(ny_max, b, worst, measured_random, ulp, int(cells.count[k]),
+                             int(rand.count[k]), wa, wn))
     return rows, {"cells": cells.pole, "random": rand.pole}
