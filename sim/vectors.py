@@ -57,19 +57,8 @@ def rom_cell_vectors(config, *, seed=0):
         k_lo, k_hi = cell_key_range(config)
         # The cell's h-hat codes (2F fraction bits) run from k_lo to just below k_hi.
         ends = np.stack([k_lo[used] * one * one, k_hi[used] * one * one - 1], axis=1)
-        target = ends.reshape(-1)
-        count = len(target)
-        beta = rng.uniform(-np.pi, np.pi, count)
-        nx = np.trunc(np.sqrt(target) * np.sin(beta))
-        rest = target - nx * nx
-        # The low end: the smallest nz with h >= the end; the high end: the largest with
-        # h <= it (squares of nz are closer together than any cell is wide).
-        low = np.arange(count) % 2 == 0
-        nz = np.where(low, np.ceil(np.sqrt(rest)), np.floor(np.sqrt(rest)))
-        nz *= np.where(np.cos(beta) < 0, -1, 1)
-        ny = np.round(np.sqrt(np.maximum(one * one - target, 0.0)))
-        ny *= rng.choice(np.array([-1, 1]), count)
-        n = np.stack([nx, ny, nz], axis=1).astype(np.int64)
+        n = _normals_at_h(ends.reshape(-1), one, rng)
+        count = len(n)
     a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
     # The entry each vector is built to read (the tests check the ROM index agrees).
     return a, n, np.repeat(np.flatnonzero(used), 2)
@@ -90,7 +79,18 @@ def _rsqrt_cell_vectors(config, *, seed=0):
     shift = 2 * fmt.frac_bits - a_bits
     k = np.repeat(rng.integers(1, 4, len(cells)), 2)
     ends = np.stack([cells << shift, ((cells + 1) << shift) - 1], axis=1).reshape(-1)
-    target = (ends >> (2 * k)).astype(np.float64)
+    n = _normals_at_h((ends >> (2 * k)).astype(np.float64), one, rng)
+    a, _ = fmt.encode(normalize(rng.normal(size=(len(n), 3))))
+    return a, n, np.repeat(cells, 2)
+
+
+def _normals_at_h(target, one, rng):
+    """Normal codes whose h = Nx^2 + Nz^2 (``one`` the code of 1.0, so h has twice its
+    fraction bits) sits at each ``target``, taken in pairs (a cell's low end, then its high
+    end): a random azimuth, Nx truncated, then for a low end the smallest Nz with h at or
+    above the target and for a high end the largest with h at or below it (squares of Nz
+    are closer together than a cell is wide); Ny the code that makes N nearest unit length,
+    with a random sign."""
     count = len(target)
     beta = rng.uniform(-np.pi, np.pi, count)
     nx = np.trunc(np.sqrt(target) * np.sin(beta))
@@ -100,9 +100,7 @@ def _rsqrt_cell_vectors(config, *, seed=0):
     nz *= np.where(np.cos(beta) < 0, -1, 1)
     ny = np.round(np.sqrt(np.maximum(one * one - target, 0.0)))
     ny *= rng.choice(np.array([-1, 1]), count)
-    n = np.stack([nx, ny, nz], axis=1).astype(np.int64)
-    a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
-    return a, n, np.repeat(cells, 2)
+    return np.stack([nx, ny, nz], axis=1).astype(np.int64)
 
 
 def ny_sweep_vectors(config, *, seed=0):
