@@ -341,8 +341,13 @@ def synthesize(config, target, *, seed=1, cache=True, cache_dir=None, shipped=Tr
             # The same hardware, perhaps made by a configuration of another name.
             return {**hit, "config": config.name, "config_json": config.to_dict()}
     work = tempfile.mkdtemp(prefix=f"tangent-unit-synth-{config.name}-{spec.name}-")
-    # A ToolError leaves ``work`` in place: its message names a log in it.
-    meta, shape, runs = _measure(config, spec, seed, files, work, timeout)
+    try:
+        meta, shape, runs = _measure(config, spec, seed, files, work, timeout)
+    except ToolError:
+        raise                       # ``work`` stays: the message names a log in it
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
     result = _result(config, spec, seed, meta, shape, runs, key["tools"])
     if keep:
         result = {**result, "work_dir": work}

@@ -23,6 +23,9 @@ __all__ = ["ConvertedMap", "convert_normal_map", "unit_frame", "PAD_TEXELS"]
 #: Rings of texels added around every UV island (a bilinear lookup reaches one texel out).
 PAD_TEXELS = 4
 
+#: Texels converted at once: the per-texel arrays of a chunk stay in the processor's cache.
+CHUNK_TEXELS = 1 << 14
+
 
 @dataclass(frozen=True)
 class ConvertedMap:
@@ -93,27 +96,28 @@ def convert_normal_map(mesh, *, axis="y", pad=PAD_TEXELS):
     covered = owner >= 0
     owner = _pad(owner.reshape(h, w), pad).reshape(-1)
     texels = np.flatnonzero(owner >= 0)
-    tri = owner[texels]
-    y, x = np.divmod(texels, w)
-    centre = np.stack([(x + 0.5) / w, (y + 0.5) / h], axis=1)
-    b = _barycentric(centre, uv[tri])
-    ids = tris[tri]
-
-    def lerp(attr):
-        return np.einsum("kc,kcd->kd", b, attr[corner][ids])
-
-    n = lerp(mesh.normals)
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    t = lerp(mesh.tangents[:, :3])
-    t -= n * np.sum(t * n, axis=1, keepdims=True)
-    t /= np.linalg.norm(t, axis=1, keepdims=True)
-    handed = np.where(lerp(mesh.tangents[:, 3:]) < 0, -1.0, 1.0)
-    bt = handed * np.cross(n, t)
-    m = decode_normal_map(mesh.normal_map.reshape(-1, 3)[texels], mesh.normal_scale)
-    world = m[:, 0:1] * t + m[:, 1:2] * bt + m[:, 2:3] * n
+    # Normal, tangent and handedness of every corner, gathered once per chunk of texels.
+    corners = np.concatenate([mesh.normals, mesh.tangents], axis=1)[corner]
+    stored = mesh.normal_map.reshape(-1, 3)
     out = np.zeros((h * w, 3), dtype=np.uint8)
     out[:] = encode_normal_map(np.array([0.0, 0.0, 1.0]))
-    out[texels] = encode_normal_map(to_unit_frame(world, n, axis))
+    for start in range(0, len(texels), CHUNK_TEXELS):
+        part = texels[start:start + CHUNK_TEXELS]
+        tri = owner[part]
+        y, x = np.divmod(part, w)
+        centre = np.stack([(x + 0.5) / w, (y + 0.5) / h], axis=1)
+        b = _barycentric(centre, uv[tri])
+        attr = np.einsum("kc,kcd->kd", b, corners[tris[tri]])
+        n = attr[:, 0:3]
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        t = attr[:, 3:6]
+        t -= n * np.sum(t * n, axis=1, keepdims=True)
+        t /= np.linalg.norm(t, axis=1, keepdims=True)
+        handed = np.where(attr[:, 6:7] < 0, -1.0, 1.0)
+        bt = handed * np.cross(n, t)
+        m = decode_normal_map(stored[part], mesh.normal_scale)
+        world = m[:, 0:1] * t + m[:, 1:2] * bt + m[:, 2:3] * n
+        out[part] = encode_normal_map(to_unit_frame(world, n, axis))
     return ConvertedMap(texels=out.reshape(h, w, 3), covered=covered.reshape(h, w), axis=axis)
 
 

@@ -11,6 +11,7 @@ import tempfile
 
 import numpy as np
 
+from models.axes import AXES
 from models.config import preset
 from .fit import DEFAULT_BUDGET, POLE_QUANTILE, fit_scene
 from .images import HEAT_LIMIT
@@ -22,7 +23,7 @@ from .scene import SCENES, load_scene
 from .skip import skip_figures, skip_partner
 
 __all__ = ["DOC_PRESETS", "DOC_SIZE", "DOC_TILE", "FIT_BUDGETS", "SKIP_SCENES", "SKIP_DOC_PIXELS",
-           "measure", "render_doc", "TIME_HEADING"]
+           "AXIS_SCENES", "AXIS_PRESETS", "about_axes", "measure", "render_doc", "TIME_HEADING"]
 
 #: The presets measured (paper-ii2 and paper-pipelined compute paper's outputs bit for bit).
 DOC_PRESETS = ("paper", "accurate", "nxz")
@@ -36,9 +37,27 @@ FIT_BUDGETS = {"barrel": (DEFAULT_BUDGET, 1.0, "paper")}
 #: command's default is scenes.skip.SKIP_PIXELS).
 SKIP_SCENES = ("barrel", "sphere", "floor")
 SKIP_DOC_PIXELS = 512
+#: The scenes measured about every reference axis, and the presets' datapaths measured so
+#: (each with its ``axis`` pole policy, about each axis in turn).
+AXIS_SCENES = ("barrel",)
+AXIS_PRESETS = ("accurate", "floor")
 #: The heading of the last section, the only one that holds seconds (the staleness test
 #: compares the text before it).
 TIME_HEADING = "## Time"
+
+
+def about_axes(scene, classic, frame_y):
+    """``scene``'s pictures about each reference axis against the classic one: per axis,
+    way (``formula`` and each of :data:`AXIS_PRESETS`) -> (PSNR, worst levels). About y the
+    map converted for ``frame_y`` is reused."""
+    out = {}
+    for axis in AXES:
+        configs = [preset(name).replace(name=name, axis=axis) for name in AXIS_PRESETS]
+        frame = render(scene, configs, size=DOC_SIZE,
+                       converted=frame_y.converted if axis == "y" else None)
+        out[axis] = {way: image_error(frame.values[way], classic)
+                     for way in ("formula", *AXIS_PRESETS)}
+    return out
 
 
 def measure():
@@ -48,16 +67,18 @@ def measure():
     short = skip_partner(configs[0])[1]
     for name in SCENES:
         scene = load_scene(name)
-        frame = render(scene, [*configs, short], size=DOC_SIZE)
+        with tempfile.TemporaryDirectory() as folder:
+            # The map converted once: the frame, the read back and the fits share it.
+            made = cached_normal_map(scene.mesh, cache_dir=folder)
+            frame = render(scene, [*configs, short], size=DOC_SIZE, converted=made.converted)
+            frame.seconds["convert"] = made.seconds
+            frame.seconds["cached"] = cached_normal_map(scene.mesh, cache_dir=folder).seconds
+            fits = [fit_scene(scene, budget=b, size=DOC_SIZE, cache_dir=folder)
+                    for b in FIT_BUDGETS.get(name, (DEFAULT_BUDGET,))]
         classic = frame.values["classic"]
         ny = np.abs(frame.streams.normal[:, 1])
         vertex_ny = np.abs(scene.mesh.normals[:, 1])
         tile = rtl_tile(scene, frame, configs[0], size=DOC_TILE) if name == "barrel" else None
-        with tempfile.TemporaryDirectory() as folder:
-            cached_normal_map(scene.mesh, cache_dir=folder)
-            frame.seconds["cached"] = cached_normal_map(scene.mesh, cache_dir=folder).seconds
-        fits = [fit_scene(scene, budget=b, size=DOC_SIZE)
-                for b in FIT_BUDGETS.get(name, (DEFAULT_BUDGET,))]
         rows.append({
             "scene": name, "what": SCENES[name][0],
             "triangles": len(scene.mesh.triangles), "pixels": len(frame.streams.pixels),
@@ -69,6 +90,7 @@ def measure():
             "seconds": frame.seconds, "tile": tile, "fits": fits,
             "skip": (skip_figures(frame, configs[0], pixels=SKIP_DOC_PIXELS)
                      if name in SKIP_SCENES else None),
+            "axes": about_axes(scene, classic, frame) if name in AXIS_SCENES else None,
         })
     return rows
 
@@ -110,6 +132,44 @@ def _fit_note(barrel):
         f"error: with every pixel within {loose:g} level of formula (9) (paper's worst moves "
         f"further) the fit saves {saving[loose]:.0%}; held to paper's root-mean-square as well "
         f"(`paper`) it saves {saving['paper']:.0%}."]
+
+
+def _axes_section(rows):
+    """The pictures about each reference axis, from the measurements."""
+    measured = [r for r in rows if r["axes"] is not None]
+    ways = ("formula", *AXIS_PRESETS)
+    out = [
+        "## The pole moved off the line",
+        "",
+        "The reference axis is a configuration field (`axis`): the unit's frame is then "
+        "T = normalize(E x N) for E = x, y or z, and the map is converted for that frame. "
+        "About x or z the barrel's rim tops no longer carry the normal through the pole: "
+        "their normals sweep from outside to inside through the vertical, a pole of y "
+        "alone. The pole of x or z is met only where the normal points along that axis, "
+        "on this barrel in small patches (where a hoop's horizontal normals face the "
+        "axis), not along a line. Each datapath below runs about each axis with its own "
+        "arithmetic and the `axis` pole policy:",
+        "",
+        "| scene | axis | " + " | ".join(f"`{w}`" for w in ways) + " |",
+        "|---|---|" + "---|" * len(ways),
+    ]
+    for r in measured:
+        for axis, errors in r["axes"].items():
+            out.append(f"| `{r['scene']}` | {axis} | "
+                       + " | ".join(f"{_db(errors[w][0])} / {errors[w][1]}" for w in ways)
+                       + " |")
+    for r in measured:
+        best = min(AXES, key=lambda a: (r["axes"][a]["formula"][1], a != "y", a))
+        e = r["axes"][best]
+        out += ["", f"On the {r['scene']} about {best}, the float64 formula's worst pixel is "
+                f"{e['formula'][1]} levels ({_db(e['formula'][0])} dB) and `floor`'s "
+                f"{e['floor'][1]} ({_db(e['floor'][0])} dB), within the issue's 8; "
+                f"`accurate` about {best} reaches {e['accurate'][1]}: its R comes from the "
+                "rounded N along the axis alone, which near the pole disagrees with the "
+                "rounded azimuth, where `floor`'s R comes from the rounded Nx and Nz "
+                "themselves. `paper` is the paper's y frame, and its worst pixel stays on the "
+                "rim tops' line."]
+    return out + [""]
 
 
 def _skip_section(rows):
@@ -258,7 +318,8 @@ def render_doc(rows):
         "by half a turn across that line. The converted map holds each side in its own "
         "frame, and a bilinear lookup that straddles the line averages texels of opposite "
         "frames: a few pixels along the line are off, even in float64 (`formula`). On the "
-        "barrel that is the worst pixel; the issue asked for at most 8 levels.",
+        "barrel that is the worst pixel; the issue asked for at most 8 levels (the next "
+        "section moves the pole off the line).",
         "- `paper` on the floor: every normal is exactly on the pole, where `paper`'s pole "
         "policy (`clamp`) outputs x = y = 0, so the light keeps only its N.L; `accurate` "
         "and `nxz` output the frame with azimuth 0 there (`axis`), the frame the map was "
@@ -269,6 +330,7 @@ def render_doc(rows):
         f"The heat map (`heat.png`) shows |model - classic| from black (0) to white "
         f"({HEAT_LIMIT} levels or more).",
         "",
+        *_axes_section(rows),
         "## Fitting the unit to the scene",
         "",
         "`tangent-unit fit --scene NAME|PATH.glb [--budget LEVELS|paper] [-o FILE.json] "

@@ -125,13 +125,15 @@ def _chunk(tris, p, depth, triangles, area, lo, hi, rows, width, best_depth, bes
     d = depth[triangles[tri]]
     z = b0 * d[:, 0] + b1 * d[:, 1] + b2 * d[:, 2]
     pix = py * width + px
-    # Per pixel the nearest candidate, then the first listed among equally near ones.
-    near = np.full(len(best_depth), np.inf)
-    np.minimum.at(near, pix, z)
-    tie = z == near[pix]
-    first = np.full(len(best_depth), np.iinfo(np.int64).max)
-    np.minimum.at(first, pix[tie], tri[tie])
-    win = np.flatnonzero(tie & (tri == first[pix]))
+    # A pixel with one candidate takes it; among several, the nearest, then the first listed.
+    shared = np.bincount(pix, minlength=len(best_depth))[pix] > 1
+    win = np.flatnonzero(~shared)
+    if shared.any():
+        many = np.flatnonzero(shared)
+        many = many[np.lexsort((tri[many], z[many], pix[many]))]
+        head = np.ones(len(many), dtype=bool)
+        head[1:] = pix[many[1:]] != pix[many[:-1]]
+        win = np.concatenate([win, many[head]])
     pix = pix[win]
     nearer = z[win] < best_depth[pix]
     win, pix = win[nearer], pix[nearer]

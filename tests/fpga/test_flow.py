@@ -1,6 +1,7 @@
 """The flow with the real tools: ``paper`` on both targets (the session's runs, shared with
 the command-line and docs tests), a design that does not fit, the cache, tool failures."""
 
+import tempfile
 
 import pytest
 
@@ -84,12 +85,15 @@ def test_cache_hit_runs_no_tool(paper_runs, synth_cache, monkeypatch, name):
             == paper_runs[name][0])
 
 
-def test_another_seed_is_not_a_hit(paper_runs, synth_cache, monkeypatch):
+def test_another_seed_is_not_a_hit(paper_runs, synth_cache, monkeypatch, tmp_path):
     monkeypatch.setattr(flow_module, "run_tool", _refuse := _Refused())
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     with pytest.raises(_Refused.Error):
         synthesize(preset("paper"), "ecp5-25k", seed=2, cache_dir=synth_cache,
                    shipped=False)
     assert _refuse.calls == 1
+    # A failure that is not the tools' (no log to keep) leaves no working folder behind.
+    assert list(tmp_path.iterdir()) == []
 
 
 class _Refused:

@@ -3,6 +3,7 @@ map against the classic picture with the asset's map (the doc's measurements).""
 
 import pytest
 
+from models.axes import AXES
 from scenes.doc import DOC_PRESETS
 from tests.tolerances import BEST_PRESET_PSNR_DB, CONVERSION_PSNR_DB, CONVERSION_WORST_LEVELS
 
@@ -36,3 +37,15 @@ def test_paper_fails_on_the_floor_and_the_axis_policy_does_not(doc_rows):
     floor = next(r for r in doc_rows if r["scene"] == "floor")["errors"]
     assert floor["paper"][1] > 50
     assert floor["accurate"][1] <= 2 and floor["nxz"][1] <= 2
+
+
+def test_the_pole_moved_off_the_line_meets_the_worst_pixel_bar(doc_rows):
+    # About x the rim tops' normals no longer cross the pole: the float64 formula and the
+    # floor preset keep every pixel within the bar, the best preset above 50 dB.
+    axes = _barrel(doc_rows)["axes"]
+    best = min(AXES, key=lambda a: axes[a]["formula"][1])
+    assert best != "y"
+    assert axes["y"]["formula"][1] > CONVERSION_WORST_LEVELS
+    psnr, worst = axes[best]["floor"]
+    assert axes[best]["formula"][1] <= CONVERSION_WORST_LEVELS
+    assert worst <= CONVERSION_WORST_LEVELS and psnr >= BEST_PRESET_PSNR_DB

@@ -77,3 +77,13 @@ def test_without_the_conversion_the_pictures_part(monkeypatch):
     frame = render(scene, [], size=128)
     _, worst = image_error(frame.values["formula"], frame.values["classic"])
     assert worst > 20
+
+
+def test_chunks_of_texels_do_not_change_the_map(monkeypatch):
+    import scenes.convert as convert
+    mesh = load_scene("sphere").mesh
+    whole = convert.convert_normal_map(mesh)
+    monkeypatch.setattr(convert, "CHUNK_TEXELS", 1000)
+    parts = convert.convert_normal_map(mesh)
+    assert np.array_equal(whole.texels, parts.texels)
+    assert np.array_equal(whole.covered, parts.covered)

@@ -45,3 +45,38 @@ def test_chunks_do_not_change_the_result(monkeypatch):
     parts = rasterize(xy, depth, tris, 32, 32)
     for name in ("pixels", "triangles", "bary"):
         assert np.array_equal(getattr(whole, name), getattr(parts, name))
+
+
+def test_each_pixel_takes_the_nearest_then_the_first_listed():
+    """Against a pixel-by-pixel search over overlapping triangles, some of them repeated
+    (equal depths: the first listed wins)."""
+    rng = np.random.default_rng(7)
+    xy = rng.uniform(-2, 18, size=(30, 2))
+    depth = rng.uniform(0, 1, size=30)
+    tris = rng.integers(0, 30, size=(24, 3))
+    tris = np.concatenate([tris, tris[:6]])
+    frags = rasterize(xy, depth, tris, 16, 16)
+    expected = {}
+    for pixel in range(16 * 16):
+        row, col = divmod(pixel, 16)
+        best = None
+        for k, (a, b, c) in enumerate(tris):
+            p = xy[[a, b, c]]
+            area = ((p[1, 0] - p[0, 0]) * (p[2, 1] - p[0, 1])
+                    - (p[1, 1] - p[0, 1]) * (p[2, 0] - p[0, 0]))
+            if area == 0:
+                continue
+            x, y = col + 0.5, row + 0.5
+            b0 = ((p[2, 0] - p[1, 0]) * (y - p[1, 1]) - (p[2, 1] - p[1, 1]) * (x - p[1, 0])) / area
+            b1 = ((p[0, 0] - p[2, 0]) * (y - p[2, 1]) - (p[0, 1] - p[2, 1]) * (x - p[2, 0])) / area
+            b2 = 1.0 - b0 - b1
+            if min(b0, b1, b2) < 0:
+                continue
+            z = b0 * depth[a] + b1 * depth[b] + b2 * depth[c]
+            if best is None or z < best[0]:
+                best = (z, k)
+        if best is not None:
+            expected[pixel] = best[1]
+    assert frags.pixels.tolist() == sorted(expected)
+    assert frags.triangles.tolist() == [expected[p] for p in sorted(expected)]
+    assert len(set(frags.triangles.tolist())) > 5
