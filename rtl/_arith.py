@@ -41,12 +41,15 @@ def _leading_one(m, u, width, *, name):
     return position
 
 
-def _segmented(m, u, ubits, mbits, bits, *, name):
+def _segmented(m, u, pole, ubits, mbits, bits, *, name, stage):
     """Float-style address of the unsigned ``ubits``-bit ``u`` (see
     :func:`models.rom._segmented`): u below 2**mbits is its own address, above it the
     segment is the leading-one position e (minus mbits - 1) and the cell the mbits below the
-    leading one."""
+    leading one. Returns the cell and the pole flag; with ``stage`` (see
+    :func:`rom_address`), both a cycle after ``u`` and ``pole``."""
     exponent = _leading_one(m, u, ubits, name=f"{name}_exponent")
+    if stage is not None:
+        u, exponent, pole = stage(u), stage(exponent), stage(pole)
     normal = Signal(name=f"{name}_normal")
     shift = Signal(range(max(ubits, 2)), name=f"{name}_shift")
     segment = Signal(unsigned(max(bits - mbits, 1)), name=f"{name}_segment")
@@ -57,12 +60,16 @@ def _segmented(m, u, ubits, mbits, bits, *, name):
         segment.eq(Mux(normal, exponent - (mbits - 1), 0)),
         mantissa.eq(u >> shift),
     ]
-    return Cat(mantissa, segment)
+    return Cat(mantissa, segment), pole
 
 
-def rom_address(m, key, config):
+def rom_address(m, key, config, *, stage=None):
     """ROM address and pole flag of the key: the signed input ``ny`` (``r_from="ny"``) or
-    h = nx*nx + nz*nz (``"nxz"``). Mirrors :func:`models.rom.rom_address`."""
+    h = nx*nx + nz*nz (``"nxz"``). Mirrors :func:`models.rom.rom_address`.
+
+    ``stage``: for a segmented index in two cycles (a timing-closed unit), a function that
+    returns a register holding its argument a cycle later; u, its leading-one position and
+    the pole flag pass through it between the search and the shift."""
     fmt = config.in_format
     frac = fmt.frac_bits
     entries = config.rom_entries
@@ -73,13 +80,14 @@ def rom_address(m, key, config):
     if scheme == ("nxz", "segmented"):
         ubits = rom_key_bits(config)
         u = Signal(unsigned(ubits), name="rom_u")
+        cell, held = _segmented(m, u, pole, ubits, config.rom_mantissa_bits, bits, name="rom",
+                                stage=stage)
         m.d.comb += [
             u.eq(key >> frac),
             pole.eq(~u.any()),
-            address.eq(Mux(pole, pole_address(config),
-                           _segmented(m, u, ubits, config.rom_mantissa_bits, bits, name="rom"))),
+            address.eq(Mux(held, pole_address(config), cell)),
         ]
-        return address, pole
+        return address, held
     ny = key
     mag = Signal(unsigned(fmt.width), name="ny_mag")
     m.d.comb += mag.eq(Mux(ny < 0, -ny, ny))
@@ -98,13 +106,14 @@ def rom_address(m, key, config):
     # pole); u below 2**mbits is its own address, above it the segment is the leading-one
     # position e (minus mbits - 1) and the cell the mbits below the leading one.
     u = Signal(unsigned(frac), name="rom_u")
+    cell, held = _segmented(m, u, pole, frac, config.rom_mantissa_bits, bits, name="rom",
+                            stage=stage)
     m.d.comb += [
         pole.eq(mag >= (1 << frac)),
         u.eq(Mux(pole, 0, ~mag[:frac])),
-        address.eq(Mux(pole, pole_address(config),
-                       _segmented(m, u, frac, config.rom_mantissa_bits, bits, name="rom"))),
+        address.eq(Mux(held, pole_address(config), cell)),
     ]
-    return address, pole
+    return address, held
 
 
 def window_address(m, key, params):

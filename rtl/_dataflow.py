@@ -14,11 +14,13 @@ after the output step.
 
 Timing-closed (``Config.timing = "closed"``): every step's results are registered (they
 exist one cycle after the step runs), and a sum ends its stage (its rounding and saturation
-run in the next cycle), every multiplier registers its operands and its
-product (a product exists two cycles after its slot), and the schedule's products keep
-their multipliers and order but move to the first cycle their operands exist whose phase
-modulo the initiation interval is free on their multiplier (a modulo list schedule), so the
-initiation interval stays. The step registers of the output step are the output registers.
+run in the next cycle), as does the pole policy's output multiplexer (the outputs'
+saturation and the flags run in the next cycle); a segmented ROM index takes two cycles
+(:attr:`Plan.split`: its leading-one search registered halfway); every multiplier
+registers its operands and its product (a product exists two cycles after its slot), and
+the schedule's products keep their multipliers and order but move to the first cycle their
+operands exist whose phase modulo the initiation interval is free on their multiplier (a
+modulo list schedule), so the initiation interval stays. The step registers of the output step are the output registers.
 
 Run-time skip (``Config.skip``): the value ``skip`` of the datapath decides a vector's short
 path. A product is *cancelled* on the short path when nothing but the values that
@@ -35,6 +37,7 @@ from dataclasses import dataclass
 
 from models.datapaths import SKIP_VALUE, datapath
 from models.graph import COMBINATIONAL
+from models.rom import rom_scheme
 from .schedule import schedule_for
 
 __all__ = ["Register", "SkipPlan", "Plan", "plan"]
@@ -99,6 +102,9 @@ class Plan:
         when a vector enters; no two vectors are ever in those cycles at once)
     closed : bool, the timing-closed form (``Config.timing == "closed"``)
     skip : SkipPlan, or None for a unit without run-time skip
+    split : frozenset of str, the timing-closed combinational nodes that take two cycles (their
+        results exist two cycles after the step runs; a register inside holds their halfway
+        values)
     """
 
     graph: object
@@ -112,6 +118,7 @@ class Plan:
     rom_hold: bool
     closed: bool = False
     skip: object = None
+    split: frozenset = frozenset()
 
     @property
     def ii(self):
@@ -153,6 +160,8 @@ def plan(config):
     busy = {}               # multiplier -> phases taken (the timing-closed modulo schedule)
     slots = []
     nodes = tuple(n for n in graph.nodes if n.op not in ("input", "output"))
+    split = frozenset(n.name for n in nodes if closed and _two_cycles(n))
+    out_step = graph.maker(graph.output.params["flags"]).step
     ready = {n.outputs[0]: 0 for n in graph.inputs}
     cycle = {}
     k = 0
@@ -163,7 +172,7 @@ def plan(config):
             run = [node]
             while k + len(run) < len(nodes) and nodes[k + len(run)].op in COMBINATIONAL \
                     and nodes[k + len(run)].step == node.step \
-                    and not (closed and run[-1].op == "add"):
+                    and not (closed and _new_stage(run, nodes[k + len(run)], out_step)):
                 run.append(nodes[k + len(run)])
             made = {v for n in run for v in n.outputs}
             start = max((ready[v] for n in run for v in n.inputs if v not in made), default=0)
@@ -172,7 +181,7 @@ def plan(config):
                 for value in n.outputs:
                     # Inside its step a value is combinational; outside, a timing-closed
                     # step's results come from its registers.
-                    ready[value] = start + step_delay
+                    ready[value] = start + step_delay + (n.name in split)
             k += len(run)
             continue
         start = max(ready[name] for name in node.inputs)
@@ -221,7 +230,25 @@ def plan(config):
         if last >= first and not (name in roms and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
     return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
-                closed, skip)
+                closed, skip, split)
+
+
+def _new_stage(run, node, out_step):
+    """Timing-closed: ``node``, the next of the step whose nodes ``run`` holds so far, starts
+    a stage of its own: after a sum (its rounding and saturation run in the next cycle), and,
+    in ``out_step`` (the step that makes the flags), at the saturation of a value that a
+    select of ``run`` made (the pole policy's multiplexer: the outputs' rounding and the
+    multiplexer in one cycle, their saturation and the flags in the next)."""
+    return run[-1].op == "add" or (node.step == out_step and node.op == "saturate" and any(
+        n.op == "select" and node.inputs[0] in n.outputs for n in run))
+
+
+def _two_cycles(node):
+    """Timing-closed: ``node`` takes two cycles (:attr:`Plan.split`). A segmented ROM index
+    does: the magnitude, the pole and the leading-one search in the first, the shift and the
+    address multiplexer in the second (in one they were the slowest path of the unit)."""
+    return (node.op == "rom_index" and node.params["key"] != "window"
+            and rom_scheme(node.params["config"])[1] == "segmented")
 
 
 def _skip_plan(config, graph, schedule, cycle, uses):

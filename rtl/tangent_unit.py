@@ -250,12 +250,10 @@ class _Builder:
         start = self.plan.ready[name]
         maker = self.graph.maker(name)
         if self.plan.closed and maker.op in COMBINATIONAL:
-            made = self.plan.cycle[maker.name]
-            self.values[name, made] = value
-            stage = Signal(value.shape(), name=f"{_label(name)}_r", reset_less=True)
-            with self.m.If(self.advance):
-                self.m.d.sync += stage.eq(value)
-            value = stage
+            # Made in the cycle before its register holds it (the second of a node that
+            # takes two).
+            self.values[name, start - 1] = value
+            value = self._stage(value, name=f"{_label(name)}_r")
         self.values[name, start] = value
         reg = self.registers.get(name)
         if reg is None:
@@ -275,6 +273,13 @@ class _Builder:
             with self.m.If(self.advance):
                 self.m.d.sync += stage.eq(previous)
             self.values[name, k] = previous = stage
+
+    def _stage(self, value, *, name):
+        """A register that holds ``value`` one cycle later, loaded as every step register."""
+        stage = Signal(value.shape(), name=name, reset_less=True)
+        with self.m.If(self.advance):
+            self.m.d.sync += stage.eq(value)
+        return stage
 
     def _args(self, node):
         cycle = self.plan.cycle[node.name]
@@ -386,7 +391,12 @@ class _Builder:
                                                                 node.params)):
                 self._define(name, value)
             return
-        address, pole = rom_address(self.m, *self._args(node), self.config)
+        # A node that takes two cycles registers its halfway values (see _arith.rom_address).
+        halfway = None
+        if node.name in self.plan.split:
+            def halfway(value):
+                return self._stage(value, name=f"{value.name}_s1")
+        address, pole = rom_address(self.m, *self._args(node), self.config, stage=halfway)
         self._define(node.outputs[0], address)
         self._define(node.outputs[1], pole)
 
