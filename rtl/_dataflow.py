@@ -20,7 +20,10 @@ saturation and the flags run in the next cycle); a segmented ROM index takes two
 registers its operands and its product (a product exists two cycles after its slot), and
 the schedule's products keep their multipliers and order but move to the first cycle their
 operands exist whose phase modulo the initiation interval is free on their multiplier (a
-modulo list schedule), so the initiation interval stays. The step registers of the output step are the output registers.
+modulo list schedule), so the initiation interval stays. A multiplier whose right operand
+is wider than :data:`DSP_WIDTH` (:attr:`Plan.wide`: an unsigned R of the DSP's width, one
+bit wider for its sign) takes a cycle more: its DSP block multiplies by the operand without
+its low bits, the fabric by those bits, and their sum is registered in the next cycle. The step registers of the output step are the output registers.
 
 Run-time skip (``Config.skip``): the value ``skip`` of the datapath decides a vector's short
 path. A product is *cancelled* on the short path when nothing but the values that
@@ -33,14 +36,18 @@ skipped vector lets the next one in no sooner than the initiation interval gains
 and is refused.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from models.datapaths import SKIP_VALUE, datapath
 from models.graph import COMBINATIONAL
 from models.rom import rom_scheme
 from .schedule import schedule_for
 
-__all__ = ["Register", "SkipPlan", "Plan", "plan"]
+__all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH", "operand_width"]
+
+#: The widest signed operand of the DSP blocks the timing-closed form is made for (ECP5's
+#: MULT18X18D; iCE40's SB_MAC16 takes 16, and Yosys splits a wider multiply there anyway).
+DSP_WIDTH = 18
 
 
 @dataclass(frozen=True)
@@ -105,6 +112,8 @@ class Plan:
     split : frozenset of str, the timing-closed combinational nodes that take two cycles (their
         results exist two cycles after the step runs; a register inside holds their halfway
         values)
+    wide : dict, multiplier -> the low bits of its right operand that a timing-closed unit
+        multiplies beside its DSP block (its products exist three cycles after their slots)
     """
 
     graph: object
@@ -119,6 +128,7 @@ class Plan:
     closed: bool = False
     skip: object = None
     split: frozenset = frozenset()
+    wide: dict = field(default_factory=dict)
 
     @property
     def ii(self):
@@ -161,6 +171,7 @@ def plan(config):
     slots = []
     nodes = tuple(n for n in graph.nodes if n.op not in ("input", "output"))
     split = frozenset(n.name for n in nodes if closed and _two_cycles(n))
+    wide = _wide_multipliers(graph, schedule) if closed else {}
     out_step = graph.maker(graph.output.params["flags"]).step
     ready = {n.outputs[0]: 0 for n in graph.inputs}
     cycle = {}
@@ -200,8 +211,9 @@ def plan(config):
             else:
                 start = slot.cycle
         cycle[node.name] = start
+        delay = mul_delay + (slot.multiplier in wide) if node.op == "mul" else 1
         for name in node.outputs:
-            ready[name] = start + (mul_delay if node.op == "mul" else 1)
+            ready[name] = start + delay
         k += 1
     if closed:
         schedule = type(schedule)(schedule.name, tuple(slots),
@@ -230,7 +242,26 @@ def plan(config):
         if last >= first and not (name in roms and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
     return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
-                closed, skip, split)
+                closed, skip, split, wide)
+
+
+def operand_width(values):
+    """The width of a multiplier operand that takes every graph value of ``values``
+    (:class:`models.graph.Value`): signed where any is, an unsigned one a bit wider then."""
+    if any(v.signed for v in values):
+        return max(v.width + (not v.signed) for v in values)
+    return max(v.width for v in values)
+
+
+def _wide_multipliers(graph, schedule):
+    """:attr:`Plan.wide` of a timing-closed unit: each multiplier whose right operand is
+    wider than :data:`DSP_WIDTH`, and by how many bits."""
+    wide = {}
+    for k in range(1, schedule.multipliers + 1):
+        rights = [graph.values[graph.products[s.product][1]] for s in schedule.on(k)]
+        if operand_width(rights) > DSP_WIDTH:
+            wide[k] = operand_width(rights) - DSP_WIDTH
+    return wide
 
 
 def _new_stage(run, node, out_step):

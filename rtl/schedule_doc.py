@@ -74,7 +74,7 @@ The same products on the same multipliers, timing-closed (`timing = "closed"`): 
 after every combinational step and after every sum (and, where there are, after a segmented
 ROM index's leading-one search and after the pole policy's output multiplexer), each
 multiplier with its operand and product registers (a product is read two cycles after its
-slot), the products moved by a
+slot, three where an operand is wider than a DSP block takes), the products moved by a
 modulo list schedule to the first cycle their operands exist whose phase is free on their
 multiplier, so the initiation interval is kept. The pipeline never stalls: its results go
 into an output FIFO, and a vector is let in only while fewer than the FIFO's depth are in

@@ -315,6 +315,7 @@ class _Builder:
             a = Signal(left, name=f"mul{k}_a")
             b = Signal(right, name=f"mul{k}_b")
             product = a * b
+            shape = product.shape()
             if self.plan.closed:
                 # The operands' own registers (a DSP block's input registers).
                 a_reg = Signal(left, name=f"mul{k}_a_r", reset_less=True)
@@ -322,15 +323,33 @@ class _Builder:
                 with self.m.If(self.advance):
                     self.m.d.sync += [a_reg.eq(a), b_reg.eq(b)]
                 product = a_reg * b_reg
+                if k in self.plan.wide:
+                    product = self._split_product(k, a_reg, b_reg, self.plan.wide[k])
                 self.operand_registers[k] = (a_reg, b_reg)
             # A timing-closed product register is kept whole (as the DSP block's output
             # register): Yosys's iCE40 DSP packing would otherwise fold the following sum
             # into the block's adder.
-            out = Signal(product.shape(), name=f"mul{k}_out", reset_less=True,
+            out = Signal(shape, name=f"mul{k}_out", reset_less=True,
                          attrs={"keep": 1} if self.plan.closed else {})
             with self.m.If(self.advance):
                 self.m.d.sync += out.eq(product)
             self.mults[k] = (a, b, out, [])
+
+    def _split_product(self, k, a, b, bits):
+        """``a * b`` for a right operand ``b`` ``bits`` wider than a DSP block takes
+        (:attr:`~rtl._dataflow.Plan.wide`), a cycle later than a product of the block's own:
+        the block multiplies ``a`` by ``b`` without its low ``bits`` and the fabric ``a`` by
+        those bits (a sum of multiplexers: Yosys would give a ``*`` a DSP block of its own),
+        each into a register, and the sum of the two is the product. (Left to Yosys, the
+        split multiply's sum runs behind the block in the block's own cycle.)"""
+        shifted = b[bits:].as_signed() if b.shape().signed else b[bits:]    # b >> bits
+        product = a * shifted
+        top = Signal(product.shape(), name=f"mul{k}_top", reset_less=True, attrs={"keep": 1})
+        partial = sum(Mux(b[j], a << j, 0) for j in range(bits))
+        low = Signal(partial.shape(), name=f"mul{k}_low", reset_less=True)
+        with self.m.If(self.advance):
+            self.m.d.sync += [top.eq(product), low.eq(partial)]
+        return (top << bits) + low
 
     def _op_mul(self, node):
         slot = self.plan.schedule.slot(node.name)
