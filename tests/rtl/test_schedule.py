@@ -98,3 +98,47 @@ def test_an_unknown_schedule_is_refused_by_name():
     with pytest.raises(ValueError, match=r"^unknown schedule 'zigzag'; expected one of "
                                          r"figure2, ii2, ii2-4, pipelined$"):
         schedule_for(config)
+
+
+# -- the timing-closed form's extra stages ---------------------------------------------------
+
+def _closed(name):
+    return plan(preset(name).replace(timing="closed"))
+
+
+@pytest.mark.parametrize("name, split", [("cheap", {"addr"}), ("nxz", {"addr"}),
+                                         ("paper", set()), ("floor", set())])
+def test_a_timing_closed_segmented_index_takes_two_cycles(name, split):
+    # The segmented index's address and pole exist two cycles after it runs; a uniform or
+    # window index's, and every drawn one's, as any step's.
+    closed = _closed(name)
+    assert closed.split == split
+    ran = closed.cycle["addr"]
+    node = closed.graph["addr"]
+    assert {closed.ready[v] - ran for v in node.outputs} == {2 if split else 1}
+    assert plan(preset(name)).split == frozenset()
+
+
+@pytest.mark.parametrize("name, after", [("cheap", 1), ("wide", 1), ("paper", 0), ("floor", 0)])
+def test_the_pole_multiplexer_ends_a_timing_closed_stage(name, after):
+    # With the pole policy "axis", the outputs' saturation and the flags run a cycle after
+    # the pole's multiplexer; without it (paper) with their rounding. floor's multiplexers
+    # are in steps of their own, not the output step, and keep their cycles.
+    closed = _closed(name)
+    source = closed.graph["x"].inputs[0]
+    assert closed.cycle["x"] - closed.cycle[closed.graph.maker(source).name] == after
+    if closed.graph["x"].step == closed.graph["flags"].step:
+        assert closed.cycle["flags"] == closed.cycle["x"]
+
+
+@pytest.mark.parametrize("name, wide", [("wide", {4: 1, 5: 1}), ("cheap", {}),
+                                        ("accurate", {})])
+def test_a_multiplier_wider_than_a_dsp_block_takes_a_cycle_more(name, wide):
+    # wide's R (u8.10, 18 bits) is a 19-bit signed operand: the multipliers that take it
+    # read their products three cycles after the slot, the others two; cheap's s17 and
+    # accurate's s18 fit the block.
+    closed = _closed(name)
+    assert closed.wide == wide
+    for slot in closed.schedule.slots:
+        assert closed.ready[slot.product] == slot.cycle + 2 + (slot.multiplier in wide)
+    assert plan(preset(name)).wide == {}
