@@ -112,6 +112,8 @@ def _section(name, timing="drawn"):
         held = [f"MUL{x.multiplier}: {x.product}" for x in s.slots if x.cycle == cycle]
         if p.cycle["R"] == cycle or (p.rom_hold and p.ready["R"] <= cycle < p.last_use["R"]):
             held.append("ROM port: R")
+        held += [f"{name}'s halfway values" for name in sorted(p.split)
+                 if p.cycle[name] == cycle]
         held += [r.value for r in p.registers if r.first <= cycle + 1 <= r.last]
         if cycle == p.latency:
             row[-1] = "output valid: x, y, z, flags"
