@@ -23,7 +23,8 @@ operands exist whose phase modulo the initiation interval is free on their multi
 modulo list schedule), so the initiation interval stays. A multiplier whose right operand
 is wider than :data:`DSP_WIDTH` (:attr:`Plan.wide`: an unsigned R of the DSP's width, one
 bit wider for its sign) takes a cycle more: its DSP block multiplies by the operand without
-its low bits, the fabric by those bits, and their sum is registered in the next cycle. The step registers of the output step are the output registers.
+its low bits, the fabric by those bits, and their sum is registered in the next cycle. The
+step registers of the output step are the output registers.
 
 Run-time skip (``Config.skip``): the value ``skip`` of the datapath decides a vector's short
 path. A product is *cancelled* on the short path when nothing but the values that
