@@ -8,22 +8,43 @@ import sys
 
 from models.config import preset
 from ._dataflow import plan
-from .schedule import PRODUCTS
 
 __all__ = ["render_schedule_doc", "DOC_PRESETS"]
 
 #: The preset each schedule is documented with (the paper's arithmetic and formats, except
-#: ii2-4, documented with ``accurate``, the preset that runs it).
-DOC_PRESETS = ("paper", "paper-ii2", "accurate", "paper-pipelined")
+#: ii2-4, documented with ``accurate``, the preset that runs it), and ``floor``, whose
+#: renormalizing datapath (``r_from = "rsqrt"``) is another graph under ``ii2``.
+DOC_PRESETS = ("paper", "paper-ii2", "accurate", "paper-pipelined", "floor")
 
-_STEPS = {
+#: What each combinational step computes, per datapath (``Config.r_from``; formula (9)'s
+#: for ``ny`` and ``nxz`` alike).
+_STEPS = {"ny": {
     "addr": "addr, pole = index(\\|ny\\|)",
     "S": "S = ax\\*nx + ay\\*ny + az\\*nz",
     "D": "D = q(S)",
     "Xn": "Xn = q(ax\\*nz - az\\*nx)",
     "Yn": "Yn = q(ay - ny\\*D)",
     "out": "x = q(Xn\\*R), y = q(Yn\\*R), z = q(S); pole policy; saturate",
-}
+}, "rsqrt": {
+    "axis": "the pole policy's x, y (ax, +-az)",
+    "h": "h = nx\\*nx + nz\\*nz",
+    "norm": "m, k = normalize(h); addr, pole, f = index(m)",
+    "c": "c = C0 + q(D\\*f)",
+    "S": "P = ax\\*nx + az\\*nz, S = P + ay\\*ny",
+    "Xn": "Xn = ax\\*nz - az\\*nx",
+    "Xk": "Xk = Xn 2^k, q(Xk)",
+    "x": "x = q(Xk - q(Xk)\\*c); pole policy; saturate",
+    "Hk": "Hk = h 2^k, q(Hk)",
+    "Pk": "Pk = P 2^k, q(Pk)",
+    "Yk": "Yk = ay\\*q(Hk) - ny\\*q(Pk), q(Yk)",
+    "Y": "Y = Yk - q(Yk)\\*c, q(Y)",
+    "n2": "d = q((1 - h - ny\\*ny) / 2)",
+    "D": "q(S)",
+    "y": "y = q(Y + q(q(Y)\\*d)); pole policy; saturate",
+    "z": "z = q(S + q(q(S)\\*d)); saturate",
+    "out": "flags",
+}}
+_STEPS["nxz"] = _STEPS["ny"]
 
 _REASONING = {
     "figure2": """\
@@ -58,6 +79,15 @@ Both products by R go to MUL4, Xn\\*R in cycle 2 as soon as Xn exists and Yn\\*R
 `accurate`) on one multiplier, ny\\*D on another and the 16 x 16 products of the inputs on
 the other two costs as few DSP blocks as the formats allow: seven iCE40 SB_MAC16, four ECP5
 MULT18X18D (docs/fpga.md).""",
+    "floor": """\
+Fifteen products on eight multipliers need at least 15 / 8 -> **2 cycles** per vector. The
+renormalizing datapath is not formula (9)'s graph, so its products are placed by the modulo
+list scheduler of `models/schedules.py`: each product, in the graph's order, goes to the
+first cycle in which its operands exist and a multiplier is free in that cycle's phase
+(modulo 2), 15 of the 16 slots. The latency is set by the chain through the table: h and
+its normalization give the address, the ROM gives C0 and the rise D, the interpolation D\\*f
+gives c, and the products by c and by d follow it; every multiplier's products are an odd
+number of cycles apart, so vectors 2 cycles apart never collide.""",
     "pipelined": """\
 One multiplier per product, no multiplexers: a new vector every cycle (II = 1). The
 critical path of the dependences sets the latency: the input products, then ny\\*D and Xn\\*R,
@@ -96,7 +126,10 @@ def _section(name, timing="drawn"):
               f"- multipliers: {s.multipliers}; forbidden distances: {forbidden}",
               f"- data registers: {p.register_count()} (besides the {s.multipliers} "
               f"multiplier output registers and the ROM read port)", ""]
-    lines += [_REASONING[s.name] if timing == "drawn" else _CLOSED, ""]
+    lines += [_REASONING.get(name, _REASONING.get(s.name)) if timing == "drawn" else _CLOSED,
+              ""]
+    steps = _STEPS[config.r_from]
+    roms = [n.outputs[0] for n in p.graph.nodes if n.op == "rom"]
     # Per-vector table.
     mults = range(1, s.multipliers + 1)
     head = ["cycle", *(f"MUL{k}" for k in mults), "ROM", "combinational", "held into the next cycle"]
@@ -105,11 +138,11 @@ def _section(name, timing="drawn"):
         row = [str(cycle)]
         for k in mults:
             row.append(" ".join(x.product.replace("*", "\\*") for x in s.on(k) if x.cycle == cycle))
-        row.append("read R" if p.cycle["R"] == cycle else "")
-        row.append("; ".join(_STEPS[step] for step, at in p.steps() if at == cycle))
+        row.append(", ".join(f"read {r}" for r in roms if p.cycle[r] == cycle))
+        row.append("; ".join(steps[step] for step, at in p.steps() if at == cycle))
         held = [f"MUL{x.multiplier}: {x.product}" for x in s.slots if x.cycle == cycle]
-        if p.cycle["R"] == cycle or (p.rom_hold and p.ready["R"] <= cycle < p.last_use["R"]):
-            held.append("ROM port: R")
+        held += [f"ROM port: {r}" for r in roms if p.cycle[r] == cycle
+                 or (p.rom_hold and p.ready[r] <= cycle < p.last_use[r])]
         held += [r.value for r in p.registers if r.first <= cycle + 1 <= r.last]
         if cycle == p.latency:
             row[-1] = "output valid: x, y, z, flags"
@@ -125,7 +158,7 @@ def _section(name, timing="drawn"):
         lines += ["| multiplier | cycle | mux A | mux B |", "| --- | --- | --- | --- |"]
         for k in shared:
             for x in s.on(k):
-                left, right = PRODUCTS[x.product]
+                left, right = p.graph.maker(x.product).inputs
                 lines.append(f"| MUL{k} | {x.cycle} | {left} | {right} |")
         lines.append("")
     # Modulo reservation table.
@@ -158,8 +191,9 @@ def render_schedule_doc():
         "which multiplier in which cycle) and the timing plan of `rtl/_dataflow.py`; "
         "`tests/rtl/test_schedule_doc.py` fails when this file and the code disagree.",
         "",
-        "All schedules compute the same arithmetic (formula (9), `models/fixed_model.py` bit "
-        "for bit). Cycle 0 is the cycle of the input transfer. A product started in cycle c "
+        "The first four schedules compute the same arithmetic (formula (9), "
+        "`models/fixed_model.py` bit for bit); `floor`'s computes its renormalizing datapath "
+        "(`models/rsqrt.py`, R = 1/sqrt(Nx^2 + Nz^2) from an interpolated table). Cycle 0 is the cycle of the input transfer. A product started in cycle c "
         "is in its multiplier's output register in cycle c + 1; additions, quantization, "
         "saturation and the ROM address are combinational in the first cycle their inputs "
         "exist; the ROM is read synchronously (R exists one cycle after its address). The "

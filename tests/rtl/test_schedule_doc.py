@@ -16,3 +16,6 @@ def test_doc_states_ii_and_latency():
     assert "- initiation interval: **4 cycles**" in text
     assert "- initiation interval: **2 cycles**" in text
     assert "- initiation interval: **1 cycle**" in text
+    # The renormalizing datapath's own graph and table reads, under the modulo scheduler.
+    assert "## `ii2` (preset `floor`)" in text and "## `ii2` (preset `floor`, timing-closed)" in text
+    assert "| read C0, read D |" in text
