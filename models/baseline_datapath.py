@@ -13,6 +13,7 @@ import numpy as np
 from .baseline import CLASSIC_INPUTS
 from .flags import Flag
 from .graph import GraphBuilder
+from .rom import pack_words
 
 __all__ = ["classic_datapath", "rsqrt_tables", "rsqrt_of_cells", "rsqrt_words",
            "rsqrt_contents", "cell_edges", "ROWS"]
@@ -165,10 +166,7 @@ def rsqrt_words(config):
     low = config.rsqrt_format.width
     if config.rsqrt_method == "table":
         return r0, low, f"R0 ({config.rsqrt_format}) in bits 0-{low - 1}"
-    d_width = max(int(d.max()).bit_length(), 1)
-    return (r0 | (d << low), low + d_width,
-            f"R0 ({config.rsqrt_format}) in bits 0-{low - 1}, D (R codes) in bits "
-            f"{low}-{low + d_width - 1}")
+    return pack_words(r0, d, config.rsqrt_format, "R0", "D (R codes)")
 
 
 def rsqrt_contents(config):

@@ -17,7 +17,8 @@ Everything here is a function of a :class:`~models.config.Config`, so the model,
 import numpy as np
 
 __all__ = ["ROM_SCHEMES", "rom_scheme", "r_exact", "r_of_key", "rom_key", "rom_key_bits", "rom_address", "rom_cells",
-           "cell_key_range", "rom_ny_cells", "rom_real_values", "rom_codes", "pole_address"]
+           "cell_key_range", "rom_ny_cells", "rom_real_values", "rom_codes", "pole_address",
+           "pack_words"]
 
 
 #: Every (``r_from``, ``rom_index``) pair a ROM can be built with; each function here handles
@@ -223,3 +224,20 @@ def pole_address(config):
     a uniform |Ny| index; address 0, u = 0, of a segmented one; hk = 1 for the h key)."""
     return {("ny", "uniform"): config.rom_entries - 1, ("ny", "segmented"): 0,
             ("nxz", "segmented"): 1}[rom_scheme(config)]
+
+
+def pack_words(low, high, low_format, low_name, high_name):
+    """Two tables as one word per cell: ``low`` (codes of ``low_format``) in the low bits,
+    the non-negative ``high`` above them, as wide as its largest value needs.
+
+    Returns
+    -------
+    words : (entries,) int64
+    width : int, bits of a word
+    layout : str, what the bits hold
+    """
+    width = low_format.width
+    high_width = max(int(high.max()).bit_length(), 1)
+    return (low | (high << width), width + high_width,
+            f"{low_name} ({low_format}) in bits 0-{width - 1}, {high_name} in bits "
+            f"{width}-{width + high_width - 1}")

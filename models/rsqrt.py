@@ -35,6 +35,7 @@ from .axes import unit_order
 from .fixed import FixedFormat
 from .flags import Flag
 from .graph import GraphBuilder
+from .rom import pack_words
 
 __all__ = ["rsqrt_datapath", "rsqrt_tables", "rsqrt_words", "rsqrt_layout", "c_of_cells",
            "rsqrt_address"]
@@ -121,11 +122,7 @@ def rsqrt_words(config):
     layout : str, what the bits hold
     """
     c0, d = rsqrt_tables(config)
-    low = config.rom_format.width
-    d_width = max(int(d.max()).bit_length(), 1)
-    return (c0 | (d << low), low + d_width,
-            f"C0 ({config.rom_format}) in bits 0-{low - 1}, D (C0 codes) in bits "
-            f"{low}-{low + d_width - 1}")
+    return pack_words(c0, d, config.rom_format, "C0", "D (C0 codes)")
 
 
 def _small(fmt):

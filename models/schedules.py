@@ -19,6 +19,7 @@ busiest multiplier's product count; a schedule is refused unless a new vector ev
 cycles never collides (no two slots of a multiplier in the same cycle modulo ``ii``).
 """
 
+import itertools
 from dataclasses import dataclass, field
 
 from .datapaths import FORMULA9_PRODUCTS, datapath
@@ -141,10 +142,11 @@ SCHEDULE_TABLE = {
 }
 
 
-def asap_schedule(graph, name="pipelined"):
-    """One multiplier per product of ``graph``, each product in the first cycle its operands
-    exist (a product is read one cycle after it starts, a ROM word one cycle after its
-    address; combinational steps take no cycle)."""
+def _list_schedule(graph, place):
+    """The products of ``graph`` in graph order, each where ``place(node, earliest)`` puts
+    it, ``(cycle, multiplier)``, no earlier than the first cycle its operands exist (a
+    product is read one cycle after it starts, a ROM word one cycle after its address;
+    combinational steps take no cycle). Returns the slots."""
     ready = {n.outputs[0]: 0 for n in graph.inputs}
     slots = []
     for node in graph.nodes:
@@ -152,12 +154,20 @@ def asap_schedule(graph, name="pipelined"):
             continue
         start = max((ready[v] for v in node.inputs), default=0)
         if node.op == "mul":
-            slots.append(Slot(node.name, len(slots) + 1, start))
+            start, multiplier = place(node, start)
+            slots.append(Slot(node.name, multiplier, start))
         delay = 0 if node.op in COMBINATIONAL else 1
         for value in node.outputs:
             ready[value] = start + delay
-    return Schedule(name, tuple(slots), "one multiplier per product",
-                    tuple(p.product for p in slots))
+    return tuple(slots)
+
+
+def asap_schedule(graph, name="pipelined"):
+    """One multiplier per product of ``graph``, each product in the first cycle its operands
+    exist."""
+    multiplier = itertools.count(1)
+    slots = _list_schedule(graph, lambda node, start: (start, next(multiplier)))
+    return Schedule(name, slots, "one multiplier per product", tuple(p.product for p in slots))
 
 
 def _unified(shapes):
@@ -214,24 +224,18 @@ def modulo_schedule(graph, ii, multipliers, name="ii2"):
                          f"interval of {ii} ({len(products)} products in {len(groups)} "
                          f"groups of operand shapes), more than {multipliers}")
     first = [sum(need[:k]) + 1 for k in range(len(groups))]
-    ready = {n.outputs[0]: 0 for n in graph.inputs}
     taken = {k: set() for k in range(1, multipliers + 1)}
-    slots = []
-    for node in graph.nodes:
-        if node.op in ("input", "output"):
-            continue
-        start = max((ready[v] for v in node.inputs), default=0)
-        if node.op == "mul":
-            g = member[node.name]
-            start, k = min((cycle, k) for cycle in range(start, start + ii)
-                           for k in range(first[g], first[g] + need[g])
-                           if cycle % ii not in taken[k])
-            taken[k].add(start % ii)
-            slots.append(Slot(node.name, k, start))
-        delay = 0 if node.op in COMBINATIONAL else 1
-        for value in node.outputs:
-            ready[value] = start + delay
-    return Schedule(name, tuple(slots), f"a modulo schedule at II = {ii} on "
+
+    def place(node, earliest):
+        g = member[node.name]
+        cycle, k = min((cycle, k) for cycle in range(earliest, earliest + ii)
+                       for k in range(first[g], first[g] + need[g])
+                       if cycle % ii not in taken[k])
+        taken[k].add(cycle % ii)
+        return cycle, k
+
+    slots = _list_schedule(graph, place)
+    return Schedule(name, slots, f"a modulo schedule at II = {ii} on "
                     f"{sum(need)} multipliers", tuple(s.product for s in slots))
 
 
