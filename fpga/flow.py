@@ -69,7 +69,7 @@ def _synth_script(target, files, dut):
         f"read_verilog {' '.join(files)}",
         f"hierarchy -top {HARNESS_TOP}",
         f"setattr -mod -set keep_hierarchy 1 {dut}",
-        f"{target.synth} -top {HARNESS_TOP}",
+        *(line.format(top=HARNESS_TOP) for line in target.synth),
         "tee -q -o stat.json stat -json",
         f"setattr -mod -unset keep_hierarchy {dut}",
         "flatten",
@@ -182,8 +182,11 @@ def _key(config, target, seed, files):
     digest = hashlib.sha256()
     for name in (VERILOG_FILE, ROM_FILE):
         digest.update(files[name].encode())
-    return {"flow": FLOW_VERSION, "target": target.name, "seed": seed,
-            "tools": tool_versions(target), "design": digest.hexdigest()}
+    key = {"flow": FLOW_VERSION, "target": target.name, "seed": seed,
+           "tools": tool_versions(target), "design": digest.hexdigest()}
+    if target.synth_version > 1:
+        key["synth"] = target.synth_version
+    return key
 
 
 def result_key(config, target, seed=1, *, files=None):

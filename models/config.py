@@ -309,7 +309,7 @@ PRESETS = {
     "paper-pipelined": Config(name="paper-pipelined", schedule="pipelined", multipliers=8),
     # The ROM fixed near the pole: a segmented index on 1 - |Ny| (cells shrink as R grows),
     # minimax cell values, wider intermediates, rounding to nearest, the axis frame at the pole;
-    # four multipliers at II = 2, the products by R on one of them (seven UP5K SB_MAC16).
+    # four multipliers at II = 2, the products by R on one of them (four UP5K SB_MAC16).
     "accurate": Config(
         name="accurate", dot_format="s1.16", num_format="s1.16",
         dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",

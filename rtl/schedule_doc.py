@@ -77,8 +77,9 @@ odd slots), so Xn exists from cycle 2; MUL3 takes ny\\*D in cycle 1, as soon as 
 Both products by R go to MUL4, Xn\\*R in cycle 2 as soon as Xn exists and Yn\\*R in cycle
 3: the latency of `ii2`. Keeping the widest products (the numerators by R: 18 x 17 bits in
 `accurate`) on one multiplier, ny\\*D on another and the 16 x 16 products of the inputs on
-the other two costs as few DSP blocks as the formats allow: seven iCE40 SB_MAC16, four ECP5
-MULT18X18D (docs/fpga.md).""",
+the other two costs as few DSP blocks as the formats allow: one a multiplier, four iCE40
+SB_MAC16 (the bits of the 18-bit products beyond 16 go to logic) and four ECP5 MULT18X18D
+(docs/fpga.md).""",
     "floor": """\
 Fifteen products on eight multipliers need at least 15 / 8 -> **2 cycles** per vector. The
 renormalizing datapath is not formula (9)'s graph, so its products are placed by the modulo

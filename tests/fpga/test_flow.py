@@ -111,16 +111,16 @@ class _Refused:
 
 
 def test_design_that_does_not_fit(tmp_path):
-    """``wide`` (18-bit inputs: every product splits into more than one block) needs 15
-    SB_MAC16 on the UP5K: nextpnr fails to place it, and the result still comes back, saying
-    what overflowed."""
+    """``nxz`` (ten multipliers, one per product) needs 10 SB_MAC16 on the UP5K, its
+    18-bit products' slices beyond 16 bits in logic: nextpnr fails to place it, and the
+    result still comes back, saying what overflowed."""
     with counting_tools() as calls:
-        result = synthesize(preset("wide"), "ice40-up5k", cache_dir=tmp_path,
+        result = synthesize(preset("nxz"), "ice40-up5k", cache_dir=tmp_path,
                             shipped=False)
     assert len(calls) == RUNS_PER_RESULT
     assert result["fits"] is False
-    assert result["overflow"] == "15 SB_MAC16 of 8"
-    assert result["dsp"] == 15
+    assert result["overflow"] == "10 SB_MAC16 of 8"
+    assert result["dsp"] == 10
     assert result["units_per_chip"] == 0 and result["mvec_per_s_chip"] == 0.0
     for key in ("fmax_mhz", "ns_per_vector", "ratio", "critical_path"):
         assert result[key] is None, key
