@@ -14,9 +14,10 @@ after the output step.
 
 Timing-closed (``Config.timing = "closed"``): every step's results are registered (they
 exist one cycle after the step runs), and a sum ends its stage (its rounding and saturation
-run in the next cycle), as does the pole policy's output multiplexer (the outputs'
-saturation and the flags run in the next cycle); a segmented ROM index takes two cycles
-(:attr:`Plan.split`: its leading-one search registered halfway); every multiplier
+run in the next cycle), as do a normalization and a variable shift, a rounding to nearest
+(its saturation runs in the next cycle) and the pole policy's output multiplexer (the
+outputs' saturation and the flags run in the next cycle); a segmented ROM index takes two
+cycles (:attr:`Plan.split`: its leading-one search registered halfway); every multiplier
 registers its operands and its product (a product exists two cycles after its slot), and
 the schedule's products keep their multipliers and order but move to the first cycle their
 operands exist whose phase modulo the initiation interval is free on their multiplier (a
@@ -266,13 +267,20 @@ def _wide_multipliers(graph, schedule):
 
 
 def _new_stage(run, node, out_step):
-    """Timing-closed: ``node``, the next of the step whose nodes ``run`` holds so far, starts
-    a stage of its own: after a sum (its rounding and saturation run in the next cycle), and,
-    in ``out_step`` (the step that makes the flags), at the saturation of a value that a
-    select of ``run`` made (the pole policy's multiplexer: the outputs' rounding and the
-    multiplexer in one cycle, their saturation and the flags in the next)."""
-    return run[-1].op == "add" or (node.step == out_step and node.op == "saturate" and any(
-        n.op == "select" and node.inputs[0] in n.outputs for n in run))
+    """Timing-closed: ``node``, the next of the step whose nodes ``run`` holds so far, starts a
+    stage of its own: after a sum (its rounding and saturation run in the next cycle), after
+    a normalization or a variable shift (the renormalizing datapath's barrel shifters), at
+    the saturation of a value rounded to nearest (the rounding's adder in one cycle, the
+    saturation's comparators in the next), and, in ``out_step`` (the step that makes the
+    flags), at the saturation of a value that a select of ``run`` made (the pole policy's
+    multiplexer: the outputs' rounding and the multiplexer in one cycle, their saturation
+    and the flags in the next)."""
+    last = run[-1]
+    return (last.op in ("add", "scale", "normalize")
+            or (node.op == "saturate" and last.op == "shift"
+                and last.params["rounding"] == "nearest")
+            or (node.step == out_step and node.op == "saturate" and any(
+                n.op == "select" and node.inputs[0] in n.outputs for n in run)))
 
 
 def _two_cycles(node):

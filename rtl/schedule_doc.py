@@ -102,15 +102,16 @@ def _cycles(count):
 
 _CLOSED = """\
 The same products on the same multipliers, timing-closed (`timing = "closed"`): a register
-after every combinational step and after every sum (and, where there are, after a segmented
-ROM index's leading-one search and after the pole policy's output multiplexer), each
-multiplier with its operand and product registers (a product is read two cycles after its
-slot, three where an operand is wider than a DSP block takes), the products moved by a
-modulo list schedule to the first cycle their operands exist whose phase is free on their
-multiplier, so the initiation interval is kept. The pipeline never stalls: its results go
-into an output FIFO, and a vector is let in only while fewer than the FIFO's depth are in
-the unit, so `out_ready` reaches no logic but the FIFO's. The latency below is the
-pipeline's; the FIFO adds one cycle."""
+after every combinational step and after every sum (and, where there are, after a rounding
+to nearest, a normalization or a variable shift, after a segmented ROM index's leading-one
+search and after the pole policy's output multiplexer), each multiplier with its operand
+and product registers (a product is read two cycles after its slot, three where an operand
+is wider than a DSP block takes), the products moved by a modulo list schedule to the first
+cycle their operands exist whose phase is free on their multiplier, so the initiation
+interval is kept. The pipeline never stalls: its results go into an output FIFO, and a
+vector is let in only while fewer than the FIFO's depth are in the unit, so `out_ready`
+reaches no logic but the FIFO's. The latency below is the pipeline's; the FIFO adds one
+cycle."""
 
 
 def _section(name, timing="drawn"):
