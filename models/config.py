@@ -80,6 +80,8 @@ SKIPS = ("none", "facing")
 #: ``timing = "drawn"``, ``axis = "y"``, ``skip = "none"``; version 2 (before ``axis``)
 #: ``axis = "y"``, ``skip = "none"``; version 3 (before ``skip``) ``skip = "none"``.
 CONFIG_VERSION = 4
+#: The fields each version added, with what a file of an older version meant by them.
+_ADDED = {2: {"r_from": "ny", "timing": "drawn"}, 3: {"axis": "y"}, 4: {"skip": "none"}}
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
 MAX_IN_FRAC_BITS = 22
 
@@ -246,17 +248,15 @@ class Config:
             raise UserError(f"a configuration must be a JSON object, not {type(data).__name__}")
         data = dict(data)
         version = data.pop("version", None)
-        if version == 1 and not {"r_from", "timing", "axis", "skip"} & set(data):
-            # Version 1 had only the paper's ROM key, the schedules as drawn and its y axis.
-            data.update(r_from="ny", timing="drawn", axis="y", skip="none")
-        elif version == 2 and not {"axis", "skip"} & set(data):
-            # Version 2 had only the paper's reference axis.
-            data.update(axis="y", skip="none")
-        elif version == 3 and "skip" not in data:
-            # Version 3 had no run-time skip.
-            data.update(skip="none")
-        elif version != CONFIG_VERSION:
-            raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not {version!r}")
+        if version != CONFIG_VERSION:
+            # An older file meant the defaults of the fields added since (and names none).
+            meant = next((dict(kv for v, added in _ADDED.items() if v > old
+                               for kv in added.items())
+                          for old in range(1, CONFIG_VERSION) if version == old), None)
+            if meant is None or meant.keys() & data.keys():
+                raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not "
+                                f"{version!r}")
+            data.update(meant)
         names = [f.name for f in fields(cls)]
         for key in data:
             if key not in names:

@@ -12,7 +12,7 @@ import numpy as np
 
 from .datapaths import datapath
 from .evaluate import compile_graph
-from .flags import Flag
+from .flags import Flag, has_skip
 
 __all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "run_vectors",
            "transform_floats", "encode_inputs", "cull_bits", "cull_column", "CHUNK"]
@@ -65,7 +65,7 @@ def transform_columns(columns, config, *, chunk=CHUNK):
     flags : (n,) int64
     """
     columns = np.ascontiguousarray(columns, dtype=np.int64)
-    if getattr(config, "skip", "none") != "none" and len(columns) == 6:
+    if has_skip(config) and len(columns) == 6:
         # A unit with run-time skip has a seventh port, cull: 0 (nothing skipped).
         columns = np.concatenate([columns, np.zeros((1, columns.shape[1]), dtype=np.int64)])
     program = _program(config)
@@ -118,7 +118,7 @@ def cull_bits(cull, count):
 def cull_column(cull, count, config):
     """The ``cull`` port's column for :func:`run_vectors`: ``[]`` for a unit without it
     (where ``cull`` must be None), else ``[bits]`` (zeros for None)."""
-    if getattr(config, "skip", "none") == "none":
+    if not has_skip(config):
         if cull is not None:
             raise ValueError(f"`cull` is an input only of a unit with run-time skip; "
                              f"configuration {config.name!r} has `skip` 'none'")

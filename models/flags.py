@@ -2,7 +2,7 @@
 
 import enum
 
-__all__ = ["Flag", "RTL_FLAG_BITS", "rtl_flag_bits"]
+__all__ = ["Flag", "RTL_FLAG_BITS", "rtl_flag_bits", "rtl_flags", "has_skip"]
 
 
 class Flag(enum.IntFlag):
@@ -27,7 +27,18 @@ class Flag(enum.IntFlag):
 RTL_FLAG_BITS = 2
 
 
+def has_skip(config):
+    """``config``'s unit skips at run time (``Config.skip``; a configuration without the
+    field, the classic baseline's, does not)."""
+    return getattr(config, "skip", "none") != "none"
+
+
 def rtl_flag_bits(config):
     """Bits of ``out_flags`` of ``config``'s unit: :data:`RTL_FLAG_BITS`, or four where the
     unit skips at run time (bit 3 is SKIP; bit 2, CLIP, is never set by the RTL)."""
-    return 4 if getattr(config, "skip", "none") != "none" else RTL_FLAG_BITS
+    return 4 if has_skip(config) else RTL_FLAG_BITS
+
+
+def rtl_flags(flags, config):
+    """The bits of the model's ``flags`` that ``config``'s RTL outputs too."""
+    return flags & ((1 << rtl_flag_bits(config)) - 1)

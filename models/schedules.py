@@ -26,7 +26,7 @@ from .datapaths import FORMULA9_PRODUCTS, datapath
 from .graph import COMBINATIONAL
 
 __all__ = ["PRODUCTS", "Slot", "Schedule", "SCHEDULE_TABLE", "schedule_for",
-           "asap_schedule", "modulo_schedule"]
+           "asap_schedule", "modulo_schedule", "operand_shape"]
 
 #: The eight products of formula (9): name -> (left operand, right operand).
 #: ``D`` is Axyz quantized, ``Xn``/``Yn`` the quantized numerators, ``R`` the ROM value.
@@ -170,9 +170,10 @@ def asap_schedule(graph, name="pipelined"):
     return Schedule(name, slots, "one multiplier per product", tuple(p.product for p in slots))
 
 
-def _unified(shapes):
-    """(signed, width) that holds every (signed, width) of ``shapes`` (as the RTL's
-    operand multiplexer widens them)."""
+def operand_shape(shapes):
+    """(signed, width) that holds every (signed, width) of ``shapes``: signed where any is,
+    an unsigned one a bit wider then (as the RTL's operand multiplexer widens them)."""
+    shapes = list(shapes)
     if any(sg for sg, _ in shapes):
         return True, max(w + (not sg) for sg, w in shapes)
     return False, max(w for _, w in shapes)
@@ -183,7 +184,7 @@ def _growth(group, shapes):
     shapes) would need beyond the widest operand each carries alone, with ``shapes`` added
     (a 16-bit signed and a 16-bit unsigned operand need 17 bits, more than an iCE40 DSP block
     takes)."""
-    return sum(_unified(old + [new])[1] - max(w for _, w in old + [new])
+    return sum(operand_shape(old + [new])[1] - max(w for _, w in old + [new])
                for old, new in zip(group, shapes))
 
 

@@ -41,11 +41,13 @@ and is refused.
 from dataclasses import dataclass, field
 
 from models.datapaths import SKIP_VALUE, datapath
+from models.flags import has_skip
 from models.graph import COMBINATIONAL
 from models.rom import rom_scheme
+from models.schedules import operand_shape
 from .schedule import schedule_for
 
-__all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH", "operand_width"]
+__all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH"]
 
 #: The widest signed operand of the DSP blocks the timing-closed form is made for (ECP5's
 #: MULT18X18D; iCE40's SB_MAC16 takes 16, and Yosys splits a wider multiply there anyway).
@@ -230,7 +232,7 @@ def plan(config):
     for name in out.inputs:
         uses[name] = latency
     forbidden = schedule.forbidden
-    skip = _skip_plan(config, graph, schedule, cycle, uses) if getattr(config, "skip", "none") != "none" else None
+    skip = _skip_plan(config, graph, schedule, cycle, uses) if has_skip(config) else None
     always = skip.hard if skip else forbidden
 
     def alone(first, last):         # no two vectors are ever in cycles first..last at once
@@ -247,22 +249,15 @@ def plan(config):
                 closed, skip, split, wide)
 
 
-def operand_width(values):
-    """The width of a multiplier operand that takes every graph value of ``values``
-    (:class:`models.graph.Value`): signed where any is, an unsigned one a bit wider then."""
-    if any(v.signed for v in values):
-        return max(v.width + (not v.signed) for v in values)
-    return max(v.width for v in values)
-
-
 def _wide_multipliers(graph, schedule):
     """:attr:`Plan.wide` of a timing-closed unit: each multiplier whose right operand is
     wider than :data:`DSP_WIDTH`, and by how many bits."""
     wide = {}
     for k in range(1, schedule.multipliers + 1):
         rights = [graph.values[graph.products[s.product][1]] for s in schedule.on(k)]
-        if operand_width(rights) > DSP_WIDTH:
-            wide[k] = operand_width(rights) - DSP_WIDTH
+        _, width = operand_shape((v.signed, v.width) for v in rights)
+        if width > DSP_WIDTH:
+            wide[k] = width - DSP_WIDTH
     return wide
 
 

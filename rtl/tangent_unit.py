@@ -25,6 +25,7 @@ from models.datapaths import INPUTS, datapath
 from models.flags import rtl_flag_bits
 from ._arith import barrel_shift, rom_address, saturate, window_address
 from models.graph import COMBINATIONAL
+from models.schedules import operand_shape
 from ._dataflow import plan
 
 __all__ = ["TangentUnit", "Carrier", "carriers", "input_names", "input_layout", "output_layout",
@@ -57,9 +58,8 @@ def output_layout(config):
 
 def _unify(shapes):
     """The smallest shape that holds every shape of ``shapes``."""
-    if any(sh.signed for sh in shapes):
-        return signed(max(sh.width + (not sh.signed) for sh in shapes))
-    return unsigned(max(sh.width for sh in shapes))
+    is_signed, width = operand_shape((sh.signed, sh.width) for sh in shapes)
+    return signed(width) if is_signed else unsigned(width)
 
 
 def value_shape(value):

@@ -6,11 +6,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.fixed_model import encode_inputs, transform_codes
-from models.flags import Flag
+from models.fixed_model import transform_codes
 from sim import simulate
 from .render import shade
-from .shading import cull_bits, to_levels
+from .shading import cull_bits, to_levels, unit_codes
+from .skip import stream_rate
 
 __all__ = ["TileResult", "tile_region", "rtl_tile"]
 
@@ -66,12 +66,10 @@ def rtl_tile(scene, frame, config, *, size=64, cull=True):
     keep = (rows >= r) & (rows < r + size) & (cols >= c) & (cols < c + size)
     tile = streams.select(keep)
     m = len(tile.lights)
-    a = np.concatenate([*tile.lights, tile.view])
-    n = np.tile(tile.normal, (m + 1, 1))
-    a_codes, n_codes, _ = encode_inputs(np.concatenate([a, n], axis=1), config)
+    a_codes, n_codes = unit_codes(tile, config)
     bits = None
     if config.skip != "none":
-        bits = cull_bits(tile) if cull else np.zeros(len(a), dtype=np.int64)
+        bits = cull_bits(tile) if cull else np.zeros(len(a_codes), dtype=np.int64)
     result = simulate(a_codes, n_codes, config, check_budget=False, cull=bits)
     expected = transform_codes(a_codes, n_codes, config, cull=bits).codes
     codes = np.zeros_like(expected)
@@ -85,9 +83,7 @@ def rtl_tile(scene, frame, config, *, size=64, cull=True):
                    frame.converted.texels)
     model = frame.values[config.name][keep]
     worst = int(np.abs(to_levels(values).astype(np.int64) - to_levels(model)).max()) if k else 0
-    gaps = np.diff(result.accepted_at)
-    return TileResult(region=(c, r, size), keep=keep, values=values, vectors=len(a),
-                      cycles=result.cycles,
-                      cycles_per_vector=float(gaps.mean()) if len(gaps) else float("nan"),
-                      skipped=int(np.count_nonzero(result.flags & int(Flag.SKIP))),
+    rate, skipped = stream_rate(result)
+    return TileResult(region=(c, r, size), keep=keep, values=values, vectors=len(a_codes),
+                      cycles=result.cycles, cycles_per_vector=rate, skipped=skipped,
                       mismatches=mismatches, worst_levels=worst)

@@ -14,12 +14,12 @@ import numpy as np
 
 from models.axes import axis_index
 from models.classic import classic_transform
-from models.fixed_model import transform_floats
+from models.fixed_model import encode_inputs, transform_floats
 from models.reference import closed_form
 from .convert import to_unit_frame
 
 __all__ = ["Material", "MATERIAL", "blinn_phong", "classic_vectors", "formula_vectors",
-           "model_vectors", "cull_bits", "to_levels"]
+           "model_vectors", "cull_bits", "unit_inputs", "unit_codes", "to_levels"]
 
 
 @dataclass(frozen=True)
@@ -112,6 +112,20 @@ def cull_bits(streams):
     return np.concatenate([np.ones(m * k, dtype=np.int64), np.zeros(k, dtype=np.int64)])
 
 
+def unit_inputs(streams):
+    """The (j, 6) float (A, N) pairs a pixel stream sends through the unit: each light's
+    vector, then the view's (:func:`_vectors`' order), each with its pixel's N."""
+    a = _vectors(streams)
+    n = np.tile(streams.normal, (streams.lights.shape[0] + 1, 1))
+    return np.concatenate([a, n], axis=1)
+
+
+def unit_codes(streams, config):
+    """:func:`unit_inputs` as ``config``'s input codes: ``(a, n)``, (j, 3) each."""
+    a, n, _ = encode_inputs(unit_inputs(streams), config)
+    return a, n
+
+
 def model_vectors(streams, config):
     """(iii): L and V through the bit-exact model of ``config`` (with run-time skip, the
     lights culled: :func:`cull_bits`).
@@ -120,8 +134,6 @@ def model_vectors(streams, config):
     -------
     lights, view : as :func:`blinn_phong` takes them (the decoded outputs)
     """
-    a = _vectors(streams)
-    n = np.tile(streams.normal, (len(a) // len(streams.normal), 1))
     cull = cull_bits(streams) if config.skip != "none" else None
-    out, _ = transform_floats(np.concatenate([a, n], axis=1), config, cull=cull)
+    out, _ = transform_floats(unit_inputs(streams), config, cull=cull)
     return _split(out, streams)

@@ -6,12 +6,12 @@ skips as the whole frame does) through the RTL cycle by cycle, with and without 
 import numpy as np
 
 from models.flags import Flag
-from models.fixed_model import encode_inputs, transform_codes
+from models.fixed_model import transform_codes
 from rtl._dataflow import plan
 from sim import simulate
-from .shading import cull_bits, to_levels
+from .shading import cull_bits, to_levels, unit_codes
 
-__all__ = ["skip_partner", "skip_figures", "SKIP_PIXELS"]
+__all__ = ["skip_partner", "skip_figures", "stream_rate", "SKIP_PIXELS"]
 
 #: Pixels of the frame the skip figures are measured on (the RTL runs them twice, each
 #: with every light's vector and the view's).
@@ -27,20 +27,12 @@ def skip_partner(config):
     return config, config.replace(name=f"{config.name}-skip", skip="facing")
 
 
-def _codes(streams, config):
-    m = streams.lights.shape[0]
-    a = np.concatenate([*streams.lights, streams.view])
-    n = np.tile(streams.normal, (m + 1, 1))
-    codes_a, codes_n, _ = encode_inputs(np.concatenate([a, n], axis=1), config)
-    return codes_a, codes_n
-
-
 def _frame_fraction(frame, short):
     """Fractions of the frame's vectors on the short path (the model) and of its covered
     pixels that no light reaches."""
     streams = frame.streams
     m, k = streams.lights.shape[:2]
-    flags = transform_codes(*_codes(streams, short), short, cull=cull_bits(streams)).flags
+    flags = transform_codes(*unit_codes(streams, short), short, cull=cull_bits(streams)).flags
     skipped = (flags & int(Flag.SKIP)) != 0
     unlit = skipped[:m * k].reshape(m, k).all(axis=0) if k else skipped[:0]
     return (float(skipped.mean()) if len(skipped) else 0.0,
@@ -50,12 +42,17 @@ def _frame_fraction(frame, short):
 def _run(streams, short, cull):
     """Cycles per vector (the mean distance of two input transfers), vectors skipped and
     whether every output matched the model."""
-    a, n = _codes(streams, short)
+    a, n = unit_codes(streams, short)
     result = simulate(a, n, short, check_budget=False, cull=cull)
+    return (*stream_rate(result), result.ok and len(result.codes) == len(a))
+
+
+def stream_rate(result):
+    """Of a simulation (:func:`sim.simulate`'s result): the cycles per vector (the mean
+    distance of two input transfers) and the vectors that took the short path (flag SKIP)."""
     gaps = np.diff(result.accepted_at)
     return (float(gaps.mean()) if len(gaps) else float("nan"),
-            int(np.count_nonzero(result.flags & int(Flag.SKIP))),
-            result.ok and len(result.codes) == len(a))
+            int(np.count_nonzero(result.flags & int(Flag.SKIP))))
 
 
 def skip_figures(frame, config, *, pixels=SKIP_PIXELS):

@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 from models.fixed_model import cull_column, transform_codes
-from models.flags import Flag, rtl_flag_bits
+from models.flags import Flag, rtl_flag_bits, rtl_flags
 from rtl.export import JSON_FILE, VERILOG_FILE, write_export
 from .checks import compare_outputs, stream_timing_mismatches
 from .harness import _check_codes
@@ -71,7 +71,7 @@ class Bench:
     latency: int
     ii: int
     pattern_cycles: int
-    inputs: tuple = tuple((name, 16) for name in ("ax", "ay", "az", "nx", "ny", "nz"))
+    inputs: tuple
 
     @property
     def patience(self):
@@ -176,7 +176,7 @@ def read_outputs(directory, bench):
 def check_run(a, n, config, codes, flags, record, bench, elapsed, cull=None):
     """Compare a run's outputs with the model and its record with the lockstep timing."""
     expected = transform_codes(a, n, config, cull=cull)
-    exp_flags = expected.flags & ((1 << rtl_flag_bits(config)) - 1)
+    exp_flags = rtl_flags(expected.flags, config)
     taken = ((record & IN_VALID) != 0) & ((record & IN_READY) != 0)
     delivered = ((record & OUT_VALID) != 0) & ((record & OUT_READY) != 0)
     accepted = int(taken.sum())

@@ -21,7 +21,7 @@ from amaranth.sim import Simulator
 
 from models.files import atomic_output
 from models.fixed_model import as_codes, cull_column, transform_codes
-from models.flags import Flag, rtl_flag_bits
+from models.flags import Flag, rtl_flags
 from models.baseline_model import classic_codes
 from rtl.tangent_unit import OUTPUTS, TangentUnit, input_names
 from ._bench import Bench, pack_fields, unpack_fields
@@ -205,7 +205,7 @@ def _stream(unit, config, columns, a, n, expected, *, p_in, p_out, mean_stall, i
     elapsed = run.simulate(vcd)
     got = unpack_fields(run.outputs, o_layout, OUTPUTS)
     codes, flags = np.ascontiguousarray(got[:3].T), got[3]
-    exp_flags = expected.flags & ((1 << rtl_flag_bits(config)) - 1)
+    exp_flags = rtl_flags(expected.flags, config)
     seq = np.array(run.expected, dtype=np.int64)
     indices = np.full(len(codes), -1, dtype=np.int64)
     indices[:min(len(seq), len(codes))] = seq[:len(codes)]
