@@ -15,9 +15,11 @@ after the output step.
 Timing-closed (``Config.timing = "closed"``): every step's results are registered (they
 exist one cycle after the step runs), and a sum ends its stage (its rounding and saturation
 run in the next cycle), as do a normalization and a variable shift, a rounding to nearest
-(its saturation runs in the next cycle) and the pole policy's output multiplexer (the
-outputs' saturation and the flags run in the next cycle); a segmented ROM index takes two
-cycles (:attr:`Plan.split`: its leading-one search registered halfway); every multiplier
+(its saturation runs in the next cycle), a saturation that a rounding to nearest follows,
+and the pole policy's output multiplexer (the
+outputs' saturation and the flags run in the next cycle); a segmented ROM index and a
+normalization take two cycles (:attr:`Plan.split`: the leading-one search and the
+leading-zero count registered halfway); every multiplier
 registers its operands and its product (a product exists two cycles after its slot), and
 the schedule's products keep their multipliers and order but move to the first cycle their
 operands exist whose phase modulo the initiation interval is free on their multiplier (a
@@ -266,7 +268,8 @@ def _new_stage(run, node, out_step):
     stage of its own: after a sum (its rounding and saturation run in the next cycle), after
     a normalization or a variable shift (the renormalizing datapath's barrel shifters), at
     the saturation of a value rounded to nearest (the rounding's adder in one cycle, the
-    saturation's comparators in the next), and, in ``out_step`` (the step that makes the
+    saturation's comparators in the next), at the rounding to nearest of a saturated value
+    (the comparators in one cycle, the adder in the next), and, in ``out_step`` (the step that makes the
     flags), at the saturation of a value that a select of ``run`` made (the pole policy's
     multiplexer: the outputs' rounding and the multiplexer in one cycle, their saturation
     and the flags in the next)."""
@@ -274,6 +277,8 @@ def _new_stage(run, node, out_step):
     return (last.op in ("add", "scale", "normalize")
             or (node.op == "saturate" and last.op == "shift"
                 and last.params["rounding"] == "nearest")
+            or (node.op == "shift" and node.params["rounding"] == "nearest"
+                and last.op == "saturate")
             or (node.step == out_step and node.op == "saturate" and any(
                 n.op == "select" and node.inputs[0] in n.outputs for n in run)))
 
@@ -281,7 +286,11 @@ def _new_stage(run, node, out_step):
 def _two_cycles(node):
     """Timing-closed: ``node`` takes two cycles (:attr:`Plan.split`). A segmented ROM index
     does: the magnitude, the pole and the leading-one search in the first, the shift and the
-    address multiplexer in the second (in one they were the slowest path of the unit)."""
+    address multiplexer in the second (in one they were the slowest path of the unit). So
+    does a normalization: its leading-zero count in the first, its shift by that count in
+    the second (in one they were floor's slowest path)."""
+    if node.op == "normalize":
+        return True
     return (node.op == "rom_index" and node.params["key"] != "window"
             and rom_scheme(node.params["config"])[1] == "segmented")
 

@@ -443,6 +443,10 @@ class _Builder:
         count = Signal(value_shape(self.graph.values[node.outputs[1]]),
                        name=f"{_label(node.outputs[1])}")
         self.m.d.comb += count.eq(sum(below[1:], below[0]))
+        if node.name in self.plan.split:
+            # Two cycles: the count, and x beside it, registered halfway; the shift after.
+            x = self._stage(x, name=f"{_label(node.name)}_x_s1")
+            count = self._stage(count, name=f"{count.name}_s1")
         self._shifted(node, x, count, p["step"])
         self._define(node.outputs[1], count)
 

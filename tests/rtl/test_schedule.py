@@ -107,16 +107,37 @@ def _closed(name):
 
 
 @pytest.mark.parametrize("name, split", [("cheap", {"addr"}), ("nxz", {"addr"}),
-                                         ("paper", set()), ("floor", set())])
+                                         ("paper", set()), ("floor", {"m"})])
 def test_a_timing_closed_segmented_index_takes_two_cycles(name, split):
     # The segmented index's address and pole exist two cycles after it runs; a uniform or
     # window index's, and every drawn one's, as any step's.
     closed = _closed(name)
-    assert closed.split == split
+    assert closed.split - {"m"} == split - {"m"}
     ran = closed.cycle["addr"]
     node = closed.graph["addr"]
-    assert {closed.ready[v] - ran for v in node.outputs} == {2 if split else 1}
+    assert {closed.ready[v] - ran for v in node.outputs} == {2 if "addr" in split else 1}
     assert plan(preset(name)).split == frozenset()
+
+
+def test_a_timing_closed_normalization_takes_two_cycles():
+    # floor's normalization of h: its count and its shifted value exist two cycles after it
+    # runs (the count registered halfway), and the drawn form's in the same cycle.
+    closed, drawn = _closed("floor"), plan(preset("floor"))
+    assert closed.split == {"m"}
+    ran = closed.cycle["m"]
+    assert {closed.ready[v] - ran for v in closed.graph["m"].outputs} == {2}
+    assert {drawn.ready[v] - drawn.cycle["m"] for v in drawn.graph["m"].outputs} == {0}
+
+
+@pytest.mark.parametrize("rounding", ["Xkq.q", "Hkq.q", "Pkq.q"])
+def test_a_timing_closed_rounding_of_a_saturated_value_starts_a_stage(rounding):
+    # floor's quantizations: the saturation of the scaled value in one cycle, the rounding
+    # to nearest in the next, and its own saturation in the one after; drawn, all in one.
+    closed, drawn = _closed("floor"), plan(preset("floor"))
+    clipped = closed.graph[rounding].inputs[0]
+    for p, after in ((closed, 1), (drawn, 0)):
+        assert p.cycle[rounding] - p.cycle[p.graph.maker(clipped).name] == after
+        assert p.cycle[rounding[:-2]] - p.cycle[rounding] == after
 
 
 @pytest.mark.parametrize("name, after", [("cheap", 1), ("wide", 1), ("paper", 0), ("floor", 0)])
