@@ -61,17 +61,22 @@ class Register:
     """Registers that carry ``value`` through cycles ``first..last``.
 
     ``shared``: one register loaded when the vector enters ``first`` (no two vectors are ever in
-    those cycles at once); otherwise a chain of ``last - first + 1`` pipeline registers.
+    those cycles at once); otherwise a chain of pipeline registers, each holding the value
+    for ``span`` cycles (loaded when the vector enters its first): ``span`` is 1, or in a
+    timing-closed unit the nearest two vectors ever enter (:attr:`Plan.min_distance`), so
+    that a value carried for L cycles at one vector every II takes ceil(L / II) registers,
+    not L.
     """
 
     value: str
     first: int
     last: int
     shared: bool
+    span: int = 1
 
     @property
     def count(self):
-        return 1 if self.shared else self.last - self.first + 1
+        return 1 if self.shared else -(-(self.last - self.first + 1) // self.span)
 
 
 @dataclass(frozen=True)
@@ -242,11 +247,15 @@ def plan(config):
 
     roms = [n.outputs[0] for n in nodes if n.op == "rom"]
     rom_hold = bool(roms) and all(uses[r] > ready[r] and alone(ready[r], uses[r]) for r in roms)
+    # Timing-closed, a vector moves one stage every cycle: a register may hold its value for
+    # as many cycles as the next vector stays behind.
+    span = (skip.min_distance if skip else schedule.ii) if closed else 1
     registers = []
     for name, last in uses.items():
         first = ready[name] + 1
         if last >= first and not (name in roms and rom_hold):
-            registers.append(Register(name, first, last, last > first and alone(first, last)))
+            shared = last > first and alone(first, last)
+            registers.append(Register(name, first, last, shared, 1 if shared else span))
     return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
                 closed, skip, split, wide)
 

@@ -18,11 +18,12 @@ from typing import NamedTuple
 
 from amaranth.hdl import (Cat, Const, Fragment, Module, Mux, ResetSignal, Shape, Signal, signed,
                           unsigned)
-from amaranth.lib import data, fifo, memory, stream, wiring
+from amaranth.lib import data, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
 from models.datapaths import INPUTS, datapath
 from models.flags import rtl_flag_bits
+from ._buffer import OutputBuffer
 from ._arith import barrel_shift, rom_address, saturate, window_address
 from models.graph import COMBINATIONAL
 from models.schedules import operand_shape
@@ -222,7 +223,7 @@ class _Builder:
         m, unit, latency = self.m, self.unit, self.plan.latency
         depth = output_buffer_depth(self.plan)
         layout = unit.o.payload.shape()
-        buffer = fifo.SyncFIFO(width=Shape.cast(layout).width, depth=depth)
+        buffer = OutputBuffer(width=Shape.cast(layout).width, depth=depth)
         m.submodules.output_buffer = buffer
         inside = Signal(range(depth + 1), name="in_flight")
         delivered = Signal()
@@ -268,11 +269,16 @@ class _Builder:
                 self.values[name, k] = held
             return
         previous = value
-        for k in range(reg.first, reg.last + 1):
+        for k in range(reg.first, reg.last + 1, reg.span):
             stage = Signal(shape, name=f"{label}_{k}", reset_less=True)
-            with self.m.If(self.advance):
+            # A register that holds the value for several cycles loads as the vector enters
+            # the first (the next vector is at least that many cycles behind).
+            load = self.advance if reg.span == 1 else self.valid[k - 1]
+            with self.m.If(load):
                 self.m.d.sync += stage.eq(previous)
-            self.values[name, k] = previous = stage
+            for held in range(k, min(k + reg.span, reg.last + 1)):
+                self.values[name, held] = stage
+            previous = stage
 
     def _stage(self, value, *, name):
         """A register that holds ``value`` one cycle later, loaded as every step register."""

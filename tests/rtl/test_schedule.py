@@ -163,3 +163,19 @@ def test_a_multiplier_wider_than_a_dsp_block_takes_a_cycle_more(name, wide):
     for slot in closed.schedule.slots:
         assert closed.ready[slot.product] == slot.cycle + 2 + (slot.multiplier in wide)
     assert plan(preset(name)).wide == {}
+
+
+@pytest.mark.parametrize("name", ["paper", "paper-ii2", "paper-pipelined", "floor"])
+def test_a_timing_closed_register_holds_a_value_while_the_next_vector_is_behind(name):
+    # At one vector every II cycles, a timing-closed value carried for L cycles takes
+    # ceil(L / II) registers (each loaded as the vector enters its first cycle); a drawn
+    # unit's chains, which stall, take L.
+    closed, drawn = _closed(name), plan(preset(name))
+    for p, span in ((closed, closed.min_distance), (drawn, 1)):
+        for r in p.registers:
+            assert r.span == (1 if r.shared else span)
+            cycles = r.last - r.first + 1
+            assert r.count == (1 if r.shared else -(-cycles // span))
+    longest = max((r for r in closed.registers if not r.shared),
+                  key=lambda r: r.last - r.first)
+    assert closed.ii == 1 or longest.count < longest.last - longest.first + 1

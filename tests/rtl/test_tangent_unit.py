@@ -256,7 +256,9 @@ def test_carriers_name_every_register_of_the_plan(name, timing):
     for reg in timing_plan.registers:
         label = _label(reg.value)
         for k in range(reg.first, reg.last + 1):
-            signal = f"{label}_held" if reg.shared else f"{label}_{k}"
+            # a register that holds the value for span cycles is named by its first
+            loaded = reg.first + (k - reg.first) // reg.span * reg.span
+            signal = f"{label}_held" if reg.shared else f"{label}_{loaded}"
             carrier = found[reg.value, k, signal]
             value = timing_plan.graph.values[reg.value]
             # a product keeps its multiplier's width (shared: the widest of its operands)
