@@ -24,17 +24,18 @@ import re
 import shutil
 import tempfile
 
+from rtl._dataflow import plan
 from rtl.export import JSON_FILE, ROM_FILE, TOP_NAME, VERILOG_FILE, export_files
 from ._tools import TOOL_TIMEOUT_S, ToolError, package_versions, read_json, read_text, run_tool
 from .cache import default_cache_dir, load_result, load_shipped, store_result
 from .harness import HARNESS_TOP, MulShape, Port, harness_verilog, multiplier_verilog, rom_verilog
 from .reports import (count_resources, critical_path, dsp_registration, log_errors,
-                      module_cells, multiplier_shapes, placed_fmax, placed_utilization,
+                      module_cells, multiplier_cells, placed_fmax, placed_utilization,
                       widest_shape)
 from .targets import target as find_target
 
 __all__ = ["synthesize", "RESULT_KEYS", "FLOW_VERSION", "check_seed", "MAX_SEED",
-           "ceiling_shape", "tool_versions", "result_key"]
+           "ceiling_shape", "tool_versions", "result_key", "soft_multipliers"]
 
 #: Bumped whenever the harness, the scripts or the meaning of a result changes (it is part
 #: of the cache key).
@@ -64,12 +65,12 @@ def check_seed(seed):
     return seed
 
 
-def _synth_script(target, files, dut):
+def _synth_script(target, files, dut, synth=None):
     return "\n".join([
         f"read_verilog {' '.join(files)}",
         f"hierarchy -top {HARNESS_TOP}",
         f"setattr -mod -set keep_hierarchy 1 {dut}",
-        *(line.format(top=HARNESS_TOP) for line in target.synth),
+        *(line.format(top=HARNESS_TOP) for line in (synth or target.synth)),
         "tee -q -o stat.json stat -json",
         f"setattr -mod -unset keep_hierarchy {dut}",
         "flatten",
@@ -94,15 +95,16 @@ def _yosys(directory, script, *, what, timeout):
 _UTILISATION = re.compile(r"^Info:\s+(\w+):\s+(\d+)/\s*(\d+)", re.M)
 
 
-def _place(directory, target, files, dut, seed, *, what, timeout):
-    """Synthesize and place ``dut`` in the harness in ``directory``.
+def _place(directory, target, files, dut, seed, *, what, timeout, synth=None):
+    """Synthesize (with the commands ``synth``, by default the target's) and place ``dut``
+    in the harness in ``directory``.
 
     Returns
     -------
     dict: "cells" (the dut module's), "harness_cells", "netlist", "yosys" (banner) and, where
     nextpnr succeeded, "report"; where it failed, "errors" and "utilisation" from its log
     """
-    _yosys(directory, _synth_script(target, files, dut), what=what, timeout=timeout)
+    _yosys(directory, _synth_script(target, files, dut, synth), what=what, timeout=timeout)
     stat = read_json(os.path.join(directory, "stat.json"))
     out = {"cells": module_cells(stat, dut), "harness_cells": module_cells(stat, HARNESS_TOP),
            "netlist": read_json(os.path.join(directory, "netlist.json")),
@@ -131,13 +133,13 @@ def _ceiling_mhz(run, target, what):
 
 
 def _shapes(directory, verilog, *, timeout):
-    """The unit's multiplier shapes, from Yosys after width reduction."""
+    """The unit's multipliers, ``(src, shape)``, from Yosys after width reduction."""
     with open(os.path.join(directory, VERILOG_FILE), "w", encoding="utf-8") as file:
         file.write(verilog)
     _yosys(directory, f"read_verilog {VERILOG_FILE}\nhierarchy -top {TOP_NAME}\n"
                       "proc; flatten; opt_expr; opt_clean; wreduce; opt_clean\n"
                       "write_json muls.json\n", what="unit's multipliers", timeout=timeout)
-    return multiplier_shapes(read_json(os.path.join(directory, "muls.json")))
+    return multiplier_cells(read_json(os.path.join(directory, "muls.json")))
 
 
 def ceiling_shape(shape, target):
@@ -146,6 +148,22 @@ def ceiling_shape(shape, target):
     partial products and an adder: that is the unit's cost, not the device's ceiling)."""
     return MulShape(min(shape.a_width, target.dsp_width),
                     min(shape.b_width, target.dsp_width), shape.signed)
+
+
+def soft_multipliers(config, target):
+    """How many of the unit's multipliers ``target`` builds in logic: those beyond its DSP
+    blocks (one block a multiplier: wider operands' slices go to logic), where its script
+    can say so. A vendor's flow does the same; Yosys would give every product a block and
+    nextpnr fail to place them."""
+    if target.soft_after is None:
+        return 0
+    return max(0, plan(config).schedule.multipliers - target.capacity["dsp"])
+
+
+def _soft_cells(cells, count):
+    """The source locations of the ``count`` narrowest of ``cells`` (``(src, shape)``)."""
+    order = sorted(cells, key=lambda c: (c[1].a_width * c[1].b_width, c[0]))
+    return tuple(src for src, _ in order[:count])
 
 
 def _write(directory, files):
@@ -186,6 +204,11 @@ def _key(config, target, seed, files):
            "tools": tool_versions(target), "design": digest.hexdigest()}
     if target.synth_version > 1:
         key["synth"] = target.synth_version
+    if config.timing == "closed" and target.closed_synth:
+        key["synth"] = [target.synth_version, "closed"]
+    soft = soft_multipliers(config, target)
+    if soft:
+        key["soft"] = soft
     return key
 
 
@@ -209,8 +232,10 @@ def _measure(config, target, seed, files, work, timeout):
     _write(unit_dir, {VERILOG_FILE: files[VERILOG_FILE],
                       "harness.v": harness_verilog(TOP_NAME, ports)})
     os.makedirs(os.path.join(work, "shapes"))
-    shape = widest_shape(_shapes(os.path.join(work, "shapes"), files[VERILOG_FILE],
-                                 timeout=timeout))
+    cells = _shapes(os.path.join(work, "shapes"), files[VERILOG_FILE], timeout=timeout)
+    shape = widest_shape([s for _, s in cells])
+    synth = target.script(closed=config.timing == "closed",
+                          soft=_soft_cells(cells, soft_multipliers(config, target)))
     ceiling = ceiling_shape(shape, target)
     # The ROM's shape from the export's sheet (R's table, or the baseline's rsqrt words).
     entries, width = meta["rom"]["entries"], meta["rom"]["width"]
@@ -223,14 +248,15 @@ def _measure(config, target, seed, files, work, timeout):
                      "harness.v": harness_verilog(_ROM_TOP, [
                          Port("addr", "in", (entries - 1).bit_length()),
                          Port("data", "out", width)])})
-    jobs = {"unit": (unit_dir, [VERILOG_FILE, "harness.v"], TOP_NAME, "unit"),
-            "mul": (mul_dir, ["ceiling_mul.v", "harness.v"], _MUL_TOP, "ceiling multiplier"),
-            "rom": (rom_dir, ["ceiling_rom.v", "harness.v"], _ROM_TOP, "ceiling ROM")}
+    jobs = {"unit": (unit_dir, [VERILOG_FILE, "harness.v"], TOP_NAME, "unit", synth),
+            "mul": (mul_dir, ["ceiling_mul.v", "harness.v"], _MUL_TOP, "ceiling multiplier",
+                    None),
+            "rom": (rom_dir, ["ceiling_rom.v", "harness.v"], _ROM_TOP, "ceiling ROM", None)}
     workers = max(1, min(len(jobs), os.cpu_count() or 1))
     with ThreadPoolExecutor(max_workers=workers) as pool:
         futures = {name: pool.submit(_place, d, target, f, dut, seed, what=what,
-                                     timeout=timeout)
-                   for name, (d, f, dut, what) in jobs.items()}
+                                     timeout=timeout, synth=lines)
+                   for name, (d, f, dut, what, lines) in jobs.items()}
         runs = {name: future.result() for name, future in futures.items()}
     return meta, shape, runs
 
@@ -277,6 +303,7 @@ def _result(config, target, seed, meta, shape, runs, tools):
         "ratio": round(fmax / ceiling, 3) if fits else None,
         "critical_path": path,
         "dsp_registered_count": [registered, total],
+        "soft_multipliers": soft_multipliers(config, target),
         "units_bound": bounds,
         "multiplier_shape": str(shape),
         "ceiling_shape": str(ceiling_shape(shape, target)),

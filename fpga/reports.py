@@ -9,7 +9,7 @@ import re
 
 from .harness import MulShape
 
-__all__ = ["module_cells", "count_resources", "multiplier_shapes", "widest_shape",
+__all__ = ["module_cells", "count_resources", "multiplier_cells", "multiplier_shapes", "widest_shape",
            "placed_fmax", "placed_utilization", "critical_path", "dsp_registration",
            "log_errors", "log_utilisation"]
 
@@ -50,16 +50,24 @@ def _param(value):
     return value
 
 
-def multiplier_shapes(netlist):
-    """Every ``$mul`` cell's :class:`~fpga.harness.MulShape` in a Yosys netlist JSON."""
-    shapes = []
+def multiplier_cells(netlist):
+    """Every ``$mul`` cell of a Yosys netlist JSON: ``(src, shape)``, its source location
+    (Yosys's ``src`` attribute, which names it in another run on the same Verilog) and its
+    :class:`~fpga.harness.MulShape`."""
+    cells = []
     for module in netlist["modules"].values():
         for cell in module["cells"].values():
             if cell["type"] == "$mul":
                 p = {k: _param(v) for k, v in cell["parameters"].items()}
-                shapes.append(MulShape(p["A_WIDTH"], p["B_WIDTH"],
-                                       bool(p["A_SIGNED"] and p["B_SIGNED"])))
-    return shapes
+                cells.append((cell.get("attributes", {}).get("src", ""),
+                              MulShape(p["A_WIDTH"], p["B_WIDTH"],
+                                       bool(p["A_SIGNED"] and p["B_SIGNED"]))))
+    return cells
+
+
+def multiplier_shapes(netlist):
+    """Every ``$mul`` cell's :class:`~fpga.harness.MulShape` in a Yosys netlist JSON."""
+    return [shape for _, shape in multiplier_cells(netlist)]
 
 
 def widest_shape(shapes):

@@ -19,14 +19,16 @@ run in the next cycle), as do a normalization and a variable shift, a rounding t
 and the pole policy's output multiplexer (the
 outputs' saturation and the flags run in the next cycle); a segmented ROM index and a
 normalization take two cycles (:attr:`Plan.split`: the leading-one search and the
-leading-zero count registered halfway); every multiplier
+leading-zero count registered halfway), as does a sum of more than two terms (its first
+two registered halfway); every multiplier
 registers its operands and its product (a product exists two cycles after its slot), and
 the schedule's products keep their multipliers and order but move to the first cycle their
 operands exist whose phase modulo the initiation interval is free on their multiplier (a
-modulo list schedule), so the initiation interval stays. A multiplier whose right operand
-is wider than :data:`DSP_WIDTH` (:attr:`Plan.wide`: an unsigned R of the DSP's width, one
-bit wider for its sign) takes a cycle more: its DSP block multiplies by the operand without
-its low bits, the fabric by those bits, and their sum is registered in the next cycle. The
+modulo list schedule), so the initiation interval stays. A multiplier with an operand
+wider than :data:`DSP_WIDTH` (:attr:`Plan.wide`: an unsigned R of the DSP's width, one bit
+wider for its sign, or an 18-bit operand) takes a cycle more: its DSP block multiplies the
+operands without their low bits, the fabric by those bits, and their sum is registered in
+the next cycle. The
 step registers of the output step are the output registers.
 
 Run-time skip (``Config.skip``): the value ``skip`` of the datapath decides a vector's short
@@ -51,9 +53,11 @@ from .schedule import schedule_for
 
 __all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH"]
 
-#: The widest signed operand of the DSP blocks the timing-closed form is made for (ECP5's
-#: MULT18X18D; iCE40's SB_MAC16 takes 16, and Yosys splits a wider multiply there anyway).
-DSP_WIDTH = 18
+#: The widest signed operand of the DSP blocks the timing-closed form is made for: iCE40's
+#: SB_MAC16 (16 x 16; Yosys would split a wider product into a block and logic, and the
+#: block's registers could not hold it). ECP5's MULT18X18D takes 18: one Verilog serves
+#: both, at a few LUTs and a cycle more on ECP5 where an operand has 17 or 18 bits.
+DSP_WIDTH = 16
 
 
 @dataclass(frozen=True)
@@ -61,22 +65,17 @@ class Register:
     """Registers that carry ``value`` through cycles ``first..last``.
 
     ``shared``: one register loaded when the vector enters ``first`` (no two vectors are ever in
-    those cycles at once); otherwise a chain of pipeline registers, each holding the value
-    for ``span`` cycles (loaded when the vector enters its first): ``span`` is 1, or in a
-    timing-closed unit the nearest two vectors ever enter (:attr:`Plan.min_distance`), so
-    that a value carried for L cycles at one vector every II takes ceil(L / II) registers,
-    not L.
+    those cycles at once); otherwise a chain of ``last - first + 1`` pipeline registers.
     """
 
     value: str
     first: int
     last: int
     shared: bool
-    span: int = 1
 
     @property
     def count(self):
-        return 1 if self.shared else -(-(self.last - self.first + 1) // self.span)
+        return 1 if self.shared else self.last - self.first + 1
 
 
 @dataclass(frozen=True)
@@ -123,8 +122,9 @@ class Plan:
     split : frozenset of str, the timing-closed combinational nodes that take two cycles (their
         results exist two cycles after the step runs; a register inside holds their halfway
         values)
-    wide : dict, multiplier -> the low bits of its right operand that a timing-closed unit
-        multiplies beside its DSP block (its products exist three cycles after their slots)
+    wide : dict, multiplier -> the low bits of its left and right operands, ``(left, right)``,
+        that a timing-closed unit multiplies beside its DSP block (its products exist three
+        cycles after their slots)
     """
 
     graph: object
@@ -247,28 +247,30 @@ def plan(config):
 
     roms = [n.outputs[0] for n in nodes if n.op == "rom"]
     rom_hold = bool(roms) and all(uses[r] > ready[r] and alone(ready[r], uses[r]) for r in roms)
-    # Timing-closed, a vector moves one stage every cycle: a register may hold its value for
-    # as many cycles as the next vector stays behind.
-    span = (skip.min_distance if skip else schedule.ii) if closed else 1
     registers = []
     for name, last in uses.items():
         first = ready[name] + 1
         if last >= first and not (name in roms and rom_hold):
-            shared = last > first and alone(first, last)
-            registers.append(Register(name, first, last, shared, 1 if shared else span))
+            registers.append(Register(name, first, last, last > first and alone(first, last)))
     return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
                 closed, skip, split, wide)
 
 
 def _wide_multipliers(graph, schedule):
-    """:attr:`Plan.wide` of a timing-closed unit: each multiplier whose right operand is
-    wider than :data:`DSP_WIDTH`, and by how many bits."""
+    """:attr:`Plan.wide` of a timing-closed unit: each multiplier with an operand wider than
+    :data:`DSP_WIDTH`, and by how many bits, ``(left, right)``. An unsigned operand of a
+    signed product counts a sign bit more (Amaranth's product, and Yosys's ``$mul``, has one
+    signedness)."""
     wide = {}
     for k in range(1, schedule.multipliers + 1):
-        rights = [graph.values[graph.products[s.product][1]] for s in schedule.on(k)]
-        _, width = operand_shape((v.signed, v.width) for v in rights)
-        if width > DSP_WIDTH:
-            wide[k] = width - DSP_WIDTH
+        sides = [operand_shape((graph.values[graph.products[s.product][i]].signed,
+                                graph.values[graph.products[s.product][i]].width)
+                               for s in schedule.on(k)) for i in (0, 1)]
+        signed = any(is_signed for is_signed, _ in sides)
+        bits = tuple(max(0, width + (signed and not is_signed) - DSP_WIDTH)
+                     for is_signed, width in sides)
+        if any(bits):
+            wide[k] = bits
     return wide
 
 
@@ -297,8 +299,9 @@ def _two_cycles(node):
     does: the magnitude, the pole and the leading-one search in the first, the shift and the
     address multiplexer in the second (in one they were the slowest path of the unit). So
     does a normalization: its leading-zero count in the first, its shift by that count in
-    the second (in one they were floor's slowest path)."""
-    if node.op == "normalize":
+    the second (in one they were floor's slowest path); and a sum of more than two terms:
+    the first two in the first cycle, the rest in the second (one carry chain a cycle)."""
+    if node.op == "normalize" or (node.op == "add" and len(node.inputs) > 2):
         return True
     return (node.op == "rom_index" and node.params["key"] != "window"
             and rom_scheme(node.params["config"])[1] == "segmented")

@@ -182,8 +182,7 @@ def _section(name, timing="drawn"):
     # Registers.
     lines += ["| value | cycles held | registers |", "| --- | --- | --- |"]
     for r in p.registers:
-        kind = ("1 (loaded once per vector)" if r.shared else f"{r.count} (pipeline)"
-                if r.span == 1 else f"{r.count} (pipeline, each for {r.span} cycles)")
+        kind = "1 (loaded once per vector)" if r.shared else f"{r.count} (pipeline)"
         lines.append(f"| {r.value.replace('*', chr(92) + '*')} | {r.first}..{r.last} | {kind} |")
     lines.append("")
     return lines

@@ -27,7 +27,7 @@ from ._buffer import OutputBuffer
 from ._arith import barrel_shift, rom_address, saturate, window_address
 from models.graph import COMBINATIONAL
 from models.schedules import operand_shape
-from ._dataflow import plan
+from ._dataflow import DSP_WIDTH, plan
 
 __all__ = ["TangentUnit", "Carrier", "carriers", "input_names", "input_layout", "output_layout",
            "output_buffer_depth", "INPUTS", "OUTPUTS"]
@@ -269,16 +269,11 @@ class _Builder:
                 self.values[name, k] = held
             return
         previous = value
-        for k in range(reg.first, reg.last + 1, reg.span):
+        for k in range(reg.first, reg.last + 1):
             stage = Signal(shape, name=f"{label}_{k}", reset_less=True)
-            # A register that holds the value for several cycles loads as the vector enters
-            # the first (the next vector is at least that many cycles behind).
-            load = self.advance if reg.span == 1 else self.valid[k - 1]
-            with self.m.If(load):
+            with self.m.If(self.advance):
                 self.m.d.sync += stage.eq(previous)
-            for held in range(k, min(k + reg.span, reg.last + 1)):
-                self.values[name, held] = stage
-            previous = stage
+            self.values[name, k] = previous = stage
 
     def _stage(self, value, *, name):
         """A register that holds ``value`` one cycle later, loaded as every step register."""
@@ -330,32 +325,62 @@ class _Builder:
                     self.m.d.sync += [a_reg.eq(a), b_reg.eq(b)]
                 product = a_reg * b_reg
                 if k in self.plan.wide:
-                    product = self._split_product(k, a_reg, b_reg, self.plan.wide[k])
+                    product = self._split_product(k, a, b, a_reg, b_reg)
                 self.operand_registers[k] = (a_reg, b_reg)
             # A timing-closed product register is kept whole (as the DSP block's output
             # register): Yosys's iCE40 DSP packing would otherwise fold the following sum
-            # into the block's adder.
+            # into the block's adder. It is as wide as the widest product it holds (the
+            # range analysis bounds each): a bit beyond, a copy of the sign, would keep Yosys
+            # from packing the register into the block.
+            if self.plan.closed:
+                shape = _unify([shapes[s.product] for s in slots])
             out = Signal(shape, name=f"mul{k}_out", reset_less=True,
                          attrs={"keep": 1} if self.plan.closed else {})
             with self.m.If(self.advance):
                 self.m.d.sync += out.eq(product)
             self.mults[k] = (a, b, out, [])
 
-    def _split_product(self, k, a, b, bits):
-        """``a * b`` for a right operand ``b`` ``bits`` wider than a DSP block takes
-        (:attr:`~rtl._dataflow.Plan.wide`), a cycle later than a product of the block's own:
-        the block multiplies ``a`` by ``b`` without its low ``bits`` and the fabric ``a`` by
-        those bits (a sum of multiplexers: Yosys would give a ``*`` a DSP block of its own),
-        each into a register, and the sum of the two is the product. (Left to Yosys, the
-        split multiply's sum runs behind the block in the block's own cycle.)"""
-        shifted = b[bits:].as_signed() if b.shape().signed else b[bits:]    # b >> bits
-        product = a * shifted
+    def _split_product(self, k, a_in, b_in, a, b):
+        """``a * b`` for operands wider than a DSP block takes (:attr:`~rtl._dataflow.Plan.wide`),
+        a cycle later than a product of the block's own. Each operand x of ``w`` bits is
+        x = h 2^l + r, l = max(0, w - 16): h its top bits, read as signed where the product
+        is signed, and r its low l bits plus, for an unsigned x of a signed product,
+        2^w x[w-1] (h read as signed lost that). The block multiplies the h's, register bits
+        only (so that the block's input registers can take them); the fabric the rest, sums
+        of multiplexers (Yosys would give a ``*`` a block of its own):
+        a b = h_a h_b 2^(la+lb) + h_a r_b 2^la + r_a b. The fabric reads the operands before
+        their registers (``a_in``, ``b_in``, the multiplexers' outputs: a register that logic
+        beside the block reads too would stay out of the block): each multiplexer into a
+        register beside the operands' own, their sum into a register beside the block's
+        product, and in the next cycle the sum of the two halves is the product."""
+        signed = a.shape().signed or b.shape().signed
+
+        def parts(x):
+            low = max(0, x.shape().width - DSP_WIDTH)
+            high = x[low:].as_signed() if signed else x[low:]
+            bits = [(x[r], r) for r in range(low)]
+            if signed and not x.shape().signed:
+                bits.append((x[-1], x.shape().width))
+            return low, high, bits
+
+        la, ha, _ = parts(a)
+        lb, hb, _ = parts(b)
+        product = ha * hb
         top = Signal(product.shape(), name=f"mul{k}_top", reset_less=True, attrs={"keep": 1})
-        partial = sum(Mux(b[j], a << j, 0) for j in range(bits))
+        _, ha_in, ra = parts(a_in)
+        _, _, rb = parts(b_in)
+        terms = [Mux(bit, b_in << p, 0) for bit, p in ra]
+        terms += [Mux(bit, ha_in << (q + la), 0) for bit, q in rb]
+        held = []
+        for n, term in enumerate(terms):
+            held.append(Signal(term.shape(), name=f"mul{k}_term{n}", reset_less=True))
+            with self.m.If(self.advance):
+                self.m.d.sync += held[-1].eq(term)
+        partial = sum(held[1:], held[0])
         low = Signal(partial.shape(), name=f"mul{k}_low", reset_less=True)
         with self.m.If(self.advance):
             self.m.d.sync += [top.eq(product), low.eq(partial)]
-        return (top << bits) + low
+        return (top << (la + lb)) + low
 
     def _op_mul(self, node):
         slot = self.plan.schedule.slot(node.name)
@@ -430,11 +455,17 @@ class _Builder:
     def _op_add(self, node):
         args = self._args(node)
         total = None
-        for sign, term in zip(node.params["signs"], args):
+        for k, (sign, term) in enumerate(zip(node.params["signs"], args)):
             if total is None:
                 total = term if sign > 0 else -term
-            else:
-                total = total + term if sign > 0 else total - term
+                continue
+            if k >= 2 and node.name in self.plan.split:
+                # Two cycles: the sum of the first two terms registered halfway, and the
+                # rest, read in the step's cycle, registered beside it.
+                if k == 2:
+                    total = self._stage(total, name=f"{_label(node.name)}_s1")
+                term = self._stage(term, name=f"{_label(node.name)}_t{k}_s1")
+            total = total + term if sign > 0 else total - term
         offset = node.params.get("offset", 0)
         if offset:
             total = total + Const(offset)

@@ -1,6 +1,7 @@
 """The flow with the real tools: ``paper`` on both targets (the session's runs, shared with
 the command-line and docs tests), a design that does not fit, the cache, tool failures."""
 
+import re
 import tempfile
 
 import pytest
@@ -111,21 +112,44 @@ class _Refused:
 
 
 def test_design_that_does_not_fit(tmp_path):
-    """``nxz`` (ten multipliers, one per product) needs 10 SB_MAC16 on the UP5K, its
-    18-bit products' slices beyond 16 bits in logic: nextpnr fails to place it, and the
-    result still comes back, saying what overflowed."""
+    """``nxz``'s timing-closed form (ten multipliers at II = 1, two of them in logic beside
+    the UP5K's 8 SB_MAC16, and the registers of its stages) needs more logic cells than the
+    UP5K has: nextpnr fails to place it, and the result still comes back, saying what
+    overflowed."""
+    config = preset("nxz").replace(name="nxz-closed", timing="closed")
     with counting_tools() as calls:
-        result = synthesize(preset("nxz"), "ice40-up5k", cache_dir=tmp_path,
-                            shipped=False)
+        result = synthesize(config, "ice40-up5k", cache_dir=tmp_path, shipped=False)
     assert len(calls) == RUNS_PER_RESULT
     assert result["fits"] is False
-    assert result["overflow"] == "10 SB_MAC16 of 8"
-    assert result["dsp"] == 10
+    assert re.fullmatch(r"\d+ ICESTORM_LC of 5280", result["overflow"]), result["overflow"]
+    assert int(result["overflow"].split()[0]) > 5280
+    assert result["dsp"] == 8 and result["soft_multipliers"] == 2
     assert result["units_per_chip"] == 0 and result["mvec_per_s_chip"] == 0.0
     for key in ("fmax_mhz", "ns_per_vector", "ratio", "critical_path"):
         assert result[key] is None, key
     assert result["ceiling_mhz"] > 0 and result["rom_ceiling_mhz"] > 0
     assert list(result)[:len(RESULT_KEYS)] == list(RESULT_KEYS)
+
+
+def test_multipliers_beyond_the_dsp_blocks_go_to_logic(tmp_path):
+    """``nxz`` as drawn has ten multipliers; the UP5K has 8 SB_MAC16: the two narrowest are
+    built in logic, and it fits (without that, nextpnr fails: "10 SB_MAC16 of 8")."""
+    result = synthesize(preset("nxz"), "ice40-up5k", cache_dir=tmp_path, shipped=False)
+    assert result["fits"] is True, result["overflow"]
+    assert result["dsp"] == 8 and result["soft_multipliers"] == 2
+    assert result["fmax_mhz"] > 0
+
+
+def test_soft_multipliers_are_those_beyond_the_dsp_blocks():
+    from fpga.flow import _soft_cells, soft_multipliers
+    from fpga.harness import MulShape
+    assert soft_multipliers(preset("nxz"), target("ice40-up5k")) == 2
+    assert soft_multipliers(preset("paper"), target("ice40-up5k")) == 0
+    assert soft_multipliers(preset("nxz"), target("ecp5-25k")) == 0      # 28 blocks
+    cells = [("u.v:1", MulShape(18, 17, True)), ("u.v:2", MulShape(16, 16, True)),
+             ("u.v:3", MulShape(16, 18, True)), ("u.v:0", MulShape(16, 16, True))]
+    assert _soft_cells(cells, 2) == ("u.v:0", "u.v:2")
+    assert _soft_cells(cells, 0) == ()
 
 
 def test_bad_seed_and_target_before_any_tool(monkeypatch, tmp_path):

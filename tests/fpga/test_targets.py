@@ -65,3 +65,29 @@ def test_a_changed_synthesis_script_is_a_new_cache_key():
     files = export_files(preset("paper"))
     assert result_key(preset("paper"), "ice40-up5k", files=files)["synth"] == 2
     assert "synth" not in result_key(preset("paper"), "ecp5-25k", files=files)
+
+
+def test_the_timing_closed_ice40_script_keeps_products_in_their_registers():
+    """The timing-closed form's iCE40 script is the other one but for two things before the
+    DSP packing: no sum folded into an SB_MAC16's adder (its output would run unregistered),
+    and no synchronous reset inferred ahead of it (an operand register split into a reset
+    bit and the rest is no input register of a block)."""
+    from fpga.targets import ICE40_CLOSED_SYNTH, ICE40_SYNTH
+    changed = [(ours, closed) for ours, closed in zip(ICE40_SYNTH, ICE40_CLOSED_SYNTH)
+               if ours != closed]
+    assert len(ICE40_SYNTH) == len(ICE40_CLOSED_SYNTH)
+    assert changed == [("opt", "opt -nosdff"), ("ice40_dsp", "ice40_dsp t:$add %n")]
+    assert target("ice40-up5k").script(closed=True) == ICE40_CLOSED_SYNTH
+    assert target("ice40-up5k").script() == ICE40_SYNTH
+    assert target("ecp5-25k").script(closed=True) == target("ecp5-25k").synth
+
+
+def test_multipliers_beyond_the_dsp_blocks_are_marked_for_logic():
+    script = target("ice40-up5k").script(soft=("u.v:3.1-3.9", "u.v:7.1-7.9"))
+    at = script.index("wreduce t:$mul")
+    assert script[at + 1] == ("chtype -set $__soft_mul t:$mul a:src=u.v:3.1-3.9 "
+                              "a:src=u.v:7.1-7.9 %u %i")
+    assert script[at + 2].startswith("techmap -map +/mul2dsp.v")
+    with pytest.raises(ValueError, match=r"^target 'ecp5-25k' cannot build a multiplier in "
+                                         r"logic; 1 would have to be$"):
+        target("ecp5-25k").script(soft=("u.v:3.1-3.9",))

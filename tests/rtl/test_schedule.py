@@ -107,23 +107,36 @@ def _closed(name):
 
 
 @pytest.mark.parametrize("name, split", [("cheap", {"addr"}), ("nxz", {"addr"}),
-                                         ("paper", set()), ("floor", {"m"})])
+                                         ("paper", set()), ("floor", set())])
 def test_a_timing_closed_segmented_index_takes_two_cycles(name, split):
     # The segmented index's address and pole exist two cycles after it runs; a uniform or
     # window index's, and every drawn one's, as any step's.
     closed = _closed(name)
-    assert closed.split - {"m"} == split - {"m"}
+    assert {"addr"} & closed.split == split
     ran = closed.cycle["addr"]
     node = closed.graph["addr"]
-    assert {closed.ready[v] - ran for v in node.outputs} == {2 if "addr" in split else 1}
+    assert {closed.ready[v] - ran for v in node.outputs} == {2 if split else 1}
     assert plan(preset(name)).split == frozenset()
+
+
+@pytest.mark.parametrize("name, sums", [("paper", {"S"}), ("paper-pipelined", {"S"}),
+                                        ("floor", set())])
+def test_a_timing_closed_sum_of_three_terms_takes_two_cycles(name, sums):
+    # S = ax nx + ay ny + az nz: one carry chain a cycle, the first two terms' sum
+    # registered halfway; a sum of two terms (floor's S and P) takes one.
+    closed = _closed(name)
+    adds = [n for n in closed.nodes if n.op == "add"]
+    assert {n.name for n in adds} & closed.split == sums
+    for node in adds:
+        assert closed.ready[node.outputs[0]] - closed.cycle[node.name] == \
+            (2 if len(node.inputs) > 2 else 1)
 
 
 def test_a_timing_closed_normalization_takes_two_cycles():
     # floor's normalization of h: its count and its shifted value exist two cycles after it
     # runs (the count registered halfway), and the drawn form's in the same cycle.
     closed, drawn = _closed("floor"), plan(preset("floor"))
-    assert closed.split == {"m"}
+    assert "m" in closed.split
     ran = closed.cycle["m"]
     assert {closed.ready[v] - ran for v in closed.graph["m"].outputs} == {2}
     assert {drawn.ready[v] - drawn.cycle["m"] for v in drawn.graph["m"].outputs} == {0}
@@ -152,30 +165,18 @@ def test_the_pole_multiplexer_ends_a_timing_closed_stage(name, after):
         assert closed.cycle["flags"] == closed.cycle["x"]
 
 
-@pytest.mark.parametrize("name, wide", [("wide", {4: 1, 5: 1}), ("cheap", {}),
-                                        ("accurate", {})])
+@pytest.mark.parametrize("name, wide", [
+    ("wide", {1: (2, 2), 2: (2, 2), 3: (2, 2), 4: (2, 3), 5: (2, 3)}),
+    ("cheap", {5: (0, 1)}), ("accurate", {3: (0, 2), 4: (2, 2)}),
+    ("paper-pipelined", {7: (0, 1), 8: (0, 1)}), ("paper-ii2", {4: (0, 1), 5: (0, 1)})])
 def test_a_multiplier_wider_than_a_dsp_block_takes_a_cycle_more(name, wide):
-    # wide's R (u8.10, 18 bits) is a 19-bit signed operand: the multipliers that take it
-    # read their products three cycles after the slot, the others two; cheap's s17 and
-    # accurate's s18 fit the block.
+    # An operand wider than the SB_MAC16's 16 bits: wide's s18 N and its R (u8.10, 18 bits:
+    # a 19-bit signed operand); accurate's s18; the u16 R of a signed product (17 bits with
+    # its sign), alone on a multiplier (paper-pipelined) or shared with a signed s16 (an s17
+    # operand). Those multipliers read their products three cycles after the slot, the
+    # others two.
     closed = _closed(name)
     assert closed.wide == wide
     for slot in closed.schedule.slots:
         assert closed.ready[slot.product] == slot.cycle + 2 + (slot.multiplier in wide)
     assert plan(preset(name)).wide == {}
-
-
-@pytest.mark.parametrize("name", ["paper", "paper-ii2", "paper-pipelined", "floor"])
-def test_a_timing_closed_register_holds_a_value_while_the_next_vector_is_behind(name):
-    # At one vector every II cycles, a timing-closed value carried for L cycles takes
-    # ceil(L / II) registers (each loaded as the vector enters its first cycle); a drawn
-    # unit's chains, which stall, take L.
-    closed, drawn = _closed(name), plan(preset(name))
-    for p, span in ((closed, closed.min_distance), (drawn, 1)):
-        for r in p.registers:
-            assert r.span == (1 if r.shared else span)
-            cycles = r.last - r.first + 1
-            assert r.count == (1 if r.shared else -(-cycles // span))
-    longest = max((r for r in closed.registers if not r.shared),
-                  key=lambda r: r.last - r.first)
-    assert closed.ii == 1 or longest.count < longest.last - longest.first + 1
