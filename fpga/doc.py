@@ -133,7 +133,16 @@ def render_fpga_doc(results):
         "(`ICE40_SYNTH` in `fpga/targets.py`): a product wider than the SB_MAC16's 16 bits "
         "is split by Yosys into a 16 x 16 block and slices of the bits beyond, and a slice "
         "under 4 bits goes to logic rather than to an SB_MAC16 of its own (Yosys's default, "
-        "2 bits, gave an 18 x 18 product three blocks).",
+        "2 bits, gave an 18 x 18 product three blocks). A timing-closed form on iCE40 "
+        "(`ICE40_CLOSED_SYNTH`) folds no sum into an SB_MAC16's adder (its output would run "
+        "unregistered) and infers no synchronous reset before the DSP packing (it would split "
+        "an operand register); its products are 16 x 16 already (the RTL splits a wider "
+        "operand: `DSP_WIDTH` in `rtl/_dataflow.py`).",
+        "- **More multipliers than DSP blocks**: the narrowest beyond the device's blocks are "
+        "built in logic (`Target.script(soft=...)`; `synth --json` gives "
+        "`soft_multipliers`), as a vendor flow would; Yosys alone would give each a block, "
+        "and nextpnr fail to place them. On the UP5K: nxz's two of ten, the classic "
+        "baseline's eight of sixteen (seven of fifteen for classic-table).",
         "- **Ceilings**, in the same run and flow: a bare registered multiplier of the unit's "
         "widest operand shape (Yosys's `$mul` after width reduction), each operand cut to "
         "what one DSP block takes (16 bits on iCE40, 18 on ECP5), and a bare registered read "
@@ -142,7 +151,7 @@ def render_fpga_doc(results):
         "- **iCE40 caveat.** nextpnr times an SB_MAC16 only at its ports, as if it were "
         "registered, so the multiply itself is never on an iCE40 path: the unit's UP5K Fmax "
         "is optimistic wherever a DSP does not use its own input and output registers (the "
-        "drawn forms' never do, the timing-closed forms' only some: `tangent-unit synth "
+        "drawn forms' never do, the timing-closed forms' all do: `tangent-unit synth "
         "--json` gives `dsp_registered_count`), and the UP5K ceilings are set by the "
         "harness's one-LUT paths "
         "(the fabric), not by the blocks. ECP5's MULT18X18D is timed (about 3.9 ns).",

@@ -209,6 +209,12 @@ def plan(config):
         start = max(ready[name] for name in node.inputs)
         if node.op == "mul":
             slot = schedule.slot(node.name)
+            if closed and slot.multiplier in wide:
+                # The fabric's share of a split product reads its operands before their
+                # registers: a ROM read goes through a register first (the block RAM's
+                # output and a multiplexer in one cycle were the slowest path).
+                start = max(ready[name] + (graph.maker(name).op == "rom")
+                            for name in node.inputs)
             if closed:
                 taken = busy.setdefault(slot.multiplier, set())
                 while start % ii in taken:

@@ -180,3 +180,15 @@ def test_a_multiplier_wider_than_a_dsp_block_takes_a_cycle_more(name, wide):
     for slot in closed.schedule.slots:
         assert closed.ready[slot.product] == slot.cycle + 2 + (slot.multiplier in wide)
     assert plan(preset(name)).wide == {}
+
+
+@pytest.mark.parametrize("name", ["nxz", "accurate", "wide", "paper"])
+def test_a_split_product_reads_a_rom_value_from_a_register(name):
+    # The fabric's share of a split product reads its operands before their registers: a
+    # ROM read it takes has gone through a register first (nxz's R x Xn straight from the
+    # block RAM was its slowest path); an unsplit product may read the port itself.
+    closed = _closed(name)
+    for slot in closed.schedule.slots:
+        for value in closed.graph[slot.product].inputs:
+            if closed.graph.maker(value).op == "rom" and slot.multiplier in closed.wide:
+                assert slot.cycle > closed.ready[value], (slot, value)

@@ -1,0 +1,103 @@
+"""The unit as the synthesis flow builds it for a target, simulated gate by gate.
+
+Yosys synthesizes the exported ``tangent_unit.v`` alone with the commands :func:`synthesize`
+uses inside the harness (the target's script, its timing-closed variant for a timing-closed
+unit, the same multipliers in logic), and writes the netlist of vendor primitives (LUTs,
+carries, flip-flops, SB_MAC16 or MULT18X18D, block RAMs). A second Yosys run replaces each
+primitive by Yosys's own simulation model of it (``cells_sim.v`` of the target's family) and
+writes plain Verilog, which the stream bench of :mod:`sim.external` runs under Icarus
+against the bit-exact model: every bit of every output and every cycle's handshake. This is
+what checks the DSP packing (which registers went into the blocks, which sums into their
+adders) and the synthesis script's changes: the RTL's own tests never see them.
+"""
+
+import json
+import os
+
+from rtl.export import TOP_NAME, VERILOG_FILE, export_files
+from sim import icarus
+from sim.external import run_external
+from ._tools import TOOL_TIMEOUT_S, ToolError, read_json
+from .flow import _shapes, _soft_cells, _yosys, soft_multipliers
+from .targets import TARGETS, target as find_target
+
+__all__ = ["netlist_verilog", "run_netlist", "NETLIST_FILE", "MODELLED_FAMILIES"]
+
+#: The synthesized netlist, as Yosys writes it (JSON), in the working folder.
+NETLIST_FILE = "netlist.json"
+#: The device families whose every primitive the flow uses has a simulation model in
+#: Yosys's library (ECP5's MULT18X18D and DP16KD have none there).
+MODELLED_FAMILIES = ("ice40",)
+
+
+def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIMEOUT_S):
+    """The Verilog of the unit of ``config`` as the flow synthesizes it for ``target``, its
+    primitives replaced by their simulation models; made in ``directory``. ``mutate``, a
+    function of the netlist's JSON data, may change the netlist first (a planted fault).
+
+    Raises
+    ------
+    ValueError
+        ``target`` is not one whose primitives have models (:data:`MODELLED_FAMILIES`).
+    fpga.ToolError
+        Yosys is missing or failed (the message names its log).
+    """
+    spec = find_target(target)
+    if spec.family not in MODELLED_FAMILIES:
+        raise ValueError(f"target {spec.name!r} cannot be simulated gate by gate: Yosys has "
+                         f"no simulation model of its {spec.dsp_cell}; expected one of "
+                         + ", ".join(t.name for t in TARGETS.values()
+                                     if t.family in MODELLED_FAMILIES))
+    os.makedirs(directory, exist_ok=True)
+    files = export_files(config)
+    shapes = os.path.join(directory, "shapes")
+    os.makedirs(shapes, exist_ok=True)
+    cells = _shapes(shapes, files[VERILOG_FILE], timeout=timeout)
+    synth = spec.script(closed=config.timing == "closed",
+                        soft=_soft_cells(cells, soft_multipliers(config, spec)))
+    with open(os.path.join(directory, VERILOG_FILE), "w", encoding="utf-8") as file:
+        file.write(files[VERILOG_FILE])
+    _yosys(directory, "\n".join([f"read_verilog {VERILOG_FILE}", f"hierarchy -top {TOP_NAME}",
+                                 *(line.format(top=TOP_NAME) for line in synth),
+                                 f"write_json {NETLIST_FILE}"]) + "\n",
+           what="unit's netlist", timeout=timeout)
+    if mutate is not None:
+        path = os.path.join(directory, NETLIST_FILE)
+        netlist = read_json(path)
+        mutate(netlist)
+        with open(path, "w", encoding="utf-8") as file:
+            json.dump(netlist, file)
+    # The primitives' own modules (Yosys's blackboxes) give way to their models, which are
+    # flattened into the unit.
+    _yosys(directory, "\n".join([
+        f"read_json {NETLIST_FILE}", f"delete =* ={TOP_NAME} %d",
+        f"read_verilog -overwrite +/{spec.family}/cells_sim.v",
+        "setattr -mod -unset lib_whitebox", "setattr -mod -unset whitebox",
+        "setattr -mod -unset blackbox", f"hierarchy -top {TOP_NAME}", "proc", "flatten",
+        "opt_clean", "write_verilog -noattr gates.v"]) + "\n",
+        what="unit's gate-level model", timeout=timeout)
+    with open(os.path.join(directory, "gates.v"), encoding="utf-8") as file:
+        return file.read()
+
+
+def run_netlist(config, target, a, n, directory, *, mutate=None, **stream):
+    """Simulate the synthesized unit (:func:`netlist_verilog`) on the stream of ``a``, ``n``
+    under Icarus in ``directory`` and check it against the model; ``stream``: the stall
+    options of :func:`sim.external.run_external`.
+
+    Returns
+    -------
+    sim.external.ExternalRun
+
+    Raises
+    ------
+    fpga.ToolError
+        Icarus Verilog is not installed, or Yosys failed.
+    """
+    if not icarus.available():
+        raise ToolError("Icarus Verilog (iverilog) is not installed: the gate-level check "
+                        "needs it")
+    verilog = netlist_verilog(config, target, os.path.join(directory, "synth"),
+                              mutate=mutate)
+    return run_external(icarus, a, n, config, os.path.join(directory, "run"),
+                        verilog=verilog, **stream)

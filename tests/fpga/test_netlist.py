@@ -1,0 +1,61 @@
+"""The unit as the flow synthesizes it, gate by gate under Icarus, against the model: the
+DSP packing and the synthesis scripts' changes are checked on the netlist itself."""
+
+import pytest
+
+from fpga.netlist import run_netlist
+from models.config import preset
+from sim import icarus, random_vectors
+from tests.fpga.runs import needs_tools
+
+pytestmark = [*needs_tools, pytest.mark.skipif(not icarus.available(),
+                                               reason="Icarus Verilog is not installed")]
+
+VECTORS = 1500
+STALLS = {"p_in": 0.3, "p_out": 0.3, "mean_stall": 8, "seed": 3}
+
+
+def _closed(name):
+    return preset(name).replace(name=f"{name}-closed", timing="closed")
+
+
+@pytest.mark.parametrize("name, target", [
+    ("paper", "ice40-up5k"),         # the R x D multiplier: an s17 operand split
+    ("accurate", "ice40-up5k"),      # s18 and u17 operands split, a segmented ROM in BRAM
+    ("paper-pipelined", "ice40-up5k"),   # an unsigned operand of a signed product
+])
+def test_the_synthesized_timing_closed_unit_is_bit_exact(name, target, tmp_path):
+    config = _closed(name)
+    a, n, _ = random_vectors(VECTORS, config, seed=11)
+    run = run_netlist(config, target, a, n, tmp_path, **STALLS)
+    assert run.result.mismatches == ()
+    assert len(run.result.codes) == VECTORS
+
+
+def _product_register_dropped(netlist):
+    """The first SB_MAC16 that holds its product in its pipeline registers loses them (the
+    product comes a cycle early): a fault of the DSP packing."""
+    for module in netlist["modules"].values():
+        for cell in module["cells"].values():
+            p = cell["parameters"]
+            if cell["type"] == "SB_MAC16" and int(p["PIPELINE_16x16_MULT_REG1"], 2):
+                for key in ("PIPELINE_16x16_MULT_REG1", "TOP_8x8_MULT_REG",
+                            "BOT_8x8_MULT_REG"):
+                    p[key] = "0" * len(p[key])
+                return
+    raise AssertionError("no SB_MAC16 holds its product in its registers")
+
+
+def test_a_dsp_block_without_its_product_register_is_caught(tmp_path):
+    config = _closed("paper")
+    a, n, _ = random_vectors(300, config, seed=12)
+    run = run_netlist(config, "ice40-up5k", a, n, tmp_path, mutate=_product_register_dropped,
+                      **STALLS)
+    assert run.result.mismatches
+
+
+def test_a_target_without_models_is_refused(tmp_path):
+    with pytest.raises(ValueError, match=r"^target 'ecp5-25k' cannot be simulated gate by "
+                                         r"gate: Yosys has no simulation model of its "
+                                         r"MULT18X18D; expected one of ice40-up5k$"):
+        run_netlist(_closed("paper"), "ecp5-25k", [], [], tmp_path)
