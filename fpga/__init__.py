@@ -3,8 +3,9 @@ tools, in an out-of-context harness, beside the ceilings of the same flow; and t
 self-testing bitstream for real boards, through Amaranth's own platform flow.
 
 It sits above :mod:`rtl` and :mod:`models` and uses them only through their public API (the
-Verilog export, the unit component, the model, the configuration); only the command line
-(and a benchmark) import it.
+Verilog export, the unit component, the model, the configuration), and :mod:`sim`'s stream
+bench for the gate-level check of a synthesized netlist (:mod:`fpga.netlist`); only the
+command line (and a benchmark) import it.
 """
 
 from ._tools import ToolError, TOOL_TIMEOUT_S

@@ -350,9 +350,9 @@ class _Builder:
         of multiplexers (Yosys would give a ``*`` a block of its own):
         a b = h_a h_b 2^(la+lb) + h_a r_b 2^la + r_a b. The fabric reads the operands before
         their registers (``a_in``, ``b_in``, the multiplexers' outputs: a register that logic
-        beside the block reads too would stay out of the block): each multiplexer into a
-        register beside the operands' own, their sum into a register beside the block's
-        product, and in the next cycle the sum of the two halves is the product."""
+        beside the block reads too would stay out of the block): the multiplexers summed in
+        pairs into registers beside the operands' own, their sum into a register beside the
+        block's product, and in the next cycle the sum of the two halves is the product."""
         signed = a.shape().signed or b.shape().signed
 
         def parts(x):
@@ -372,10 +372,11 @@ class _Builder:
         terms = [Mux(bit, b_in << p, 0) for bit, p in ra]
         terms += [Mux(bit, ha_in << (q + la), 0) for bit, q in rb]
         held = []
-        for n, term in enumerate(terms):
-            held.append(Signal(term.shape(), name=f"mul{k}_term{n}", reset_less=True))
+        for n in range(0, len(terms), 2):
+            pair = sum(terms[n + 1:n + 2], terms[n])
+            held.append(Signal(pair.shape(), name=f"mul{k}_term{n // 2}", reset_less=True))
             with self.m.If(self.advance):
-                self.m.d.sync += held[-1].eq(term)
+                self.m.d.sync += held[-1].eq(pair)
         partial = sum(held[1:], held[0])
         low = Signal(partial.shape(), name=f"mul{k}_low", reset_less=True)
         with self.m.If(self.advance):
