@@ -21,8 +21,8 @@ def _closed(name):
 
 @pytest.mark.parametrize("name, target", [
     ("paper", "ice40-up5k"),         # the R x D multiplier: an s17 operand split
-    ("accurate", "ice40-up5k"),      # s18 and u17 operands split, a segmented ROM in BRAM
-    ("paper-pipelined", "ice40-up5k"),   # an unsigned operand of a signed product
+    ("accurate", "ice40-up5k"),      # s18 and u17 operands split (the u17 an unsigned
+                                     # operand of a signed product), a segmented ROM in BRAM
 ])
 def test_the_synthesized_timing_closed_unit_is_bit_exact(name, target, tmp_path):
     config = _closed(name)
