@@ -103,6 +103,14 @@ def _tools(results):
     return {name: ", ".join(sorted(v)) for name, v in sorted(tools.items())}
 
 
+def _soft_text(results):
+    """Which seed-1 runs built multipliers in logic, and how many of how many."""
+    found = [f"`{name}` on {target}, {run['soft_multipliers']} of "
+             f"{run['config_json']['multipliers']}"
+             for (name, target), (run, *_) in results.items() if run.get("soft_multipliers")]
+    return "; ".join(found) or "none"
+
+
 def render_fpga_doc(results):
     """The text of ``docs/fpga.md`` from :func:`collect`'s results."""
     seeds = sorted({run["seed"] for runs in results.values() for run in runs})
@@ -141,8 +149,7 @@ def render_fpga_doc(results):
         "- **More multipliers than DSP blocks**: the narrowest beyond the device's blocks are "
         "built in logic (`Target.script(soft=...)`; `synth --json` gives "
         "`soft_multipliers`), as a vendor flow would; Yosys alone would give each a block, "
-        "and nextpnr fail to place them. On the UP5K: nxz's two of ten, the classic "
-        "baseline's eight of sixteen (seven of fifteen for classic-table).",
+        "and nextpnr fail to place them. Here: " + _soft_text(results) + ".",
         "- **Ceilings**, in the same run and flow: a bare registered multiplier of the unit's "
         "widest operand shape (Yosys's `$mul` after width reduction), each operand cut to "
         "what one DSP block takes (16 bits on iCE40, 18 on ECP5), and a bare registered read "

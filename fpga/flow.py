@@ -24,7 +24,7 @@ import re
 import shutil
 import tempfile
 
-from rtl._dataflow import plan
+from models.schedules import schedule_for
 from rtl.export import JSON_FILE, ROM_FILE, TOP_NAME, VERILOG_FILE, export_files
 from ._tools import TOOL_TIMEOUT_S, ToolError, package_versions, read_json, read_text, run_tool
 from .cache import default_cache_dir, load_result, load_shipped, store_result
@@ -157,13 +157,21 @@ def soft_multipliers(config, target):
     nextpnr fail to place them."""
     if target.soft_after is None:
         return 0
-    return max(0, plan(config).schedule.multipliers - target.capacity["dsp"])
+    return max(0, schedule_for(config).multipliers - target.capacity["dsp"])
 
 
 def _soft_cells(cells, count):
     """The source locations of the ``count`` narrowest of ``cells`` (``(src, shape)``)."""
     order = sorted(cells, key=lambda c: (c[1].a_width * c[1].b_width, c[0]))
     return tuple(src for src, _ in order[:count])
+
+
+def unit_script(config, target, cells):
+    """The synthesis commands of ``config``'s unit on ``target`` (its timing-closed variant
+    where the unit is timing-closed), with the narrowest of the unit's multipliers ``cells``
+    (:func:`_shapes`) beyond the target's DSP blocks built in logic."""
+    return target.script(closed=config.timing == "closed",
+                         soft=_soft_cells(cells, soft_multipliers(config, target)))
 
 
 def _write(directory, files):
@@ -234,8 +242,7 @@ def _measure(config, target, seed, files, work, timeout):
     os.makedirs(os.path.join(work, "shapes"))
     cells = _shapes(os.path.join(work, "shapes"), files[VERILOG_FILE], timeout=timeout)
     shape = widest_shape([s for _, s in cells])
-    synth = target.script(closed=config.timing == "closed",
-                          soft=_soft_cells(cells, soft_multipliers(config, target)))
+    synth = unit_script(config, target, cells)
     ceiling = ceiling_shape(shape, target)
     # The ROM's shape from the export's sheet (R's table, or the baseline's rsqrt words).
     entries, width = meta["rom"]["entries"], meta["rom"]["width"]

@@ -18,7 +18,7 @@ from rtl.export import TOP_NAME, VERILOG_FILE, export_files
 from sim import icarus
 from sim.external import run_external
 from ._tools import TOOL_TIMEOUT_S, ToolError, read_json
-from .flow import _shapes, _soft_cells, _yosys, soft_multipliers
+from .flow import _shapes, _yosys, unit_script
 from .targets import TARGETS, target as find_target
 
 __all__ = ["netlist_verilog", "run_netlist", "NETLIST_FILE", "MODELLED_FAMILIES"]
@@ -52,9 +52,7 @@ def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIME
     files = export_files(config)
     shapes = os.path.join(directory, "shapes")
     os.makedirs(shapes, exist_ok=True)
-    cells = _shapes(shapes, files[VERILOG_FILE], timeout=timeout)
-    synth = spec.script(closed=config.timing == "closed",
-                        soft=_soft_cells(cells, soft_multipliers(config, spec)))
+    synth = unit_script(config, spec, _shapes(shapes, files[VERILOG_FILE], timeout=timeout))
     with open(os.path.join(directory, VERILOG_FILE), "w", encoding="utf-8") as file:
         file.write(files[VERILOG_FILE])
     _yosys(directory, "\n".join([f"read_verilog {VERILOG_FILE}", f"hierarchy -top {TOP_NAME}",

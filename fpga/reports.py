@@ -9,7 +9,7 @@ import re
 
 from .harness import MulShape
 
-__all__ = ["module_cells", "count_resources", "multiplier_cells", "multiplier_shapes", "widest_shape",
+__all__ = ["module_cells", "count_resources", "multiplier_cells", "widest_shape",
            "placed_fmax", "placed_utilization", "critical_path", "dsp_registration",
            "log_errors", "log_utilisation"]
 
@@ -63,11 +63,6 @@ def multiplier_cells(netlist):
                               MulShape(p["A_WIDTH"], p["B_WIDTH"],
                                        bool(p["A_SIGNED"] and p["B_SIGNED"]))))
     return cells
-
-
-def multiplier_shapes(netlist):
-    """Every ``$mul`` cell's :class:`~fpga.harness.MulShape` in a Yosys netlist JSON."""
-    return [shape for _, shape in multiplier_cells(netlist)]
 
 
 def widest_shape(shapes):

@@ -141,11 +141,6 @@ ICE40_SYNTH = (
     "synth_ice40 -dsp -top {top} -run map_ram:",
 )
 
-#: :data:`ICE40_SYNTH` for a timing-closed unit: ``ice40_dsp`` packs no post-adder. It
-#: folds a sum that follows a product into the SB_MAC16's adder, after the product's
-#: pipeline register, and that adder's output runs unregistered into the fabric (its output
-#: register, 32 bits, cannot take the sum of two 32-bit products), so the timing-closed
-#: form's sums run in the fabric and every block delivers its product from a register.
 def _closed_synth(lines):
     dsp = lines.index("ice40_dsp")
     return tuple("ice40_dsp t:$add %n" if k == dsp
@@ -153,6 +148,14 @@ def _closed_synth(lines):
                  for k, line in enumerate(lines))
 
 
+#: :data:`ICE40_SYNTH` for a timing-closed unit, with two changes before the DSP packing.
+#: ``ice40_dsp`` packs no post-adder: it folds a sum that follows a product into the
+#: SB_MAC16's adder, after the product's pipeline register, and that adder's output runs
+#: unregistered into the fabric (its output register, 32 bits, cannot take the sum of two
+#: 32-bit products); so the sums run in the fabric and every block delivers its product from
+#: a register. And ``opt`` infers no synchronous reset there (``-nosdff``): one inferred from
+#: an operand multiplexer's constant splits the operand register, which the block then
+#: cannot take.
 ICE40_CLOSED_SYNTH = _closed_synth(ICE40_SYNTH)
 
 TARGETS = {

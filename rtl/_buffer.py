@@ -26,8 +26,6 @@ class OutputBuffer(Elaboratable):
     """
 
     def __init__(self, *, width, depth):
-        if depth < 1:
-            raise ValueError(f"`depth` must be at least 1, not {depth!r}")
         self.width, self.depth = width, depth
         self.w_data = Signal(width)
         self.w_en = Signal()

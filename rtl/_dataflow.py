@@ -27,9 +27,9 @@ operands exist whose phase modulo the initiation interval is free on their multi
 modulo list schedule), so the initiation interval stays. A multiplier with an operand
 wider than :data:`DSP_WIDTH` (:attr:`Plan.wide`: an unsigned R of the DSP's width, one bit
 wider for its sign, or an 18-bit operand) takes a cycle more: its DSP block multiplies the
-operands without their low bits, the fabric by those bits, and their sum is registered in
-the next cycle. The
-step registers of the output step are the output registers.
+operands without their low bits, the fabric by those bits (reading the operands before
+their registers, and so a ROM read only from a register), and their sum is registered in
+the next cycle. The step registers of the output step are the output registers.
 
 Run-time skip (``Config.skip``): the value ``skip`` of the datapath decides a vector's short
 path. A product is *cancelled* on the short path when nothing but the values that
@@ -51,7 +51,7 @@ from models.rom import rom_scheme
 from models.schedules import operand_shape
 from .schedule import schedule_for
 
-__all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH"]
+__all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH", "operand_split"]
 
 #: The widest signed operand of the DSP blocks the timing-closed form is made for: iCE40's
 #: SB_MAC16 (16 x 16; Yosys would split a wider product into a block and logic, and the
@@ -262,19 +262,27 @@ def plan(config):
                 closed, skip, split, wide)
 
 
+def operand_split(is_signed, width, signed_product):
+    """How a timing-closed unit splits a multiplier operand of ``width`` bits between its DSP
+    block and the fabric: ``(low, fix)``. The block takes the top :data:`DSP_WIDTH` bits (as
+    signed where the product is, or where ``fix``), the fabric the ``low`` bits below them
+    and, where ``fix``, the top bit's weight that reading it as signed lost: an unsigned
+    operand of a signed product counts a sign bit more (Amaranth's product, and Yosys's
+    ``$mul``, has one signedness). ``low + fix`` bits go to the fabric."""
+    low = max(0, width - DSP_WIDTH)
+    return low, bool(signed_product and not is_signed and width >= DSP_WIDTH)
+
+
 def _wide_multipliers(graph, schedule):
     """:attr:`Plan.wide` of a timing-closed unit: each multiplier with an operand wider than
-    :data:`DSP_WIDTH`, and by how many bits, ``(left, right)``. An unsigned operand of a
-    signed product counts a sign bit more (Amaranth's product, and Yosys's ``$mul``, has one
-    signedness)."""
+    :data:`DSP_WIDTH`, and by how many bits (:func:`operand_split`), ``(left, right)``."""
     wide = {}
     for k in range(1, schedule.multipliers + 1):
         sides = [operand_shape((graph.values[graph.products[s.product][i]].signed,
                                 graph.values[graph.products[s.product][i]].width)
                                for s in schedule.on(k)) for i in (0, 1)]
         signed = any(is_signed for is_signed, _ in sides)
-        bits = tuple(max(0, width + (signed and not is_signed) - DSP_WIDTH)
-                     for is_signed, width in sides)
+        bits = tuple(sum(operand_split(is_signed, width, signed)) for is_signed, width in sides)
         if any(bits):
             wide[k] = bits
     return wide
@@ -286,10 +294,10 @@ def _new_stage(run, node, out_step):
     a normalization or a variable shift (the renormalizing datapath's barrel shifters), at
     the saturation of a value rounded to nearest (the rounding's adder in one cycle, the
     saturation's comparators in the next), at the rounding to nearest of a saturated value
-    (the comparators in one cycle, the adder in the next), and, in ``out_step`` (the step that makes the
-    flags), at the saturation of a value that a select of ``run`` made (the pole policy's
-    multiplexer: the outputs' rounding and the multiplexer in one cycle, their saturation
-    and the flags in the next)."""
+    (the comparators in one cycle, the adder in the next), and, in ``out_step`` (the step
+    that makes the flags), at the saturation of a value that a select of ``run`` made (the
+    pole policy's multiplexer: the outputs' rounding and the multiplexer in one cycle, their
+    saturation and the flags in the next)."""
     last = run[-1]
     return (last.op in ("add", "scale", "normalize")
             or (node.op == "saturate" and last.op == "shift"

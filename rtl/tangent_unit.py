@@ -27,7 +27,7 @@ from ._buffer import OutputBuffer
 from ._arith import barrel_shift, rom_address, saturate, window_address
 from models.graph import COMBINATIONAL
 from models.schedules import operand_shape
-from ._dataflow import DSP_WIDTH, plan
+from ._dataflow import operand_split, plan
 
 __all__ = ["TangentUnit", "Carrier", "carriers", "input_names", "input_layout", "output_layout",
            "output_buffer_depth", "INPUTS", "OUTPUTS"]
@@ -342,35 +342,32 @@ class _Builder:
 
     def _split_product(self, k, a_in, b_in, a, b):
         """``a * b`` for operands wider than a DSP block takes (:attr:`~rtl._dataflow.Plan.wide`),
-        a cycle later than a product of the block's own. Each operand x of ``w`` bits is
-        x = h 2^l + r, l = max(0, w - 16): h its top bits, read as signed where the product
-        is signed, and r its low l bits plus, for an unsigned x of a signed product,
-        2^w x[w-1] (h read as signed lost that). The block multiplies the h's, register bits
-        only (so that the block's input registers can take them); the fabric the rest, sums
-        of multiplexers (Yosys would give a ``*`` a block of its own):
+        a cycle later than a product of the block's own. Each operand x is x = h 2^l + r
+        (:func:`~rtl._dataflow.operand_split`): h its top bits, r its low l bits plus, where
+        h is read as signed for an unsigned x, 2^w x[w-1]. The block multiplies the h's,
+        register bits only (so that the block's input registers can take them); the fabric
+        the rest, sums of multiplexers (Yosys would give a ``*`` a block of its own):
         a b = h_a h_b 2^(la+lb) + h_a r_b 2^la + r_a b. The fabric reads the operands before
         their registers (``a_in``, ``b_in``, the multiplexers' outputs: a register that logic
         beside the block reads too would stay out of the block): the multiplexers summed in
         pairs into registers beside the operands' own, their sum into a register beside the
         block's product, and in the next cycle the sum of the two halves is the product."""
-        signed = a.shape().signed or b.shape().signed
+        product_signed = a.shape().signed or b.shape().signed
 
-        def parts(x):
-            low = max(0, x.shape().width - DSP_WIDTH)
-            high = x[low:].as_signed() if signed else x[low:]
-            bits = [(x[r], r) for r in range(low)]
-            if signed and not x.shape().signed:
-                bits.append((x[-1], x.shape().width))
-            return low, high, bits
+        def split(x):
+            """l, and the (bit, weight exponent) terms of r."""
+            width, is_signed = x.shape().width, x.shape().signed
+            low, fix = operand_split(is_signed, width, product_signed)
+            return low, fix, [(r, r) for r in range(low)] + ([(width - 1, width)] if fix else [])
 
-        la, ha, _ = parts(a)
-        lb, hb, _ = parts(b)
-        product = ha * hb
+        def high(x, low, fix):                                  # x >> low, as the block reads it
+            return x[low:].as_signed() if x.shape().signed or fix else x[low:]
+
+        (la, fa, ra), (lb, fb, rb) = split(a), split(b)
+        product = high(a, la, fa) * high(b, lb, fb)
         top = Signal(product.shape(), name=f"mul{k}_top", reset_less=True, attrs={"keep": 1})
-        _, ha_in, ra = parts(a_in)
-        _, _, rb = parts(b_in)
-        terms = [Mux(bit, b_in << p, 0) for bit, p in ra]
-        terms += [Mux(bit, ha_in << (q + la), 0) for bit, q in rb]
+        terms = [Mux(a_in[i], b_in << p, 0) for i, p in ra]
+        terms += [Mux(b_in[i], high(a_in, la, fa) << (q + la), 0) for i, q in rb]
         held = []
         for n in range(0, len(terms), 2):
             pair = sum(terms[n + 1:n + 2], terms[n])
