@@ -24,6 +24,8 @@ class PixelStreams:
     ----------
     width, height : int
     pixels : (k,) int64, covered pixels, ``row * width + column``
+    triangle : (k,) int64, the mesh triangle seen at each
+    weight : (k, 3) float64, the perspective-correct weights of its three corners (sum 1)
     position, normal, tangent, bitangent : (k, 3) float64 (the last three unit length)
     uv : (k, 2) float64
     lights : (m, k, 3) float64, unit vectors towards each light
@@ -33,6 +35,8 @@ class PixelStreams:
     width: int
     height: int
     pixels: np.ndarray
+    triangle: np.ndarray
+    weight: np.ndarray
     position: np.ndarray
     normal: np.ndarray
     uv: np.ndarray
@@ -44,6 +48,7 @@ class PixelStreams:
     def select(self, keep):
         """The streams of the pixels where the boolean array ``keep`` (k,) holds."""
         return PixelStreams(width=self.width, height=self.height, pixels=self.pixels[keep],
+                            triangle=self.triangle[keep], weight=self.weight[keep],
                             position=self.position[keep], normal=self.normal[keep],
                             uv=self.uv[keep], tangent=self.tangent[keep],
                             bitangent=self.bitangent[keep], lights=self.lights[:, keep],
@@ -84,8 +89,8 @@ def pixel_streams(scene, width, height):
     clip = np.concatenate([mesh.positions, np.ones((len(mesh.positions), 1))], axis=1) \
         @ view_projection(scene.camera, width / height).T
     w = clip[:, 3]
-    tris = mesh.triangles
-    tris = tris[(w[tris] > NEAR).all(axis=1)]
+    kept = np.flatnonzero((w[mesh.triangles] > NEAR).all(axis=1))
+    tris = mesh.triangles[kept]
     inv_w = 1.0 / np.where(w > NEAR, w, 1.0)
     xy = np.stack([(clip[:, 0] * inv_w * 0.5 + 0.5) * width,
                    (0.5 - clip[:, 1] * inv_w * 0.5) * height], axis=1)
@@ -105,6 +110,7 @@ def pixel_streams(scene, width, height):
     bitangent = handed * np.cross(normal, tangent)
     lights = _unit(scene.lights[:, None, :] - position[None, :, :])
     view = _unit(np.asarray(scene.camera.eye, dtype=np.float64) - position)
-    return PixelStreams(width=width, height=height, pixels=frags.pixels, position=position,
+    return PixelStreams(width=width, height=height, pixels=frags.pixels,
+                        triangle=kept[frags.triangles], weight=weight, position=position,
                         normal=normal, uv=lerp(mesh.uvs), tangent=tangent, bitangent=bitangent,
                         lights=lights, view=view)
