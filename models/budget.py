@@ -42,7 +42,7 @@ from .reference import random_unit_pairs
 from .rom import cell_key_range, r_exact, r_of_key, rom_cells, rom_codes, rom_real_values
 
 __all__ = ["TERMS", "TERM_HELP", "BANDS", "Bound", "NoBound", "bound_terms", "error_bound",
-           "rounding_error", "budget_table", "band_row", "TIGHTNESS"]
+           "rounding_error", "budget_table", "band_row", "TIGHTNESS", "FRAME_TERM"]
 
 #: The budget's promise besides holding: in every band the measured worst case is at least
 #: this fraction of the bound (issue 2: "tight: at least half the bound").
@@ -198,6 +198,8 @@ def bound_terms(config, ny_max):
         A format of ``config`` could saturate for a band vector.
     """
     ny_max = _check_ny_max(ny_max)
+    if config.frame == "asset":
+        return _asset_frame_bound(config, ny_max)
     if config.r_from == "rsqrt":
         # The renormalizing datapath has a bound of its own (other terms).
         from .rsqrt_budget import rsqrt_bound
@@ -217,6 +219,26 @@ def bound_terms(config, ny_max):
     total = sum(terms.values())
     _check_no_saturation(config, total)
     return Bound(bound=total, terms=terms, component=comp, cell=int(cells["address"][k]))
+
+
+#: The term of the asset frame's rotation: its rounding to out_format.
+FRAME_TERM = "round_frame"
+
+
+def _asset_frame_bound(config, ny_max):
+    """The bound of a unit in the asset's frame against float64 formula (9) rotated by the
+    decoded fc, fs (and mirrored by fw): the unit frame's bound, each term times the
+    rotation's gain, plus the rotation's rounding. x' = fc x + fs y errs by at most
+    |(fc, fs)| |(ex, ey)| <= |(fc, fs)| sqrt(2) b, and |(fc, fs)| of a unit angle rounded to
+    nearest in frame_format is at most 1 + 2^-(F+1) sqrt(2)."""
+    unit = bound_terms(config.replace(frame="unit"), ny_max)
+    f = config.frame_format.frac_bits
+    gain = math.sqrt(2.0) * (1.0 + math.sqrt(2.0) * 2.0 ** -(f + 1))
+    terms = {name: value * gain for name, value in unit.terms.items()}
+    terms[FRAME_TERM] = datapath(config).rounding_error("xf.q")
+    total = sum(terms.values())
+    _check_no_saturation(config, total)
+    return Bound(bound=total, terms=terms, component=unit.component, cell=unit.cell)
 
 
 def error_bound(config, ny_max):

@@ -28,7 +28,7 @@ from .axes import AXES
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUES",
-           "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "SKIPS", "CONFIG_VERSION"]
+           "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "SKIPS", "FRAMES", "CONFIG_VERSION"]
 
 #: Where R comes from (:mod:`models.rom`): ``"ny"``, a ROM indexed by |Ny| (the paper,
 #: R = 1 / sqrt(1 - Ny^2)); ``"nxz"``, a ROM indexed by h = Nx^2 + Nz^2 of the rounded normal
@@ -74,25 +74,37 @@ TIMINGS = ("drawn", "closed")
 #: to the next vector (a new vector sooner than the initiation interval). The RTL refuses
 #: it on a schedule where the short path frees nothing (:func:`rtl._dataflow.plan`).
 SKIPS = ("none", "facing")
+#: The tangent frame of the outputs: ``"unit"``, the unit's own implicit frame T =
+#: normalize(E x N) (the paper; a normal map must be converted into it); ``"asset"``, the
+#: frame the asset's own normal map was baked in: three more inputs per vector, the cosine
+#: ``fc`` and sine ``fs`` (in ``frame_format``) of the angle of the asset's tangent about N
+#: in the unit's frame, and the handedness bit ``fw`` (1: the bitangent is -N x T), with
+#: which the unit rotates its x, y: x' = fc x + fs y, y' = +-(fc y - fs x) (four more
+#: products; :mod:`models.datapaths`).
+FRAMES = ("unit", "asset")
 #: Bumped whenever a field changes meaning or is added; JSON of another version is refused,
 #: except the older versions, each of which meant the defaults of the fields added since:
-#: version 1 (before ``r_from``, ``timing``, ``axis`` and ``skip``) ``r_from = "ny"``,
-#: ``timing = "drawn"``, ``axis = "y"``, ``skip = "none"``; version 2 (before ``axis``)
-#: ``axis = "y"``, ``skip = "none"``; version 3 (before ``skip``) ``skip = "none"``.
-CONFIG_VERSION = 4
+#: version 1 (before ``r_from``, ``timing``, ``axis``, ``skip`` and ``frame``) ``r_from =
+#: "ny"``, ``timing = "drawn"``, ``axis = "y"``, ``skip = "none"``, ``frame = "unit"``;
+#: version 2 (before ``axis``) ``axis = "y"`` and the later ones; version 3 (before
+#: ``skip``) ``skip = "none"``, ``frame = "unit"``; version 4 (before ``frame`` and
+#: ``frame_format``) ``frame = "unit"``, ``frame_format = "s1.9"``.
+CONFIG_VERSION = 5
 #: The fields each version added, with what a file of an older version meant by them.
-_ADDED = {2: {"r_from": "ny", "timing": "drawn"}, 3: {"axis": "y"}, 4: {"skip": "none"}}
+_ADDED = {2: {"r_from": "ny", "timing": "drawn"}, 3: {"axis": "y"}, 4: {"skip": "none"},
+          5: {"frame": "unit", "frame_format": "s1.9"}}
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
 MAX_IN_FRAC_BITS = 22
 
-_FORMAT_FIELDS = ("in_format", "out_format", "dot_format", "num_format", "rom_format")
+_FORMAT_FIELDS = ("in_format", "out_format", "dot_format", "num_format", "rom_format",
+                  "frame_format")
 _CHOICE_FIELDS = {
     "dot_rounding": ROUNDINGS, "num_rounding": ROUNDINGS, "out_rounding": ROUNDINGS,
     "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "r_from": R_SOURCES,
     "rom_index": ROM_INDEXES,
     "rom_value": ROM_VALUES,
     "pole_policy": POLE_POLICIES, "axis": AXES, "schedule": SCHEDULES, "timing": TIMINGS,
-    "skip": SKIPS,
+    "skip": SKIPS, "frame": FRAMES,
 }
 
 
@@ -131,11 +143,13 @@ class Config:
     timing: str = "drawn"
     multipliers: int = 5
     skip: str = "none"
+    frame: str = "unit"
+    frame_format: FixedFormat = _fmt("s1.9")
 
     def __post_init__(self):
         check_name(self)
         coerce_formats(self, _FORMAT_FIELDS)
-        for name in ("in_format", "out_format", "dot_format", "num_format"):
+        for name in ("in_format", "out_format", "dot_format", "num_format", "frame_format"):
             if not getattr(self, name).signed:
                 raise ValueError(f"`{name}` must be signed (sI.F), not {getattr(self, name)}")
         if self.rom_format.signed:
@@ -144,6 +158,9 @@ class Config:
             raise ValueError(f"`in_format` must have between 4 and {MAX_IN_FRAC_BITS} fraction "
                              f"bits, not {self.in_format}")
         check_choices(self, _CHOICE_FIELDS)
+        if self.frame_format.max_code < 1 << self.frame_format.frac_bits:
+            raise ValueError(f"`frame_format` must hold +1.0 (a cosine of 1: at least one "
+                             f"integer bit), not {self.frame_format}")
         entries = self.rom_entries
         if (not isinstance(entries, int) or isinstance(entries, bool) or entries < 16
                 or entries > 65536 or entries & (entries - 1)):

@@ -21,6 +21,17 @@ cell. Run-time skip (``config.skip = "facing"``) adds the one-bit input ``cull``
     skip = cull and S <= 0                          after the first three products
     x, y = 0, 0 where skip                          Xn*R, Yn*R need not run
     SAT, POLE of x and y cleared where skip; SKIP set
+
+The asset's frame (``config.frame = "asset"``) adds the inputs ``fc``, ``fs`` (the cosine and
+sine of the asset's tangent about N in the unit's frame, ``config.frame_format``) and the
+one-bit ``fw`` (1 where the asset's bitangent is -N x T), and rotates the unit frame's
+outputs into the asset's, after the pole policy and before run-time skip's clearing::
+
+    xu, yu = sat(x), sat(y)                         out_format
+    x = q(fc*xu + fs*yu,       out_format, out_rounding)
+    y = q(+-(fc*yu - fs*xu),   out_format, out_rounding)    - where fw
+
+(:func:`asset_frame`; the normal map is then the asset's own, not converted).
 """
 
 from functools import lru_cache
@@ -33,7 +44,7 @@ from .graph import GraphBuilder
 from .rom import rom_codes
 
 __all__ = ["datapath", "INPUTS", "OUTPUTS", "FORMULA9_PRODUCTS", "CULL", "CULL_FORMAT",
-           "SKIP_VALUE"]
+           "SKIP_VALUE", "FRAME_INPUTS", "FRAME_PRODUCTS", "frame_inputs", "asset_frame"]
 
 #: The input values, in port order, and the output values.
 INPUTS = ("ax", "ay", "az", "nx", "ny", "nz")
@@ -56,12 +67,52 @@ class _Bit(NamedTuple):
 
 CULL_FORMAT = _Bit()
 SKIP_VALUE = "skip"
+#: The input ports of the asset's frame (after ``cull``, where it is): the cosine, the sine,
+#: the handedness bit.
+FRAME_INPUTS = ("fc", "fs", "fw")
+#: The four products of the rotation into the asset's frame: name -> (left, right), of the
+#: unit frame's saturated outputs ``xu``, ``yu``.
+FRAME_PRODUCTS = {"fc*xu": ("fc", "xu"), "fs*yu": ("fs", "yu"), "fc*yu": ("fc", "yu"),
+                  "fs*xu": ("fs", "xu")}
 #: The eight products of formula (9): name -> (left, right) operands.
 FORMULA9_PRODUCTS = {
     "ax*nx": ("ax", "nx"), "ay*ny": ("ay", "ny"), "az*nz": ("az", "nz"),
     "ax*nz": ("ax", "nz"), "az*nx": ("az", "nx"),
     "ny*D": ("ny", "D"), "Xn*R": ("Xn", "R"), "Yn*R": ("Yn", "R"),
 }
+
+
+def frame_inputs(g, config):
+    """The ports of the asset's frame (:data:`FRAME_INPUTS`), where ``config.frame`` is
+    ``"asset"``."""
+    if config.frame == "asset":
+        g.input("fc", config.frame_format)
+        g.input("fs", config.frame_format)
+        g.input("fw", CULL_FORMAT)
+
+
+def asset_frame(g, config, x, y):
+    """Rotate the unit frame's ``x``, ``y`` (values with the output's binary point, not yet
+    saturated) into the asset's frame (the module docstring); returns the new ``x``, ``y``
+    (the output's binary point, not saturated) and the SAT flags of the unit frame's."""
+    c = config
+    ff = c.frame_format.frac_bits
+    g.step = "xu"
+    g.saturate("xu", x, c.out_format, flag="sat_xu")
+    g.step = "yu"
+    g.saturate("yu", y, c.out_format, flag="sat_yu")
+    for name, (left, right) in FRAME_PRODUCTS.items():
+        g.step = name
+        g.mul(name, left, right)
+    g.step = "xf"
+    g.add("xf.sum", [(1, "fc*xu"), (1, "fs*yu")])
+    x = g.shift("xf.q", "xf.sum", ff, c.out_rounding, term="round_frame")
+    g.step = "yf"
+    g.add("yf.sum", [(1, "fc*yu"), (-1, "fs*xu")])
+    g.negate("-yf.sum", "yf.sum")
+    g.select("yf.w", "fw", "-yf.sum", "yf.sum")
+    y = g.shift("yf.q", "yf.w", ff, c.out_rounding, term="round_frame")
+    return x, y, ["sat_xu", "sat_yu"]
 
 
 @lru_cache(maxsize=64)
@@ -95,6 +146,7 @@ def datapath(config):
     skipping = c.skip != "none"
     if skipping:
         g.input(CULL, CULL_FORMAT)
+    frame_inputs(g, c)
     # R: the key, its ROM address and the pole flag, the ROM read.
     if c.r_from == "nxz":
         g.step = "h"
@@ -135,31 +187,46 @@ def datapath(config):
     for name in ("Xn*R", "Yn*R"):
         g.step = name
         g.mul(name, *FORMULA9_PRODUCTS[name])
-    g.step = "out"
+    # The unit frame's x and y: in the output step, or in a step each where the rotation
+    # into the asset's frame reads them (x as soon as Xn*R exists).
+    asset = c.frame == "asset"
+    g.step = "xu" if asset else "out"
     fprod = c.num_format.frac_bits + c.rom_format.frac_bits
     fout = c.out_format.frac_bits
     x = g.shift("x.q", "Xn*R", fprod - fout, c.out_rounding, term="round_out")
+    g.step = "yu" if asset else "out"
     y = g.shift("y.q", "Yn*R", fprod - fout, c.out_rounding, term="round_out")
+    g.step = "out"
     z = g.shift("z.q", "S", 2 * fin - fout, c.out_rounding, term="round_out")
     if c.pole_policy == "axis":
         # The limit of the frame with azimuth 0: (ax, -sign(ny) az, Axyz).
+        g.step = "xu" if asset else "out"
         g.shift("x.axis", "ax", fin - fout, c.out_rounding)
+        g.step = "yu" if asset else "out"
         g.is_negative("ny<0", "ny")
         g.negate("-az", "az")
         g.select("y.axis_src", "ny<0", "az", "-az")
         g.shift("y.axis", "y.axis_src", fin - fout, c.out_rounding)
+        g.step = "xu" if asset else "out"
         x = g.select("x.pole", "pole", "x.axis", x)
+        g.step = "yu" if asset else "out"
         y = g.select("y.pole", "pole", "y.axis", y)
     pole = "pole"
     sats = ["sat_d", "sat_xn", "sat_yn", "sat_x", "sat_y", "sat_z"]
+    inner = 3           # the flags of the values inside the unit that only x and y read
+    if c.frame == "asset":
+        x, y, frame_sats = asset_frame(g, c, x, y)
+        sats[inner:inner] = frame_sats
+        inner += len(frame_sats)
     if skipping:
         # The short path's x and y are 0, whatever its multipliers did; the flags that speak
         # of them are cleared.
         x = g.clear("x.skip", SKIP_VALUE, x)
         y = g.clear("y.skip", SKIP_VALUE, y)
         pole = g.clear("pole.live", SKIP_VALUE, "pole")
-        sats[:3] = [g.clear(f"{s}.live", SKIP_VALUE, s) for s in sats[:3]]
+        sats[:inner] = [g.clear(f"{s}.live", SKIP_VALUE, s) for s in sats[:inner]]
     outs = []
+    g.step = "out"
     for name, value in zip(OUTPUTS, (x, y, z)):
         outs.append(g.saturate(name, value, c.out_format, flag=f"sat_{name}")[0])
     flags = [(Flag.POLE, pole), *((Flag.SAT, s) for s in sats)]

@@ -15,7 +15,8 @@ from .evaluate import compile_graph
 from .flags import Flag, has_skip
 
 __all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "run_vectors",
-           "transform_floats", "encode_inputs", "cull_bits", "cull_column", "CHUNK"]
+           "transform_floats", "encode_inputs", "encode_frame", "cull_bits", "cull_column",
+           "frame_codes", "extra_columns", "CHUNK"]
 
 #: Vectors per chunk: the dozen int64 columns of one chunk stay in a 2 MiB cache
 #: (measured fastest on this machine among 1024..16384).
@@ -51,8 +52,9 @@ def _program(config):
 
 
 def transform_columns(columns, config, *, chunk=CHUNK):
-    """The model's core on six contiguous int64 columns ax, ay, az, nx, ny, nz (and a
-    seventh, ``cull``, for a unit with run-time skip; 0 where it is left out).
+    """The model's core on six contiguous int64 columns ax, ay, az, nx, ny, nz (and after
+    them ``cull`` for a unit with run-time skip, fc, fs, fw for a unit in the asset's frame:
+    nothing skipped and the identity rotation where they are left out).
 
     Parameters
     ----------
@@ -65,9 +67,10 @@ def transform_columns(columns, config, *, chunk=CHUNK):
     flags : (n,) int64
     """
     columns = np.ascontiguousarray(columns, dtype=np.int64)
-    if has_skip(config) and len(columns) == 6:
-        # A unit with run-time skip has a seventh port, cull: 0 (nothing skipped).
-        columns = np.concatenate([columns, np.zeros((1, columns.shape[1]), dtype=np.int64)])
+    if len(columns) == 6 and len(datapath(config).inputs) > 6:
+        # A unit with run-time skip has a port cull (0: nothing skipped), one in the asset's
+        # frame fc, fs, fw (the identity rotation).
+        columns = np.concatenate([columns, np.stack(extra_columns(columns.shape[1], config))])
     program = _program(config)
     count = columns.shape[1]
     flags = np.zeros(count, dtype=np.int64)
@@ -80,7 +83,7 @@ def transform_columns(columns, config, *, chunk=CHUNK):
     return out, flags
 
 
-def transform_codes(a, n, config, *, cull=None, chunk=CHUNK):
+def transform_codes(a, n, config, *, cull=None, frame=None, chunk=CHUNK):
     """Run the unit on integer codes.
 
     Parameters
@@ -90,6 +93,9 @@ def transform_codes(a, n, config, *, cull=None, chunk=CHUNK):
     config : Config
     cull : (n,) of 0 and 1, the ``cull`` input of a unit with run-time skip
         (``config.skip``; :func:`cull_bits`); None: 0 for every vector (nothing skipped)
+    frame : (n, 3) integer, the ``fc``, ``fs`` codes (``config.frame_format``) and the ``fw``
+        bit of a unit in the asset's frame (``config.frame = "asset"``; :func:`frame_codes`);
+        None: the identity rotation for every vector (fc = 1, fs = 0, fw = 0)
 
     Returns
     -------
@@ -99,7 +105,8 @@ def transform_codes(a, n, config, *, cull=None, chunk=CHUNK):
     n = as_codes(n, "n")
     if a.shape != n.shape:
         raise ValueError(f"`a` and `n` must have the same shape, not {a.shape} and {n.shape}")
-    return run_vectors([a, n, *cull_column(cull, len(a), config)], config, chunk=chunk)
+    return run_vectors([a, n, *extra_columns(len(a), config, cull=cull, frame=frame)], config,
+                       chunk=chunk)
 
 
 def cull_bits(cull, count):
@@ -124,6 +131,58 @@ def cull_column(cull, count, config):
                              f"configuration {config.name!r} has `skip` 'none'")
         return []
     return [np.zeros(count, dtype=np.int64) if cull is None else cull_bits(cull, count)]
+
+
+def frame_codes(frame, count, config):
+    """``frame`` as the three (count,) int64 columns fc, fs, fw of ``config``'s unit in the
+    asset's frame, or a ValueError that names what is wrong (codes outside
+    ``config.frame_format``, an ``fw`` other than 0 and 1). None: the identity rotation."""
+    fmt = config.frame_format
+    if frame is None:
+        return [np.full(count, 1 << fmt.frac_bits, dtype=np.int64),
+                np.zeros(count, dtype=np.int64), np.zeros(count, dtype=np.int64)]
+    codes = np.asarray(frame)
+    if codes.shape != (count, 3):
+        raise ValueError(f"`frame` must have shape ({count}, 3) (fc, fs, fw a vector), not "
+                         f"{codes.shape}")
+    if not np.issubdtype(codes.dtype, np.integer):
+        raise ValueError(f"`frame` must hold integer codes, not {codes.dtype}")
+    codes = codes.astype(np.int64)
+    cs = codes[:, :2]
+    if count and (cs.min() < fmt.min_code or cs.max() > fmt.max_code):
+        bad = cs[(cs < fmt.min_code) | (cs > fmt.max_code)][0]
+        raise ValueError(f"`frame` fc and fs must be codes of {fmt} ({fmt.min_code}.."
+                         f"{fmt.max_code}), not {int(bad)}")
+    w = codes[:, 2]
+    if count and (w.min() < 0 or w.max() > 1):
+        bad = w[(w < 0) | (w > 1)][0]
+        raise ValueError(f"`frame` fw must be 0 or 1, not {int(bad)}")
+    return [np.ascontiguousarray(codes[:, k]) for k in range(3)]
+
+
+def extra_columns(count, config, *, cull=None, frame=None):
+    """The one-bit and frame ports' columns of ``config``'s unit for :func:`run_vectors`, in
+    port order: ``cull`` (:func:`cull_column`), then fc, fs, fw (:func:`frame_codes`) where
+    ``config.frame`` is ``"asset"`` (where it is not, ``frame`` must be None)."""
+    columns = cull_column(cull, count, config)
+    if getattr(config, "frame", "unit") != "asset":
+        if frame is not None:
+            raise ValueError(f"`frame` is an input only of a unit in the asset's frame; "
+                             f"configuration {config.name!r} has `frame` 'unit'")
+        return columns
+    return columns + frame_codes(frame, count, config)
+
+
+def encode_frame(frame, config):
+    """Float (n, 3) cosine, sine and handedness (+-1) of the asset's frame to the codes
+    :func:`frame_codes` takes: rounded to nearest and saturated to ``config.frame_format``,
+    fw = 1 where the handedness is negative."""
+    frame = np.asarray(frame, dtype=np.float64)
+    if frame.ndim != 2 or frame.shape[1] != 3:
+        raise ValueError(f"`frame` must have shape (n, 3) (cosine, sine, handedness), not "
+                         f"{frame.shape}")
+    codes, _ = config.frame_format.encode(frame[:, :2])
+    return np.concatenate([codes, (frame[:, 2:] < 0).astype(np.int64)], axis=1)
 
 
 def run_vectors(vectors, config, *, chunk=CHUNK):
@@ -185,9 +244,10 @@ def encode_inputs(vectors, config):
     return codes[:, :3], codes[:, 3:], clipped.any(axis=1)
 
 
-def transform_floats(vectors, config, *, cull=None):
+def transform_floats(vectors, config, *, cull=None, frame=None):
     """Float (n, 6) in, like ``tangent-unit model``: encode, run, decode (``cull``: as
-    :func:`transform_codes` takes it).
+    :func:`transform_codes` takes it; ``frame``: float (n, 3) as :func:`encode_frame` takes
+    it).
 
     Returns
     -------
@@ -195,7 +255,8 @@ def transform_floats(vectors, config, *, cull=None):
     result : FixedResult (``flags`` include :data:`~models.flags.Flag.CLIP` from encoding)
     """
     a, n, clipped = encode_inputs(vectors, config)
-    result = transform_codes(a, n, config, cull=cull)
+    codes = None if frame is None else encode_frame(frame, config)
+    result = transform_codes(a, n, config, cull=cull, frame=codes)
     flags = result.flags | np.where(clipped, int(Flag.CLIP), 0)
     result = FixedResult(codes=result.codes, flags=flags)
     return config.out_format.decode(result.codes), result

@@ -11,7 +11,8 @@ import numpy as np
 from .axes import to_unit_axes
 
 __all__ = ["polar_angles", "polar_rotation", "closed_form", "implicit_frame", "tbn_transform",
-           "inverse_transform", "normalize", "unit_normal", "random_unit_pairs"]
+           "inverse_transform", "normalize", "unit_normal", "random_unit_pairs",
+           "asset_rotation"]
 
 
 def _vec(x, name):
@@ -106,3 +107,13 @@ def inverse_transform(v, n):
     t, b = implicit_frame(n)
     n = _vec(n, "n")
     return v[..., 0:1] * t + v[..., 1:2] * b + v[..., 2:3] * n
+
+
+def asset_rotation(out, frame):
+    """The unit frame's tangent-space vectors ``out`` (..., 3) in the asset's frame:
+    ``frame`` (..., 3) holds the cosine c and sine s of the asset's tangent about N in the
+    unit's frame and its handedness w (+-1): ``(c x + s y, w (c y - s x), z)``."""
+    out, frame = _vec(out, "out"), _vec(frame, "frame")
+    c, s, w = frame[..., 0], frame[..., 1], frame[..., 2]
+    x, y = out[..., 0], out[..., 1]
+    return np.stack([c * x + s * y, w * (c * y - s * x), out[..., 2]], axis=-1)

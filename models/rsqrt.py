@@ -34,6 +34,7 @@ import numpy as np
 from .axes import unit_order
 from .fixed import FixedFormat
 from .flags import Flag
+from .datapaths import asset_frame, frame_inputs
 from .graph import GraphBuilder
 from .rom import pack_words
 
@@ -145,6 +146,7 @@ def rsqrt_datapath(config):
     for port in _INPUTS:
         vector, k = port[0], "xyz".index(port[1])
         g.input(vector + "xyz"[order.index(k)], c.in_format, port=port)
+    frame_inputs(g, c)
     if c.pole_policy == "axis":
         # The limit of the frame with azimuth 0, (ax, -sign(ny) az), made at once so that
         # only these two are carried to the output (not ax, az and ny).
@@ -201,7 +203,10 @@ def rsqrt_datapath(config):
     x = g.shift("x.q", "x.sum", fx - fout, c.out_rounding, term="round_out")
     if c.pole_policy == "axis":
         x = g.select("x.pole", "pole", "x.axis", x)
-    g.saturate("x", x, c.out_format, flag="sat_x")
+    if c.frame == "asset":
+        x_unit = x          # rotated into the asset's frame once y exists
+    else:
+        g.saturate("x", x, c.out_format, flag="sat_x")
     g.step = "Hk"
     hfmt = _small(num)
     g.scale("Hk.wide", "h", "k")
@@ -247,6 +252,11 @@ def rsqrt_datapath(config):
     y = g.shift("y.q", "y.sum", fx - fout, c.out_rounding, term="round_out")
     if c.pole_policy == "axis":
         y = g.select("y.pole", "pole", "y.axis", y)
+    frame_sats = []
+    if c.frame == "asset":
+        x, y, frame_sats = asset_frame(g, c, x_unit, y)
+        g.step = "out"
+        g.saturate("x", x, c.out_format, flag="sat_x")
     g.saturate("y", y, c.out_format, flag="sat_y")
     g.step = "z"
     fz = f2 + 2
@@ -257,7 +267,7 @@ def rsqrt_datapath(config):
     g.saturate("z", z, c.out_format, flag="sat_z")
     g.step = "out"
     sats = ["sat_xk", "sat_hk", "sat_pk", "sat_xq", "sat_hq", "sat_pq", "sat_yq", "sat_y1",
-            "sat_g", "sat_d",
+            "sat_g", "sat_d", *frame_sats,
             "sat_x", "sat_y", "sat_z"]
     g.output(["x", "y", "z"],
              g.pack("flags", [(Flag.POLE, "pole"), *((Flag.SAT, s) for s in sats)]))

@@ -26,7 +26,7 @@ from .datapaths import FORMULA9_PRODUCTS, datapath
 from .graph import COMBINATIONAL
 
 __all__ = ["PRODUCTS", "Slot", "Schedule", "SCHEDULE_TABLE", "schedule_for",
-           "asap_schedule", "modulo_schedule", "operand_shape"]
+           "asap_schedule", "modulo_schedule", "fill_schedule", "operand_shape"]
 
 #: The eight products of formula (9): name -> (left operand, right operand).
 #: ``D`` is Axyz quantized, ``Xn``/``Yn`` the quantized numerators, ``R`` the ROM value.
@@ -240,6 +240,51 @@ def modulo_schedule(graph, ii, multipliers, name="ii2"):
                     f"{sum(need)} multipliers", tuple(s.product for s in slots))
 
 
+def fill_schedule(schedule, graph):
+    """``schedule`` (a table) with the products of ``graph`` that it has no slot for placed
+    in its idle slots: in graph order, each in the first cycle its operands exist, or
+    later, on the first multiplier whose phase modulo the initiation interval is free then,
+    the multiplier whose operands widen least first (:func:`_growth`). The table's own
+    slots and its initiation interval stay.
+
+    Raises
+    ------
+    ValueError
+        A product finds no free phase on any multiplier.
+    """
+    ii, count = schedule.ii, schedule.multipliers
+    table = {slot.product: slot for slot in schedule.slots}
+    shape = {v.name: (v.signed, v.width) for v in graph.values.values()}
+    taken = {k: {s.cycle % ii for s in schedule.on(k)} for k in range(1, count + 1)}
+    sides = {k: ([], []) for k in range(1, count + 1)}
+    for slot in schedule.slots:
+        left, right = graph.products[slot.product]
+        sides[slot.multiplier][0].append(shape[left])
+        sides[slot.multiplier][1].append(shape[right])
+    extra = [p for p in graph.products if p not in table]
+
+    def place(node, earliest):
+        if node.name in table:
+            return table[node.name].cycle, table[node.name].multiplier
+        shapes = tuple(shape[v] for v in node.inputs)
+        free = [(cycle, _growth(sides[k], shapes), k)
+                for cycle in range(earliest, earliest + ii) for k in range(1, count + 1)
+                if cycle % ii not in taken[k]]
+        if not free:
+            raise ValueError(f"schedule {schedule.name!r} has no idle slot for product "
+                             f"{node.name} of {graph.name} (its {count} multipliers are busy "
+                             f"in every cycle modulo {ii})")
+        cycle, _, k = min(free)
+        taken[k].add(cycle % ii)
+        sides[k][0].append(shapes[0])
+        sides[k][1].append(shapes[1])
+        return cycle, k
+
+    slots = _list_schedule(graph, place)
+    return Schedule(schedule.name, slots, f"{schedule.summary}, and {', '.join(extra)} in "
+                    f"its idle slots", tuple(s.product for s in slots))
+
+
 def schedule_for(config, graph=None):
     """The schedule of ``config`` for its datapath ``graph`` (by default
     :func:`models.datapaths.datapath` of ``config``), checked against the graph's products and
@@ -250,7 +295,11 @@ def schedule_for(config, graph=None):
         raise ValueError(f"unknown schedule {config.schedule!r}; expected one of "
                          f"{', '.join(SCHEDULE_TABLE)}")
     schedule = SCHEDULE_TABLE[config.schedule]
-    if set(graph.products) != set(schedule.products):
+    if set(graph.products) > set(schedule.products) and config.schedule in ("figure2", "ii2-4"):
+        # A datapath with more products than formula (9)'s (the asset's frame): Figure 2's
+        # idle slots take them.
+        schedule = fill_schedule(schedule, graph)
+    elif set(graph.products) != set(schedule.products):
         if config.schedule == "ii2":
             schedule = modulo_schedule(graph, 2, config.multipliers)
         elif config.schedule != "pipelined":

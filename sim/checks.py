@@ -9,7 +9,7 @@ from models.baseline_budget import Contract, classic_bound
 from models.baseline_model import classic_reference
 from models.budget import NoBound, error_bound
 from models.flags import Flag
-from models.reference import closed_form, normalize
+from models.reference import asset_rotation, closed_form, normalize
 from rtl._dataflow import plan
 from rtl.tangent_unit import output_buffer_depth
 from .results import Mismatch
@@ -24,7 +24,7 @@ __all__ = ["float_errors", "budget_violations", "classic_budget_violations", "co
 BOUND_BINS = 256
 
 
-def float_errors(a, n, codes, config, *, floats=None):
+def float_errors(a, n, codes, config, *, floats=None, frame=None):
     """Largest absolute error of any component of each output against formula (9) in float64.
 
     Parameters
@@ -32,6 +32,8 @@ def float_errors(a, n, codes, config, *, floats=None):
     a, n : (m, 3) int64, ``config.in_format``, the inputs of each output
     codes : (m, 3) int64, ``config.out_format``
     floats : (m, 6) float64, the inputs before quantization (default: the decoded codes)
+    frame : (m, 3) int64, the fc, fs codes and fw bits of a unit in the asset's frame (the
+        reference is rotated by the decoded fc, fs; None: the identity)
 
     Returns
     -------
@@ -49,6 +51,10 @@ def float_errors(a, n, codes, config, *, floats=None):
         # frame by (|N| - 1) R^2 where the decoded codes are not unit.
         nf = normalize(nf)
     ref = closed_form(af, nf, axis=config.axis)
+    if getattr(config, "frame", "unit") == "asset" and frame is not None:
+        frame = np.asarray(frame)
+        cs = config.frame_format.decode(frame[:, :2])
+        ref = asset_rotation(ref, np.concatenate([cs, 1.0 - 2.0 * frame[:, 2:]], axis=1))
     got = config.out_format.decode(codes)
     return np.abs(got - ref).max(axis=1), np.abs(nf[:, axis_index(config.axis)])
 
@@ -68,7 +74,7 @@ def _bounds(config, ny):
     return bounds[inverse], reason
 
 
-def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=None):
+def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=None, frame=None):
     """Mismatches of kind ``"budget"``: outputs whose float error is above the bound.
 
     Outputs that belong to no vector (``indices`` -1), pole-flagged vectors (by the model
@@ -86,7 +92,8 @@ def budget_violations(a, n, config, codes, flags, indices, exp_flags, floats=Non
     if positions.size == 0:
         return [], float("nan"), float("nan"), ""
     error, ny = float_errors(a[idx], n[idx], codes[positions], config,
-                             floats=None if floats is None else floats[idx])
+                             floats=None if floats is None else floats[idx],
+                             frame=None if frame is None else np.asarray(frame)[idx])
     bound, reason = _bounds(config, ny)
     bounded = np.isfinite(bound)
     note = ""

@@ -20,7 +20,7 @@ import numpy as np
 from amaranth.sim import Simulator
 
 from models.files import atomic_output
-from models.fixed_model import as_codes, cull_column, transform_codes
+from models.fixed_model import as_codes, extra_columns, transform_codes
 from models.flags import Flag, rtl_flags
 from models.baseline_model import classic_codes
 from rtl.tangent_unit import OUTPUTS, TangentUnit, input_names
@@ -98,7 +98,8 @@ def _check_args(a, n, config, floats, p_in, p_out, reset_at, reset_cycles, mean_
 
 def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_stall=None,
              idle="random", seed=0, vcd=None, reset_at=None, reset_cycles=1,
-             model=transform_codes, check_budget=True, check_timing=True, cull=None):
+             model=transform_codes, check_budget=True, check_timing=True, cull=None,
+             frame=None):
     """Run a stream of vectors through the unit, cycle by cycle, and check every output.
 
     Parameters
@@ -133,6 +134,8 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
     cull : (k,) of 0 and 1, the ``cull`` input of a unit with run-time skip
         (``config.skip``), passed to ``model`` too; None: 0 for every vector. Outputs on
         the short path are checked bit for bit, not against the budget.
+    frame : (k, 3) int64, the fc, fs codes and fw bits of a unit in the asset's frame
+        (``config.frame``), passed to ``model`` too; None: the identity rotation.
 
     Returns
     -------
@@ -141,8 +144,9 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
     a, n, floats, p_in, p_out = _check_args(a, n, config, floats, p_in, p_out, reset_at,
                                             reset_cycles, mean_stall, idle)
     unit = TangentUnit(config) if unit is None else unit
-    extra = cull_column(cull, len(a), config)
-    expected = model(a, n, config) if cull is None else model(a, n, config, cull=cull)
+    extra = extra_columns(len(a), config, cull=cull, frame=frame)
+    given = {k: v for k, v in (("cull", cull), ("frame", frame)) if v is not None}
+    expected = model(a, n, config, **given)
     out = _stream(unit, config, [*a.T, *n.T, *extra], a, n, expected, p_in=p_in, p_out=p_out,
                   mean_stall=mean_stall, idle=idle, seed=seed, vcd=vcd, reset_at=reset_at,
                   reset_cycles=reset_cycles, check_timing=check_timing)
@@ -150,7 +154,8 @@ def simulate(a, n, config, *, unit=None, floats=None, p_in=0.0, p_out=0.0, mean_
     note = ""
     if check_budget:
         budget, max_error, bound, note = budget_violations(
-            a, n, config, out["codes"], out["flags"], out["indices"], out["exp_flags"], floats)
+            a, n, config, out["codes"], out["flags"], out["indices"], out["exp_flags"], floats,
+            frame=frame)
         out["mismatches"] += budget
     return _result(out, max_error, bound, note)
 

@@ -113,7 +113,7 @@ def test_from_dict_errors():
     with pytest.raises(ValueError, match=r"^unknown configuration field 'rom_entires'; "
                                          r"did you mean 'rom_entries'\?$"):
         Config.from_dict({**data, "rom_entires": 1024})
-    with pytest.raises(ValueError, match=r"^configuration `version` must be 4, not 99$"):
+    with pytest.raises(ValueError, match=r"^configuration `version` must be 5, not 99$"):
         Config.from_dict({**data, "version": 99})
     with pytest.raises(ValueError, match=r"^a configuration must be valid JSON: "):
         Config.from_json("{nope")
@@ -123,32 +123,58 @@ def test_from_dict_errors():
 
 def test_version_1_files_meant_the_paper_key():
     data = preset("accurate").to_dict()
-    del data["r_from"], data["timing"], data["axis"], data["skip"]
+    del data["r_from"], data["timing"], data["axis"], data["skip"], data["frame"], \
+        data["frame_format"]
     assert Config.from_dict({**data, "version": 1}) == preset("accurate")
     with pytest.raises(UserError, match=r"^configuration lacks fields 'r_from', 'axis', "
-                                        r"'timing', 'skip'$"):
+                                        r"'timing', 'skip', 'frame', 'frame_format'$"):
         Config.from_dict(data)
 
 
 def test_version_2_files_meant_the_paper_axis():
     data = preset("accurate").replace(axis="z").to_dict()
-    del data["axis"], data["skip"]
+    del data["axis"], data["skip"], data["frame"], data["frame_format"]
     assert Config.from_dict({**data, "version": 2}) == preset("accurate")
     # A version 2 file that names an axis is not a version 2 file.
-    with pytest.raises(UserError, match=r"^configuration `version` must be 4, not 2$"):
+    with pytest.raises(UserError, match=r"^configuration `version` must be 5, not 2$"):
         Config.from_dict({**data, "version": 2, "axis": "z"})
-    with pytest.raises(UserError, match=r"^configuration lacks fields 'axis', 'skip'$"):
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'axis', 'skip', "
+                                        r"'frame', 'frame_format'$"):
         Config.from_dict(data)
 
 
 def test_version_3_files_meant_no_skip():
     data = preset("paper").replace(skip="facing").to_dict()
-    del data["skip"]
+    del data["skip"], data["frame"], data["frame_format"]
     assert Config.from_dict({**data, "version": 3}) == preset("paper")
-    with pytest.raises(UserError, match=r"^configuration `version` must be 4, not 3$"):
+    with pytest.raises(UserError, match=r"^configuration `version` must be 5, not 3$"):
         Config.from_dict({**data, "version": 3, "skip": "facing"})
-    with pytest.raises(UserError, match=r"^configuration lacks field 'skip'$"):
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'skip', 'frame', "
+                                        r"'frame_format'$"):
         Config.from_dict(data)
+
+
+def test_version_4_files_meant_the_unit_frame():
+    data = preset("paper").replace(frame="asset", frame_format="s1.7").to_dict()
+    del data["frame"], data["frame_format"]
+    assert Config.from_dict({**data, "version": 4}) == preset("paper")
+    with pytest.raises(UserError, match=r"^configuration `version` must be 5, not 4$"):
+        Config.from_dict({**data, "version": 4, "frame": "asset"})
+    with pytest.raises(UserError, match=r"^configuration lacks fields 'frame', "
+                                        r"'frame_format'$"):
+        Config.from_dict(data)
+
+
+def test_frame_is_checked():
+    with pytest.raises(ValueError, match=r"^`frame` must be one of 'unit', 'asset', not "
+                                         r"'assets'; did you mean 'asset'\?$"):
+        Config(frame="assets")
+    with pytest.raises(ValueError, match=r"^`frame_format` must hold \+1.0 \(a cosine of 1: at "
+                                         r"least one integer bit\), not s0.9$"):
+        Config(frame_format="s0.9")
+    with pytest.raises(ValueError, match=r"^`frame_format` must be signed \(sI.F\), not "
+                                         r"u1.9$"):
+        Config(frame_format="u1.9")
 
 
 def test_skip_is_checked():

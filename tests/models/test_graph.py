@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from models.config import Config, PRESETS, preset
-from models.datapaths import datapath
+from models.datapaths import FRAME_PRODUCTS, datapath
 from models.evaluate import compile_graph
 from models.fixed import FixedFormat
 from models.flags import Flag
@@ -14,6 +14,7 @@ from models.rom import pole_address, rom_address, rom_codes
 from amaranth.hdl import Signal, signed
 from rtl._arith import rom_address as rtl_rom_address
 from rtl.schedule import schedule_for
+from models.schedules import SCHEDULE_TABLE
 
 S114 = FixedFormat.parse("s1.14")
 
@@ -85,13 +86,39 @@ def test_op_count_is_the_graphs(name):
 def test_a_schedule_that_cannot_run_the_graph_is_refused():
     # Refused when the configuration is made, so that what validates can be built.
     with pytest.raises(ValueError, match=r"^schedule 'figure2' cannot run the datapath of "
-                                         r"configuration 'nxz': it has no slot for product "
-                                         r"nx\*nx$"):
-        preset("nxz").replace(schedule="figure2", multipliers=5)
+                                         r"configuration 'floor': it has no slot for product "
+                                         r"D\*frac$"):
+        preset("floor").replace(schedule="figure2", multipliers=5)
+    with pytest.raises(ValueError, match=r"^schedule 'ii2-4' has no idle slot for product "
+                                         r"fc\*xu of the datapath of configuration "
+                                         r"'accurate' \(its 4 multipliers are busy in every "
+                                         r"cycle modulo 2\)$"):
+        preset("accurate").replace(frame="asset")
     assert schedule_for(preset("nxz")).multipliers == 10
     with pytest.raises(ValueError, match=r"^schedule 'pipelined' needs 10 multipliers, but "
                                          r"`multipliers` is 8$"):
         preset("nxz").replace(multipliers=8)
+
+
+def test_figure2_idle_slots_take_a_datapaths_further_products():
+    # Figure 2 uses 8 of its 20 multiplier slots: h = nx^2 + nz^2 of nxz, or the rotation
+    # into the asset's frame, run in the others, at the same II on the same 5 multipliers,
+    # each product no earlier than its operands exist, the table's own slots unchanged.
+    table = {s.product: s for s in SCHEDULE_TABLE["figure2"].slots}
+    for config in (preset("nxz").replace(schedule="figure2", multipliers=5),
+                   preset("paper").replace(frame="asset")):
+        graph = datapath(config)
+        schedule = schedule_for(config)
+        assert (schedule.multipliers, schedule.ii) == (5, 4)
+        assert sorted(s.product for s in schedule.slots) == sorted(graph.products)
+        assert all(schedule.slot(p) == slot for p, slot in table.items())
+        for m in range(1, 6):
+            phases = [s.cycle % 4 for s in schedule.on(m)]
+            assert len(phases) == len(set(phases))
+    frame = schedule_for(preset("paper").replace(frame="asset"))
+    # xu exists once Xn*R (cycle 2) is read, yu once Yn*R (cycle 3) is.
+    assert {p: (frame.slot(p).cycle, frame.slot(p).multiplier) for p in FRAME_PRODUCTS} == {
+        "fc*xu": (3, 1), "fs*xu": (3, 2), "fs*yu": (4, 4), "fc*yu": (5, 1)}
 
 
 def test_evaluator_reuses_columns_and_writes_outputs_in_place():
