@@ -182,7 +182,11 @@ def screen_derivatives(scene, streams, *, derivatives="exact"):
     corner, xy, inv_w, w = _corners(scene, streams)
     bx, by = _screen_gradients(xy)
     dx, dy = DERIVATIVES[derivatives](streams, bx, by, inv_w, w)
-    p, uv = scene.mesh.positions[corner], scene.mesh.uvs[corner]
+    # The weights' derivatives sum to 0: take the corners relative to the first, so that an
+    # attribute equal at the three corners has derivative 0 exactly.
+    p, uv = (a[corner][:, 1:] - a[corner][:, :1] for a in (scene.mesh.positions,
+                                                           scene.mesh.uvs))
+    dx, dy = dx[:, 1:], dy[:, 1:]
     return (np.einsum("kc,kcd->kd", dx, p), np.einsum("kc,kcd->kd", dy, p),
             np.einsum("kc,kcd->kd", dx, uv), np.einsum("kc,kcd->kd", dy, uv))
 
