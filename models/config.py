@@ -170,6 +170,10 @@ class Config:
             raise ValueError(f"`rom_index` must be 'segmented' when `r_from` is 'nxz' (R = "
                              f"1 / sqrt(h) needs cells that shrink as h goes to 0), not "
                              f"{self.rom_index!r}")
+        if self.r_from == "rsqrt" and self.skip != "none":
+            raise ValueError(f"`skip` must be 'none' when `r_from` is 'rsqrt' (its datapath "
+                             f"has no short path: A . N is known only after its last "
+                             f"products), not {self.skip!r}")
         if self.r_from == "rsqrt" and (self.rom_index, self.rom_value) != ("uniform", "minimax"):
             raise ValueError(f"`rom_index` and `rom_value` must be 'uniform' and 'minimax' when "
                              f"`r_from` is 'rsqrt' (cells on the normalized m, each centred "

@@ -9,8 +9,10 @@ import time
 import numpy as np
 
 from .convert import convert_normal_map
+from .frames import asset_frames
 from .mesh import decode_normal_map
-from .shading import blinn_phong, classic_vectors, formula_vectors, model_vectors, to_levels
+from .shading import (asset_formula_vectors, asset_model_vectors, blinn_phong, classic_vectors,
+                      formula_vectors, model_vectors, to_levels)
 from .streams import pixel_streams
 from .texture import sample_bilinear
 
@@ -27,7 +29,10 @@ class Frame:
     streams : PixelStreams
     converted : ConvertedMap
     values : dict, way -> (k,) float64 shaded values of the covered pixels (``"classic"``,
-        ``"formula"``, and each configuration's name)
+        ``"formula"``, ``"formula-asset"`` where a configuration is in the asset's frame,
+        and each configuration's name)
+    frames : AssetFrames of the mesh (:mod:`scenes.frames`), or None where no
+        configuration is in the asset's frame
     seconds : dict, ``"convert"`` (the map, once per asset), ``"streams"`` (rasterization),
         and per configuration the frame end to end: streams, the model, lookups and shading
     """
@@ -36,6 +41,7 @@ class Frame:
     converted: object
     values: dict
     seconds: dict
+    frames: object = None
 
     def image(self, way):
         """The (height, width) uint8 picture of one way."""
@@ -57,14 +63,16 @@ def shade(scene, streams, vectors, texels, *, scale=1.0):
 
 def frame_axis(configs, converted=None):
     """The reference axis a frame of ``configs`` is rendered about (theirs, one for all; the
-    converted map's, else the paper's y).
+    converted map's, else the paper's y). A configuration in the asset's frame takes each
+    triangle's own axis (:mod:`scenes.frames`) and names none here.
 
     Raises
     ------
     ValueError
         The configurations, or they and the map, name different axes.
     """
-    axes = {c.axis for c in configs} | ({converted.axis} if converted is not None else set())
+    axes = ({c.axis for c in configs if c.frame == "unit"}
+            | ({converted.axis} if converted is not None else set()))
     if len(axes) > 1:
         raise ValueError(f"the configurations and map of one frame must share a reference "
                          f"axis, not {', '.join(sorted(axes))}")
@@ -75,7 +83,9 @@ def render(scene, configs, *, size=512, converted=None):
     """Render ``scene`` at ``size`` x ``size`` the classic way, with formula (9), and through
     the bit-exact model of each of ``configs``, all about their reference axis (one for
     all, :func:`frame_axis`), with ``converted`` (the map in that axis's frame; made here
-    when None).
+    when None); a configuration in the asset's frame (``frame = "asset"``) with the
+    asset's own map, each triangle about its own axis, and float64 formula (9) that way
+    beside it (``"formula-asset"``).
 
     Returns
     -------
@@ -96,13 +106,26 @@ def render(scene, configs, *, size=512, converted=None):
                          scale=mesh.normal_scale),
         "formula": shade(scene, streams, formula_vectors(streams, axis), converted.texels),
     }
+    frames = None
+    if any(c.frame == "asset" for c in configs):
+        start = time.perf_counter()
+        frames = asset_frames(mesh)
+        seconds["frames"] = time.perf_counter() - start
+        values["formula-asset"] = shade(scene, streams, asset_formula_vectors(streams, frames),
+                                        mesh.normal_map, scale=mesh.normal_scale)
     for config in configs:
         start = time.perf_counter()
         frame_streams = pixel_streams(scene, size, size)
-        values[config.name] = shade(scene, frame_streams, model_vectors(frame_streams, config),
-                                    converted.texels)
+        if config.frame == "asset":
+            values[config.name] = shade(scene, frame_streams,
+                                        asset_model_vectors(frame_streams, config, frames),
+                                        mesh.normal_map, scale=mesh.normal_scale)
+        else:
+            values[config.name] = shade(scene, frame_streams,
+                                        model_vectors(frame_streams, config), converted.texels)
         seconds[config.name] = time.perf_counter() - start
-    return Frame(streams=streams, converted=converted, values=values, seconds=seconds)
+    return Frame(streams=streams, converted=converted, values=values, seconds=seconds,
+                 frames=frames)
 
 
 def image_error(got, reference):

@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-from models.axes import axis_index
+from models.axes import AXES, axis_index
 from models.files import atomic_write_many, output_directory
 from .images import HEAT_LIMIT, heat_map, png_bytes
 from .mapcache import cached_normal_map
@@ -15,18 +15,25 @@ from .rtl_tile import rtl_tile
 from .shading import to_levels
 from .skip import SKIP_PIXELS, skip_figures, skip_partner
 
-__all__ = ["scene_summary", "write_scene", "FILES"]
+__all__ = ["scene_summary", "write_scene", "percentile_levels", "FILES"]
 
 #: What ``write_scene`` writes into its folder, and what each file is.
 FILES = {
     "classic.png": "(i) the classic TBN path, float64, with the asset's own normal map",
     "formula.png": "(ii) float64 formula (9) with the map converted to the unit's frame",
-    "model.png": "(iii) the bit-exact model of the configuration, the converted map",
+    "model.png": "(iii) the bit-exact model of the configuration: the converted map, or in the "
+                 "asset's frame the asset's own map",
     "heat.png": f"|model - classic| per pixel, black 0 to white {HEAT_LIMIT} levels or more",
     "rtl-tile.png": "(iv) the tile run through the RTL, shaded from its own outputs",
     "normal-map-unit.png": "the normal map converted to the unit's frame",
     "scene.json": "the measurements",
 }
+
+
+def percentile_levels(values, reference, q):
+    """The ``q``-th percentile of the pixels' differences in 8-bit levels."""
+    diff = np.abs(to_levels(values).astype(np.int64) - to_levels(reference).astype(np.int64))
+    return float(np.percentile(diff, q)) if len(diff) else 0.0
 
 
 def _error(values, reference):
@@ -40,9 +47,13 @@ def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache
     converted for the configuration's axis is read from the map cache where it is there
     (:mod:`scenes.mapcache`). The run-time skip figures (:func:`scenes.skip.skip_figures`)
     are measured on ``skip_pixels`` of the frame's pixels (none where 0)."""
-    cached = cached_normal_map(scene.mesh, axis=config.axis, cache_dir=cache_dir,
-                               use_cache=use_cache)
-    partner = [c for c in skip_partner(config) if c.name != config.name]
+    asset = config.frame == "asset"
+    # The converted map is for the unit frame's pictures (formula.png); a configuration in
+    # the asset's frame lights the asset's own map.
+    cached = cached_normal_map(scene.mesh, axis="y" if asset else config.axis,
+                               cache_dir=cache_dir, use_cache=use_cache)
+    partner = [c for c in skip_partner(config)
+               if not isinstance(c, ValueError) and c.name != config.name]
     frame = render(scene, [config, *partner], size=size, converted=cached.converted)
     classic = frame.values["classic"]
     streams = frame.streams
@@ -50,15 +61,32 @@ def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache
     summary = {
         "scene": scene.name,
         "config": config.name,
+        "configuration": config.to_dict(),
         "size": size,
         "pixels": int(len(streams.pixels)),
         **_error(frame.values[config.name], classic),
+        "p99_9_levels": percentile_levels(frame.values[config.name], classic, 99.9),
         "formula": _error(frame.values["formula"], classic),
         "ny_range": [round(float(ny.min()), 4), round(float(ny.max()), 4)] if len(ny) else None,
         "axis": config.axis,
         "seconds": {"convert": round(cached.seconds, 3), "convert_cached": cached.hit,
                     "frame": round(frame.seconds[config.name], 3)},
     }
+    if asset:
+        frames = frame.frames
+        axes = frames.axes[streams.triangle]
+        summary["axis"] = "per triangle"
+        summary["ny_range"] = None
+        summary["formula_asset"] = _error(frame.values["formula-asset"], classic)
+        summary["asset_frame"] = {
+            "triangles": {a: int(np.count_nonzero(frames.axes == k)) for k, a in enumerate(AXES)},
+            "pixels": {a: int(np.count_nonzero(axes == k)) for k, a in enumerate(AXES)},
+            "vertices": int(len(scene.mesh.positions)),
+            "vertices_split_by_axis": frames.vertices,
+            "worst_interpolation_degrees": round(float(np.degrees(frames.error.max())), 3)
+            if len(frames.error) else 0.0,
+        }
+        summary["seconds"]["frames"] = round(frame.seconds["frames"], 3)
     result = None
     if tile:
         result = rtl_tile(scene, frame, config, size=tile)

@@ -9,7 +9,7 @@ import numpy as np
 from models.fixed_model import transform_codes
 from sim import simulate
 from .render import shade
-from .shading import cull_bits, to_levels, unit_codes
+from .shading import asset_codes, cull_bits, to_levels, unit_codes
 from .skip import stream_rate
 
 __all__ = ["TileResult", "tile_region", "rtl_tile"]
@@ -66,24 +66,43 @@ def rtl_tile(scene, frame, config, *, size=64, cull=True):
     keep = (rows >= r) & (rows < r + size) & (cols >= c) & (cols < c + size)
     tile = streams.select(keep)
     m = len(tile.lights)
-    a_codes, n_codes = unit_codes(tile, config)
     bits = None
     if config.skip != "none":
-        bits = cull_bits(tile) if cull else np.zeros(len(a_codes), dtype=np.int64)
-    result = simulate(a_codes, n_codes, config, check_budget=False, cull=bits)
-    expected = transform_codes(a_codes, n_codes, config, cull=bits).codes
-    codes = np.zeros_like(expected)
-    arrived = result.indices >= 0
-    codes[result.indices[arrived]] = result.codes[arrived]
-    mismatches = len(result.mismatches) + int(
-        (codes != expected).any(axis=1).sum() if not result.mismatches else 0)
+        bits = cull_bits(tile) if cull else np.zeros((m + 1) * len(tile.pixels), np.int64)
+    if config.frame == "asset":
+        # One run per reference axis the tile's triangles use (the driver permutes A, N).
+        runs = asset_codes(tile, config, frame.frames)
+    else:
+        runs = [(config, np.arange((m + 1) * len(tile.pixels)), *unit_codes(tile, config),
+                 None)]
+    codes = np.zeros(((m + 1) * len(tile.pixels), 3), dtype=np.int64)
+    mismatches = cycles = skipped = 0
+    rates = []
+    for run_config, rows, a_codes, n_codes, frame_codes in runs:
+        run_bits = None if bits is None else bits[rows]
+        result = simulate(a_codes, n_codes, run_config, check_budget=False, cull=run_bits,
+                          frame=frame_codes)
+        expected = transform_codes(a_codes, n_codes, run_config, cull=run_bits,
+                                   frame=frame_codes).codes
+        got = np.zeros_like(expected)
+        arrived = result.indices >= 0
+        got[result.indices[arrived]] = result.codes[arrived]
+        mismatches += len(result.mismatches) + int(
+            (got != expected).any(axis=1).sum() if not result.mismatches else 0)
+        codes[rows] = got
+        cycles += result.cycles
+        rate, run_skipped = stream_rate(result)
+        rates.append((rate, len(rows)))
+        skipped += run_skipped
+    rate = (sum(r * k for r, k in rates) / sum(k for _, k in rates)) if rates else float("nan")
     out = config.out_format.decode(codes)
     k = len(tile.pixels)
-    values = shade(scene, tile, (out[:m * k].reshape(m, k, 3), out[m * k:]),
-                   frame.converted.texels)
+    texels, scale = ((scene.mesh.normal_map, scene.mesh.normal_scale)
+                     if config.frame == "asset" else (frame.converted.texels, 1.0))
+    values = shade(scene, tile, (out[:m * k].reshape(m, k, 3), out[m * k:]), texels,
+                   scale=scale)
     model = frame.values[config.name][keep]
     worst = int(np.abs(to_levels(values).astype(np.int64) - to_levels(model)).max()) if k else 0
-    rate, skipped = stream_rate(result)
-    return TileResult(region=(c, r, size), keep=keep, values=values, vectors=len(a_codes),
-                      cycles=result.cycles, cycles_per_vector=rate, skipped=skipped,
+    return TileResult(region=(c, r, size), keep=keep, values=values, vectors=len(codes),
+                      cycles=cycles, cycles_per_vector=rate, skipped=skipped,
                       mismatches=mismatches, worst_levels=worst)

@@ -12,14 +12,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.axes import axis_index
+from models.axes import AXES, axis_index
 from models.classic import classic_transform
-from models.fixed_model import encode_inputs, transform_floats
-from models.reference import closed_form
+from models.fixed_model import encode_frame, encode_inputs, transform_floats
+from models.reference import asset_rotation, closed_form
+from .frames import pixel_frames
 from .convert import to_unit_frame
 
 __all__ = ["Material", "MATERIAL", "blinn_phong", "classic_vectors", "formula_vectors",
-           "model_vectors", "cull_bits", "unit_inputs", "unit_codes", "to_levels"]
+           "model_vectors", "asset_formula_vectors", "asset_model_vectors", "asset_codes",
+           "cull_bits", "unit_inputs", "unit_codes", "to_levels"]
 
 
 @dataclass(frozen=True)
@@ -137,3 +139,63 @@ def model_vectors(streams, config):
     cull = cull_bits(streams) if config.skip != "none" else None
     out, _ = transform_floats(unit_inputs(streams), config, cull=cull)
     return _split(out, streams)
+
+
+def _per_axis(streams, frames, run, *, renormalize=True):
+    """Run ``run(sub_streams, axis, frame)`` -> (j, 3) vectors on the pixels of each axis
+    (``frame``: each vector's (c, s, w), :func:`_vectors`' order) and put the vectors back
+    in the stream's order."""
+    axes, frame = pixel_frames(frames, streams, renormalize=renormalize)
+    reps = streams.lights.shape[0] + 1
+    out = np.empty((reps * len(axes), 3))
+    for k, axis in enumerate(AXES):
+        keep = axes == k
+        if not keep.any():
+            continue
+        rows = np.tile(keep, reps)
+        out[rows] = run(streams.select(keep), axis, np.tile(frame[keep], (reps, 1)))
+    return _split(out, streams)
+
+
+def asset_formula_vectors(streams, frames):
+    """L and V through float64 formula (9) about each triangle's axis, rotated into the
+    asset's frame by the interpolated, renormalized (c, s, w) of :mod:`scenes.frames`: lit
+    with the asset's own map."""
+    def run(sub, axis, frame):
+        a = _vectors(sub)
+        n = np.tile(sub.normal, (len(a) // len(sub.normal), 1))
+        out = closed_form(a, n, axis=axis)
+        across = [k for k in range(3) if k != axis_index(axis)]
+        pole = n[:, across[0]] ** 2 + n[:, across[1]] ** 2 <= 0.0
+        out[pole] = to_unit_frame(a[pole], n[pole], axis)
+        return asset_rotation(out, frame)
+    return _per_axis(streams, frames, run)
+
+
+def asset_codes(streams, config, frames, *, renormalize=True):
+    """What a driver sends a unit in the asset's frame, axis by axis: a list of
+    ``(axis_config, rows, a, n, frame)``, ``config`` about each axis its pixels use, the
+    rows of :func:`_vectors`' order it takes, their (A, N) codes and fc, fs, fw codes."""
+    axes, frame = pixel_frames(frames, streams, renormalize=renormalize)
+    reps = streams.lights.shape[0] + 1
+    out = []
+    for k, axis in enumerate(AXES):
+        keep = axes == k
+        if keep.any():
+            axis_config = config.replace(axis=axis)
+            a, n = unit_codes(streams.select(keep), axis_config)
+            out.append((axis_config, np.flatnonzero(np.tile(keep, reps)), a, n,
+                        encode_frame(np.tile(frame[keep], (reps, 1)), config)))
+    return out
+
+
+def asset_model_vectors(streams, config, frames, *, renormalize=True):
+    """L and V through the bit-exact model of ``config`` (``frame = "asset"``) about each
+    triangle's axis (the inputs permuted: ``config`` with that axis), fed the interpolated
+    (c, s, w) rounded to its ``frame_format`` (``renormalize``: to unit length first)."""
+    def run(sub, axis, frame):
+        cull = cull_bits(sub) if config.skip != "none" else None
+        out, _ = transform_floats(unit_inputs(sub), config.replace(axis=axis), cull=cull,
+                                  frame=frame)
+        return out
+    return _per_axis(streams, frames, run, renormalize=renormalize)

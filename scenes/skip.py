@@ -21,10 +21,14 @@ SKIP_PIXELS = 1024
 def skip_partner(config):
     """The configuration the picture with run-time skip is compared with: ``config``'s
     arithmetic with skip (``"facing"``) where ``config`` has none, and without it where it
-    has. Returns ``(without, with)``."""
+    has. Returns ``(without, with)``; ``with`` is the configuration's refusal (a ValueError)
+    where its datapath has no short path."""
     if config.skip != "none":
         return config.replace(name=f"{config.name}-without-skip", skip="none"), config
-    return config, config.replace(name=f"{config.name}-skip", skip="facing")
+    try:
+        return config, config.replace(name=f"{config.name}-skip", skip="facing")
+    except ValueError as error:
+        return config, error
 
 
 def _frame_fraction(frame, short):
@@ -74,6 +78,11 @@ def skip_figures(frame, config, *, pixels=SKIP_PIXELS):
     """
     without, short = skip_partner(config)
     streams = frame.streams
+    if isinstance(short, ValueError):
+        return {"config": None, "available": False, "why": str(short),
+                "background": round(1.0 - len(streams.pixels)
+                                    / (streams.width * streams.height), 4),
+                "image_unchanged": True, "worst_levels_vs_without": 0}
     diff = np.abs(to_levels(frame.values[short.name]).astype(np.int64)
                   - to_levels(frame.values[without.name]).astype(np.int64))
     worst = int(diff.max()) if len(diff) else 0

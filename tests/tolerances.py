@@ -21,3 +21,13 @@ CONVERSION_WORST_LEVELS = 8
 BEST_PRESET_PSNR_DB = 50.0
 #: Issue 10's saving of ROM bits against paper that tangent-unit fit must reach on the barrel.
 FIT_ROM_SAVING = 0.30
+#: Issue 18's bar for a picture through the unit in the asset's frame against the classic
+#: one on every asset (the barrel's bevels excepted, docs/assets.md): the recommended
+#: configuration's PSNR (dB) and worst pixel (8-bit levels), and the best preset's.
+SCENE_PSNR_DB = 60.0
+SCENE_WORST_LEVELS = 4
+BEST_SCENE_PSNR_DB = 65.0
+BEST_SCENE_WORST_LEVELS = 2
+#: The converted map on the mirror test: its mirrored panels lit as dents, so the picture is
+#: this far off (measured 242 levels); the asset's frame must cure it.
+MIRRORED_CONVERTED_WORST_LEVELS = 100

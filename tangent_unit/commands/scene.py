@@ -6,6 +6,7 @@ import sys
 import warnings
 
 from scenes import SCENES, SceneWarning, load_scene, write_scene
+from scenes.recommend import ASSET_CONFIGS, RECOMMENDED, asset_config, recommended_config
 from scenes.skip import SKIP_PIXELS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
@@ -24,7 +25,8 @@ def add_arguments(parser):
     parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb",
                         help=f"a built-in scene ({', '.join(SCENES)}) or a glTF binary file "
                              f"with a normal map")
-    add_config_argument(parser)
+    add_config_argument(parser, default=None, extra=ASSET_CONFIGS,
+                        default_help=f"{RECOMMENDED}, the one the project recommends")
     parser.add_argument("-o", "--output", required=True, metavar="DIR",
                         help="output directory (created if missing)")
     parser.add_argument("--size", type=int, default=512, metavar="PIXELS",
@@ -65,8 +67,13 @@ def run(args):
     if not 0 <= args.skip_pixels <= args.size * args.size:
         args._parser.error(f"--skip-pixels must be between 0 and the picture's "
                            f"{args.size * args.size} pixels, not {args.skip_pixels}")
-    config = config_from_args(args)
     scene = load_scene_telling(args.scene, "scene")
+    if args.config is None:
+        config = recommended_config(scene)
+    elif args.config in ASSET_CONFIGS:
+        config = asset_config(args.config)
+    else:
+        config = config_from_args(args)
     with busy(args, f"rendering {scene.name}"):
         summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile,
                               skip_pixels=args.skip_pixels)
@@ -86,7 +93,9 @@ def run(args):
     if skip is not None:
         change = ("the picture unchanged" if skip["image_unchanged"] else
                   f"the picture {skip['worst_levels_vs_without']} levels off")
-        if not skip["available"]:
+        if skip["config"] is None:
+            print(f"run-time skip: not available: {skip['why']}")
+        elif not skip["available"]:
             print(f"run-time skip: {skip['frame_fraction']:.1%} of the frame's vectors could take "
                   f"the short path, {change}; {skip['why']}")
         else:

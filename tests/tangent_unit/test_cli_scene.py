@@ -2,8 +2,11 @@ import json
 
 import pytest
 
+from scenes.asset_doc import KHRONOS
+from scenes.recommend import RECOMMENDED
 from scenes.report import FILES
 from tangent_unit.cli import main
+from tests.tolerances import SCENE_WORST_LEVELS
 from tests.tangent_unit._cli import usage_error
 
 pytestmark = pytest.mark.sim        # a tile through the RTL
@@ -32,8 +35,8 @@ def test_scene_writes_pictures_and_json(tmp_path, capsys):
 
 def test_scene_measures_run_time_skip(tmp_path, capsys):
     out = tmp_path / "sphere"
-    assert main(["scene", "--scene", "sphere", "-o", str(out), "--size", "64",
-                 "--rtl-tile", "0", "--skip-pixels", "200"]) == 0
+    assert main(["scene", "--scene", "sphere", "--config", "paper", "-o", str(out), "--size",
+                 "64", "--rtl-tile", "0", "--skip-pixels", "200"]) == 0
     skip = json.loads((out / "scene.json").read_text())["skip"]
     assert skip["config"] == "paper-skip" and skip["available"] and skip["bit_exact"]
     assert skip["pixels"] == 200 and skip["vectors"] == 600
@@ -100,3 +103,29 @@ def barrel_without_tangents(tmp_path):
 def test_bad_sizes_are_usage_errors(argv, message, capsys, tmp_path):
     assert usage_error(["scene", "--scene", "sphere", "-o", str(tmp_path), *argv], capsys) == \
         f"tangent-unit scene: error: {message}"
+
+
+def test_scene_without_config_renders_the_recommended_one(tmp_path, capsys):
+    out = tmp_path / "mirror"
+    assert main(["scene", "--scene", str(KHRONOS["NormalTangentMirrorTest"]), "-o", str(out),
+                 "--size", "128", "--rtl-tile", "16", "--skip-pixels", "0"]) == 0
+    summary = json.loads((out / "scene.json").read_text())
+    assert summary["config"] == RECOMMENDED == "paper-asset"
+    assert summary["configuration"]["frame"] == "asset"
+    assert summary["axis"] == "per triangle" and summary["rtl"]["bit_exact"]
+    assert summary["worst_levels"] <= SCENE_WORST_LEVELS
+    assert summary["p99_9_levels"] <= summary["worst_levels"]
+
+
+def test_scene_through_floor_runs_and_says_skip_is_not_available(tmp_path, capsys):
+    # floor's datapath has no short path: the skip figures say so instead of failing.
+    out = tmp_path / "floor"
+    assert main(["scene", "--scene", "floor", "--config", "floor", "-o", str(out), "--size",
+                 "32", "--rtl-tile", "0"]) == 0
+    skip = json.loads((out / "scene.json").read_text())["skip"]
+    assert skip["config"] is None and not skip["available"]
+    assert skip["why"] == ("`skip` must be 'none' when `r_from` is 'rsqrt' (its datapath has "
+                           "no short path: A . N is known only after its last products), not "
+                           "'facing'")
+    assert capsys.readouterr().out.splitlines()[-1] == f"run-time skip: not available: " \
+        f"{skip['why']}"
