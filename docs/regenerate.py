@@ -47,6 +47,7 @@ from models.files import atomic_write                                  # noqa: E
 from models.stress import format_report, run_stress                    # noqa: E402
 from rtl.schedule_doc import render_schedule_doc                        # noqa: E402
 from scenes.doc import measure as measure_scenes, render_doc as render_scenes_doc  # noqa: E402
+from scenes.asset_doc import measure_assets, render_assets_doc          # noqa: E402
 from sim.mutation_runner import with_report                             # noqa: E402
 from tangent_unit.cli import main                                      # noqa: E402
 from tangent_unit.commands.config import render_markdown               # noqa: E402
@@ -121,6 +122,7 @@ def main_(argv=None):
     atomic_write(DOCS / "config.md", render_markdown())
     atomic_write(DOCS / "schedule.md", render_schedule_doc())
     atomic_write(DOCS / "scenes.md", render_scenes_doc(measure_scenes()))
+    atomic_write(DOCS / "assets.md", render_assets_doc(measure_assets()))
     if not skip_fpga:
         results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))

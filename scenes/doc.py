@@ -251,6 +251,11 @@ def render_doc(rows):
         "|---|---|",
         *(f"| `{name}` | {_cell(what)} |" for name, what in FILES.items()),
         "",
+        "This page measures the unit's own frame, with the map converted to it. Without "
+        "`--config` the command renders in the asset's frame instead (`paper-asset`: the "
+        "asset's own map, the frame difference carried per vertex), which serves mirrored and "
+        "shared UVs: [assets.md](assets.md) measures every asset both ways.",
+        "",
         "## How a picture is made",
         "",
         "- **Scenes** (`scenes/scene.py`): glTF 2.0 binary files read with pygltflib "

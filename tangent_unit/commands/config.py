@@ -41,6 +41,11 @@ FIELD_HELP = {
     "multipliers": "multiplier blocks the RTL is given",
     "skip": "run-time skip: none, or facing (a one-bit input cull; a vector with cull set and "
             "A.N <= 0 outputs x = y = 0 and frees the shared multiplier's last slots)",
+    "frame": "the outputs' tangent frame: the unit's own (the paper; the map converted to "
+             "it), or the asset's (inputs fc, fs, fw: the unit rotates x, y into the frame "
+             "the asset's map was baked in, four more products)",
+    "frame_format": "fc and fs, the cosine and sine of the asset's tangent about N in the "
+                    "unit's frame",
 }
 
 
