@@ -96,13 +96,19 @@ def classic_vectors(streams):
 def formula_vectors(streams, axis="y"):
     """(ii): L and V through formula (9) in float64 about the reference ``axis``, the axis
     frame at |Ny| = 1."""
+    return _split(_formula(streams, axis), streams)
+
+
+def _formula(streams, axis):
+    """The stream's vectors (:func:`_vectors`' order) through float64 formula (9) about
+    ``axis``, the axis frame at its pole."""
     a = _vectors(streams)
     n = np.tile(streams.normal, (len(a) // len(streams.normal), 1))
     out = closed_form(a, n, axis=axis)
     across = [k for k in range(3) if k != axis_index(axis)]
     pole = n[:, across[0]] ** 2 + n[:, across[1]] ** 2 <= 0.0
     out[pole] = to_unit_frame(a[pole], n[pole], axis)
-    return _split(out, streams)
+    return out
 
 
 def cull_bits(streams):
@@ -161,15 +167,8 @@ def asset_formula_vectors(streams, frames):
     """L and V through float64 formula (9) about each triangle's axis, rotated into the
     asset's frame by the interpolated, renormalized (c, s, w) of :mod:`scenes.frames`: lit
     with the asset's own map."""
-    def run(sub, axis, frame):
-        a = _vectors(sub)
-        n = np.tile(sub.normal, (len(a) // len(sub.normal), 1))
-        out = closed_form(a, n, axis=axis)
-        across = [k for k in range(3) if k != axis_index(axis)]
-        pole = n[:, across[0]] ** 2 + n[:, across[1]] ** 2 <= 0.0
-        out[pole] = to_unit_frame(a[pole], n[pole], axis)
-        return asset_rotation(out, frame)
-    return _per_axis(streams, frames, run)
+    return _per_axis(streams, frames,
+                     lambda sub, axis, frame: asset_rotation(_formula(sub, axis), frame))
 
 
 def asset_codes(streams, config, frames, *, renormalize=True):
