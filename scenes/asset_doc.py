@@ -13,18 +13,17 @@ import numpy as np
 
 from models.config import preset
 from .cotangent import cotangent_vectors
-from .frames import asset_frames
+from .frames import asset_frames, pixel_angle_error
 from .gltf import SceneWarning
-from .refine import DEFAULT_SPREAD, refine_mesh
+from .refine import DEFAULT_ROUNDS, DEFAULT_SPREAD, DEFAULT_TWIST, refine_mesh
 from .recommend import ASSET_CONFIGS, BEST, RECOMMENDED, asset_config
 from .render import image_error, render, shade
-from .report import percentile_levels
+from .report import level_difference, percentile_levels
 from .scene import SCENES, load_scene
 from .shading import asset_model_vectors
 from .streams import pixel_streams
 
-__all__ = ["KHRONOS", "ASSETS", "REFINE_ROUNDS", "measure_assets", "render_assets_doc",
-           "ASSET_TIME_HEADING"]
+__all__ = ["KHRONOS", "ASSETS", "measure_assets", "render_assets_doc", "ASSET_TIME_HEADING"]
 
 _HERE = Path(__file__).resolve().parent / "assets" / "khronos"
 #: The Khronos test assets shipped with the project (credit and licences in
@@ -35,8 +34,6 @@ KHRONOS = {
 }
 #: Every asset measured: the Khronos tests, then the built-in scenes.
 ASSETS = (*KHRONOS, *SCENES)
-#: The rounds of bevel splitting measured on the barrel (:func:`scenes.refine.refine_mesh`).
-REFINE_ROUNDS = 3
 SIZE = 512
 ASSET_TIME_HEADING = "## Time"
 
@@ -66,6 +63,9 @@ def measure_assets():
         seconds = dict(frame.seconds, cotangent=time.perf_counter() - start)
         rows.append({
             "asset": name, "triangles": len(scene.mesh.triangles),
+            "worst_angle": float(frame.frames.error.max()),
+            "median_angle": float(np.median(pixel_angle_error(frame.frames, frame.streams))),
+            "one_level": _share(frame.values[RECOMMENDED], classic),
             "vertices": len(scene.mesh.positions), "split_vertices": frame.frames.vertices,
             "pixels": len(frame.streams.pixels),
             "ways": {way: _figures(frame.values[way], classic)
@@ -78,20 +78,29 @@ def measure_assets():
 
 
 def _refined(scene, classic, configs):
-    """The barrel with every edge whose normals turn more than DEFAULT_SPREAD split."""
-    mesh = refine_mesh(scene.mesh, limit=np.inf, spread=DEFAULT_SPREAD, rounds=REFINE_ROUNDS)
+    """The barrel with its fast-turning edges split (:func:`scenes.refine.refine_mesh`)."""
+    mesh = refine_mesh(scene.mesh)
     split = replace(scene, mesh=mesh)
     streams = pixel_streams(split, SIZE, SIZE)
     frames = asset_frames(mesh)
-    ways = {}
+    ways, shares = {}, {}
     for config in configs:
         values = shade(split, streams, asset_model_vectors(streams, config, frames),
                        mesh.normal_map, scale=mesh.normal_scale)
         ways[config.name] = _figures(values, classic)
-    return {"asset": f"barrel, bevels split ({REFINE_ROUNDS} rounds)",
+        shares[config.name] = _share(values, classic)
+    return {"asset": f"barrel, edges split ({DEFAULT_ROUNDS} rounds)",
+            "worst_angle": float(frames.error.max()),
+            "median_angle": float(np.median(pixel_angle_error(frames, streams))),
+            "one_level": shares[RECOMMENDED],
             "triangles": len(mesh.triangles), "vertices": len(mesh.positions),
             "split_vertices": frames.vertices, "pixels": len(streams.pixels), "ways": ways,
             "cotangent": None, "seconds": None}
+
+
+def _share(values, classic):
+    """The fraction of the pixels 1 level or more from the classic picture."""
+    return float(np.mean(level_difference(values, classic) >= 1)) if len(values) else 0.0
 
 
 def _cell(f):
@@ -144,6 +153,7 @@ def render_assets_doc(rows):
     plain = [r for r in rows if r["seconds"] is not None]
     barrel = next(r for r in rows if r["asset"] == "barrel")
     split = next(r for r in rows if r["asset"].startswith("barrel,"))
+    sphere = next(r for r in rows if r["asset"] == "sphere")
     out += [
         "",
         "## Cost",
@@ -159,16 +169,24 @@ def render_assets_doc(rows):
         "above are made) and no T, B or normalization of the output.",
         f"- `{best.name}`: `floor`'s arithmetic with the rotation, {best.multipliers} "
         "multipliers at II = 2.",
-        "- The barrel's bevels: its rim tops are right-angle bevels whose vertex normals "
-        "turn by 87-89 degrees across one triangle; no axis's interpolated angle follows "
-        "the frame there (up to "
-        "9.5 degrees off inside such a triangle), and those pixels are the worst. Splitting "
-        f"every edge whose normals turn by more than {np.degrees(DEFAULT_SPREAD):.0f} degrees "
-        f"({REFINE_ROUNDS} rounds, midpoints carrying the linear attributes, so that the "
-        f"classic picture is unchanged) takes the barrel from {barrel['triangles']} to "
-        f"{split['triangles']} triangles and its worst pixel from "
-        f"{barrel['ways'][RECOMMENDED]['worst']} to {split['ways'][RECOMMENDED]['worst']} "
-        "levels: the row above.",
+        "- The barrel: its rim tops are right-angle bevels whose vertex normals turn by "
+        "87-89 degrees across one triangle, and its other triangles are large and smoothly "
+        "shaded under a map of sharp grooves. The interpolated angle is a first-order "
+        "approximation of the classic path's frame (the interpolated tangent made orthogonal "
+        "to the interpolated normal): up to "
+        f"{np.degrees(barrel['worst_angle']):.1f} degrees off inside a bevel triangle, "
+        f"{np.degrees(barrel['median_angle']):.2f} degrees at the median pixel (the sphere: "
+        f"{np.degrees(sphere['median_angle']):.3f}), which the grooves turn into 1-level "
+        f"differences on {barrel['one_level']:.1%} of the pixels. Splitting every edge along "
+        f"which the normal turns by more than {np.degrees(DEFAULT_SPREAD):.0f} degrees or the "
+        f"frame angle by more than {np.degrees(DEFAULT_TWIST):.0f} ({DEFAULT_ROUNDS} rounds, "
+        "midpoints carrying the linear attributes, so that the classic picture is unchanged) "
+        f"takes the barrel from {barrel['triangles']} to {split['triangles']} triangles and "
+        f"its worst pixel from {barrel['ways'][RECOMMENDED]['worst']} to "
+        f"{split['ways'][RECOMMENDED]['worst']} levels (the row above: "
+        f"{np.degrees(split['median_angle']):.2f} degrees at the median pixel, "
+        f"{split['one_level']:.1%} of the pixels 1 level or more off): the one asset left "
+        "outside the bar of 60 dB and 4 levels.",
         "",
         ASSET_TIME_HEADING,
         "",

@@ -25,7 +25,7 @@ import numpy as np
 from models.axes import AXES, axis_index, to_unit_axes
 
 __all__ = ["SAMPLES", "corner_angles", "choose_axes", "AssetFrames", "asset_frames",
-           "pixel_frames"]
+           "pixel_frames", "pixel_angle_error"]
 
 #: Barycentric points of a triangle at which the interpolated angle is compared with the
 #: true one when the axis is chosen: the centroid, the edge midpoints, points near the corners.
@@ -160,3 +160,17 @@ def pixel_frames(frames, streams, *, renormalize=True):
         cs /= np.maximum(np.linalg.norm(cs, axis=1, keepdims=True), 1e-300)
     w = np.where(np.sum(streams.weight * frames.handed[tri], axis=1) < 0, -1.0, 1.0)
     return frames.axes[tri], np.concatenate([cs, w[:, None]], axis=1)
+
+
+def pixel_angle_error(frames, streams):
+    """(k,) radians between each pixel's interpolated, renormalized (c, s) and the angle of
+    the classic path's own tangent (the interpolated tangent made orthogonal to the
+    interpolated normal, ``streams.tangent``) about its triangle's axis."""
+    axes, frame = pixel_frames(frames, streams)
+    out = np.zeros(len(axes))
+    for k, axis in enumerate(AXES):
+        keep = axes == k
+        c, s, _ = _angles(streams.normal[keep], streams.tangent[keep], axis)
+        cos = c * frame[keep, 0] + s * frame[keep, 1]
+        out[keep] = np.arccos(np.clip(cos, -1.0, 1.0))
+    return out

@@ -1,8 +1,9 @@
 """Split the triangles inside which no axis's interpolated frame angle follows the asset's
 frame (a bevel whose normals turn by a right angle across one triangle).
 
-Every edge of a triangle whose interpolation error (:func:`scenes.frames.choose_axes`) is
-above the limit gets its midpoint, and every triangle with marked edges is split along them
+Every edge along which the normal turns by more than ``spread``, or the frame angle (about
+its triangle's axis, :func:`scenes.frames.choose_axes`) by more than ``twist``, gets its
+midpoint, and every triangle with marked edges is split along them
 (one marked edge: two triangles, two: three, three: four), so that the mesh stays conforming
 (no vertex in the middle of another triangle's edge). A midpoint carries the linear average
 of its edge's attributes (position, normal, UV, tangent, unnormalized where the streams
@@ -14,23 +15,34 @@ from dataclasses import replace
 
 import numpy as np
 
-from .frames import choose_axes
+from models.axes import AXES
+from .frames import choose_axes, corner_angles
 
-__all__ = ["DEFAULT_LIMIT", "DEFAULT_SPREAD", "refine_mesh"]
+__all__ = ["DEFAULT_SPREAD", "DEFAULT_TWIST", "DEFAULT_ROUNDS", "refine_mesh"]
 
-#: The interpolation error (radians) above which a triangle is split: 2 degrees.
-DEFAULT_LIMIT = float(np.radians(2.0))
-#: The turn of the normal along an edge (radians) above which the edge is split: 30 degrees.
-DEFAULT_SPREAD = float(np.radians(30.0))
+#: The turn of the normal along an edge (radians) above which the edge is split, and the turn
+#: of the frame angle; and the rounds of splitting (measured on the barrel, docs/assets.md).
+DEFAULT_SPREAD = float(np.radians(45.0))
+DEFAULT_TWIST = float(np.radians(15.0))
+DEFAULT_ROUNDS = 4
 
 
-def _split_once(mesh, flagged, spread):
+def _split_once(mesh, spread, twist):
     tri = mesh.triangles
     edges = np.stack([tri[:, [1, 2]], tri[:, [2, 0]], tri[:, [0, 1]]], axis=1)   # opposite
     keys = np.sort(edges, axis=2)
     unit = mesh.normals / np.linalg.norm(mesh.normals, axis=1, keepdims=True)
     turn = np.sum(unit[keys[..., 0]] * unit[keys[..., 1]], axis=-1) < np.cos(spread)
-    marked = turn | flagged[:, None]
+    # The frame angle's turn along each edge about its triangle's axis.
+    axes, _ = choose_axes(mesh)
+    cs = np.empty((len(tri), 3, 2))
+    for k, axis in enumerate(AXES):
+        c, s = corner_angles(mesh, axis)
+        pick = axes == k
+        cs[pick, :, 0], cs[pick, :, 1] = c[tri[pick]], s[tri[pick]]
+    ends = cs[:, [[1, 2], [2, 0], [0, 1]]]                       # (f, 3 edges, 2 ends, 2)
+    twisted = np.sum(ends[:, :, 0] * ends[:, :, 1], axis=-1) < np.cos(twist)
+    marked = turn | twisted
     marked_keys = np.unique(keys[marked].reshape(-1, 2), axis=0)
     if not len(marked_keys):
         return mesh
@@ -72,18 +84,16 @@ def _split_once(mesh, flagged, spread):
                    triangles=np.array(out, dtype=np.int64).reshape(-1, 3))
 
 
-def refine_mesh(mesh, *, limit=DEFAULT_LIMIT, spread=DEFAULT_SPREAD, rounds=2):
-    """``mesh`` with the triangles whose frame interpolation error is above ``limit``
-    (radians), and every edge whose normals turn by more than ``spread`` (radians), split,
-    up to ``rounds`` times.
+def refine_mesh(mesh, *, spread=DEFAULT_SPREAD, twist=DEFAULT_TWIST, rounds=DEFAULT_ROUNDS):
+    """``mesh`` with every edge whose normal turns by more than ``spread`` or whose frame
+    angle turns by more than ``twist`` (radians) split, up to ``rounds`` times.
 
     Returns
     -------
     Mesh
     """
     for _ in range(rounds):
-        _, error = choose_axes(mesh)
-        refined = _split_once(mesh, error > limit, spread)
+        refined = _split_once(mesh, spread, twist)
         if refined is mesh:
             break
         mesh = refined

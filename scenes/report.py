@@ -15,7 +15,7 @@ from .rtl_tile import rtl_tile
 from .shading import to_levels
 from .skip import SKIP_PIXELS, skip_figures, skip_partner
 
-__all__ = ["scene_summary", "write_scene", "percentile_levels", "FILES"]
+__all__ = ["scene_summary", "write_scene", "level_difference", "percentile_levels", "FILES"]
 
 #: What ``write_scene`` writes into its folder, and what each file is.
 FILES = {
@@ -30,9 +30,14 @@ FILES = {
 }
 
 
+def level_difference(values, reference):
+    """|values - reference| per pixel in 8-bit levels, both rounded to levels first."""
+    return np.abs(to_levels(values).astype(np.int64) - to_levels(reference).astype(np.int64))
+
+
 def percentile_levels(values, reference, q):
     """The ``q``-th percentile of the pixels' differences in 8-bit levels."""
-    diff = np.abs(to_levels(values).astype(np.int64) - to_levels(reference).astype(np.int64))
+    diff = level_difference(values, reference)
     return float(np.percentile(diff, q)) if len(diff) else 0.0
 
 

@@ -47,9 +47,9 @@ def test_mirrored_panels_are_lit_like_plain_ones(rows):
     assert _meets(mirror["ways"][RECOMMENDED], SCENE_PSNR_DB, SCENE_WORST_LEVELS)
 
 
-def test_splitting_the_barrels_bevels_helps(rows):
+def test_splitting_the_barrels_fast_turning_edges_helps(rows):
     plain = next(r for r in rows if r["asset"] == BEVELLED)
-    split = next(r for r in rows if r["asset"].startswith(f"{BEVELLED}, bevels split"))
+    split = next(r for r in rows if r["asset"].startswith(f"{BEVELLED}, edges split"))
     assert split["pixels"] == plain["pixels"]
     assert split["ways"][RECOMMENDED]["worst"] < plain["ways"][RECOMMENDED]["worst"]
     assert split["ways"][RECOMMENDED]["psnr"] > plain["ways"][RECOMMENDED]["psnr"]

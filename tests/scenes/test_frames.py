@@ -54,7 +54,7 @@ def test_a_wrong_axis_choice_is_seen():
 
 def test_splitting_bevels_leaves_the_classic_picture():
     scene = load_scene("barrel")
-    split = replace(scene, mesh=refine_mesh(scene.mesh, limit=np.inf, rounds=2))
+    split = replace(scene, mesh=refine_mesh(scene.mesh, rounds=2))
     assert len(split.mesh.triangles) > len(scene.mesh.triangles)
     before, after = pixel_streams(scene, 128, 128), pixel_streams(split, 128, 128)
     assert (before.pixels == after.pixels).all()
