@@ -1,173 +1,71 @@
-"""glTF 2.0 binary files (.glb) to a :class:`~scenes.mesh.Mesh`, read with pygltflib.
+"""glTF 2.0 files (.glb, or .gltf with its buffers and images in data: URIs or in files
+beside it) to a :class:`~scenes.mesh.Mesh`.
 
 Every triangle primitive of the default scene's meshes, placed by its nodes' transforms, whose
-material has a normal texture (the texture that most triangles use, where there are several;
-a warning names what is left out). A file that is not glTF, a primitive without normals or
-texture coordinates, or a normal texture that cannot be found or decoded is one
-:class:`~models.errors.UserError` line naming the file and what is missing. A mesh without
-tangents gets MikkTSpace tangents (:mod:`scenes.mikktspace`) and a :class:`SceneWarning`.
+material has a normal texture (the texture that most triangles use, with one
+``normalTexture.scale``, where there are several; a warning names what is left out). The
+UVs are the normal texture's ``TEXCOORD_n`` (``normalTexture.texCoord``), through its
+KHR_texture_transform where it has one. A mesh without tangents gets MikkTSpace tangents
+(:mod:`scenes.mikktspace`) on those UVs and a :class:`SceneWarning`.
+
+The file is read with pygltflib (the GLB container, and the JSON into its object model) and is
+untrusted: the JSON's types are checked before pygltflib decodes it
+(:mod:`scenes._gltf_schema`), and every index, length and value before it is used (the
+container, buffers and URIs in :mod:`scenes._gltf_file`, the accessors and images in
+:mod:`scenes._gltf_data`, the nodes in :mod:`scenes._gltf_nodes`); what cannot be read is
+one :class:`~models.errors.UserError` line naming the file and why: a required extension
+this reader does not decode (Draco, meshopt, KTX2 / Basis, WebP and any other not in
+``scenes._gltf_file._EXTENSIONS``), or data that only such an extension holds.
+
+KHR_texture_transform and the tangent frame: the map is sampled at ``uv' = A uv + offset``,
+A = R S with R = [[cos, sin], [-sin, cos]], counter-clockwise in glTF's UV space (v down) as
+the extension's text, the Khronos sample viewer, Blender and Babylon.js have it (the GLSL
+listing in its README is the transpose, KhronosGroup/glTF#1563). The texels' x and y then
+mean the surface directions in which u' and the image's up (-v') increase. With the file's
+frame (T along +u, B = w N x T along -v) standing for the surface derivatives, those
+directions are ``[T B] A_t^-1`` (A_t is A in (u, -v) coordinates): T' is its first column,
+made unit, and the handedness becomes ``w sign(det A)``. This is exact for an offset or a
+scale, mirroring included, on any mesh (the derivative directions do not change, a negative
+scale reverses one), and for a rotation exact where the UV layout is locally conformal, as
+the file's orthonormal frame assumes (elsewhere the rotated direction depends on the lengths
+of dP/du and dP/dv, which a unit tangent does not carry). A mesh without tangents gets
+MikkTSpace on ``uv'`` itself, the frame a baker of this texture placement uses; on a
+conformal layout the two agree (the tests check it).
 """
 
-import io
-import struct
+import math
 import warnings
 
 import numpy as np
-from PIL import Image, UnidentifiedImageError
-import pygltflib
 
-from models.errors import UserError
 from .mesh import Mesh
 from .mikktspace import mikktspace_tangents
+from ._gltf_data import accessor, texture_image
+from ._gltf_file import given, read_asset
+from ._gltf_nodes import mesh_instances, singular
+from ._gltf_schema import mesh_label
 
-__all__ = ["load_glb", "SceneWarning"]
+__all__ = ["load_gltf", "load_glb", "SceneWarning"]
 
-_COMPONENTS = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16,
-               5125: np.uint32, 5126: np.float32}
-_WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
 _TRIANGLES = 4
+_DRACO = "KHR_draco_mesh_compression"
+#: A triangle has zero area where twice its area is at most this times its longest edge
+#: squared (what float rounding leaves of an exactly flat one).
+_FLAT = 1e-12
 
 
 class SceneWarning(UserWarning):
     """Something a scene file lacks that was made up for it (tangents), or left out."""
 
 
-def _parse(path):
-    try:
-        with open(path, "rb") as file:
-            data = file.read()
-    except OSError as error:
-        raise UserError(f"cannot read scene file {str(path)!r}: {error.strerror}") from None
-    if len(data) < 12 or data[:4] != b"glTF":
-        raise UserError(f"{path}: not a glTF binary file (it does not start with 'glTF')")
-    version = struct.unpack("<I", data[4:8])[0]
-    if version != 2:
-        raise UserError(f"{path}: glTF binary version must be 2, not {version}")
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")     # pygltflib's notes on unknown chunks
-            gltf = pygltflib.GLTF2.load_from_bytes(data)
-    except (ValueError, KeyError, TypeError, struct.error, UnicodeDecodeError) as error:
-        # json.JSONDecodeError is a ValueError: a truncated or corrupt JSON chunk.
-        raise UserError(f"{path}: not a valid glTF 2.0 binary file ({error})") from None
-    if gltf is None or gltf.binary_blob() is None:
-        raise UserError(f"{path}: not a valid glTF 2.0 binary file (no JSON or BIN chunk)")
-    return gltf
-
-
-class _Reader:
-    def __init__(self, path, gltf):
-        self.path, self.gltf = path, gltf
-        self.blob = gltf.binary_blob()
-
-    def fail(self, what):
-        raise UserError(f"{self.path}: {what}")
-
-    def view_bytes(self, index):
-        views = self.gltf.bufferViews
-        if index is None or not 0 <= index < len(views):
-            self.fail(f"buffer view {index} does not exist")
-        view = views[index]
-        if view.buffer != 0:
-            self.fail(f"buffer view {index} is in buffer {view.buffer}; only the GLB's own "
-                      f"buffer 0 is read")
-        start = view.byteOffset or 0
-        if start + view.byteLength > len(self.blob):
-            self.fail(f"buffer view {index} runs past the end of the binary chunk")
-        return self.blob[start:start + view.byteLength], view.byteStride
-
-    def accessor(self, index, what):
-        accessors = self.gltf.accessors
-        if index is None or not 0 <= index < len(accessors):
-            self.fail(f"{what}: accessor {index} does not exist")
-        acc = accessors[index]
-        if acc.sparse is not None:
-            self.fail(f"{what}: sparse accessor {index} is not supported")
-        if acc.bufferView is None or acc.componentType not in _COMPONENTS \
-                or acc.type not in _WIDTHS:
-            self.fail(f"{what}: accessor {index} has no data or an unknown type")
-        data, stride = self.view_bytes(acc.bufferView)
-        dtype = np.dtype(_COMPONENTS[acc.componentType]).newbyteorder("<")
-        width = _WIDTHS[acc.type]
-        stride = stride or dtype.itemsize * width
-        offset = acc.byteOffset or 0
-        need = offset + (acc.count - 1) * stride + dtype.itemsize * width if acc.count else 0
-        if need > len(data):
-            self.fail(f"{what}: accessor {index} runs past its buffer view")
-        array = np.ndarray((acc.count, width), dtype=dtype, buffer=data, offset=offset,
-                           strides=(stride, dtype.itemsize))
-        array = array.astype(np.float64)
-        if acc.normalized and dtype.kind in "iu":
-            array = np.maximum(array / np.iinfo(dtype).max, -1.0)
-        return array
-
-    def image(self, texture_index, what):
-        textures, images = self.gltf.textures, self.gltf.images
-        if not 0 <= texture_index < len(textures):
-            self.fail(f"{what}: texture {texture_index} does not exist")
-        source = textures[texture_index].source
-        if source is None or not 0 <= source < len(images):
-            self.fail(f"{what}: texture {texture_index}'s image {source} is missing")
-        image = images[source]
-        if image.bufferView is None:
-            self.fail(f"{what}: image {source} is not embedded in the file (uri "
-                      f"{image.uri!r}); only a GLB's own images are read")
-        data, _ = self.view_bytes(image.bufferView)
-        try:
-            with Image.open(io.BytesIO(data)) as picture:
-                return np.asarray(picture.convert("RGB"), dtype=np.uint8)
-        except (UnidentifiedImageError, OSError) as error:
-            self.fail(f"{what}: image {source} cannot be decoded ({error})")
-
-
-def _node_matrix(node):
-    if node.matrix:
-        return np.array(node.matrix, dtype=np.float64).reshape(4, 4).T     # column-major
-    m = np.eye(4)
-    if node.scale:
-        m = m @ np.diag([*node.scale, 1.0])
-    if node.rotation:
-        x, y, z, w = node.rotation
-        r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-        rot = np.eye(4)
-        rot[:3, :3] = r
-        m = rot @ m
-    if node.translation:
-        move = np.eye(4)
-        move[:3, 3] = node.translation
-        m = move @ m
-    return m
-
-
-def _mesh_instances(gltf):
-    """(mesh index, world matrix) of every node with a mesh in the default scene."""
-    nodes = gltf.nodes
-    if gltf.scenes:
-        scene = gltf.scenes[gltf.scene or 0]
-        roots = list(scene.nodes or [])
-    else:
-        children = {c for node in nodes for c in (node.children or [])}
-        roots = [i for i in range(len(nodes)) if i not in children]
-    out, stack = [], [(i, np.eye(4)) for i in roots]
-    while stack:
-        index, parent = stack.pop()
-        node = nodes[index]
-        world = parent @ _node_matrix(node)
-        if node.mesh is not None:
-            out.append((node.mesh, world))
-        stack.extend((c, world) for c in (node.children or []))
-    return out
-
-
-def load_glb(path):
-    """The mesh of a glTF 2.0 binary file, in world space.
+def load_gltf(path):
+    """The mesh of a glTF 2.0 file (``.glb`` or ``.gltf``), in world space.
 
     Raises
     ------
     models.errors.UserError
-        The file cannot be read, is not glTF 2.0, or its mesh lacks what a scene needs.
+        The file cannot be read, is not glTF 2.0, needs what this reader does not decode,
+        or its mesh lacks what a scene needs.
 
     Warns
     -----
@@ -175,114 +73,217 @@ def load_glb(path):
         The mesh has no tangents (MikkTSpace tangents are made), or primitives are left out.
     """
     path = str(path)
-    gltf = _parse(path)
-    reader = _Reader(path, gltf)
-    instances = _mesh_instances(gltf)
+    asset = read_asset(path)
+    instances = mesh_instances(asset)
     if not instances:
-        reader.fail("the scene has no mesh")
+        asset.fail("the scene has no mesh")
     prims, skipped = [], []
-    for mesh_index, world in instances:
-        mesh = gltf.meshes[mesh_index]
-        for k, prim in enumerate(mesh.primitives):
-            what = f"mesh {mesh.name or mesh_index!r} primitive {k}"
-            if (prim.mode if prim.mode is not None else _TRIANGLES) != _TRIANGLES:
+    for mesh_index, world, node_index in instances:
+        mesh = asset.item("meshes", mesh_index, f"node {node_index}")
+        label = mesh_label(mesh_index, mesh.name)
+        for k, prim in enumerate(given(mesh.primitives, [])):
+            what = f"{label} primitive {k}"
+            if given(prim.mode, _TRIANGLES) != _TRIANGLES:
                 skipped.append(f"{what} (not triangles)")
                 continue
-            material = (gltf.materials[prim.material]
-                        if prim.material is not None and prim.material < len(gltf.materials)
-                        else None)
-            texture = material.normalTexture if material is not None else None
+            texture = _normal_texture(asset, prim, what)
             if texture is None:
                 skipped.append(f"{what} (no normal texture)")
                 continue
             prims.append((what, prim, world, texture))
     if not prims:
-        reader.fail("no triangle primitive has a material with a normal texture "
-                    "(normalTexture)")
+        asset.fail("no triangle primitive has a material with a normal texture "
+                   "(normalTexture)")
     counts = {}
-    for what, prim, world, texture in prims:
-        counts[texture.index] = counts.get(texture.index, 0) + 1
+    for _, _, _, texture in prims:
+        key = (texture["index"], texture["scale"])
+        counts[key] = counts.get(key, 0) + 1
     chosen = max(counts, key=counts.get)
-    skipped += [f"{what} (another normal texture)" for what, _, _, t in prims
-                if t.index != chosen]
-    prims = [p for p in prims if p[3].index == chosen]
-    if skipped:
-        warnings.warn(f"{path}: left out {', '.join(skipped)}", SceneWarning, stacklevel=2)
-    parts = [_primitive(reader, what, prim, world) for what, prim, world, _ in prims]
-    texture = prims[0][3]
-    if (texture.texCoord or 0) != 0:
-        reader.fail(f"the normal texture uses TEXCOORD_{texture.texCoord}; only TEXCOORD_0 "
-                    f"is read")
-    normal_map = reader.image(texture.index, "normal texture")
-    base = 0
+    for what, _, _, texture in prims:
+        if texture["index"] != chosen[0]:
+            skipped.append(f"{what} (another normal texture)")
+        elif texture["scale"] != chosen[1]:
+            skipped.append(f"{what} (another normalTexture.scale)")
+    prims = [p for p in prims if (p[3]["index"], p[3]["scale"]) == chosen]
+    parts, flat = [], []
+    for what, prim, world, texture in prims:
+        part = _primitive(asset, what, prim, world, texture)
+        (parts if part["area"] else flat).append((what, part))
+    if not parts:
+        asset.fail(f"no triangle is left to draw: every triangle of "
+                   f"{', '.join(what for what, _ in flat)} has zero area")
+    skipped += [f"{what} (every triangle has zero area)" for what, _ in flat]
+    normal_map = texture_image(asset, chosen[0], "normal texture")
     merged = {key: [] for key in ("positions", "normals", "uvs", "tangents", "triangles")}
-    missing_tangents = []
-    for (what, _, _, _), part in zip(prims, parts):
+    missing_tangents, base = [], 0
+    for what, part in parts:
         if part["tangents"] is None:
             missing_tangents.append(what)
-            part["tangents"] = mikktspace_tangents(part["positions"], part["normals"],
-                                                   part["uvs"], part["triangles"])
+            part["tangents"] = mikktspace_tangents(_within_one(part["positions"]),
+                                                   part["normals"], part["uvs"],
+                                                   part["triangles"])
         for key in ("positions", "normals", "uvs", "tangents"):
             merged[key].append(part[key])
         merged["triangles"].append(part["triangles"] + base)
         base += len(part["positions"])
+    if skipped:
+        warnings.warn(f"{path}: left out {', '.join(skipped)}", SceneWarning, stacklevel=2)
     if missing_tangents:
         warnings.warn(f"{path}: {', '.join(missing_tangents)} has no TANGENT attribute; "
                       f"using MikkTSpace tangents", SceneWarning, stacklevel=2)
-    name = gltf.meshes[instances[0][0]].name or "mesh"
-    return Mesh(name=name, normal_map=normal_map,
-                normal_scale=float(texture.scale if texture.scale is not None else 1.0),
+    name = asset.item("meshes", instances[0][0], "the scene").name or "mesh"
+    return Mesh(name=name, normal_map=normal_map, normal_scale=chosen[1],
                 **{key: np.concatenate(value) for key, value in merged.items()})
 
 
-def _primitive(reader, what, prim, world):
-    attrs = prim.attributes
-    if attrs.POSITION is None:
-        reader.fail(f"{what} has no POSITION attribute")
-    if attrs.NORMAL is None:
-        reader.fail(f"{what} has no NORMAL attribute (vertex normals are needed)")
-    if attrs.TEXCOORD_0 is None:
-        reader.fail(f"{what} has no TEXCOORD_0 attribute (the normal map needs UVs)")
-    positions = reader.accessor(attrs.POSITION, f"{what} POSITION")
-    normals = reader.accessor(attrs.NORMAL, f"{what} NORMAL")
-    uvs = reader.accessor(attrs.TEXCOORD_0, f"{what} TEXCOORD_0")
+#: The name it had before glTF files (.gltf) were read too.
+load_glb = load_gltf
+
+
+def _normal_texture(asset, prim, what):
+    """The primitive's material's normal texture: its ``index``, ``scale``, ``texCoord``
+    and UV transform ``matrix`` (2, 3) (KHR_texture_transform, or None); None where there
+    is no material or it has no normal texture."""
+    if prim.material is None:
+        return None
+    material = asset.item("materials", prim.material, what)
+    where = f"material {prim.material}'s normalTexture"
+    info = material.normalTexture
+    if info is None:
+        return None
+    asset.item("textures", info.index, where)
+    texture = {"index": info.index, "scale": float(given(info.scale, 1.0)),
+               "texCoord": asset.at_least(given(info.texCoord, 0), 0, where, "texCoord"),
+               "matrix": None}
+    # pygltflib keeps an extension as its raw JSON object, its types checked.
+    transform = asset.extensions(info).get("KHR_texture_transform")
+    if transform is not None:
+        where = f"{where} KHR_texture_transform"
+        offset = [float(v) for v in given(transform.get("offset"), [0.0, 0.0])]
+        angle = float(given(transform.get("rotation"), 0.0))
+        scale = [float(v) for v in given(transform.get("scale"), [1.0, 1.0])]
+        c, s = np.cos(angle), np.sin(angle)
+        linear = np.array([[c, s], [-s, c]]) @ np.diag(scale)
+        if singular(linear):
+            asset.fail(f"{where} scale {scale} is singular")
+        texture["matrix"] = np.concatenate([linear, np.array(offset)[:, None]], axis=1)
+        texture["texCoord"] = asset.at_least(given(transform.get("texCoord"),
+                                                   texture["texCoord"]), 0, where, "texCoord")
+    return texture
+
+
+def _primitive(asset, what, prim, world, texture):
+    """One primitive in world space: positions, normals, uvs (transformed), tangents (or
+    None), triangles, and ``area``: whether any triangle has a nonzero area."""
+    attrs = _attributes(prim)
+    uv_name = f"TEXCOORD_{texture['texCoord']}"
+    needs = {"POSITION": "", "NORMAL": " (vertex normals are needed)",
+             uv_name: " (the normal map needs UVs)"}
+    for name, why in needs.items():
+        if attrs.get(name) is None:
+            asset.fail(f"{what} has no {name} attribute{why}")
+    if _DRACO in asset.extensions(prim):
+        used = [attrs[name] for name in (*needs, "TANGENT") if attrs.get(name) is not None]
+        used += [prim.indices] if prim.indices is not None else []
+        if any(asset.item("accessors", index, what).bufferView is None for index in used):
+            asset.fail(f"{what} is compressed with {_DRACO}, which this reader does not "
+                       f"decode")
+    positions = _attribute(asset, what, attrs, "POSITION", "VEC3", stored=True)
     count = len(positions)
-    for name, array, width in (("NORMAL", normals, 3), ("TEXCOORD_0", uvs, 2)):
-        if array.shape != (count, width):
-            reader.fail(f"{what} {name} must be {count} VEC{width}, not {array.shape}")
+    normals = _attribute(asset, what, attrs, "NORMAL", "VEC3", count=count)
+    uvs = _attribute(asset, what, attrs, uv_name, "VEC2", count=count)
     tangents = None
-    if attrs.TANGENT is not None:
-        tangents = reader.accessor(attrs.TANGENT, f"{what} TANGENT")
-        if tangents.shape != (count, 4):
-            reader.fail(f"{what} TANGENT must be {count} VEC4, not {tangents.shape}")
+    if attrs.get("TANGENT") is not None:
+        tangents = _attribute(asset, what, attrs, "TANGENT", "VEC4", count=count)
     if prim.indices is not None:
-        indices = reader.accessor(prim.indices, f"{what} indices").reshape(-1)
+        indices = accessor(asset, prim.indices, f"{what} indices", "SCALAR", stored=True,
+                           indices=True)[:, 0]
     else:
-        indices = np.arange(count, dtype=np.float64)
-    if len(indices) % 3 or len(indices) == 0:
-        reader.fail(f"{what} has {len(indices)} indices, not a positive multiple of 3")
+        indices = np.arange(count)
+    if len(indices) % 3:
+        asset.fail(f"{what} has {len(indices)} indices, not a positive multiple of 3")
     triangles = indices.astype(np.int64).reshape(-1, 3)
-    if triangles.min() < 0 or triangles.max() >= count:
-        reader.fail(f"{what} indices must be below its {count} vertices")
+    if triangles.max() >= count:
+        asset.fail(f"{what} indices must be below its {count} vertices")
     linear = world[:3, :3]
-    normal_matrix = np.linalg.inv(linear).T
-    mirrored = np.linalg.det(linear) < 0
+    with np.errstate(over="ignore"):
+        world_positions = positions @ linear.T + world[:3, 3]
+    _finite(asset, f"{what} POSITION in world space", world_positions)
+    direction = _within_one(linear)                 # the same directions, and no overflow
+    mirrored = np.linalg.det(direction) < 0
     if mirrored:
         triangles = triangles[:, ::-1].copy()       # a mirroring node flips the winding
-    out_normals = _unit(normals @ normal_matrix.T, f"{what} NORMAL", reader)
+    out_normals = _unit(normals @ np.linalg.inv(direction), f"{what} NORMAL", asset)
     if tangents is not None:
-        xyz = tangents[:, :3] @ linear.T
+        xyz = tangents[:, :3] @ direction.T
         # Keep T in the plane of N (an unnormalized or skewed export).
         xyz -= out_normals * np.sum(xyz * out_normals, axis=1, keepdims=True)
-        tangents = np.concatenate([_unit(xyz, f"{what} TANGENT", reader),
+        tangents = np.concatenate([_unit(xyz, f"{what} TANGENT", asset),
                                    np.where((tangents[:, 3:] < 0) != mirrored, -1.0, 1.0)],
                                   axis=1)
-    return {"positions": positions @ linear.T + world[:3, 3], "normals": out_normals,
-            "uvs": uvs, "tangents": tangents, "triangles": triangles}
+    if texture["matrix"] is not None:
+        with np.errstate(over="ignore"):
+            uvs = uvs @ texture["matrix"][:, :2].T + texture["matrix"][:, 2]
+        _finite(asset, f"{what} {uv_name} through KHR_texture_transform", uvs)
+        if tangents is not None:
+            tangents = _transformed_frame(out_normals, tangents, texture["matrix"][:, :2])
+    return {"positions": world_positions, "normals": out_normals, "uvs": uvs,
+            "tangents": tangents, "triangles": triangles,
+            "area": _any_area(world_positions, triangles)}
 
 
-def _unit(v, what, reader):
+def _attributes(prim):
+    """The primitive's attributes, name -> accessor index. pygltflib holds them as the
+    attributes of an ``Attributes`` (the names it knows and any other, TEXCOORD_2 or
+    _CUSTOM, alike), or as the JSON's empty dict where there are none."""
+    attrs = prim.attributes
+    return dict(attrs) if isinstance(attrs, dict) else vars(attrs)
+
+
+def _attribute(asset, what, attrs, name, kind, **options):
+    values = accessor(asset, attrs[name], f"{what} {name}", kind, **options)
+    _finite(asset, f"{what} {name}", values)
+    return values
+
+
+def _finite(asset, what, values):
+    bad = ~np.isfinite(values).all(axis=1)
+    if bad.any():
+        asset.fail(f"{what} has a non-finite value at vertex {int(np.argmax(bad))}")
+
+
+def _transformed_frame(normals, tangents, linear):
+    """The tangent frame that a normal map sampled at ``linear @ uv`` means (see the module
+    docstring): T' = p T + q B, made unit, with the first column (p, q) of A_t^-1, and the
+    handedness times sign(det A)."""
+    linear = _within_one(linear)                    # (p, q)'s direction is what counts
+    inverse = np.linalg.inv(linear)
+    p, q = inverse[0, 0], -inverse[1, 0]
+    t, w = tangents[:, :3], tangents[:, 3:]
+    b = w * np.cross(normals, t)
+    turned = p * t + q * b
+    turned /= np.linalg.norm(turned, axis=1, keepdims=True)
+    return np.concatenate([turned, w * np.sign(np.linalg.det(linear))], axis=1)
+
+
+def _within_one(values):
+    """``values`` scaled by a power of two to below 1 in size: every direction, angle and
+    equality as it was (the scaling is exact), and no square or product overflows."""
+    top = float(np.abs(values).max())
+    return np.ldexp(values, -math.frexp(top)[1]) if top > 0 else values
+
+
+def _any_area(positions, triangles):
+    scaled = _within_one(positions)
+    a, b, c = (scaled[triangles[:, k]] for k in range(3))
+    twice = np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    longest = np.max([np.sum((b - a) ** 2, axis=1), np.sum((c - b) ** 2, axis=1),
+                      np.sum((a - c) ** 2, axis=1)], axis=0)
+    return bool((twice > _FLAT * longest).any())
+
+
+def _unit(v, what, asset):
     length = np.linalg.norm(v, axis=1, keepdims=True)
     if not (length > 0).all():
-        reader.fail(f"{what} has a zero vector at vertex {int(np.argmin(length))}")
+        asset.fail(f"{what} has a zero vector at vertex {int(np.argmin(length))}")
     return v / length

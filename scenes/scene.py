@@ -1,5 +1,6 @@
 """A scene: a mesh with a normal map, point lights and a camera. The built-in ones by name,
-or any glTF binary file (its mesh, with a camera and lights fitted to its bounds)."""
+or any glTF 2.0 file, .glb or .gltf (its mesh, with a camera and lights fitted to its
+bounds)."""
 
 from dataclasses import dataclass
 import difflib
@@ -14,10 +15,14 @@ from .gltf import load_glb
 from .mesh import Mesh
 from .procedural import floor_mesh, sphere_mesh, torus_mesh
 
-__all__ = ["Camera", "Scene", "SCENES", "BARREL", "load_scene"]
+__all__ = ["Camera", "Scene", "SCENES", "BARREL", "KHRONOS", "load_scene"]
 
 #: The real asset shipped with the project (credit and licence in scenes/assets/README.md).
 BARREL = Path(__file__).resolve().parent / "assets" / "barrel.glb"
+#: The Khronos test assets shipped with the project (credits and licences in
+#: scenes/assets/README.md): name -> path.
+KHRONOS = {name: BARREL.parent / "khronos" / name / f"{name}.glb"
+           for name in ("NormalTangentMirrorTest", "NormalTangentTest")}
 
 
 @dataclass(frozen=True)
@@ -105,19 +110,20 @@ def _builtin(name):
 
 
 def load_scene(name):
-    """A built-in scene by name, or a glTF binary file by path (ending in ``.glb``).
+    """A built-in scene by name, or a glTF 2.0 file by path (ending in ``.glb`` or
+    ``.gltf``).
 
     Raises
     ------
     models.errors.UserError
-        Neither a built-in name nor a ``.glb`` path, or a file that is not a usable scene.
+        Neither a built-in name nor a glTF path, or a file that is not a usable scene.
     """
     name = os.fspath(name)
     if name in SCENES:
         return _builtin(name)
-    if name.lower().endswith(".glb"):
-        return _fitted(Path(name).stem, load_glb(name))
+    if name.lower().endswith((".glb", ".gltf")):
+        return _fitted(Path(name).stem, load_glb(name))     # load_glb is load_gltf
     close = difflib.get_close_matches(name, SCENES, n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
     raise UserError(f"unknown scene {name!r}; expected one of {', '.join(SCENES)} or a "
-                    f"glTF binary file (.glb){hint}")
+                    f"glTF file (.glb or .gltf){hint}")

@@ -2,7 +2,7 @@ import json
 
 import pytest
 
-from scenes.asset_doc import KHRONOS
+from scenes.scene import KHRONOS
 from scenes.recommend import RECOMMENDED
 from scenes.report import FILES
 from tangent_unit.cli import main
@@ -62,7 +62,7 @@ def test_unknown_scene_is_one_line_and_no_folder(tmp_path, capsys):
     assert main(["scene", "--scene", "bareel", "-o", str(out)]) == 1
     assert capsys.readouterr().err == (
         "tangent-unit scene: error: unknown scene 'bareel'; expected one of barrel, sphere, "
-        "floor, torus or a glTF binary file (.glb); did you mean 'barrel'?\n")
+        "floor, torus or a glTF file (.glb or .gltf); did you mean 'barrel'?\n")
     assert not out.exists()
 
 
