@@ -368,6 +368,17 @@ PRESETS = {
         name="floor", dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
         r_from="rsqrt", rom_entries=1024, rom_format="u-1.17", rom_value="minimax",
         pole_policy="axis", schedule="ii2", multipliers=8),
+    # paper's arithmetic in the asset's frame: the unit rotates its x, y into the frame the
+    # asset's own normal map was baked in (inputs fc, fs, fw: the angle of the asset's tangent
+    # per vertex, interpolated), four more products in Figure 2's idle slots, the same five
+    # multipliers at II = 4 (docs/assets.md).
+    "paper-asset": Config(name="paper-asset", frame="asset"),
+    # floor's arithmetic in the asset's frame: 19 products on 10 multipliers at II = 2.
+    "floor-asset": Config(
+        name="floor-asset", dot_rounding="nearest", num_rounding="nearest",
+        out_rounding="nearest", r_from="rsqrt", rom_entries=1024, rom_format="u-1.17",
+        rom_value="minimax", pole_policy="axis", schedule="ii2", multipliers=10,
+        frame="asset"),
 }
 
 

@@ -4,7 +4,6 @@ map converted to the unit's frame (before) and with the asset's own map in the a
 tangents (:mod:`scenes.cotangent`). ``python -m scenes.asset_doc > docs/assets.md``."""
 
 from dataclasses import replace
-from pathlib import Path
 import sys
 import time
 import warnings
@@ -13,25 +12,20 @@ import numpy as np
 
 from models.config import preset
 from .cotangent import cotangent_vectors
+from .cost import cost_table
 from .frames import asset_frames, pixel_angle_error
 from .gltf import SceneWarning
 from .refine import DEFAULT_ROUNDS, DEFAULT_SPREAD, DEFAULT_TWIST, refine_mesh
-from .recommend import ASSET_CONFIGS, BEST, RECOMMENDED, asset_config
+from .recommend import ASSET_CONFIGS, BEST, RECOMMENDED
+from .mipmap import trilinear_normals
 from .render import image_error, render, shade
 from .report import level_difference, percentile_levels
-from .scene import SCENES, load_scene
-from .shading import asset_model_vectors
+from .scene import KHRONOS, SCENES, load_scene
+from .shading import asset_model_vectors, blinn_phong, classic_vectors, model_vectors
 from .streams import pixel_streams
 
-__all__ = ["KHRONOS", "ASSETS", "measure_assets", "render_assets_doc", "ASSET_TIME_HEADING"]
+__all__ = ["ASSETS", "measure_assets", "render_assets_doc", "ASSET_TIME_HEADING"]
 
-_HERE = Path(__file__).resolve().parent / "assets" / "khronos"
-#: The Khronos test assets shipped with the project (credit and licences in
-#: scenes/assets/README.md).
-KHRONOS = {
-    "NormalTangentMirrorTest": _HERE / "NormalTangentMirrorTest" / "NormalTangentMirrorTest.glb",
-    "NormalTangentTest": _HERE / "NormalTangentTest" / "NormalTangentTest.glb",
-}
 #: Every asset measured: the Khronos tests, then the built-in scenes.
 ASSETS = (*KHRONOS, *SCENES)
 SIZE = 512
@@ -51,7 +45,7 @@ def _figures(values, classic):
 
 def measure_assets():
     """One dict per asset of :data:`ASSETS` (and the barrel with its bevels split)."""
-    configs = [preset("paper"), *(asset_config(n) for n in ASSET_CONFIGS)]
+    configs = [preset("paper"), *(preset(n) for n in ASSET_CONFIGS)]
     rows = []
     for name in ASSETS:
         scene = _scene(name)
@@ -61,6 +55,7 @@ def measure_assets():
         cot = shade(scene, frame.streams, cotangent_vectors(scene, frame.streams),
                     scene.mesh.normal_map, scale=scene.mesh.normal_scale)
         seconds = dict(frame.seconds, cotangent=time.perf_counter() - start)
+        mips = _mipmapped(scene, frame, configs)
         rows.append({
             "asset": name, "triangles": len(scene.mesh.triangles),
             "worst_angle": float(frame.frames.error.max()),
@@ -70,11 +65,30 @@ def measure_assets():
             "pixels": len(frame.streams.pixels),
             "ways": {way: _figures(frame.values[way], classic)
                      for way in ("paper", "formula-asset", *ASSET_CONFIGS)},
-            "cotangent": _figures(cot, classic), "seconds": seconds,
+            "cotangent": _figures(cot, classic), "seconds": seconds, "mips": mips,
         })
         if name == "barrel":
             rows.append(_refined(scene, classic, configs[1:]))
     return rows
+
+
+def _mipmapped(scene, frame, configs):
+    """With trilinear lookups of each map's mip chain: ``paper`` with the converted map and
+    each asset-frame configuration with the asset's map, against the classic picture with
+    the asset's map mipmapped the same way."""
+    streams, mesh = frame.streams, scene.mesh
+    own = trilinear_normals(scene, streams, mesh.normal_map, scale=mesh.normal_scale)
+    converted = trilinear_normals(scene, streams, frame.converted.texels)
+
+    def lit(normals, vectors):
+        return blinn_phong(normals, *vectors, scene.intensities)
+
+    classic = lit(own, classic_vectors(streams))
+    out = {"paper": _figures(lit(converted, model_vectors(streams, configs[0])), classic)}
+    for config in configs[1:]:
+        out[config.name] = _figures(
+            lit(own, asset_model_vectors(streams, config, frame.frames)), classic)
+    return out
 
 
 def _refined(scene, classic, configs):
@@ -95,7 +109,7 @@ def _refined(scene, classic, configs):
             "one_level": shares[RECOMMENDED],
             "triangles": len(mesh.triangles), "vertices": len(mesh.positions),
             "split_vertices": frames.vertices, "pixels": len(streams.pixels), "ways": ways,
-            "cotangent": None, "seconds": None}
+            "cotangent": None, "seconds": None, "mips": None}
 
 
 def _share(values, classic):
@@ -112,7 +126,7 @@ def _cell(f):
 
 def render_assets_doc(rows):
     """The Markdown of docs/assets.md from :func:`measure_assets`' rows."""
-    recommended, best = asset_config(RECOMMENDED), asset_config(BEST)
+    recommended, best = preset(RECOMMENDED), preset(BEST)
     out = [
         "# Real assets",
         "",
@@ -151,12 +165,42 @@ def render_assets_doc(rows):
                    + " | ".join(_cell(w.get(n)) for n in ASSET_CONFIGS)
                    + f" | {_cell(r['cotangent'])} |")
     plain = [r for r in rows if r["seconds"] is not None]
+    out += [
+        "",
+        "## With mipmaps",
+        "",
+        "A renderer samples a minified map from its mip chain: trilinear filtering at each "
+        "pixel's level of detail (from the exact screen-space derivatives of its UV, "
+        "`scenes/mipmap.py`), each level the 2 x 2 average of the one below. The mips of a "
+        "converted map average texels converted with different frames; the asset's own map "
+        "averages one frame's. Against the classic picture with the asset's map mipmapped "
+        "the same way:",
+        "",
+        "| asset | before: `paper`, converted map | "
+        + " | ".join(f"`{n}`" for n in ASSET_CONFIGS) + " |",
+        "|---|---|" + "---|" * len(ASSET_CONFIGS),
+    ]
+    for r in plain:
+        m = r["mips"]
+        out.append(f"| {r['asset']} | {_cell(m['paper'])} | "
+                   + " | ".join(_cell(m[n]) for n in ASSET_CONFIGS) + " |")
     barrel = next(r for r in rows if r["asset"] == "barrel")
     split = next(r for r in rows if r["asset"].startswith("barrel,"))
     sphere = next(r for r in rows if r["asset"] == "sphere")
     out += [
         "",
         "## Cost",
+        "",
+        "Per vertex, per pixel and per vector, beside what every way needs (the position, the "
+        "normal and the UV per vertex; N interpolated and normalized per pixel). A pixel "
+        "here sends 3 vectors (two lights and the view). Counted from the code: the "
+        "classic frame and the asset frame's renormalization in `scenes/frame_cost.py`, the "
+        "vectors from the datapath graphs and the classic transform "
+        "(`models.opcount.count_classic_ops`), the cotangent frame in `scenes/cotangent.py` "
+        "(its 10 screen-space differences of position and UV counted as additions); a "
+        "reciprocal square root counts once.",
+        "",
+        *cost_table(3),
         "",
         f"- `{recommended.name}`: {recommended.multipliers} multipliers, as `paper`, the four "
         "products of the rotation in Figure 2's idle slots (12 of 20 at II = 4, against "

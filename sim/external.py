@@ -3,8 +3,9 @@
 One stream format for every simulator: the bench (a C++ one for Verilator,
 :mod:`sim.verilator`; a Verilog one for Icarus, :mod:`sim.icarus`) reads
 
-- ``stim.hex``: the input codes of each vector in port order (ax ay az nx ny nz, and
-  ``cull`` for a unit with run-time skip), one hex word each;
+- ``stim.hex``: the input codes of each vector in port order (ax ay az nx ny nz, then
+  ``cull`` for a unit with run-time skip and ``fc fs fw`` for one in the asset's frame), one
+  hex word each;
 - ``pattern.hex``: one hex digit per cycle, cycled through: bit 0 lets the bench offer the
   next vector (once offered it stays valid until taken), bit 1 is ``out_ready``;
 
@@ -26,7 +27,7 @@ import time
 
 import numpy as np
 
-from models.fixed_model import cull_column, transform_codes
+from models.fixed_model import extra_columns, transform_codes
 from models.flags import Flag, rtl_flag_bits, rtl_flags
 from rtl.export import JSON_FILE, VERILOG_FILE, write_export
 from .checks import compare_outputs, stream_timing_mismatches
@@ -113,12 +114,13 @@ def _write_hex(path, words, digits):
 
 
 def write_stream(directory, a, n, config, *, p_in, p_out, mean_stall, seed,
-                 pattern_cycles=PATTERN_CYCLES, cull=None):
+                 pattern_cycles=PATTERN_CYCLES, cull=None, frame=None):
     """Write ``stim.hex`` and ``pattern.hex`` beside an export of ``config``; returns the
     :class:`Bench`."""
     width = config.in_format.width
     mask = (1 << width) - 1
-    extra = [bits[:, None] for bits in cull_column(cull, len(a), config)]
+    extra = [column[:, None] for column in extra_columns(len(a), config, cull=cull,
+                                                         frame=frame)]
     codes = np.concatenate([a, n, *extra], axis=1) & mask
     _write_hex(os.path.join(directory, STIM_FILE), codes, -(-width // 4))
     rng = np.random.default_rng(seed)
@@ -173,9 +175,9 @@ def read_outputs(directory, bench):
     return codes, fields[3].copy(), record
 
 
-def check_run(a, n, config, codes, flags, record, bench, elapsed, cull=None):
+def check_run(a, n, config, codes, flags, record, bench, elapsed, cull=None, frame=None):
     """Compare a run's outputs with the model and its record with the lockstep timing."""
-    expected = transform_codes(a, n, config, cull=cull)
+    expected = transform_codes(a, n, config, cull=cull, frame=frame)
     exp_flags = rtl_flags(expected.flags, config)
     taken = ((record & IN_VALID) != 0) & ((record & IN_READY) != 0)
     delivered = ((record & OUT_VALID) != 0) & ((record & OUT_READY) != 0)
@@ -195,10 +197,11 @@ def check_run(a, n, config, codes, flags, record, bench, elapsed, cull=None):
 
 
 def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mean_stall=20,
-                 seed=0, verilog=None, cull=None):
+                 seed=0, verilog=None, cull=None, frame=None):
     """Export ``config`` (or take ``verilog``, the text of a ``tangent_unit.v``), simulate the
     stream under ``simulator`` (:mod:`sim.verilator` or :mod:`sim.icarus`) in ``directory``
-    and check it (``cull``: the ``cull`` bits of a unit with run-time skip).
+    and check it (``cull``: the ``cull`` bits of a unit with run-time skip; ``frame``: the
+    fc, fs codes and fw bits of a unit in the asset's frame, the identity where None).
 
     Returns
     -------
@@ -212,7 +215,7 @@ def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mea
         with open(os.path.join(directory, VERILOG_FILE), "w") as file:
             file.write(verilog)
     bench = write_stream(directory, a, n, config, p_in=p_in, p_out=p_out,
-                         mean_stall=mean_stall, seed=seed, cull=cull)
+                         mean_stall=mean_stall, seed=seed, cull=cull, frame=frame)
     start = time.perf_counter()
     warnings = simulator.build(directory, bench)
     build_s = time.perf_counter() - start
@@ -225,6 +228,7 @@ def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mea
     if loop:
         elapsed = float(loop.group(1))
     codes, flags, record = read_outputs(directory, bench)
-    result = check_run(a, n, config, codes, flags, record, bench, elapsed, cull=cull)
+    result = check_run(a, n, config, codes, flags, record, bench, elapsed, cull=cull,
+                       frame=frame)
     return ExternalRun(simulator=simulator.version(), result=result, build_s=build_s,
                        warnings=warnings)

@@ -21,13 +21,11 @@ class _ConfigAction(argparse.Action):
         namespace._config_given = True
 
 
-def add_config_argument(parser, *, default="paper", baseline=False, extra=(),
-                        default_help=None):
+def add_config_argument(parser, *, default="paper", baseline=False, default_help=None):
     """``--config``; with ``baseline``, the classic baseline's configurations
-    (:data:`models.baseline.CLASSIC_PRESETS`) are accepted too; ``extra`` names more that
-    the command itself resolves; ``default_help`` says what the default is where it is not
-    a name."""
-    names = ", ".join([*PRESETS, *(CLASSIC_PRESETS if baseline else ()), *extra])
+    (:data:`models.baseline.CLASSIC_PRESETS`) are accepted too; ``default_help`` says what
+    the default is where it is not a name."""
+    names = ", ".join([*PRESETS, *(CLASSIC_PRESETS if baseline else ())])
     parser.add_argument(
         "--config", default=default, metavar="NAME|FILE.json", action=_ConfigAction,
         help=f"a preset ({names}) or a configuration JSON file (default: "

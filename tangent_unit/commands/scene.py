@@ -1,12 +1,12 @@
-"""``tangent-unit scene``: render a scene (a built-in one or a glTF binary file) the classic way
-and through a configuration of the unit, with a tile through the RTL, and write the pictures,
-the error heat map and DIR/scene.json."""
+"""``tangent-unit scene``: render a scene (a built-in one or a glTF file, .glb or .gltf) the
+classic way and through a configuration of the unit, with a tile through the RTL, and write
+the pictures, the error heat map and DIR/scene.json."""
 
 import sys
 import warnings
 
 from scenes import SCENES, SceneWarning, load_scene, write_scene
-from scenes.recommend import ASSET_CONFIGS, RECOMMENDED, asset_config, recommended_config
+from scenes.recommend import RECOMMENDED, recommended_config
 from scenes.skip import SKIP_PIXELS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
@@ -14,18 +14,19 @@ from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run", "load_scene_telling", "MAX_SIZE"]
 
-HELP = ("render a scene (built-in or a .glb file) the classic way and through a configuration "
-        "(a tile through the RTL too): pictures, an error heat map and DIR/scene.json")
+HELP = ("render a scene (built-in or a .glb or .gltf file) the classic way and through a "
+        "configuration (a tile through the RTL too): pictures, an error heat map and "
+        "DIR/scene.json")
 
 #: Pictures at most this many pixels wide and high (a frame keeps about 1 KB per pixel).
 MAX_SIZE = 2048
 
 
 def add_arguments(parser):
-    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb",
-                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF binary file "
-                             f"with a normal map")
-    add_config_argument(parser, default=None, extra=ASSET_CONFIGS,
+    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb|PATH.gltf",
+                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF 2.0 file "
+                             f"(.glb or .gltf) with a normal map")
+    add_config_argument(parser, default=None,
                         default_help=f"{RECOMMENDED}, the one the project recommends")
     parser.add_argument("-o", "--output", required=True, metavar="DIR",
                         help="output directory (created if missing)")
@@ -68,12 +69,7 @@ def run(args):
         args._parser.error(f"--skip-pixels must be between 0 and the picture's "
                            f"{args.size * args.size} pixels, not {args.skip_pixels}")
     scene = load_scene_telling(args.scene, "scene")
-    if args.config is None:
-        config = recommended_config(scene)
-    elif args.config in ASSET_CONFIGS:
-        config = asset_config(args.config)
-    else:
-        config = config_from_args(args)
+    config = recommended_config(scene) if args.config is None else config_from_args(args)
     with busy(args, f"rendering {scene.name}"):
         summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile,
                               skip_pixels=args.skip_pixels)

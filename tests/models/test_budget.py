@@ -4,7 +4,7 @@ import pytest
 from hypothesis import assume, given, settings, strategies as st
 
 from models.adversary import errors_of, measure_bands
-from models.budget import (BANDS, TERMS, TIGHTNESS, bound_terms, budget_table, error_bound,
+from models.budget import (BANDS, FRAME_TERM, TERMS, TIGHTNESS, bound_terms, budget_table, error_bound,
                            rounding_error)
 from models.config import Config, PRESETS, preset
 from models.flags import Flag
@@ -49,7 +49,7 @@ def test_bound_is_tight_in_every_band(name):
 def test_terms_are_non_negative_and_add_up_to_the_bound(c):
     for ny_max in BANDS:
         b = bound_terms(c, ny_max)
-        assert set(b.terms) == set(TERMS)
+        assert set(b.terms) == set(TERMS) | ({FRAME_TERM} if c.frame == "asset" else set())
         assert all(v >= 0 for v in b.terms.values())
         assert math.isclose(sum(b.terms.values()), b.bound, rel_tol=FLOAT_RELATIVE)
         for name in ("input_a", "input_n", "round_out"):

@@ -103,7 +103,7 @@ def test_minimax_last_cell_needs_more_integer_bits():
 def test_unknown_preset():
     with pytest.raises(ValueError, match=r"^unknown configuration 'papr'; expected one of "
                                          r"paper, paper-ii2, paper-pipelined, accurate, nxz, "
-                                         r"cheap, wide, floor; "
+                                         r"cheap, wide, floor, paper-asset, floor-asset; "
                                          r"did you mean 'paper'\?$"):
         preset("papr")
 

@@ -77,7 +77,8 @@ def test_a_graph_needs_one_output():
 @pytest.mark.parametrize("name", PRESETS)
 def test_op_count_is_the_graphs(name):
     count = datapath(preset(name)).op_count()
-    products = {"ny": 8, "nxz": 10, "rsqrt": 15}[preset(name).r_from]
+    products = ({"ny": 8, "nxz": 10, "rsqrt": 15}[preset(name).r_from]
+                + (len(FRAME_PRODUCTS) if preset(name).frame == "asset" else 0))
     assert count["multiplications"] == products
     # The rsqrt table's word is read as its two fields, C0 and D.
     assert count["rom_reads"] == (2 if preset(name).r_from == "rsqrt" else 1)

@@ -8,7 +8,10 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 from models.config import PRESETS, preset
+from models.fixed_model import encode_frame
 from sim import icarus, verilator
 from sim.external import run_external
 
@@ -28,7 +31,18 @@ def run_stream(simulator, name, directory):
         a, n = t._stream(config, t.ICARUS_VECTORS, sweep=False)
         seed = 26
     return run_external(simulator, a, n, config, directory, p_in=t.P_IN, p_out=t.P_OUT,
-                        mean_stall=t.MEAN_STALL, seed=seed)
+                        mean_stall=t.MEAN_STALL, seed=seed, frame=stream_frames(config, len(a)))
+
+
+def stream_frames(config, count):
+    """Random asset-frame inputs (fc, fs codes of a random angle, a random fw) for a unit in
+    the asset's frame; None (no such ports) for the others."""
+    if config.frame != "asset":
+        return None
+    rng = np.random.default_rng(24)
+    theta = rng.uniform(-np.pi, np.pi, count)
+    return encode_frame(np.stack([np.cos(theta), np.sin(theta),
+                                  rng.choice([-1.0, 1.0], count)], axis=1), config)
 
 
 def _rate(value):

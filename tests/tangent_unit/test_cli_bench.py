@@ -14,7 +14,7 @@ from tests.tangent_unit._cli import usage_error
 @pytest.mark.parametrize("argv, message", [
     (["--presets", ""], "--presets must name at least one preset, not ''"),
     (["--presets", "paper,papr"], "--presets: unknown preset 'papr'; expected some of paper, "
-     "paper-ii2, paper-pipelined, accurate, nxz, cheap, wide, floor"),
+     "paper-ii2, paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset"),
     (["--presets", "cheap"], "--presets must include paper (the benchmark measures against it)"),
     (["--json", "out.txt"], "--json must name a .json file, not 'out.txt'"),
     (["--plot", "out.jpg"], "--plot must name a .png file, not 'out.jpg'"),
