@@ -129,9 +129,9 @@ def _fit_note(barrel):
         "cells where R grows; paper's uniform cells are fine at small \\|Ny\\|, where most "
         "pixels are, and poor near the pole, so its picture's worst pixel moves far and its "
         f"root-mean-square little. The issue asked for 30% fewer ROM bits at equal image "
-        f"error: with every pixel within {loose:g} level of formula (9) (paper's worst moves "
-        f"further) the fit saves {saving[loose]:.0%}; held to paper's root-mean-square as well "
-        f"(`paper`) it saves {saving['paper']:.0%}."]
+        f"error: with no pixel more than {loose:g} level farther from the classic picture "
+        f"than formula (9)'s (paper's worst is farther) the fit saves {saving[loose]:.0%}; held "
+        f"to paper's root-mean-square as well (`paper`) it saves {saving['paper']:.0%}."]
 
 
 def _axes_section(rows):
@@ -245,7 +245,7 @@ def render_doc(rows):
         "",
         "The unit exists to light pixels, so it is judged on scenes: a mesh with a normal map, "
         "point lights and a camera, whose pixels give the (A, N) stream. `tangent-unit scene "
-        "--scene NAME|PATH.glb --config NAME -o DIR` renders one and writes:",
+        "--scene NAME|PATH.glb|PATH.gltf --config NAME -o DIR` renders one and writes:",
         "",
         "| file | what it is |",
         "|---|---|",
@@ -338,21 +338,25 @@ def render_doc(rows):
         *_axes_section(rows),
         "## Fitting the unit to the scene",
         "",
-        "`tangent-unit fit --scene NAME|PATH.glb [--budget LEVELS|paper] [-o FILE.json] "
-        "[--json]` (`scenes/fit.py`) chooses the reference axis from the pixels (the axis "
+        "`tangent-unit fit --scene NAME|PATH.glb|PATH.gltf [--budget LEVELS|paper] [-o "
+        "FILE.json] [--json]` (`scenes/fit.py`) first chooses the cure the UVs need "
+        "(`scenes/uvs.py`: where shared or mirrored UVs give texels to surfaces whose frames "
+        "disagree, no converted map serves them and the fit carries the asset's frame, "
+        "[assets.md](assets.md); on the scenes below the converted map serves), then the "
+        "reference axis from the pixels (the axis "
         f"with the least \\|N\\| along it at the {POLE_QUANTILE:.1%} quantile of the covered "
         "pixels; y on a tie) and then the cheapest ROM, in bits, and the narrowest Axyz and "
-        "numerators whose picture stays within the budget of float64 formula (9)'s with the "
-        "same converted map: every pixel within LEVELS before rounding (default "
-        f"{DEFAULT_BUDGET}), or with `paper`, no pixel and no root-mean-square further than "
-        "`paper`'s own picture. The candidates keep paper's datapath, five multipliers and "
+        "numerators whose picture, against the classic one, is no farther than float64 "
+        "formula (9)'s with the same converted map by more than the budget: every pixel "
+        f"within LEVELS before rounding (default {DEFAULT_BUDGET}), or with `paper`, no pixel "
+        "and no root-mean-square further than `paper`'s own picture. The candidates keep paper's datapath, five multipliers and "
         "Figure 2's schedule, with a uniform or segmented minimax ROM of 16 to 4096 words, "
         "and the `axis` pole policy. It saves the configuration; `tangent-unit scene "
         "--config FILE.json` renders it, with its RTL tile. `--json` adds `dsp` and `lut` "
         "from `tangent-unit synth`'s flow.",
         "",
         "| scene | budget | axis (\\|N\\| at the quantile: x / y / z) | ROM | ROM bits (paper "
-        "16384) | Axyz, numerators | worst / rms move from (9), levels (paper's) | "
+        "16384) | Axyz, numerators | worst / rms excess over (9)'s, levels (paper's) | "
         "against classic: PSNR / worst (paper's) |",
         "|---|---|---|---|---|---|---|---|",
         *_fit_rows(rows),

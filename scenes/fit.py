@@ -1,17 +1,23 @@
-"""Fit the unit to a scene: the reference axis its pixels keep far from the pole, and the
-cheapest ROM and widths whose picture stays within a budget of the exact one.
+"""Fit the unit to a scene: the cure its UVs need, the reference axis its pixels keep far from
+the pole, and the cheapest ROM and widths whose picture stays within a budget of the exact
+one, judged against the classic picture the user sees.
 
 What a scene needs is measured on its own pixels:
 
+- **The cure** (:func:`scenes.uvs.uv_report`): where texels are claimed by surfaces whose
+  rotations into the unit's frame disagree (shared or mirrored UVs), no converted map serves
+  them, and the fit carries the asset's frame instead (``Config.frame = "asset"``,
+  :mod:`scenes.frames`: the asset's own map, each triangle about its own axis); elsewhere
+  it keeps the converted map, which costs the unit nothing.
 - **The axis** (``Config.axis``): the one whose normals stay farthest from its pole, judged
   on the covered pixels (not the vertices: interpolation carries normals where no vertex
   is): the least |N_axis| at the :data:`POLE_QUANTILE` of the pixels, the paper's y where
   two tie.
-- **The accuracy the image needs**: every covered pixel's shaded value through the bit-exact
-  model within ``budget`` 8-bit levels (before rounding to levels) of the same pixel through
-  float64 formula (9) with the same converted map, so the unit adds at most that to the
-  picture (by default :data:`DEFAULT_BUDGET`, half a level: the rounded picture is then
-  at most one level from the exact one).
+- **The accuracy the image needs**, against the classic picture: every covered pixel's
+  shaded value through the bit-exact model no more than ``budget`` 8-bit levels (before
+  rounding to levels) farther from the classic picture than the same pixel through float64
+  formula (9) of the same cure (the converted map, or the asset's frame), so the unit adds at
+  most that to what the user sees (by default :data:`DEFAULT_BUDGET`, half a level).
 - **The cost**: ROM bits (entries times word width) first, then the intermediates' widths.
   The candidates are the paper's datapath, multipliers and schedule with the ROM changed:
   uniform or segmented index, 16 to 4096 entries, minimax values, the fewest integer bits
@@ -33,12 +39,15 @@ from models.axes import AXES, axis_index
 from models.config import preset
 from models.fixed import FixedFormat
 from models.rom import rom_address
+from .frames import asset_frames, pixel_frames
 from .mapcache import cached_normal_map
 from .mesh import decode_normal_map
 from .render import image_error
-from .shading import blinn_phong, classic_vectors, formula_vectors, model_vectors
+from .shading import (asset_formula_vectors, asset_model_vectors, blinn_phong,
+                      classic_vectors, formula_vectors, model_vectors)
 from .streams import pixel_streams
 from .texture import sample_bilinear
+from .uvs import uv_report
 
 __all__ = ["POLE_QUANTILE", "DEFAULT_BUDGET", "FitResult", "choose_axis", "fit_scene",
            "rom_bits", "ROM_ENTRIES", "ROM_FRACTION_BITS"]
@@ -92,31 +101,39 @@ class FitResult:
 
 
 class _Judge:
-    """Shades a configuration's picture and measures it against formula (9)'s: the largest
-    and the root-mean-square move of a pixel, in levels before rounding."""
+    """Shades a configuration's picture and measures how much farther from the classic
+    picture it is than the reference (float64 formula (9) of the same cure): the largest and
+    the root-mean-square excess, in levels before rounding."""
 
-    def __init__(self, scene, streams, texels):
-        self.scene, self.streams = scene, streams
-        self.normals = decode_normal_map(sample_bilinear(texels, streams.uv))
+    def __init__(self, scene, streams, classic, texels, scale=1.0, frames=None):
+        self.scene, self.streams, self.classic = scene, streams, classic
+        self.normals = decode_normal_map(sample_bilinear(texels, streams.uv), scale)
+        self.frames = frames
         self.tried = 0
-        self.formula = None
+        self.reference = None
         self.limits = (math.inf, math.inf)
 
     def values(self, config):
-        return blinn_phong(self.normals, *model_vectors(self.streams, config),
-                           self.scene.intensities)
+        vectors = (asset_model_vectors(self.streams, config, self.frames)
+                   if self.frames is not None else model_vectors(self.streams, config))
+        return blinn_phong(self.normals, *vectors, self.scene.intensities)
 
-    def set_formula(self, axis):
-        self.formula = blinn_phong(self.normals, *formula_vectors(self.streams, axis),
-                                   self.scene.intensities)
+    def set_reference(self, axis):
+        vectors = (asset_formula_vectors(self.streams, self.frames) if self.frames is not None
+                   else formula_vectors(self.streams, axis))
+        self.reference = blinn_phong(self.normals, *vectors, self.scene.intensities)
 
     def moves(self, config):
-        """(worst, rms) levels of ``config``'s picture from formula (9)'s."""
+        """(worst, rms) levels by which ``config``'s picture is farther from the classic one
+        than the reference's."""
         self.tried += 1
-        if not len(self.formula):
+        if not len(self.reference):
             return 0.0, 0.0
-        diff = (self.values(config) - self.formula) * 255.0
-        return float(np.abs(diff).max()), float(np.sqrt(np.mean(diff * diff)))
+        got = (self.values(config) - self.classic) * 255.0
+        ref = (self.reference - self.classic) * 255.0
+        worst = float((np.abs(got) - np.abs(ref)).max())
+        rms = float(np.sqrt(np.mean(got * got)) - np.sqrt(np.mean(ref * ref)))
+        return worst, rms
 
     def meets(self, config):
         worst, rms = self.moves(config)
@@ -180,22 +197,29 @@ def _narrowest_intermediates(judge, config):
     return config
 
 
-def _cells_used(streams, config):
+def _ny_of(streams, config, frames):
+    """|N| along the reference axis each pixel is sent about."""
+    if frames is None:
+        return np.abs(streams.normal[:, axis_index(config.axis)])
+    axes, _ = pixel_frames(frames, streams)
+    return np.abs(streams.normal[np.arange(len(axes)), axes])
+
+
+def _cells_used(streams, config, frames):
     """ROM addresses the scene's pixels read, and how many pixels fall in the pole."""
-    ny = streams.normal[:, axis_index(config.axis)]
-    codes = np.abs(config.in_format.encode(ny)[0])
+    codes = np.abs(config.in_format.encode(_ny_of(streams, config, frames))[0])
     address, pole = rom_address(codes.astype(np.int64), config)
     inside = address if pole is None else address[~pole]
     return len(np.unique(inside)), 0 if pole is None else int(pole.sum())
 
 
-def _paper_moves(scene, streams, axis, judge, cache_dir, use_cache):
-    """(worst, rms) of ``paper``'s picture from formula (9)'s, about the paper's y axis."""
-    if axis != "y":
-        paper_map = cached_normal_map(scene.mesh, axis="y", cache_dir=cache_dir,
-                                      use_cache=use_cache)
-        judge = _Judge(scene, streams, paper_map.converted.texels)
-        judge.set_formula("y")
+def _paper_moves(scene, streams, classic, cache_dir, use_cache):
+    """(worst, rms) excess of ``paper``'s picture (the converted map about y) over formula
+    (9)'s, and its judge."""
+    paper_map = cached_normal_map(scene.mesh, axis="y", cache_dir=cache_dir,
+                                  use_cache=use_cache)
+    judge = _Judge(scene, streams, classic, paper_map.converted.texels)
+    judge.set_reference("y")
     return judge, judge.moves(preset("paper"))
 
 
@@ -214,18 +238,22 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
 
     Parameters
     ----------
-    budget : float, levels a pixel may move from float64 formula (9); or ``"paper"``:
-        no pixel more, and no more root-mean-square, than ``paper``'s picture moves on this
-        scene (the paper's image error)
-    base : Config, the datapath, multipliers and schedule kept (default ``paper``'s)
+    budget : float, levels by which a pixel may be farther from the classic picture than
+        float64 formula (9)'s of the same cure; or ``"paper"``: no pixel more, and no more
+        root-mean-square, than ``paper``'s picture (the paper's image error)
+    base : Config, the datapath, multipliers and schedule kept (default ``paper``'s; in the
+        asset's frame where the UVs need it)
 
     Returns
     -------
-    FitResult; ``summary`` holds ``scene``, ``config`` (its name), ``axis``,
+    FitResult; ``summary`` holds ``scene``, ``config`` (its name), ``cure`` (``"converted
+    map"`` or ``"asset frame"``), ``uvs`` (:func:`scenes.uvs.uv_report`), ``axis`` (``"per
+    triangle"`` in the asset's frame),
     ``axis_quantiles``, ``ny_range`` and ``ny_quantiles`` (|N_axis| of the pixels about the
     chosen axis), ``budget`` and ``limits`` (the worst and rms levels allowed), ``rom_bits``,
-    ``paper_rom_bits``, ``unit_levels`` and ``unit_rms_levels`` (the chosen picture's moves
-    from formula (9)) and ``paper_unit_levels``, ``paper_unit_rms_levels`` (paper's),
+    ``paper_rom_bits``, ``unit_levels`` and ``unit_rms_levels`` (how much farther from the
+    classic picture the chosen picture is than formula (9)'s) and ``paper_unit_levels``,
+    ``paper_unit_rms_levels`` (paper's),
     ``psnr_db``, ``worst_levels`` and ``paper`` (``psnr_db``, ``worst_levels``) against the
     classic picture as ``tangent-unit scene`` measures them, ``rom_cells_used`` (ROM words
     the pixels read), ``pole_pixels`` (pixels the pole policy answers), ``candidates``
@@ -238,18 +266,32 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
     """
     budget = _check_budget(budget)
     paper = preset("paper")
-    base = base or paper
     start = time.perf_counter()
     streams = pixel_streams(scene, size, size)
+    mesh = scene.mesh
+    classic = blinn_phong(decode_normal_map(sample_bilinear(mesh.normal_map, streams.uv),
+                                            mesh.normal_scale),
+                          *classic_vectors(streams), scene.intensities)
+    uvs = uv_report(mesh)
+    asset = uvs["disagree"] > 0
     axis, quantiles = choose_axis(streams.normal)
-    cached = cached_normal_map(scene.mesh, axis=axis, cache_dir=cache_dir, use_cache=use_cache)
-    judge = _Judge(scene, streams, cached.converted.texels)
-    judge.set_formula(axis)
+    if asset:
+        base = (base or paper).replace(frame="asset")
+        frames = asset_frames(mesh)
+        cached = None
+        judge = _Judge(scene, streams, classic, mesh.normal_map, mesh.normal_scale, frames)
+    else:
+        base = base or paper
+        frames = None
+        cached = cached_normal_map(mesh, axis=axis, cache_dir=cache_dir, use_cache=use_cache)
+        judge = _Judge(scene, streams, classic, cached.converted.texels)
+    judge.set_reference(axis)
     paper_judge, (paper_worst_move, paper_rms_move) = _paper_moves(
-        scene, streams, axis, judge, cache_dir, use_cache)
+        scene, streams, classic, cache_dir, use_cache)
     judge.limits = ((paper_worst_move, paper_rms_move) if budget == "paper"
                     else (budget, math.inf))
-    fitted = base.replace(name=f"fit-{scene.name}", axis=axis, pole_policy="axis")
+    fitted = base.replace(name=f"fit-{scene.name}", axis="y" if asset else axis,
+                          pole_policy="axis")
     chosen = None
     for frac in range(fitted.in_format.frac_bits, MAX_INPUT_FRAC + 1):
         fmt = FixedFormat(True, 1, frac)
@@ -262,20 +304,15 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
     if chosen is None:
         best = _rom_config(wider, "segmented", ROM_ENTRIES[-1], ROM_FRACTION_BITS[1])
         raise ValueError(f"no configuration the fit tries keeps {scene.name!r} within "
-                         f"{judge.limits[0]:g} levels of formula (9); the most accurate it "
-                         f"tries ({wider.in_format} inputs) reaches "
-                         f"{judge.moves(best)[0]:.3g}")
+                         f"{judge.limits[0]:g} levels of formula (9)'s distance from the "
+                         f"classic picture; the most accurate it tries ({wider.in_format} "
+                         f"inputs) reaches {judge.moves(best)[0]:.3g}")
     chosen = _narrowest_intermediates(judge, chosen)
     worst_move, rms_move = judge.moves(chosen)
-    # The proof on the picture, as `tangent-unit scene` measures it: against the classic
-    # path with the asset's own map.
-    classic = blinn_phong(decode_normal_map(sample_bilinear(scene.mesh.normal_map, streams.uv),
-                                            scene.mesh.normal_scale),
-                          *classic_vectors(streams), scene.intensities)
     psnr, worst = image_error(judge.values(chosen), classic)
     paper_psnr, paper_worst = image_error(paper_judge.values(paper), classic)
-    ny = np.abs(streams.normal[:, axis_index(axis)])
-    cells, pole = _cells_used(streams, chosen)
+    ny = _ny_of(streams, chosen, frames)
+    cells, pole = _cells_used(streams, chosen, frames)
 
     def db(value):
         return None if value is None else round(value, 3)
@@ -289,7 +326,9 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
         "lut": None,
         "psnr_db": db(psnr),
         "worst_levels": worst,
-        "axis": axis,
+        "cure": "asset frame" if asset else "converted map",
+        "uvs": uvs,
+        "axis": "per triangle" if asset else axis,
         "axis_quantiles": {a: round(q, 5) for a, q in quantiles.items()},
         "ny_range": [round(float(ny.min()), 4), round(float(ny.max()), 4)] if len(ny) else None,
         "ny_quantiles": {str(q): round(float(np.quantile(ny, q)), 4)
@@ -306,7 +345,8 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
         "rom_cells_used": cells,
         "pole_pixels": pole,
         "candidates": judge.tried,
-        "seconds": {"convert": round(cached.seconds, 3), "convert_cached": cached.hit,
+        "seconds": {"convert": round(cached.seconds, 3) if cached else 0.0,
+                    "convert_cached": bool(cached and cached.hit),
                     "fit": round(time.perf_counter() - start, 3)},
     }
     return FitResult(config=chosen, summary=summary)

@@ -14,6 +14,7 @@ from .render import image_error, render
 from .rtl_tile import rtl_tile
 from .shading import to_levels
 from .skip import SKIP_PIXELS, skip_figures, skip_partner
+from .uvs import uv_report
 
 __all__ = ["scene_summary", "write_scene", "level_difference", "percentile_levels", "FILES"]
 
@@ -74,6 +75,7 @@ def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache
         "formula": _error(frame.values["formula"], classic),
         "ny_range": [round(float(ny.min()), 4), round(float(ny.max()), 4)] if len(ny) else None,
         "axis": config.axis,
+        "uvs": uv_report(scene.mesh),
         "seconds": {"convert": round(cached.seconds, 3), "convert_cached": cached.hit,
                     "frame": round(frame.seconds[config.name], 3)},
     }

@@ -1,7 +1,9 @@
-"""``tangent-unit fit``: fit the unit to a scene (a built-in one or a glTF binary file): the
-reference axis its pixels keep far from the pole, the cheapest ROM and widths whose picture
-stays within a budget of formula (9)'s, proved on the picture, its resources from synthesis,
-and the configuration saved as JSON."""
+"""``tangent-unit fit``: fit the unit to a scene (a built-in one or a glTF file, .glb or .gltf):
+the cure its UVs need (:mod:`scenes.uvs`: the converted map, or the asset's frame where
+shared or mirrored UVs give texels to frames that disagree), the reference axis its pixels
+keep far from the pole, the cheapest ROM and widths whose picture stays within a budget of
+formula (9)'s distance from the classic picture, its resources from synthesis, and the
+configuration saved as JSON."""
 
 import math
 
@@ -16,9 +18,9 @@ from .scene import MAX_SIZE, load_scene_telling
 
 __all__ = ["HELP", "add_arguments", "run", "JSON_KEYS"]
 
-HELP = ("fit the unit to a scene (built-in or a .glb file): the reference axis, the cheapest "
-        "ROM and widths within an image-error budget, proved on the picture, saved as a "
-        "configuration")
+HELP = ("fit the unit to a scene (built-in or a .glb or .gltf file): the cure its UVs need (the "
+        "converted map or the asset's frame), the reference axis, the cheapest ROM and widths "
+        "within an image-error budget against the classic picture, saved as a configuration")
 
 #: The keys ``--json`` prints first, in this order (more follow them).
 JSON_KEYS = ("scene", "config", "rom_bits", "paper_rom_bits", "dsp", "lut", "psnr_db",
@@ -41,13 +43,14 @@ _budget.__name__ = "budget"       # argparse's message: "invalid budget value: '
 
 
 def add_arguments(parser):
-    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb",
-                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF binary file "
-                             f"with a normal map")
+    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb|PATH.gltf",
+                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF 2.0 file "
+                             f"(.glb or .gltf) with a normal map")
     parser.add_argument("--budget", type=_budget, default=DEFAULT_BUDGET, metavar="LEVELS",
-                        help=f"8-bit levels any pixel may move from float64 formula (9) "
-                             f"(default: {DEFAULT_BUDGET}); 'paper': no pixel more and no more "
-                             f"root-mean-square than paper's picture moves on the scene")
+                        help=f"8-bit levels by which any pixel may be farther from the "
+                             f"classic picture than float64 formula (9)'s (default: "
+                             f"{DEFAULT_BUDGET}); 'paper': no pixel more and no more "
+                             f"root-mean-square than paper's picture")
     parser.add_argument("-o", "--output", metavar="FILE.json",
                         help="write the chosen configuration here (default: fit-SCENE.json)")
     parser.add_argument("--size", type=int, default=512, metavar="PIXELS",
@@ -92,15 +95,23 @@ def run(args):
     c = result.config
     saving = 1 - summary["rom_bits"] / summary["paper_rom_bits"]
     psnr = summary["psnr_db"]
-    print(f"{scene.name}: axis {summary['axis']} (|N| along it at the 99.9th percentile of the "
-          f"pixels: " + ", ".join(f"{a} {q:.4f}" for a, q in summary["axis_quantiles"].items())
-          + ")")
+    uvs = summary["uvs"]
+    print(f"{scene.name}: UVs {uvs['shared']:.1%} of the map's texels shared, "
+          f"{uvs['disagree']:.1%} claimed by frames that disagree, {uvs['mirrored']:.1%} of "
+          f"the triangles mirrored: {uvs['verdict']}; cure: {summary['cure']}")
+    if summary["cure"] == "asset frame":
+        print(f"  axis per triangle (the pixels' |N| at the 99.9th percentile: "
+              + ", ".join(f"{a} {q:.4f}" for a, q in summary["axis_quantiles"].items()) + ")")
+    else:
+        print(f"  axis {summary['axis']} (|N| along it at the 99.9th percentile of the "
+              f"pixels: " + ", ".join(f"{a} {q:.4f}"
+                                      for a, q in summary["axis_quantiles"].items()) + ")")
     print(f"  chose {c.rom_index} ROM of {c.rom_entries} x {c.rom_format} = "
           f"{summary['rom_bits']} bits ({saving:+.0%} against paper's "
           f"{summary['paper_rom_bits']}), Axyz {c.dot_format}, numerators {c.num_format}")
-    print(f"  the picture moves at most {summary['unit_levels']:.3f} levels from formula (9) "
-          f"(budget {summary['limits']['worst_levels']:g}; paper "
-          f"{summary['paper_unit_levels']:.3f}); against the classic picture "
+    print(f"  the picture is at most {summary['unit_levels']:.3f} levels farther from the "
+          f"classic one than formula (9)'s (budget {summary['limits']['worst_levels']:g}; "
+          f"paper {summary['paper_unit_levels']:.3f}); against the classic picture "
           f"{'identical' if psnr is None else f'PSNR {psnr:.2f} dB'}, worst "
           f"{summary['worst_levels']} levels (paper {summary['paper']['psnr_db']} dB, "
           f"{summary['paper']['worst_levels']})")

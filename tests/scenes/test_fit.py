@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 
 from models.config import preset
+from scenes.scene import KHRONOS
 from scenes.fit import choose_axis, fit_scene, rom_bits
 from scenes.render import image_error, render
 from scenes.scene import load_scene
-from tests.tolerances import CONVERSION_WORST_LEVELS, FIT_ROM_SAVING
+from tests.tolerances import CONVERSION_WORST_LEVELS, FIT_ROM_SAVING, SCENE_WORST_LEVELS
 
 
 @pytest.fixture(scope="module")
@@ -76,10 +77,33 @@ def test_the_barrel_fit_is_the_least_that_meets_it(barrel_fits):
     fewer = config.replace(rom_format=f"u{config.rom_format.int_bits}."
                                       f"{config.rom_format.frac_bits - 1}")
     scene = load_scene("barrel")
-    judge = fit_module._Judge(scene, fit_module.pixel_streams(scene, 512, 512),
+    streams = fit_module.pixel_streams(scene, 512, 512)
+    classic = fit_module.blinn_phong(
+        fit_module.decode_normal_map(fit_module.sample_bilinear(scene.mesh.normal_map,
+                                                                streams.uv)),
+        *fit_module.classic_vectors(streams), scene.intensities)
+    judge = fit_module._Judge(scene, streams, classic,
                               fit_module.cached_normal_map(scene.mesh).converted.texels)
-    judge.set_formula("y")
+    judge.set_reference("y")
     assert judge.moves(config)[0] <= 0.5 < judge.moves(fewer)[0]
+
+
+def test_the_mirror_tests_fit_carries_the_assets_frame():
+    # Its UVs are shared by surfaces whose frames disagree: the converted map cannot serve
+    # them (paper's picture 242 levels off), so the fit carries the asset's frame and judges
+    # its candidates on the picture against the classic one.
+    scene = load_scene(str(KHRONOS["NormalTangentMirrorTest"]))
+    s = fit_scene(scene, size=128).summary
+    assert s["cure"] == "asset frame" and s["axis"] == "per triangle"
+    assert s["uvs"]["shared"] > 0.3 and s["uvs"]["disagree"] > 0.3
+    assert s["uvs"]["verdict"] == "shared or mirrored UVs: carry the asset's frame"
+    assert s["worst_levels"] <= SCENE_WORST_LEVELS < s["paper"]["worst_levels"]
+    assert s["rom_bits"] < s["paper_rom_bits"]
+
+
+def test_a_scene_whose_uvs_are_its_own_keeps_the_converted_map():
+    s = fit_scene(load_scene("sphere"), size=64).summary
+    assert s["cure"] == "converted map" and s["uvs"]["disagree"] == 0
 
 
 def test_a_worst_pixel_budget_of_one_level_saves_the_issues_share(barrel_fits):

@@ -4,6 +4,7 @@ import pytest
 
 from models.config import Config
 from scenes.scene import BARREL
+from scenes.scene import KHRONOS
 from tangent_unit.cli import main
 from tangent_unit.commands.fit import JSON_KEYS
 from tests.fpga.runs import TOOLS_INSTALLED
@@ -36,7 +37,10 @@ def test_fit_takes_a_glb_file_and_says_what_it_chose(tmp_path, capsys, monkeypat
     monkeypatch.chdir(tmp_path)
     assert main(["fit", "--scene", str(BARREL), "--size", "64", "--no-synth", "-q"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[0].startswith("barrel: axis y (|N| along it at the 99.9th percentile")
+    assert lines[0] == ("barrel: UVs 0.0% of the map's texels shared, 0.0% claimed by frames "
+                        "that disagree, 0.0% of the triangles mirrored: converted map serves; "
+                        "cure: converted map")
+    assert lines[1].startswith("  axis y (|N| along it at the 99.9th percentile")
     assert lines[-1] == "  saved -> fit-barrel.json"
     assert Config.from_json((tmp_path / "fit-barrel.json").read_text()).axis == "y"
 
@@ -65,3 +69,16 @@ def test_bad_arguments_are_usage_errors(argv, message, capsys):
 def test_unknown_scene_is_one_line(capsys):
     assert main(["fit", "--scene", "bareel", "--no-synth"]) == 1
     assert capsys.readouterr().err.startswith("tangent-unit fit: error: unknown scene 'bareel'")
+
+
+def test_fit_carries_the_assets_frame_where_uvs_are_shared(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    scene = str(KHRONOS["NormalTangentMirrorTest"])
+    assert main(["fit", "--scene", scene, "--size", "64", "--no-synth", "-q"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].endswith("claimed by frames that disagree, 0.8% of the triangles "
+                             "mirrored: shared or mirrored UVs: carry the asset's frame; cure: "
+                             "asset frame")
+    assert lines[1].startswith("  axis per triangle")
+    config = Config.from_json((tmp_path / "fit-NormalTangentMirrorTest.json").read_text())
+    assert config.frame == "asset"
