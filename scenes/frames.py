@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.axes import AXES, axis_index, to_unit_axes
+from .frame_cost import asset_pixel_frame
 
 __all__ = ["SAMPLES", "corner_angles", "choose_axes", "AssetFrames", "asset_frames",
            "pixel_frames", "pixel_angle_error"]
@@ -157,7 +158,7 @@ def pixel_frames(frames, streams, *, renormalize=True):
     tri = streams.triangle
     cs = np.einsum("kc,kcd->kd", streams.weight, frames.corners[tri])
     if renormalize:
-        cs /= np.maximum(np.linalg.norm(cs, axis=1, keepdims=True), 1e-300)
+        cs = asset_pixel_frame(cs)
     w = np.where(np.sum(streams.weight * frames.handed[tri], axis=1) < 0, -1.0, 1.0)
     return frames.axes[tri], np.concatenate([cs, w[:, None]], axis=1)
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .frame_cost import classic_pixel_frame
 from .raster import rasterize
 
 __all__ = ["PixelStreams", "pixel_streams", "view_projection"]
@@ -104,10 +105,8 @@ def pixel_streams(scene, width, height):
 
     position = lerp(mesh.positions)
     normal = _unit(lerp(mesh.normals))
-    tangent = lerp(mesh.tangents[:, :3])
-    tangent = _unit(tangent - normal * np.sum(tangent * normal, axis=1, keepdims=True))
-    handed = np.where(lerp(mesh.tangents[:, 3:]) < 0, -1.0, 1.0)
-    bitangent = handed * np.cross(normal, tangent)
+    tangent, bitangent = classic_pixel_frame(normal, lerp(mesh.tangents[:, :3]),
+                                             lerp(mesh.tangents[:, 3:])[:, 0])
     lights = _unit(scene.lights[:, None, :] - position[None, :, :])
     view = _unit(np.asarray(scene.camera.eye, dtype=np.float64) - position)
     return PixelStreams(width=width, height=height, pixels=frags.pixels,

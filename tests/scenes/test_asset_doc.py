@@ -53,3 +53,15 @@ def test_splitting_the_barrels_fast_turning_edges_helps(rows):
     assert split["pixels"] == plain["pixels"]
     assert split["ways"][RECOMMENDED]["worst"] < plain["ways"][RECOMMENDED]["worst"]
     assert split["ways"][RECOMMENDED]["psnr"] > plain["ways"][RECOMMENDED]["psnr"]
+
+
+def test_mipmaps_of_a_converted_map_mix_frames(rows):
+    # Trilinear lookups: the converted map's mips average texels of different frames (the
+    # barrel's rim tops), the asset's own map's do not.
+    barrel = next(r for r in rows if r["asset"] == BEVELLED)
+    mips = barrel["mips"]
+    assert mips["paper"]["worst"] > barrel["ways"]["paper"]["worst"]
+    assert mips[RECOMMENDED]["worst"] < mips["paper"]["worst"]
+    for row in rows:
+        if row["mips"] is not None and not row["asset"].startswith(BEVELLED):
+            assert row["mips"][RECOMMENDED]["worst"] <= SCENE_WORST_LEVELS, row["asset"]
