@@ -65,3 +65,52 @@ def test_mipmaps_of_a_converted_map_mix_frames(rows):
     for row in rows:
         if row["mips"] is not None and not row["asset"].startswith(BEVELLED):
             assert row["mips"][RECOMMENDED]["worst"] <= SCENE_WORST_LEVELS, row["asset"]
+
+
+def test_readme_quotes_the_measurements(rows):
+    # The README's paragraph on real assets quotes these rows; regenerating them must not
+    # leave it behind.
+    readme = (DOC.parents[1] / "README.md").read_text(encoding="utf-8")
+    text = " ".join(readme.split())
+    by = {r["asset"]: r for r in rows}
+    mirror, barrel = by["NormalTangentMirrorTest"], by[BEVELLED]
+    split = next(r for r in rows if r["asset"].startswith(f"{BEVELLED}, edges split"))
+
+    def db(f):
+        return f"{f['psnr']:.1f} dB"
+
+    quotes = [
+        f"gave {db(mirror['ways']['paper'])} and a worst pixel of "
+        f"{mirror['ways']['paper']['worst']} levels",
+        f"`{RECOMMENDED}` gives {db(mirror['ways'][RECOMMENDED])} and "
+        f"{mirror['ways'][RECOMMENDED]['worst']} level",
+        f"{db(barrel['ways'][RECOMMENDED])[:-3]} dB and {barrel['ways'][RECOMMENDED]['worst']} "
+        "levels",
+        f"converted map's {db(barrel['ways']['paper'])} and {barrel['ways']['paper']['worst']}",
+        f"converted map falls to {db(barrel['mips']['paper'])} and "
+        f"{barrel['mips']['paper']['worst']} levels",
+        f"the asset's frame to {barrel['mips'][RECOMMENDED]['psnr']:.1f} and "
+        f"{barrel['mips'][RECOMMENDED]['worst']}",
+        f"{barrel['triangles']} to {split['triangles']} triangles) gives "
+        f"{db(split['ways'][RECOMMENDED])} and {split['ways'][RECOMMENDED]['worst']} levels",
+    ]
+    for quote in quotes:
+        assert quote in text, quote
+
+
+def test_readme_quotes_the_cost_table():
+    from scenes.cost import cost_rows
+    readme = " ".join((DOC.parents[1] / "README.md").read_text(encoding="utf-8").split())
+    classic, _, asset, cotangent = cost_rows(3)
+
+    def counts(ops):
+        return [int(part.split()[0]) for part in ops.split(", ")]
+
+    a, c, k = counts(asset[5]), counts(classic[5]), counts(cotangent[5])
+    assert f"a pixel takes {a[0]} multiplications, {a[1]} additions and {a[-1]} ROM reads " \
+           f"against the classic path's {c[0]}, {c[1]}, {c[2]} square roots and {c[3]} " \
+           f"divisions, and the cotangent frame's {k[0]}, {k[1]}, {k[2]} and {k[3]}" in readme
+    frame = counts(asset[3])
+    assert f"does {frame[0]} multiplications, {frame[1]} addition and a reciprocal square " \
+           f"root for its frame instead of {counts(classic[3])[0]}, " \
+           f"{counts(classic[3])[1]} and one" in readme
