@@ -7,12 +7,14 @@ import os
 import numpy as np
 
 from models.axes import AXES, axis_index
+from models.fixed_model import encode_inputs, transform_codes
+from models.flags import Flag
 from models.files import atomic_write_many, output_directory
 from .images import HEAT_LIMIT, heat_map, png_bytes
 from .mapcache import cached_normal_map
 from .render import image_error, render
 from .rtl_tile import rtl_tile
-from .shading import to_levels
+from .shading import asset_codes, to_levels
 from .skip import SKIP_PIXELS, skip_figures, skip_partner
 from .uvs import uv_report
 
@@ -105,7 +107,35 @@ def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache
                           "worst_levels_vs_model": result.worst_levels}
     if skip_pixels:
         summary["skip"] = skip_figures(frame, config, pixels=skip_pixels)
+    summary["pole_pixels"], summary["warnings"] = _pole(streams, config, frame.frames)
     return summary, frame, result
+
+
+def _pole(streams, config, frames):
+    """The fraction of the covered pixels whose N the unit answers by its pole policy (flag
+    POLE), and the warnings it calls for: ``clamp`` there outputs x = y = 0 (a flat y-up
+    face lit by its N.L alone)."""
+    if not len(streams.pixels):
+        return 0.0, []
+    if frames is None:
+        _, n, _ = encode_inputs(np.concatenate([streams.normal, streams.normal], axis=1),
+                                config)
+        flags = transform_codes(n, n, config).flags
+    else:
+        # Each triangle about its own axis: the first light's vectors, one a pixel.
+        flags = np.zeros(len(streams.pixels), dtype=np.int64)
+        for axis_config, rows, a, n, codes in asset_codes(streams, config, frames):
+            keep = rows < len(streams.pixels)
+            flags[rows[keep]] = transform_codes(a[keep], n[keep], axis_config,
+                                                frame=codes[keep]).flags
+    share = float(np.mean((flags & int(Flag.POLE)) != 0))
+    warnings = []
+    if share and config.pole_policy == "clamp":
+        warnings.append(f"{share:.1%} of the pixels have N on the pole of the reference axis "
+                        f"of {config.name}, where its `clamp` pole policy outputs x = y = 0 "
+                        f"(lit by N.L alone); the `axis` pole policy or the asset's frame "
+                        f"(`paper-asset`) lights them")
+    return round(share, 5), warnings
 
 
 def write_scene(scene, config, output, *, size=512, tile=64, cache_dir=None, use_cache=True,

@@ -73,6 +73,8 @@ def run(args):
     with busy(args, f"rendering {scene.name}"):
         summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile,
                               skip_pixels=args.skip_pixels)
+    for warning in summary["warnings"]:
+        print(f"tangent-unit scene: warning: {warning}", file=sys.stderr)
     psnr = summary["psnr_db"]
     print(f"{scene.name} through {config.name}: {summary['pixels']} pixels, "
           f"{'identical to' if psnr is None else f'PSNR {psnr:.2f} dB against'} the classic "

@@ -129,3 +129,21 @@ def test_scene_through_floor_runs_and_says_skip_is_not_available(tmp_path, capsy
                            "'facing'")
     assert capsys.readouterr().out.splitlines()[-1] == f"run-time skip: not available: " \
         f"{skip['why']}"
+
+
+def test_a_clamped_pole_on_the_picture_is_warned_of(tmp_path, capsys):
+    # The floor's every normal is on the paper's pole: paper's clamp lights it by N.L alone.
+    assert main(["scene", "--scene", "floor", "--config", "paper", "-o", str(tmp_path / "a"),
+                 "--size", "32", "--rtl-tile", "0", "--skip-pixels", "0", "-q"]) == 0
+    summary = json.loads((tmp_path / "a" / "scene.json").read_text())
+    assert summary["pole_pixels"] == 1.0
+    assert capsys.readouterr().err == (
+        "tangent-unit scene: warning: 100.0% of the pixels have N on the pole of the reference "
+        "axis of paper, where its `clamp` pole policy outputs x = y = 0 (lit by N.L alone); "
+        "the `axis` pole policy or the asset's frame (`paper-asset`) lights them\n")
+    # In the asset's frame each triangle is sent about an axis whose pole is off it.
+    assert main(["scene", "--scene", "floor", "-o", str(tmp_path / "b"), "--size", "32",
+                 "--rtl-tile", "0", "--skip-pixels", "0", "-q"]) == 0
+    summary = json.loads((tmp_path / "b" / "scene.json").read_text())
+    assert summary["pole_pixels"] == 0.0 and summary["warnings"] == []
+    assert capsys.readouterr().err == ""
