@@ -4,6 +4,7 @@ map converted to the unit's frame (before) and with the asset's own map in the a
 tangents (:mod:`scenes.cotangent`). ``python -m scenes.asset_doc > docs/assets.md``."""
 
 from dataclasses import replace
+import platform
 import sys
 import time
 import warnings
@@ -234,9 +235,10 @@ def render_assets_doc(rows):
         "",
         ASSET_TIME_HEADING,
         "",
-        "Seconds on this machine for a 512x512 frame (rasterization, the model on every "
-        "pixel's vectors, lookups and shading), and for the cotangent frame's vectors and "
-        "shading.",
+        f"Seconds on this machine ({platform.machine()}, Python {platform.python_version()}, "
+        f"NumPy {np.__version__}; shared, so they vary) for a 512x512 frame (rasterization, "
+        "the model on every pixel's vectors, lookups and shading), and for the cotangent "
+        "frame's vectors and shading.",
         "",
         "| asset | " + " | ".join(f"`{n}`" for n in ("paper", *ASSET_CONFIGS))
         + " | axes and corner angles | cotangent |",
