@@ -134,6 +134,11 @@ class SelfTest(wiring.Component):
                 port, bit = ports[k // 3], k % 3
                 code = port.data[bit * width:(bit + 1) * width]
                 m.d.sync += payload[name].eq(code ^ flips[k].replicate(width))
+            if config.frame == "asset":
+                # The identity rotation (the stimulus's model runs with it): the frame's
+                # products run, by a cosine of 1 and a sine of 0.
+                m.d.sync += [payload["fc"].eq(1 << config.frame_format.frac_bits),
+                             payload["fs"].eq(0), payload["fw"].eq(0)]
 
     def _sink(self, m, unit, restart):
         out = unit.o.payload
