@@ -231,7 +231,12 @@ def render_assets_doc(rows):
         f"{split['ways'][RECOMMENDED]['worst']} levels (the row above: "
         f"{np.degrees(split['median_angle']):.2f} degrees at the median pixel, "
         f"{split['one_level']:.1%} of the pixels 1 level or more off): the one asset left "
-        "outside the bar of 60 dB and 4 levels.",
+        "outside the bar of 60 dB and 4 levels. Without mipmaps the barrel's converted map "
+        f"is the closer picture ({_cell(barrel['ways']['paper'])} against "
+        f"{_cell(barrel['ways'][RECOMMENDED])}); with them, as a renderer samples, the "
+        f"asset's frame is ({_cell(barrel['mips'][RECOMMENDED])} against "
+        f"{_cell(barrel['mips']['paper'])}), so `{recommended.name}` stays the recommendation "
+        "there too.",
         "",
         ASSET_TIME_HEADING,
         "",
