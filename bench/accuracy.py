@@ -17,11 +17,12 @@ rounded N renormalized: the error that comes from the input format alone. Beside
 
 import numpy as np
 
-from models.fixed_model import transform_codes
-from models.reference import normalize, polar_rotation
+from models.fixed_model import encode_frame, transform_codes
+from models.reference import asset_rotation, normalize, polar_rotation
 from models.stress import UNIT_INPUT_TOLERANCE, stress_cases
 
 __all__ = ["BANDS", "band_key", "bench_vectors", "reference", "errors_by_band", "model_errors",
+           "bench_frames",
            "floor_errors", "float32_formula9", "unit_stress_vectors", "QUANTILE"]
 
 #: The |Ny| bands: each is |Ny| <= its bound (the true, unrounded Ny); 1 is every vector.
@@ -102,11 +103,29 @@ def errors_by_band(error, ny, *, bands=BANDS):
 
 
 def model_errors(config, a, n):
-    """Per vector: the bit-exact model's largest component error against :func:`reference`."""
+    """Per vector: the bit-exact model's largest component error against :func:`reference`
+    (for a unit in the asset's frame, each vector with a random angle and handedness,
+    :func:`bench_frames`, the reference rotated by the same decoded codes)."""
     fmt = config.in_format
-    result = transform_codes(fmt.encode(a)[0], fmt.encode(n)[0], config)
+    frame = bench_frames(config, len(a))
+    result = transform_codes(fmt.encode(a)[0], fmt.encode(n)[0], config, frame=frame)
     out = config.out_format.decode(result.codes)
-    return np.abs(out - reference(a, n)).max(axis=1)
+    truth = reference(a, n)
+    if frame is not None:
+        cs = config.frame_format.decode(frame[:, :2])
+        truth = asset_rotation(truth, np.concatenate([cs, 1.0 - 2.0 * frame[:, 2:]], axis=1))
+    return np.abs(out - truth).max(axis=1)
+
+
+def bench_frames(config, count, *, seed=1):
+    """The fc, fs codes and fw bits of ``count`` random angles and handedness signs for a
+    unit in the asset's frame (seeded); None for the others."""
+    if config.frame != "asset":
+        return None
+    rng = np.random.default_rng(seed)
+    theta = rng.uniform(-np.pi, np.pi, count)
+    return encode_frame(np.stack([np.cos(theta), np.sin(theta),
+                                  rng.choice([-1.0, 1.0], count)], axis=1), config)
 
 
 def floor_errors(in_format, a, n):
