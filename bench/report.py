@@ -1,8 +1,10 @@
 """The benchmark's tables, as text (Markdown), from :func:`bench.run.run_bench`'s result."""
 
+from scenes.cost import cost_table
+
 __all__ = ["format_report", "error_table", "hardware_table", "software_table", "render_doc",
            "growth_tables", "GOALS", "GOAL_BAND", "claim_rows", "claim_table", "DSP_BAR",
-           "headline_table", "claim_summary"]
+           "headline_table", "claim_summary", "real_asset_section"]
 
 
 def _e(value):
@@ -157,7 +159,20 @@ def render_doc(result, *, plot=None, growth_plot=None):
         lines += [f"![error against cost]({plot})", ""]
     if growth_plot:
         lines += [f"![growth with the work]({growth_plot})", ""]
-    return "\n".join(lines) + format_report(result)
+    return "\n".join(lines) + format_report(result) + "\n".join(real_asset_section()) + "\n"
+
+
+def real_asset_section():
+    """What the unit saves against TBN on a real asset, per vertex and per pixel, beside the
+    cotangent frame (the counts of :func:`scenes.cost.cost_table`; the pictures are
+    docs/assets.md's)."""
+    return ["", "## On a real asset", "",
+            "The unit in the asset's frame (`paper-asset`: the asset's own map, mirrored and "
+            "shared UVs served) against the classic TBN path and against the cotangent frame "
+            "of renderers that store no tangents, per vertex and per pixel with two lights "
+            "and the view (counted from the code, `scenes/cost.py`); their pictures against "
+            "the classic one on every asset are in [assets.md](assets.md).", "",
+            *cost_table(3)]
 
 
 #: The error goals of the "right choice" table, at |Ny| <= GOAL_BAND.

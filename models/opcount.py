@@ -192,8 +192,18 @@ def count_model_ops(config, *, count=256, seed=0):
     a_codes, n_codes = config.in_format.encode(a)[0], config.in_format.encode(n)[0]
     program = compile_graph(datapath(config))
     counter = OpCounter()
+    # The ports beyond A and N: nothing culled, and for a unit in the asset's frame random
+    # angles and handedness signs.
+    frame = None
+    if getattr(config, "frame", "unit") == "asset":
+        rng = np.random.default_rng(seed + 1)
+        theta = rng.uniform(-np.pi, np.pi, count)
+        frame = fixed_model.encode_frame(np.stack([np.cos(theta), np.sin(theta),
+                                                   rng.choice([-1.0, 1.0], count)], axis=1),
+                                         config)
+    extra = fixed_model.extra_columns(count, config, frame=frame)
     columns = [counter.wrap(np.ascontiguousarray(col)) for col in
-               np.concatenate([a_codes, n_codes], axis=1).T]
+               [*np.concatenate([a_codes, n_codes], axis=1).T, *extra]]
     outs = [counter.wrap(np.empty(count, dtype=np.int64)) for _ in range(3)]
     work = [counter.wrap(np.empty(count, dtype=np.int64)) for _ in range(program.columns)]
     flags = np.zeros(count, dtype=np.int64)
@@ -206,7 +216,7 @@ def count_model_ops(config, *, count=256, seed=0):
     ops["detail"] = detail
     graph = datapath(config).op_count()
     ops["graph"] = graph
-    expected = fixed_model.transform_codes(a_codes, n_codes, config)
+    expected = fixed_model.transform_codes(a_codes, n_codes, config, frame=frame)
     got = np.stack([o.view(np.ndarray) for o in outs], axis=1)
     ops["matches_model"] = bool(
         np.array_equal(got, expected.codes) and np.array_equal(flags, expected.flags)

@@ -78,3 +78,8 @@ def test_floor_is_within_one_ulp_of_the_floor():
     for band in ("0.5", "0.9", "0.99", "0.999"):
         assert error[band]["worst"] <= floor[band]["worst"] + config.out_format.ulp, band
     assert config.rom_entries <= 1024 and config.multipliers <= 8
+
+
+def test_bench_says_what_the_unit_saves_on_a_real_asset():
+    from bench.report import real_asset_section
+    assert "\n".join(real_asset_section()) in DOC.read_text(encoding="utf-8")

@@ -3,6 +3,7 @@ import pytest
 
 from models.classic import classic_transform
 from models.config import Config, preset
+from models.datapaths import datapath
 from models.opcount import OpCounter, count_classic_ops, count_model_ops
 from models.reference import implicit_frame, normalize, tbn_transform
 from tests.tolerances import FLOAT_IDENTITY
@@ -65,3 +66,14 @@ def test_classic_transform_is_the_reference():
 def test_errors(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+@pytest.mark.parametrize("config", [preset("paper-asset"), preset("floor-asset"),
+                                    preset("paper").replace(name="paper-skip", skip="facing")],
+                         ids=["paper-asset", "floor-asset", "paper-skip"])
+def test_ports_beyond_a_and_n_are_fed(config):
+    # A unit in the asset's frame (fc, fs, fw) or with run-time skip (cull) is counted with
+    # its extra ports fed, and the count is the graph's.
+    ops = count_model_ops(config, count=64)
+    assert ops["matches_model"]
+    assert ops["multiplications"] == datapath(config).op_count()["multiplications"]
