@@ -121,8 +121,9 @@ def main_(argv=None):
         atomic_write(path, rewrite(path.read_text(encoding="utf-8")))
     atomic_write(DOCS / "config.md", render_markdown())
     atomic_write(DOCS / "schedule.md", render_schedule_doc())
-    atomic_write(DOCS / "scenes.md", render_scenes_doc(measure_scenes()))
-    atomic_write(DOCS / "assets.md", render_assets_doc(measure_assets()))
+    assets = measure_assets()
+    atomic_write(DOCS / "scenes.md", render_scenes_doc(measure_scenes(), assets))
+    atomic_write(DOCS / "assets.md", render_assets_doc(assets))
     if not skip_fpga:
         results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))

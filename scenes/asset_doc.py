@@ -25,7 +25,8 @@ from .scene import KHRONOS, SCENES, load_scene
 from .shading import asset_model_vectors, blinn_phong, classic_vectors, model_vectors
 from .streams import pixel_streams
 
-__all__ = ["ASSETS", "measure_assets", "render_assets_doc", "ASSET_TIME_HEADING"]
+__all__ = ["ASSETS", "measure_assets", "asset_table", "render_assets_doc",
+           "ASSET_TIME_HEADING"]
 
 #: Every asset measured: the Khronos tests, then the built-in scenes.
 ASSETS = (*KHRONOS, *SCENES)
@@ -125,6 +126,22 @@ def _cell(f):
     return f"{db} / {f['worst']} / {f['p999']:g}"
 
 
+def asset_table(rows):
+    """The before-and-after table of every asset (Markdown lines): PSNR / worst / 99.9th
+    percentile against the classic picture, each way."""
+    out = ["| asset | triangles | vertices (split by axis) | pixels | before: `paper` | "
+           "`formula-asset` | " + " | ".join(f"`{n}`" for n in ASSET_CONFIGS) + " | cotangent |",
+           "|---|---|---|---|---|---|" + "---|" * len(ASSET_CONFIGS) + "---|"]
+    for r in rows:
+        w = r["ways"]
+        out.append(f"| {r['asset']} | {r['triangles']} | {r['vertices']} "
+                   f"({r['split_vertices']}) | {r['pixels']} | {_cell(w.get('paper'))} | "
+                   f"{_cell(w.get('formula-asset'))} | "
+                   + " | ".join(_cell(w.get(n)) for n in ASSET_CONFIGS)
+                   + f" | {_cell(r['cotangent'])} |")
+    return out
+
+
 def render_assets_doc(rows):
     """The Markdown of docs/assets.md from :func:`measure_assets`' rows."""
     recommended, best = preset(RECOMMENDED), preset(BEST)
@@ -154,17 +171,8 @@ def render_assets_doc(rows):
         "position and UV (renderers that store no tangents; float64, `scenes/cotangent.py`), "
         "with the asset's map.",
         "",
-        "| asset | triangles | vertices (split by axis) | pixels | before: `paper` | "
-        "`formula-asset` | " + " | ".join(f"`{n}`" for n in ASSET_CONFIGS) + " | cotangent |",
-        "|---|---|---|---|---|---|" + "---|" * len(ASSET_CONFIGS) + "---|",
+        *asset_table(rows),
     ]
-    for r in rows:
-        w = r["ways"]
-        out.append(f"| {r['asset']} | {r['triangles']} | {r['vertices']} "
-                   f"({r['split_vertices']}) | {r['pixels']} | {_cell(w.get('paper'))} | "
-                   f"{_cell(w.get('formula-asset'))} | "
-                   + " | ".join(_cell(w.get(n)) for n in ASSET_CONFIGS)
-                   + f" | {_cell(r['cotangent'])} |")
     plain = [r for r in rows if r["seconds"] is not None]
     out += [
         "",

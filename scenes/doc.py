@@ -13,6 +13,7 @@ import numpy as np
 
 from models.axes import AXES
 from models.config import preset
+from .asset_doc import asset_table, measure_assets
 from .fit import DEFAULT_BUDGET, POLE_QUANTILE, fit_scene
 from .images import HEAT_LIMIT
 from .mapcache import cached_normal_map
@@ -235,8 +236,9 @@ def _db(psnr):
     return "identical" if psnr is None else f"{psnr:.1f}"
 
 
-def render_doc(rows):
-    """The Markdown of docs/scenes.md from :func:`measure`'s rows."""
+def render_doc(rows, assets=None):
+    """The Markdown of docs/scenes.md from :func:`measure`'s rows (and
+    :func:`scenes.asset_doc.measure_assets`' for the table of every asset)."""
     out = [
         "# Scenes",
         "",
@@ -254,16 +256,24 @@ def render_doc(rows):
         "This page measures the unit's own frame, with the map converted to it. Without "
         "`--config` the command renders in the asset's frame instead (`paper-asset`: the "
         "asset's own map, the frame difference carried per vertex), which serves mirrored and "
-        "shared UVs: [assets.md](assets.md) measures every asset both ways.",
+        "shared UVs: [assets.md](assets.md) measures every asset both ways, with mipmaps, "
+        "the cost and why the barrel is the one left. Every asset, 512x512, PSNR (dB) / worst "
+        "pixel / 99.9th percentile in levels against the classic render, before (`paper`, "
+        "the converted map) and after (the asset's frame):",
+        "",
+        *(asset_table(assets) if assets is not None else []),
         "",
         "## How a picture is made",
         "",
-        "- **Scenes** (`scenes/scene.py`): glTF 2.0 binary files read with pygltflib "
-        "(positions, normals, UVs, tangents with handedness, the normal texture; a file that "
-        "is not glTF, lacks normals or UVs, or whose normal texture is missing is one line "
-        "naming what is missing; a mesh without tangents gets MikkTSpace tangents from the "
-        "NumPy port in `scenes/mikktspace.py`, with a warning), and the built-in ones below. "
-        "A file's scene gets a camera and two point lights fitted to its bounds.",
+        "- **Scenes** (`scenes/scene.py`, `scenes/gltf.py`): glTF 2.0 files, .glb or .gltf "
+        "with its buffers and images beside it or in data: URIs, read with pygltflib "
+        "(positions, normals, UVs, tangents with handedness, the normal texture through its "
+        "`texCoord` and KHR_texture_transform, quantized and sparse accessors; every index "
+        "and length checked, and a file that needs what this reader does not decode, Draco, "
+        "meshopt, KTX2 or WebP, refused in one line naming the extension; a mesh without "
+        "tangents gets MikkTSpace tangents from the NumPy port in `scenes/mikktspace.py`, "
+        "with a warning), and the built-in ones below. A file's scene gets a camera and two "
+        "point lights fitted to its bounds.",
         "- **Per-pixel streams** (`scenes/streams.py`, `scenes/raster.py`): a rasterizer in "
         "NumPy, perspective-correct: per covered pixel the interpolated, normalized normal N, "
         "the position, the UV, the tangent frame (T made orthogonal to N, B = w N x T), and "
@@ -402,4 +412,4 @@ def render_doc(rows):
 
 
 if __name__ == "__main__":
-    sys.stdout.write(render_doc(measure()))
+    sys.stdout.write(render_doc(measure(), measure_assets()))

@@ -11,6 +11,14 @@ def doc_rows():
 
 
 @pytest.fixture(scope="session")
+def asset_rows():
+    """docs/assets.md's measurements (every asset before and after), which docs/scenes.md's
+    table of every asset shares."""
+    from scenes.asset_doc import measure_assets
+    return measure_assets()
+
+
+@pytest.fixture(scope="session")
 def barrel_gltf():
     """The barrel as pygltflib reads it; a test edits a deep copy."""
     import pygltflib

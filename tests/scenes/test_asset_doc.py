@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from scenes.asset_doc import ASSET_TIME_HEADING, measure_assets, render_assets_doc
+from scenes.asset_doc import ASSET_TIME_HEADING, render_assets_doc
 from scenes.recommend import BEST, RECOMMENDED
 from tests.tolerances import (BEST_SCENE_PSNR_DB, BEST_SCENE_WORST_LEVELS,
                               MIRRORED_CONVERTED_WORST_LEVELS, SCENE_PSNR_DB,
@@ -17,8 +17,8 @@ BEVELLED = "barrel"
 
 
 @pytest.fixture(scope="module")
-def rows():
-    return measure_assets()
+def rows(asset_rows):
+    return asset_rows
 
 
 def test_doc_is_current(rows):

@@ -6,8 +6,8 @@ DOC = Path(__file__).resolve().parents[2] / "docs" / "scenes.md"
 STALE = "docs/scenes.md is stale: run `python -m scenes.doc > docs/scenes.md`"
 
 
-def test_doc_is_current(doc_rows):
-    made = render_doc(doc_rows)
+def test_doc_is_current(doc_rows, asset_rows):
+    made = render_doc(doc_rows, asset_rows)
     text = DOC.read_text(encoding="utf-8")
     assert text.split(TIME_HEADING)[0] == made.split(TIME_HEADING)[0], STALE
     # The seconds vary from run to run; the table's rows and columns do not.
