@@ -159,14 +159,15 @@ def render_doc(result, *, plot=None, growth_plot=None):
         lines += [f"![error against cost]({plot})", ""]
     if growth_plot:
         lines += [f"![growth with the work]({growth_plot})", ""]
-    return "\n".join(lines) + format_report(result) + "\n".join(real_asset_section()) + "\n"
+    lines += [*real_asset_section(), "", "## The benchmark", "", ""]
+    return "\n".join(lines) + format_report(result)
 
 
 def real_asset_section():
     """What the unit saves against TBN on a real asset, per vertex and per pixel, beside the
     cotangent frame (the counts of :func:`scenes.cost.cost_table`; the pictures are
     docs/assets.md's)."""
-    return ["", "## On a real asset", "",
+    return ["## On a real asset", "",
             "The unit in the asset's frame (`paper-asset`: the asset's own map, mirrored and "
             "shared UVs served) against the classic TBN path and against the cotangent frame "
             "of renderers that store no tangents, per vertex and per pixel with two lights "
