@@ -181,6 +181,10 @@ def encode_frame(frame, config):
     if frame.ndim != 2 or frame.shape[1] != 3:
         raise ValueError(f"`frame` must have shape (n, 3) (cosine, sine, handedness), not "
                          f"{frame.shape}")
+    if not np.isfinite(frame).all():
+        row = int(np.flatnonzero(~np.isfinite(frame).all(axis=1))[0])
+        raise ValueError(f"`frame` must hold finite numbers, not {frame[row].tolist()} "
+                         f"(row {row})")
     codes, _ = config.frame_format.encode(frame[:, :2])
     return np.concatenate([codes, (frame[:, 2:] < 0).astype(np.int64)], axis=1)
 

@@ -11,7 +11,8 @@ from ._common import add_config_argument, atomic_write, config_from_args
 
 __all__ = ["HELP", "add_arguments", "run"]
 
-HELP = "run the bit-exact model on IN.npy (n, 6: ax ay az nx ny nz) and write OUT.npz"
+HELP = ("run the bit-exact model on IN.npy (n, 6: ax ay az nx ny nz; in the asset's frame "
+        "(n, 9): and c s w) and write OUT.npz")
 
 #: A normal N with | |N| - 1 | above this is counted in a warning: the transform assumes a
 #: unit N (it is then a rotation). 0.01 is far above what rounding N to the input format
@@ -23,7 +24,10 @@ UNIT_TOLERANCE = 0.01
 
 def add_arguments(parser):
     add_config_argument(parser)
-    parser.add_argument("input", metavar="IN.npy", help="float64 array of shape (n, 6)")
+    parser.add_argument("input", metavar="IN.npy",
+                        help="float64 array of shape (n, 6); for a configuration in the "
+                             "asset's frame also (n, 9), the last three the cosine, sine and "
+                             "handedness (+-1) of the asset's frame (else the identity)")
     parser.add_argument("output", metavar="OUT.npz",
                         help="gets out (n, 3) float64, codes (n, 3) int64, flags (n,) int64")
 
@@ -33,11 +37,14 @@ def run(args):
         args._parser.error(f"OUT must end in .npz, not {args.output!r}")
     config = config_from_args(args)
     vectors = load_vectors(args.input)
+    frame = None
+    if config.frame == "asset" and vectors.ndim == 2 and vectors.shape[1] == 9:
+        vectors, frame = vectors[:, :6], vectors[:, 6:]
     try:
         encode_inputs(vectors, config)      # the model's checks of shape, type and values
+        out, result = transform_floats(vectors, config, frame=frame)
     except ValueError as error:
         raise UserError(str(error)) from None
-    out, result = transform_floats(vectors, config)
     _warn_non_unit(vectors)
     buffer = io.BytesIO()
     np.savez(buffer, out=out, codes=result.codes, flags=result.flags)

@@ -107,3 +107,37 @@ def test_unit_normals_give_no_warning(tmp_path, capsys):
     np.save(tmp_path / "in.npy", _unit_rows(100))
     assert main(["model", str(tmp_path / "in.npy"), str(tmp_path / "out.npz")]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_a_unit_in_the_assets_frame_takes_its_frame_columns(tmp_path, capsys):
+    from models.config import preset
+    from models.fixed_model import encode_frame, transform_floats
+    from models.reference import random_unit_pairs
+    a, n = random_unit_pairs(50, seed=3)
+    theta = np.linspace(-3, 3, 50)
+    frame = np.stack([np.cos(theta), np.sin(theta), np.where(theta < 0, -1.0, 1.0)], axis=1)
+    np.save(tmp_path / "in.npy", np.concatenate([a, n, frame], axis=1))
+    assert main(["model", "--config", "paper-asset", str(tmp_path / "in.npy"),
+                 str(tmp_path / "out.npz")]) == 0
+    got = np.load(tmp_path / "out.npz")["codes"]
+    want = transform_floats(np.concatenate([a, n], axis=1), preset("paper-asset"),
+                            frame=frame)[1].codes
+    assert np.array_equal(got, want)
+    assert encode_frame(frame, preset("paper-asset"))[:, 2].tolist() == (theta < 0).tolist()
+    # Without the frame columns: the identity rotation, paper's outputs.
+    np.save(tmp_path / "plain.npy", np.concatenate([a, n], axis=1))
+    assert main(["model", "--config", "paper-asset", str(tmp_path / "plain.npy"),
+                 str(tmp_path / "p.npz")]) == 0
+    assert main(["model", "--config", "paper", str(tmp_path / "plain.npy"),
+                 str(tmp_path / "q.npz")]) == 0
+    assert np.array_equal(np.load(tmp_path / "p.npz")["codes"],
+                          np.load(tmp_path / "q.npz")["codes"])
+    # A NaN in the frame columns is one line.
+    frame[7, 1] = np.nan
+    np.save(tmp_path / "bad.npy", np.concatenate([a, n, frame], axis=1))
+    capsys.readouterr()
+    assert main(["model", "--config", "paper-asset", str(tmp_path / "bad.npy"),
+                 str(tmp_path / "b.npz")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("tangent-unit model: error: `frame` must hold finite numbers, not ")
+    assert err.rstrip().endswith("(row 7)") and not (tmp_path / "b.npz").exists()
