@@ -18,6 +18,7 @@ rounded N renormalized: the error that comes from the input format alone. Beside
 import numpy as np
 
 from models.fixed_model import encode_frame, transform_codes
+from models.flags import in_asset_frame
 from models.reference import asset_rotation, normalize, polar_rotation
 from models.stress import UNIT_INPUT_TOLERANCE, stress_cases
 
@@ -120,7 +121,7 @@ def model_errors(config, a, n):
 def bench_frames(config, count, *, seed=1):
     """The fc, fs codes and fw bits of ``count`` random angles and handedness signs for a
     unit in the asset's frame (seeded); None for the others."""
-    if config.frame != "asset":
+    if not in_asset_frame(config):
         return None
     rng = np.random.default_rng(seed)
     theta = rng.uniform(-np.pi, np.pi, count)

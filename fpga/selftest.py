@@ -19,6 +19,7 @@ from amaranth.lib import crc, memory, wiring
 from amaranth.lib.crc.catalog import CRC32_ISO_HDLC
 from amaranth.lib.wiring import Out
 
+from models.flags import in_asset_frame
 from rtl.tangent_unit import INPUTS, TangentUnit
 from . import lfsr
 from .stimulus import (A_FLIP_BIT, DEFAULT_SEED, N_FLIP_BIT, TABLE_BITS, expected_crc,
@@ -134,7 +135,7 @@ class SelfTest(wiring.Component):
                 port, bit = ports[k // 3], k % 3
                 code = port.data[bit * width:(bit + 1) * width]
                 m.d.sync += payload[name].eq(code ^ flips[k].replicate(width))
-            if config.frame == "asset":
+            if in_asset_frame(config):
                 # The identity rotation (the stimulus's model runs with it): the frame's
                 # products run, by a cosine of 1 and a sine of 0.
                 m.d.sync += [payload["fc"].eq(1 << config.frame_format.frac_bits),

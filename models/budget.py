@@ -36,7 +36,7 @@ import math
 import numpy as np
 
 from .datapaths import datapath
-from .flags import Flag
+from .flags import Flag, in_asset_frame
 from .graph import rounding_error
 from .reference import random_unit_pairs
 from .rom import cell_key_range, r_exact, r_of_key, rom_cells, rom_codes, rom_real_values
@@ -198,7 +198,7 @@ def bound_terms(config, ny_max):
         A format of ``config`` could saturate for a band vector.
     """
     ny_max = _check_ny_max(ny_max)
-    if config.frame == "asset":
+    if in_asset_frame(config):
         return _asset_frame_bound(config, ny_max)
     if config.r_from == "rsqrt":
         # The renormalizing datapath has a bound of its own (other terms).

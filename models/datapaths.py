@@ -39,7 +39,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 from .axes import unit_order
-from .flags import Flag
+from .flags import Flag, in_asset_frame
 from .graph import GraphBuilder
 from .rom import rom_codes
 
@@ -85,7 +85,7 @@ FORMULA9_PRODUCTS = {
 def frame_inputs(g, config):
     """The ports of the asset's frame (:data:`FRAME_INPUTS`), where ``config.frame`` is
     ``"asset"``."""
-    if config.frame == "asset":
+    if in_asset_frame(config):
         g.input("fc", config.frame_format)
         g.input("fs", config.frame_format)
         g.input("fw", CULL_FORMAT)
@@ -189,7 +189,7 @@ def datapath(config):
         g.mul(name, *FORMULA9_PRODUCTS[name])
     # The unit frame's x and y: in the output step, or in a step each where the rotation
     # into the asset's frame reads them (x as soon as Xn*R exists).
-    asset = c.frame == "asset"
+    asset = in_asset_frame(c)
     g.step = "xu" if asset else "out"
     fprod = c.num_format.frac_bits + c.rom_format.frac_bits
     fout = c.out_format.frac_bits
@@ -214,7 +214,7 @@ def datapath(config):
     pole = "pole"
     sats = ["sat_d", "sat_xn", "sat_yn", "sat_x", "sat_y", "sat_z"]
     inner = 3           # the flags of the values inside the unit that only x and y read
-    if c.frame == "asset":
+    if in_asset_frame(c):
         x, y, frame_sats = asset_frame(g, c, x, y)
         sats[inner:inner] = frame_sats
         inner += len(frame_sats)

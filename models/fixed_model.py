@@ -12,7 +12,7 @@ import numpy as np
 
 from .datapaths import datapath
 from .evaluate import compile_graph
-from .flags import Flag, has_skip
+from .flags import Flag, has_skip, in_asset_frame
 
 __all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "run_vectors",
            "transform_floats", "encode_inputs", "encode_frame", "cull_bits", "cull_column",
@@ -165,7 +165,7 @@ def extra_columns(count, config, *, cull=None, frame=None):
     port order: ``cull`` (:func:`cull_column`), then fc, fs, fw (:func:`frame_codes`) where
     ``config.frame`` is ``"asset"`` (where it is not, ``frame`` must be None)."""
     columns = cull_column(cull, count, config)
-    if getattr(config, "frame", "unit") != "asset":
+    if not in_asset_frame(config):
         if frame is not None:
             raise ValueError(f"`frame` is an input only of a unit in the asset's frame; "
                              f"configuration {config.name!r} has `frame` 'unit'")

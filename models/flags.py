@@ -2,7 +2,8 @@
 
 import enum
 
-__all__ = ["Flag", "RTL_FLAG_BITS", "rtl_flag_bits", "rtl_flags", "has_skip"]
+__all__ = ["Flag", "RTL_FLAG_BITS", "rtl_flag_bits", "rtl_flags", "has_skip",
+           "in_asset_frame"]
 
 
 class Flag(enum.IntFlag):
@@ -31,6 +32,12 @@ def has_skip(config):
     """``config``'s unit skips at run time (``Config.skip``; a configuration without the
     field, the classic baseline's, does not)."""
     return getattr(config, "skip", "none") != "none"
+
+
+def in_asset_frame(config):
+    """``config``'s unit outputs in the asset's frame (``Config.frame = "asset"``: the ports
+    fc, fs, fw); a configuration without the field, the classic baseline's, does not."""
+    return getattr(config, "frame", "unit") == "asset"
 
 
 def rtl_flag_bits(config):

@@ -28,6 +28,7 @@ import numpy as np
 from . import fixed_model
 from .datapaths import datapath
 from .evaluate import compile_graph
+from .flags import in_asset_frame
 from .reference import implicit_frame, normalize, random_unit_pairs
 from .classic import classic_transform
 
@@ -195,7 +196,7 @@ def count_model_ops(config, *, count=256, seed=0):
     # The ports beyond A and N: nothing culled, and for a unit in the asset's frame random
     # angles and handedness signs.
     frame = None
-    if getattr(config, "frame", "unit") == "asset":
+    if in_asset_frame(config):
         rng = np.random.default_rng(seed + 1)
         theta = rng.uniform(-np.pi, np.pi, count)
         frame = fixed_model.encode_frame(np.stack([np.cos(theta), np.sin(theta),

@@ -33,7 +33,7 @@ import numpy as np
 
 from .axes import unit_order
 from .fixed import FixedFormat
-from .flags import Flag
+from .flags import Flag, in_asset_frame
 from .datapaths import asset_frame, frame_inputs
 from .graph import GraphBuilder
 from .rom import pack_words
@@ -203,7 +203,7 @@ def rsqrt_datapath(config):
     x = g.shift("x.q", "x.sum", fx - fout, c.out_rounding, term="round_out")
     if c.pole_policy == "axis":
         x = g.select("x.pole", "pole", "x.axis", x)
-    if c.frame == "asset":
+    if in_asset_frame(c):
         x_unit = x          # rotated into the asset's frame once y exists
     else:
         g.saturate("x", x, c.out_format, flag="sat_x")
@@ -253,7 +253,7 @@ def rsqrt_datapath(config):
     if c.pole_policy == "axis":
         y = g.select("y.pole", "pole", "y.axis", y)
     frame_sats = []
-    if c.frame == "asset":
+    if in_asset_frame(c):
         x, y, frame_sats = asset_frame(g, c, x_unit, y)
         g.step = "out"
         g.saturate("x", x, c.out_format, flag="sat_x")

@@ -5,11 +5,12 @@ shared UVs served, no map conversion.
 """
 
 from models.config import PRESETS, preset
+from models.flags import in_asset_frame
 
 __all__ = ["ASSET_CONFIGS", "RECOMMENDED", "BEST", "recommended_config"]
 
 #: The presets in the asset's frame, in the order docs/assets.md shows them.
-ASSET_CONFIGS = tuple(name for name, config in PRESETS.items() if config.frame == "asset")
+ASSET_CONFIGS = tuple(name for name, config in PRESETS.items() if in_asset_frame(config))
 #: The configuration ``tangent-unit scene`` renders through where none is named: paper's
 #: cost (5 multipliers), every asset within the issue's bar but the barrel (docs/assets.md).
 RECOMMENDED = "paper-asset"

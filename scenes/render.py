@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 
+from models.flags import in_asset_frame
 from .convert import convert_normal_map
 from .frames import asset_frames
 from .mesh import decode_normal_map
@@ -107,7 +108,7 @@ def render(scene, configs, *, size=512, converted=None):
         "formula": shade(scene, streams, formula_vectors(streams, axis), converted.texels),
     }
     frames = None
-    if any(c.frame == "asset" for c in configs):
+    if any(in_asset_frame(c) for c in configs):
         start = time.perf_counter()
         frames = asset_frames(mesh)
         seconds["frames"] = time.perf_counter() - start
@@ -116,7 +117,7 @@ def render(scene, configs, *, size=512, converted=None):
     for config in configs:
         start = time.perf_counter()
         frame_streams = pixel_streams(scene, size, size)
-        if config.frame == "asset":
+        if in_asset_frame(config):
             values[config.name] = shade(scene, frame_streams,
                                         asset_model_vectors(frame_streams, config, frames),
                                         mesh.normal_map, scale=mesh.normal_scale)

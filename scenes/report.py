@@ -8,7 +8,7 @@ import numpy as np
 
 from models.axes import AXES, axis_index
 from models.fixed_model import encode_inputs, transform_codes
-from models.flags import Flag
+from models.flags import Flag, in_asset_frame
 from models.files import atomic_write_many, output_directory
 from .images import HEAT_LIMIT, heat_map, png_bytes
 from .mapcache import cached_normal_map
@@ -55,7 +55,7 @@ def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache
     converted for the configuration's axis is read from the map cache where it is there
     (:mod:`scenes.mapcache`). The run-time skip figures (:func:`scenes.skip.skip_figures`)
     are measured on ``skip_pixels`` of the frame's pixels (none where 0)."""
-    asset = config.frame == "asset"
+    asset = in_asset_frame(config)
     # The converted map is for the unit frame's pictures (formula.png); a configuration in
     # the asset's frame lights the asset's own map.
     cached = cached_normal_map(scene.mesh, axis="y" if asset else config.axis,

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.fixed_model import transform_codes
+from models.flags import in_asset_frame
 from sim import simulate
 from .render import shade
 from .shading import asset_codes, cull_bits, to_levels, unit_codes
@@ -69,7 +70,7 @@ def rtl_tile(scene, frame, config, *, size=64, cull=True):
     bits = None
     if config.skip != "none":
         bits = cull_bits(tile) if cull else np.zeros((m + 1) * len(tile.pixels), np.int64)
-    if config.frame == "asset":
+    if in_asset_frame(config):
         # One run per reference axis the tile's triangles use (the driver permutes A, N).
         runs = asset_codes(tile, config, frame.frames)
     else:
@@ -98,7 +99,7 @@ def rtl_tile(scene, frame, config, *, size=64, cull=True):
     out = config.out_format.decode(codes)
     k = len(tile.pixels)
     texels, scale = ((scene.mesh.normal_map, scene.mesh.normal_scale)
-                     if config.frame == "asset" else (frame.converted.texels, 1.0))
+                     if in_asset_frame(config) else (frame.converted.texels, 1.0))
     values = shade(scene, tile, (out[:m * k].reshape(m, k, 3), out[m * k:]), texels,
                    scale=scale)
     model = frame.values[config.name][keep]

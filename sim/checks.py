@@ -8,7 +8,7 @@ from models.axes import axis_index
 from models.baseline_budget import Contract, classic_bound
 from models.baseline_model import classic_reference
 from models.budget import NoBound, error_bound
-from models.flags import Flag
+from models.flags import Flag, in_asset_frame
 from models.reference import asset_rotation, closed_form, normalize
 from rtl._dataflow import plan
 from rtl.tangent_unit import output_buffer_depth
@@ -51,7 +51,7 @@ def float_errors(a, n, codes, config, *, floats=None, frame=None):
         # frame by (|N| - 1) R^2 where the decoded codes are not unit.
         nf = normalize(nf)
     ref = closed_form(af, nf, axis=config.axis)
-    if getattr(config, "frame", "unit") == "asset" and frame is not None:
+    if in_asset_frame(config) and frame is not None:
         frame = np.asarray(frame)
         cs = config.frame_format.decode(frame[:, :2])
         ref = asset_rotation(ref, np.concatenate([cs, 1.0 - 2.0 * frame[:, 2:]], axis=1))

@@ -7,6 +7,7 @@ import numpy as np
 
 from models.errors import UserError
 from models.fixed_model import encode_inputs, transform_floats
+from models.flags import in_asset_frame
 from ._common import add_config_argument, atomic_write, config_from_args
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -38,7 +39,7 @@ def run(args):
     config = config_from_args(args)
     vectors = load_vectors(args.input)
     frame = None
-    if config.frame == "asset" and vectors.ndim == 2 and vectors.shape[1] == 9:
+    if in_asset_frame(config) and vectors.ndim == 2 and vectors.shape[1] == 9:
         vectors, frame = vectors[:, :6], vectors[:, 6:]
     try:
         encode_inputs(vectors, config)      # the model's checks of shape, type and values

@@ -12,6 +12,7 @@ import numpy as np
 
 from models.config import PRESETS, preset
 from models.fixed_model import encode_frame
+from models.flags import in_asset_frame
 from sim import icarus, verilator
 from sim.external import run_external
 
@@ -37,7 +38,7 @@ def run_stream(simulator, name, directory):
 def stream_frames(config, count):
     """Random asset-frame inputs (fc, fs codes of a random angle, a random fw) for a unit in
     the asset's frame; None (no such ports) for the others."""
-    if config.frame != "asset":
+    if not in_asset_frame(config):
         return None
     rng = np.random.default_rng(24)
     theta = rng.uniform(-np.pi, np.pi, count)
