@@ -17,9 +17,9 @@ rounded N renormalized: the error that comes from the input format alone. Beside
 
 import numpy as np
 
-from models.fixed_model import encode_frame, transform_codes
+from models.fixed_model import decode_frame, encode_frame, transform_codes
 from models.flags import in_asset_frame
-from models.reference import asset_rotation, normalize, polar_rotation
+from models.reference import asset_rotation, normalize, polar_rotation, random_frames
 from models.stress import UNIT_INPUT_TOLERANCE, stress_cases
 
 __all__ = ["BANDS", "band_key", "bench_vectors", "reference", "errors_by_band", "model_errors",
@@ -113,8 +113,7 @@ def model_errors(config, a, n):
     out = config.out_format.decode(result.codes)
     truth = reference(a, n)
     if frame is not None:
-        cs = config.frame_format.decode(frame[:, :2])
-        truth = asset_rotation(truth, np.concatenate([cs, 1.0 - 2.0 * frame[:, 2:]], axis=1))
+        truth = asset_rotation(truth, decode_frame(frame, config))
     return np.abs(out - truth).max(axis=1)
 
 
@@ -123,10 +122,7 @@ def bench_frames(config, count, *, seed=1):
     unit in the asset's frame (seeded); None for the others."""
     if not in_asset_frame(config):
         return None
-    rng = np.random.default_rng(seed)
-    theta = rng.uniform(-np.pi, np.pi, count)
-    return encode_frame(np.stack([np.cos(theta), np.sin(theta),
-                                  rng.choice([-1.0, 1.0], count)], axis=1), config)
+    return encode_frame(random_frames(count, seed=seed), config)
 
 
 def floor_errors(in_format, a, n):

@@ -16,7 +16,7 @@ from .flags import Flag, has_skip, in_asset_frame
 
 __all__ = ["FixedResult", "as_codes", "transform_columns", "transform_codes", "run_vectors",
            "transform_floats", "encode_inputs", "encode_frame", "cull_bits", "cull_column",
-           "frame_codes", "extra_columns", "CHUNK"]
+           "frame_codes", "extra_columns", "decode_frame", "CHUNK"]
 
 #: Vectors per chunk: the dozen int64 columns of one chunk stay in a 2 MiB cache
 #: (measured fastest on this machine among 1024..16384).
@@ -187,6 +187,14 @@ def encode_frame(frame, config):
                          f"(row {row})")
     codes, _ = config.frame_format.encode(frame[:, :2])
     return np.concatenate([codes, (frame[:, 2:] < 0).astype(np.int64)], axis=1)
+
+
+def decode_frame(codes, config):
+    """The (n, 3) fc, fs, fw codes as the float (cosine, sine, handedness +-1) the unit
+    rotates by: the inverse of :func:`encode_frame` up to its rounding."""
+    codes = np.asarray(codes)
+    return np.concatenate([config.frame_format.decode(codes[:, :2]),
+                           1.0 - 2.0 * codes[:, 2:]], axis=1)
 
 
 def run_vectors(vectors, config, *, chunk=CHUNK):

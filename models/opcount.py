@@ -29,7 +29,7 @@ from . import fixed_model
 from .datapaths import datapath
 from .evaluate import compile_graph
 from .flags import in_asset_frame
-from .reference import implicit_frame, normalize, random_unit_pairs
+from .reference import implicit_frame, normalize, random_frames, random_unit_pairs
 from .classic import classic_transform
 
 __all__ = ["CountedArray", "OpCounter", "count_model_ops", "count_classic_ops"]
@@ -197,11 +197,7 @@ def count_model_ops(config, *, count=256, seed=0):
     # angles and handedness signs.
     frame = None
     if in_asset_frame(config):
-        rng = np.random.default_rng(seed + 1)
-        theta = rng.uniform(-np.pi, np.pi, count)
-        frame = fixed_model.encode_frame(np.stack([np.cos(theta), np.sin(theta),
-                                                   rng.choice([-1.0, 1.0], count)], axis=1),
-                                         config)
+        frame = fixed_model.encode_frame(random_frames(count, seed=seed + 1), config)
     extra = fixed_model.extra_columns(count, config, frame=frame)
     columns = [counter.wrap(np.ascontiguousarray(col)) for col in
                [*np.concatenate([a_codes, n_codes], axis=1).T, *extra]]

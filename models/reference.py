@@ -12,7 +12,7 @@ from .axes import to_unit_axes
 
 __all__ = ["polar_angles", "polar_rotation", "closed_form", "implicit_frame", "tbn_transform",
            "inverse_transform", "normalize", "unit_normal", "random_unit_pairs",
-           "asset_rotation"]
+           "asset_rotation", "random_frames"]
 
 
 def _vec(x, name):
@@ -117,3 +117,12 @@ def asset_rotation(out, frame):
     c, s, w = frame[..., 0], frame[..., 1], frame[..., 2]
     x, y = out[..., 0], out[..., 1]
     return np.stack([c * x + s * y, w * (c * y - s * x), out[..., 2]], axis=-1)
+
+
+def random_frames(count, *, seed=0):
+    """``count`` random asset frames for a unit in the asset's frame (seeded): the cosine and
+    sine of an angle uniform in [-pi, pi) and a handedness of +-1, (count, 3) float64 (what
+    :func:`models.fixed_model.encode_frame` takes)."""
+    rng = np.random.default_rng(seed)
+    theta = rng.uniform(-np.pi, np.pi, count)
+    return np.stack([np.cos(theta), np.sin(theta), rng.choice([-1.0, 1.0], count)], axis=1)

@@ -22,11 +22,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.axes import AXES, axis_index, to_unit_axes
+from models.axes import AXES, axis_index
+from .convert import unit_frame
 from .frame_cost import asset_pixel_frame
 
 __all__ = ["SAMPLES", "corner_angles", "choose_axes", "AssetFrames", "asset_frames",
-           "pixel_frames", "pixel_angle_error"]
+           "pixel_frames", "pixel_angle_error", "frame_angles"]
 
 #: Barycentric points of a triangle at which the interpolated angle is compared with the
 #: true one when the axis is chosen: the centroid, the edge midpoints, points near the corners.
@@ -35,26 +36,14 @@ SAMPLES = np.array([[1 / 3, 1 / 3, 1 / 3], [0.5, 0.5, 0.0], [0.0, 0.5, 0.5], [0.
                     [0.8, 0.1, 0.1], [0.1, 0.8, 0.1], [0.1, 0.1, 0.8]])
 
 
-def _unit_frame(n, axis):
-    """T_u, B_u (..., 3) of unit normals ``n`` about ``axis`` in world space, and the distance
-    of ``n`` from the axis's pole (|E x N|); at the pole the azimuth-0 frame."""
-    e = np.zeros(3)
-    e[axis_index(axis)] = 1.0
-    t = np.cross(e, n)
-    length = np.linalg.norm(t, axis=-1, keepdims=True)
-    # The azimuth-0 frame at the pole: T = the unit's x axis (the world axis the unit's x
-    # component reads), as the `axis` pole policy outputs (ax, -sign(ny) az).
-    unit_x = np.zeros(3)
-    unit_x[to_unit_axes(np.arange(3), axis)[0]] = 1.0
-    t = np.where(length > 0, t / np.where(length > 0, length, 1.0), unit_x)
-    return t, np.cross(n, t), length[..., 0]
-
-
-def _angles(n, t, axis):
-    """(c, s) of tangents ``t`` about normals ``n`` (normalized here: a refined mesh's
-    midpoints carry unnormalized averages) in the unit's frame, and the pole distance."""
+def frame_angles(n, t, axis):
+    """(c, s) (k,) each of tangents ``t`` (k, 3) about normals ``n`` (k, 3; normalized here:
+    a refined mesh's midpoints carry unnormalized averages) in the unit's frame about
+    ``axis``, the tangent made orthogonal to N first, and N's distance from the axis's pole."""
     n = n / np.linalg.norm(n, axis=-1, keepdims=True)
-    tu, bu, pole = _unit_frame(n, axis)
+    tu, bu = unit_frame(n, axis)
+    # |E x N|: how far N is from the axis's pole.
+    pole = np.sqrt(np.maximum(1.0 - n[:, axis_index(axis)] ** 2, 0.0))
     t = t - n * np.sum(t * n, axis=-1, keepdims=True)
     t = t / np.linalg.norm(t, axis=-1, keepdims=True)
     return np.sum(t * tu, axis=-1), np.sum(t * bu, axis=-1), pole
@@ -62,7 +51,7 @@ def _angles(n, t, axis):
 
 def corner_angles(mesh, axis):
     """(v,) cosine and sine of each vertex's tangent about ``axis`` (the unit's frame)."""
-    c, s, _ = _angles(mesh.normals, mesh.tangents[:, :3], axis)
+    c, s, _ = frame_angles(mesh.normals, mesh.tangents[:, :3], axis)
     return c, s
 
 
@@ -85,7 +74,7 @@ def choose_axes(mesh):
         for b in SAMPLES:
             n = np.einsum("c,fcd->fd", b, normals)
             n /= np.linalg.norm(n, axis=1, keepdims=True)
-            tc, ts, pole = _angles(n, np.einsum("c,fcd->fd", b, tangents), axis)
+            tc, ts, pole = frame_angles(n, np.einsum("c,fcd->fd", b, tangents), axis)
             ic, is_ = cc @ b, ss @ b
             length = np.hypot(ic, is_)
             cos = (tc * ic + ts * is_) / np.maximum(length, 1e-300)
@@ -171,7 +160,7 @@ def pixel_angle_error(frames, streams):
     out = np.zeros(len(axes))
     for k, axis in enumerate(AXES):
         keep = axes == k
-        c, s, _ = _angles(streams.normal[keep], streams.tangent[keep], axis)
+        c, s, _ = frame_angles(streams.normal[keep], streams.tangent[keep], axis)
         cos = c * frame[keep, 0] + s * frame[keep, 1]
         out[keep] = np.arccos(np.clip(cos, -1.0, 1.0))
     return out

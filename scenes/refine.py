@@ -15,8 +15,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from models.axes import AXES
-from .frames import choose_axes, corner_angles
+from .frames import asset_frames
 
 __all__ = ["DEFAULT_SPREAD", "DEFAULT_TWIST", "DEFAULT_ROUNDS", "refine_mesh"]
 
@@ -34,12 +33,7 @@ def _split_once(mesh, spread, twist):
     unit = mesh.normals / np.linalg.norm(mesh.normals, axis=1, keepdims=True)
     turn = np.sum(unit[keys[..., 0]] * unit[keys[..., 1]], axis=-1) < np.cos(spread)
     # The frame angle's turn along each edge about its triangle's axis.
-    axes, _ = choose_axes(mesh)
-    cs = np.empty((len(tri), 3, 2))
-    for k, axis in enumerate(AXES):
-        c, s = corner_angles(mesh, axis)
-        pick = axes == k
-        cs[pick, :, 0], cs[pick, :, 1] = c[tri[pick]], s[tri[pick]]
+    cs = asset_frames(mesh).corners                              # (f, 3 corners, 2)
     ends = cs[:, [[1, 2], [2, 0], [0, 1]]]                       # (f, 3 edges, 2 ends, 2)
     twisted = np.sum(ends[:, :, 0] * ends[:, :, 1], axis=-1) < np.cos(twist)
     marked = turn | twisted

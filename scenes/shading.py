@@ -14,7 +14,7 @@ import numpy as np
 
 from models.axes import AXES, axis_index
 from models.classic import classic_transform
-from models.fixed_model import encode_frame, encode_inputs, transform_floats
+from models.fixed_model import encode_frame, encode_inputs, transform_codes, transform_floats
 from models.reference import asset_rotation, closed_form
 from .frames import pixel_frames
 from .convert import to_unit_frame
@@ -147,54 +147,51 @@ def model_vectors(streams, config):
     return _split(out, streams)
 
 
-def _per_axis(streams, frames, run, *, renormalize=True):
-    """Run ``run(sub_streams, axis, frame)`` -> (j, 3) vectors on the pixels of each axis
-    (``frame``: each vector's (c, s, w), :func:`_vectors`' order) and put the vectors back
-    in the stream's order."""
+def _axis_parts(streams, frames, *, renormalize=True):
+    """The stream split by the reference axis its triangles are sent about: for each axis
+    used, ``(axis, sub_streams, rows, frame)``, the rows of :func:`_vectors`' order its
+    vectors take and each vector's interpolated (c, s, w)."""
     axes, frame = pixel_frames(frames, streams, renormalize=renormalize)
     reps = streams.lights.shape[0] + 1
-    out = np.empty((reps * len(axes), 3))
     for k, axis in enumerate(AXES):
         keep = axes == k
-        if not keep.any():
-            continue
-        rows = np.tile(keep, reps)
-        out[rows] = run(streams.select(keep), axis, np.tile(frame[keep], (reps, 1)))
-    return _split(out, streams)
+        if keep.any():
+            yield (axis, streams.select(keep), np.flatnonzero(np.tile(keep, reps)),
+                   np.tile(frame[keep], (reps, 1)))
 
 
 def asset_formula_vectors(streams, frames):
     """L and V through float64 formula (9) about each triangle's axis, rotated into the
     asset's frame by the interpolated, renormalized (c, s, w) of :mod:`scenes.frames`: lit
     with the asset's own map."""
-    return _per_axis(streams, frames,
-                     lambda sub, axis, frame: asset_rotation(_formula(sub, axis), frame))
+    out = np.empty(((streams.lights.shape[0] + 1) * len(streams.pixels), 3))
+    for axis, sub, rows, frame in _axis_parts(streams, frames):
+        out[rows] = asset_rotation(_formula(sub, axis), frame)
+    return _split(out, streams)
 
 
 def asset_codes(streams, config, frames, *, renormalize=True):
     """What a driver sends a unit in the asset's frame, axis by axis: a list of
     ``(axis_config, rows, a, n, frame)``, ``config`` about each axis its pixels use, the
     rows of :func:`_vectors`' order it takes, their (A, N) codes and fc, fs, fw codes."""
-    axes, frame = pixel_frames(frames, streams, renormalize=renormalize)
-    reps = streams.lights.shape[0] + 1
     out = []
-    for k, axis in enumerate(AXES):
-        keep = axes == k
-        if keep.any():
-            axis_config = config.replace(axis=axis)
-            a, n = unit_codes(streams.select(keep), axis_config)
-            out.append((axis_config, np.flatnonzero(np.tile(keep, reps)), a, n,
-                        encode_frame(np.tile(frame[keep], (reps, 1)), config)))
+    for axis, sub, rows, frame in _axis_parts(streams, frames, renormalize=renormalize):
+        axis_config = config.replace(axis=axis)
+        a, n = unit_codes(sub, axis_config)
+        out.append((axis_config, rows, a, n, encode_frame(frame, config)))
     return out
 
 
 def asset_model_vectors(streams, config, frames, *, renormalize=True):
     """L and V through the bit-exact model of ``config`` (``frame = "asset"``) about each
     triangle's axis (the inputs permuted: ``config`` with that axis), fed the interpolated
-    (c, s, w) rounded to its ``frame_format`` (``renormalize``: to unit length first)."""
-    def run(sub, axis, frame):
-        cull = cull_bits(sub) if config.skip != "none" else None
-        out, _ = transform_floats(unit_inputs(sub), config.replace(axis=axis), cull=cull,
-                                  frame=frame)
-        return out
-    return _per_axis(streams, frames, run, renormalize=renormalize)
+    (c, s, w) rounded to its ``frame_format`` (``renormalize``: to unit length first): the
+    codes :func:`asset_codes` sends, decoded."""
+    cull = cull_bits(streams) if config.skip != "none" else None
+    out = np.empty(((streams.lights.shape[0] + 1) * len(streams.pixels), 3))
+    for axis_config, rows, a, n, codes in asset_codes(streams, config, frames,
+                                                      renormalize=renormalize):
+        result = transform_codes(a, n, axis_config, cull=None if cull is None else cull[rows],
+                                 frame=codes)
+        out[rows] = config.out_format.decode(result.codes)
+    return _split(out, streams)

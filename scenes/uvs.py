@@ -12,7 +12,8 @@ asset's frame into the unit's (the angle of the asset's tangent about N in the u
 
 import numpy as np
 
-from .convert import _barycentric, unit_frame
+from .convert import _barycentric
+from .frames import frame_angles
 from .raster import rasterize
 
 __all__ = ["DISAGREE_DEGREES", "uv_report"]
@@ -42,13 +43,10 @@ def _rotation(mesh, uv, tri, texels, width, height, axis):
     b = _barycentric(centre, uv[tri])
     corners = mesh.triangles[tri]
     n = np.einsum("kc,kcd->kd", b, mesh.normals[corners])
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
     t = np.einsum("kc,kcd->kd", b, mesh.tangents[corners, :3])
-    t -= n * np.sum(t * n, axis=1, keepdims=True)
-    t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-300)
-    tu, bu = unit_frame(n, axis)
+    c, s, _ = frame_angles(n, t, axis)
     handed = np.where(np.einsum("kc,kc->k", b, mesh.tangents[corners, 3]) < 0, -1.0, 1.0)
-    return np.arctan2(np.sum(t * bu, axis=1), np.sum(t * tu, axis=1)), handed
+    return np.arctan2(s, c), handed
 
 
 def uv_report(mesh, *, axis="y"):

@@ -8,6 +8,7 @@ from models.axes import axis_index
 from models.baseline_budget import Contract, classic_bound
 from models.baseline_model import classic_reference
 from models.budget import NoBound, error_bound
+from models.fixed_model import decode_frame
 from models.flags import Flag, in_asset_frame
 from models.reference import asset_rotation, closed_form, normalize
 from rtl._dataflow import plan
@@ -52,9 +53,7 @@ def float_errors(a, n, codes, config, *, floats=None, frame=None):
         nf = normalize(nf)
     ref = closed_form(af, nf, axis=config.axis)
     if in_asset_frame(config) and frame is not None:
-        frame = np.asarray(frame)
-        cs = config.frame_format.decode(frame[:, :2])
-        ref = asset_rotation(ref, np.concatenate([cs, 1.0 - 2.0 * frame[:, 2:]], axis=1))
+        ref = asset_rotation(ref, decode_frame(frame, config))
     got = config.out_format.decode(codes)
     return np.abs(got - ref).max(axis=1), np.abs(nf[:, axis_index(config.axis)])
 

@@ -6,16 +6,11 @@ import pytest
 
 from models.budget import FRAME_TERM, bound_terms, error_bound
 from models.config import preset
-from models.fixed_model import encode_frame, frame_codes, transform_codes, transform_floats
-from models.reference import asset_rotation, closed_form, random_unit_pairs
+from models.fixed_model import (decode_frame, encode_frame, frame_codes, transform_codes,
+                                transform_floats)
+from models.reference import asset_rotation, closed_form, random_frames, random_unit_pairs
 
 PAPER_ASSET = preset("paper").replace(name="paper-asset", frame="asset")
-
-
-def _frames(count, seed):
-    rng = np.random.default_rng(seed)
-    theta = rng.uniform(-np.pi, np.pi, count)
-    return np.stack([np.cos(theta), np.sin(theta), rng.choice([-1.0, 1.0], count)], axis=1)
 
 
 def test_frame_inputs_are_checked():
@@ -48,12 +43,9 @@ def test_model_within_its_bound_of_float64(name):
     a, n = random_unit_pairs(200000, seed=7)
     band = np.abs(n[:, 1]) <= 0.9
     a, n = a[band], n[band]
-    frame = _frames(len(a), 8)
+    frame = random_frames(len(a), seed=8)
     out, result = transform_floats(np.concatenate([a, n], axis=1), config, frame=frame)
-    codes = encode_frame(frame, config)
-    decoded = np.concatenate([config.frame_format.decode(codes[:, :2]),
-                              1.0 - 2.0 * codes[:, 2:]], axis=1)
-    ref = asset_rotation(closed_form(a, n), decoded)
+    ref = asset_rotation(closed_form(a, n), decode_frame(encode_frame(frame, config), config))
     error = np.abs(out - ref).max()
     bound = error_bound(config, 0.9)
     assert error <= bound
@@ -82,7 +74,7 @@ def test_rtl_bit_exact_in_the_assets_frame(timing):
     from sim.vectors import random_vectors
     config = PAPER_ASSET.replace(timing=timing)
     a, n, floats = random_vectors(400, config, seed=4)
-    frame = encode_frame(_frames(len(a), 5), config)
+    frame = encode_frame(random_frames(len(a), seed=5), config)
     result = simulate(a, n, config, floats=floats, frame=frame, p_in=0.3, p_out=0.3, seed=1)
     assert not result.mismatches
     assert result.max_error <= result.error_bound and not result.budget_note

@@ -6,7 +6,8 @@ import numpy as np
 
 from models.axes import AXES
 from scenes import load_scene, pixel_streams
-from scenes.frames import _unit_frame, asset_frames, choose_axes, corner_angles, pixel_frames
+from scenes.convert import unit_frame
+from scenes.frames import asset_frames, choose_axes, corner_angles, pixel_frames
 from scenes.refine import refine_mesh
 from scenes.render import image_error, shade
 from scenes.shading import classic_vectors
@@ -17,7 +18,7 @@ def test_corner_angles_rebuild_the_assets_tangent():
     mesh = load_scene("torus").mesh
     for axis in AXES:
         c, s = corner_angles(mesh, axis)
-        tu, bu, _ = _unit_frame(mesh.normals, axis)
+        tu, bu = unit_frame(mesh.normals, axis)
         t = mesh.tangents[:, :3]
         t = t - mesh.normals * np.sum(t * mesh.normals, axis=1, keepdims=True)
         t /= np.linalg.norm(t, axis=1, keepdims=True)
@@ -61,3 +62,15 @@ def test_splitting_bevels_leaves_the_classic_picture():
     classic = shade(scene, before, classic_vectors(before), scene.mesh.normal_map)
     again = shade(split, after, classic_vectors(after), split.mesh.normal_map)
     assert image_error(again, classic) == (None, 0)
+
+
+def test_a_vertex_is_stored_once_per_axis_its_triangles_use():
+    # The floor's triangles all take one axis: every vertex once. The torus's take all
+    # three: its shared vertices are stored once per axis they meet.
+    floor = load_scene("floor").mesh
+    frames = asset_frames(floor)
+    assert len(set(frames.axes.tolist())) == 1 and frames.vertices == len(floor.positions)
+    torus = load_scene("torus").mesh
+    frames = asset_frames(torus)
+    pairs = {(int(v), int(a)) for tri, a in zip(torus.triangles, frames.axes) for v in tri}
+    assert frames.vertices == len(pairs) > len(torus.positions)

@@ -8,11 +8,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 from models.config import PRESETS, preset
 from models.fixed_model import encode_frame
 from models.flags import in_asset_frame
+from models.reference import random_frames
 from sim import icarus, verilator
 from sim.external import run_external
 
@@ -40,10 +39,7 @@ def stream_frames(config, count):
     the asset's frame; None (no such ports) for the others."""
     if not in_asset_frame(config):
         return None
-    rng = np.random.default_rng(24)
-    theta = rng.uniform(-np.pi, np.pi, count)
-    return encode_frame(np.stack([np.cos(theta), np.sin(theta),
-                                  rng.choice([-1.0, 1.0], count)], axis=1), config)
+    return encode_frame(random_frames(count, seed=24), config)
 
 
 def _rate(value):
