@@ -150,13 +150,43 @@ def run_tests(tree, selection, *, timeout=DEFAULT_TIMEOUT_S):
                    f"{lines[-1].strip() if lines else 'no output'}", seconds)
 
 
+#: The longest a killed session is waited for to be gone (a SIGKILL is delivered
+#: asynchronously: a process of the group can still run for a moment after killpg returns).
+KILL_WAIT_S = 5.0
+
+
 def _kill(proc):
-    """End ``proc`` and everything it started (its session)."""
+    """End ``proc`` and everything it started (its session), and wait until none of them
+    runs any more (zombies aside: their parent, or init, reaps them)."""
     try:
         os.killpg(proc.pid, signal.SIGKILL)
     except ProcessLookupError:
         pass
     proc.communicate()
+    deadline = time.monotonic() + KILL_WAIT_S
+    while _group_running(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.01)
+
+
+def _group_running(group):
+    """Whether a process of the process group ``group`` still runs (Linux's /proc; False
+    where there is no /proc to read)."""
+    try:
+        entries = os.listdir("/proc")
+    except OSError:
+        return False
+    for entry in entries:
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as file:
+                fields = file.read().rsplit(")", 1)[1].split()
+        except OSError:         # gone meanwhile
+            continue
+        # fields: state, ppid, pgrp, ...
+        if int(fields[2]) == group and fields[0] not in ("Z", "X"):
+            return True
+    return False
 
 
 def _ordered(selection, path):
