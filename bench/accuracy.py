@@ -17,10 +17,10 @@ rounded N renormalized: the error that comes from the input format alone. Beside
 
 import numpy as np
 
-from models.fixed_model import decode_frame, encode_frame, transform_codes
-from models.flags import in_asset_frame
-from models.reference import asset_rotation, normalize, polar_rotation, random_frames
-from models.stress import UNIT_INPUT_TOLERANCE, stress_cases
+from tangent_unit.models.fixed_model import decode_frame, encode_frame, transform_codes
+from tangent_unit.models.flags import in_asset_frame
+from tangent_unit.models.reference import asset_rotation, normalize, polar_rotation, random_frames
+from tangent_unit.models.stress import UNIT_INPUT_TOLERANCE, stress_cases
 
 __all__ = ["BANDS", "band_key", "bench_vectors", "reference", "errors_by_band", "model_errors",
            "bench_frames",

@@ -14,7 +14,7 @@ side, timing-closed on :data:`GROWTH_TARGET`, every W at 1024 words for ``paper`
 ``cheap``, and every ROM size at W = 16 for ``cheap`` (:func:`hardware_configs`).
 """
 
-from models.config import PRESETS
+from tangent_unit.models.config import PRESETS
 
 __all__ = ["WIDTHS", "WORDS", "FAMILIES", "GROWTH_TARGET", "growth_config", "error_configs",
            "hardware_points", "hardware_configs", "right_choice"]

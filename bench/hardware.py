@@ -7,7 +7,7 @@ Each preset is measured in both timing forms (:func:`fpga.doc.doc_configs`: as d
 here.
 """
 
-from fpga import TARGETS, synthesize
+from tangent_unit.fpga import TARGETS, synthesize
 
 __all__ = ["HARDWARE_KEYS", "hardware", "rom_bits"]
 
@@ -20,14 +20,14 @@ HARDWARE_KEYS = ("fits", "overflow", "dsp", "lut", "carry", "ff", "bram", "fmax_
 def rom_bits(config):
     """Bits of the unit's ROM: entries x word width (the baseline's rsqrt table: R0 and D
     side by side in a word; the renormalizing datapath's: C0 and D)."""
-    from models.baseline import is_classic
+    from tangent_unit.models.baseline import is_classic
     if is_classic(config):
-        from models.baseline_datapath import rsqrt_words
+        from tangent_unit.models.baseline_datapath import rsqrt_words
         words, width, _ = rsqrt_words(config)
         return len(words) * width
     if config.r_from == "rsqrt":
         # The renormalizing datapath's table: C0 and D side by side in a word.
-        from models.rsqrt import rsqrt_words
+        from tangent_unit.models.rsqrt import rsqrt_words
         words, width, _ = rsqrt_words(config)
         return len(words) * width
     return config.rom_entries * config.rom_format.width

@@ -5,7 +5,7 @@ blocks and LUTs. Every configuration that fits is a point; the Pareto front (no 
 is better on both axes) is joined; ``paper`` and the floor of the s1.14 inputs are marked.
 """
 
-from models.files import atomic_output
+from tangent_unit.models.files import atomic_output
 
 __all__ = ["PLOT_BAND", "pareto_front", "plot_pareto", "plot_growth"]
 

@@ -1,6 +1,6 @@
 """The benchmark's tables, as text (Markdown), from :func:`bench.run.run_bench`'s result."""
 
-from scenes.cost import cost_table
+from tangent_unit.scenes.cost import cost_table
 
 __all__ = ["format_report", "error_table", "hardware_table", "software_table", "render_doc",
            "growth_tables", "GOALS", "GOAL_BAND", "claim_rows", "claim_table", "DSP_BAR",

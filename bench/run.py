@@ -12,12 +12,12 @@ import platform
 
 import numpy as np
 
-from fpga import TARGETS, tool_versions
-from fpga.doc import doc_configs
-from models.baseline import CLASSIC_PRESETS
-from models.baseline_model import classic_codes, classic_model_errors, frames_about
-from models.config import PRESETS
-from models.fixed import FixedFormat
+from tangent_unit.fpga import TARGETS, tool_versions
+from tangent_unit.fpga.doc import doc_configs
+from tangent_unit.models.baseline import CLASSIC_PRESETS
+from tangent_unit.models.baseline_model import classic_codes, classic_model_errors, frames_about
+from tangent_unit.models.config import PRESETS
+from tangent_unit.models.fixed import FixedFormat
 from . import accuracy, growth, speed
 from .hardware import HARDWARE_KEYS, hardware, rom_bits
 

@@ -17,8 +17,8 @@ import time
 
 import numpy as np
 
-from models.fixed_model import transform_codes
-from models.reference import closed_form
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.models.reference import closed_form
 from .accuracy import float32_formula9
 
 __all__ = ["best_time", "reference_speeds", "model_speed", "amaranth_speed", "verilator_speed"]
@@ -58,7 +58,7 @@ def _codes(config, a, n):
 def amaranth_speed(config, a, n):
     """``{"cycles_per_s", "cycles", "vectors", "ok"}`` of the Amaranth simulation of the RTL
     on these vectors (random stalls on both sides, every output checked)."""
-    from sim.harness import simulate
+    from tangent_unit.sim.harness import simulate
 
     ca, cn = _codes(config, a, n)
     result = simulate(ca, cn, config, p_in=0.2, p_out=0.2, seed=1, check_budget=False)
@@ -69,7 +69,7 @@ def amaranth_speed(config, a, n):
 def verilator_speed(config, a, n):
     """The same for Verilator on the exported Verilog, with its build time (``build_s``);
     None where Verilator is not installed."""
-    from sim import external, verilator
+    from tangent_unit.sim import external, verilator
 
     if not verilator.available():
         return None

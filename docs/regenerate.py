@@ -32,23 +32,23 @@ import tempfile
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS.parent))
 
-from bench.growth import GROWTH_TARGET                                  # noqa: E402
-from bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
-from fpga import TARGETS, synthesize                                   # noqa: E402
-from models.baseline import CLASSIC_PRESETS                             # noqa: E402
-from fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
-from fpga.flow import result_key                                       # noqa: E402
-from fpga.baseline_doc import collect_baseline, render_baseline_synth    # noqa: E402
-from fpga.board_doc import collect as collect_boards, render_board_doc  # noqa: E402
-from fpga.doc import collect, render_fpga_doc, shipped_entries         # noqa: E402
-from models.baseline_choices import choice_table                      # noqa: E402
-from models.config import preset                                        # noqa: E402
-from models.files import atomic_write                                  # noqa: E402
-from models.stress import format_report, run_stress                    # noqa: E402
-from rtl.schedule_doc import render_schedule_doc                        # noqa: E402
-from scenes.doc import measure as measure_scenes, render_doc as render_scenes_doc  # noqa: E402
-from scenes.asset_doc import measure_assets, render_assets_doc          # noqa: E402
-from sim.mutation_runner import with_report                             # noqa: E402
+from tangent_unit.bench.growth import GROWTH_TARGET                                  # noqa: E402
+from tangent_unit.bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
+from tangent_unit.fpga import TARGETS, synthesize                                   # noqa: E402
+from tangent_unit.models.baseline import CLASSIC_PRESETS                             # noqa: E402
+from tangent_unit.fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
+from tangent_unit.fpga.flow import result_key                                       # noqa: E402
+from tangent_unit.fpga.baseline_doc import collect_baseline, render_baseline_synth    # noqa: E402
+from tangent_unit.fpga.board_doc import collect as collect_boards, render_board_doc  # noqa: E402
+from tangent_unit.fpga.doc import collect, render_fpga_doc, shipped_entries         # noqa: E402
+from tangent_unit.models.baseline_choices import choice_table                      # noqa: E402
+from tangent_unit.models.config import preset                                        # noqa: E402
+from tangent_unit.models.files import atomic_write                                  # noqa: E402
+from tangent_unit.models.stress import format_report, run_stress                    # noqa: E402
+from tangent_unit.rtl.schedule_doc import render_schedule_doc                        # noqa: E402
+from tangent_unit.scenes.doc import measure as measure_scenes, render_doc as render_scenes_doc  # noqa: E402
+from tangent_unit.scenes.asset_doc import measure_assets, render_assets_doc          # noqa: E402
+from tangent_unit.sim.mutation_runner import with_report                             # noqa: E402
 from tangent_unit.cli import main                                      # noqa: E402
 from tangent_unit.commands.config import render_markdown               # noqa: E402
 from tangent_unit.commands.rom import render_table                     # noqa: E402

@@ -10,8 +10,8 @@ import json
 import os
 import subprocess
 
-from models.errors import ToolError
-from rtl import find_tool
+from tangent_unit.models.errors import ToolError
+from tangent_unit.rtl import find_tool
 
 __all__ = ["ToolError", "launcher", "run_tool", "package_versions", "TOOL_TIMEOUT_S",
            "read_json", "read_text"]

@@ -6,7 +6,7 @@ is missing: about a minute a run); ``tests/fpga/test_baseline_doc.py`` checks th
 against the results.
 """
 
-from models.baseline import CLASSIC_PRESETS
+from tangent_unit.models.baseline import CLASSIC_PRESETS
 from .doc import HEADER, RANGE_COLUMN, row_cells
 from .flow import synthesize
 from .targets import TARGETS

@@ -28,7 +28,7 @@ import signal
 import subprocess
 import tempfile
 
-from models.files import atomic_write, atomic_write_many, output_directory
+from tangent_unit.models.files import atomic_write, atomic_write_many, output_directory
 from ._tools import (TOOL_TIMEOUT_S, ToolError, launcher, package_versions, read_json,
                      read_text)
 from .boards import BoardTop, board as find_board

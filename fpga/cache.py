@@ -19,7 +19,7 @@ import hashlib
 import json
 import os
 
-from models.files import atomic_write
+from tangent_unit.models.files import atomic_write
 
 __all__ = ["CACHE_ENV", "SHIPPED_FILE", "default_cache_dir", "cache_file", "load_result",
            "store_result", "load_shipped", "shipped_text"]

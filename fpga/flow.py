@@ -24,8 +24,8 @@ import re
 import shutil
 import tempfile
 
-from models.schedules import schedule_for
-from rtl.export import JSON_FILE, ROM_FILE, TOP_NAME, VERILOG_FILE, export_files
+from tangent_unit.models.schedules import schedule_for
+from tangent_unit.rtl.export import JSON_FILE, ROM_FILE, TOP_NAME, VERILOG_FILE, export_files
 from ._tools import TOOL_TIMEOUT_S, ToolError, package_versions, read_json, read_text, run_tool
 from .cache import default_cache_dir, load_result, load_shipped, store_result
 from .harness import HARNESS_TOP, MulShape, Port, harness_verilog, multiplier_verilog, rom_verilog

@@ -14,9 +14,9 @@ adders) and the synthesis script's changes: the RTL's own tests never see them.
 import json
 import os
 
-from rtl.export import TOP_NAME, VERILOG_FILE, export_files
-from sim import icarus
-from sim.external import run_external
+from tangent_unit.rtl.export import TOP_NAME, VERILOG_FILE, export_files
+from tangent_unit.sim import icarus
+from tangent_unit.sim.external import run_external
 from ._tools import TOOL_TIMEOUT_S, ToolError, read_json
 from .flow import _shapes, _yosys, unit_script
 from .targets import TARGETS, target as find_target

@@ -19,8 +19,8 @@ from amaranth.lib import crc, memory, wiring
 from amaranth.lib.crc.catalog import CRC32_ISO_HDLC
 from amaranth.lib.wiring import Out
 
-from models.flags import in_asset_frame
-from rtl.tangent_unit import INPUTS, TangentUnit
+from tangent_unit.models.flags import in_asset_frame
+from tangent_unit.rtl.tangent_unit import INPUTS, TangentUnit
 from . import lfsr
 from .stimulus import (A_FLIP_BIT, DEFAULT_SEED, N_FLIP_BIT, TABLE_BITS, expected_crc,
                        vector_tables, word_width)

@@ -31,9 +31,9 @@ import zlib
 
 import numpy as np
 
-from models.fixed_model import transform_codes
-from models.flags import RTL_FLAG_BITS
-from models.reference import normalize, unit_normal
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.models.flags import RTL_FLAG_BITS
+from tangent_unit.models.reference import normalize, unit_normal
 from . import lfsr
 
 __all__ = ["TABLE_BITS", "A_FLIP_BIT", "N_FLIP_BIT", "DEFAULT_SEED", "vector_tables",

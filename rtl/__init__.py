@@ -8,4 +8,4 @@ from ._lint import find_tool
 __all__ = ["TangentUnit", "input_layout", "output_layout",
            "PRODUCTS", "SCHEDULE_TABLE", "Schedule", "Slot", "schedule_for",
            "TangentUnitTop", "export_files", "port_table", "write_export", "find_tool"]
-# rtl.schedule_doc (the docs/schedule.md renderer) is run as `python -m rtl.schedule_doc`.
+# rtl.schedule_doc (the docs/schedule.md renderer) is run as `python -m tangent_unit.rtl.schedule_doc`.

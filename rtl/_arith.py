@@ -8,7 +8,7 @@ Amaranth arithmetic widens exactly, so only the explicit saturations lose inform
 
 from amaranth.hdl import Cat, Const, Mux, Signal, signed, unsigned
 
-from models.rom import pole_address, rom_key_bits, rom_scheme
+from tangent_unit.models.rom import pole_address, rom_key_bits, rom_scheme
 
 __all__ = ["saturate", "rom_address", "window_address", "barrel_shift"]
 

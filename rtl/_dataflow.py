@@ -44,11 +44,11 @@ and is refused.
 
 from dataclasses import dataclass, field
 
-from models.datapaths import SKIP_VALUE, datapath
-from models.flags import has_skip
-from models.graph import COMBINATIONAL
-from models.rom import rom_scheme
-from models.schedules import operand_shape
+from tangent_unit.models.datapaths import SKIP_VALUE, datapath
+from tangent_unit.models.flags import has_skip
+from tangent_unit.models.graph import COMBINATIONAL
+from tangent_unit.models.rom import rom_scheme
+from tangent_unit.models.schedules import operand_shape
 from .schedule import schedule_for
 
 __all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH", "operand_split"]

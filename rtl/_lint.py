@@ -20,7 +20,7 @@ import subprocess
 import sys
 import tempfile
 
-from models.errors import ToolError
+from tangent_unit.models.errors import ToolError
 
 __all__ = ["WIDTHS_TECHMAP", "WAIVERS", "clean_verilog", "find_tool"]
 

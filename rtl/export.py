@@ -16,11 +16,11 @@ from amaranth.hdl import Module, Shape, signed, unsigned
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from models.baseline import is_classic
-from models.baseline_datapath import rsqrt_contents, rsqrt_words
-from models.romfile import rom_contents
-from models.errors import UserError
-from models.files import atomic_write_many, output_directory
+from tangent_unit.models.baseline import is_classic
+from tangent_unit.models.baseline_datapath import rsqrt_contents, rsqrt_words
+from tangent_unit.models.romfile import rom_contents
+from tangent_unit.models.errors import UserError
+from tangent_unit.models.files import atomic_write_many, output_directory
 from ._dataflow import plan
 from ._lint import WAIVERS, clean_verilog
 from .tangent_unit import OUTPUTS, TangentUnit, input_layout, input_names, output_layout
@@ -123,7 +123,7 @@ def _rom_sheet(config):
                  "note": note.replace("its ROM", "its tables") + " (one word a cell)"},
                 rsqrt_contents(config))
     if config.r_from == "rsqrt":
-        from models import rsqrt
+        from tangent_unit.models import rsqrt
         _, width, layout = rsqrt.rsqrt_words(config)
         return ({"entries": config.rom_entries, "width": width, "format": layout,
                  "file_format": "$readmemh, one word a line",

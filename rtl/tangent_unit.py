@@ -21,12 +21,12 @@ from amaranth.hdl import (Cat, Const, Fragment, Module, Mux, ResetSignal, Shape,
 from amaranth.lib import data, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
-from models.datapaths import INPUTS, datapath
-from models.flags import rtl_flag_bits
+from tangent_unit.models.datapaths import INPUTS, datapath
+from tangent_unit.models.flags import rtl_flag_bits
 from ._buffer import OutputBuffer
 from ._arith import barrel_shift, rom_address, saturate, window_address
-from models.graph import COMBINATIONAL
-from models.schedules import operand_shape
+from tangent_unit.models.graph import COMBINATIONAL
+from tangent_unit.models.schedules import operand_shape
 from ._dataflow import operand_split, plan
 
 __all__ = ["TangentUnit", "Carrier", "carriers", "input_names", "input_layout", "output_layout",

@@ -29,7 +29,7 @@ import warnings
 
 import pygltflib
 
-from models.errors import UserError
+from tangent_unit.models.errors import UserError
 from ._gltf_schema import check_document, short
 
 __all__ = ["Asset", "read_asset", "given", "MESHOPT"]

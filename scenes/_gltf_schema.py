@@ -14,7 +14,7 @@ index against its array, a count of at least 1) are checked where the value is u
 
 import math
 
-from models.errors import UserError
+from tangent_unit.models.errors import UserError
 
 __all__ = ["check_document", "short", "mesh_label"]
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.axes import from_unit_axes, to_unit_axes
+from tangent_unit.models.axes import from_unit_axes, to_unit_axes
 from .mesh import decode_normal_map, encode_normal_map
 from .raster import rasterize
 

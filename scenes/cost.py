@@ -3,8 +3,8 @@ classic TBN path, the unit with a converted map, the unit in the asset's frame, 
 cotangent frame of renderers that store no tangents, all counted from the code
 (:mod:`scenes.frame_cost`, :mod:`scenes.cotangent`, the datapath graphs)."""
 
-from models.config import preset
-from models.datapaths import datapath
+from tangent_unit.models.config import preset
+from tangent_unit.models.datapaths import datapath
 from .cotangent import COTANGENT_OPS
 from .frame_cost import INTERPOLATED, PIXEL_OPS, STORED
 

@@ -62,7 +62,7 @@ import difflib
 
 import numpy as np
 
-from models.classic import classic_transform
+from tangent_unit.models.classic import classic_transform
 from .streams import view_projection
 
 __all__ = ["DERIVATIVES", "COTANGENT_OPS", "screen_derivatives", "schuler_frame",

@@ -35,10 +35,10 @@ import time
 
 import numpy as np
 
-from models.axes import AXES, axis_index
-from models.config import preset
-from models.fixed import FixedFormat
-from models.rom import rom_address
+from tangent_unit.models.axes import AXES, axis_index
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed import FixedFormat
+from tangent_unit.models.rom import rom_address
 from .frames import asset_frames, pixel_frames
 from .mapcache import cached_normal_map
 from .mesh import decode_normal_map

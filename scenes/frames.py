@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.axes import AXES, axis_index
+from tangent_unit.models.axes import AXES, axis_index
 from .convert import unit_frame
 from .frame_cost import asset_pixel_frame
 

@@ -17,8 +17,10 @@ import zipfile
 
 import numpy as np
 
-import models.axes
-from models.files import atomic_write
+import tangent_unit.models.axes
+
+from tangent_unit import models
+from tangent_unit.models.files import atomic_write
 from . import convert, mesh as mesh_module, raster
 from .convert import PAD_TEXELS, ConvertedMap, convert_normal_map
 

@@ -4,8 +4,8 @@
 shared UVs served, no map conversion.
 """
 
-from models.config import PRESETS, preset
-from models.flags import in_asset_frame
+from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.flags import in_asset_frame
 
 __all__ = ["ASSET_CONFIGS", "RECOMMENDED", "BEST", "recommended_config"]
 

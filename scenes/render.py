@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from models.flags import in_asset_frame
+from tangent_unit.models.flags import in_asset_frame
 from .convert import convert_normal_map
 from .frames import asset_frames
 from .mesh import decode_normal_map

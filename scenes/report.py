@@ -6,10 +6,10 @@ import os
 
 import numpy as np
 
-from models.axes import AXES, axis_index
-from models.fixed_model import encode_inputs, transform_codes
-from models.flags import Flag, in_asset_frame
-from models.files import atomic_write_many, output_directory
+from tangent_unit.models.axes import AXES, axis_index
+from tangent_unit.models.fixed_model import encode_inputs, transform_codes
+from tangent_unit.models.flags import Flag, in_asset_frame
+from tangent_unit.models.files import atomic_write_many, output_directory
 from .images import HEAT_LIMIT, heat_map, png_bytes
 from .mapcache import cached_normal_map
 from .render import image_error, render

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.fixed_model import transform_codes
-from models.flags import in_asset_frame
-from sim import simulate
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.models.flags import in_asset_frame
+from tangent_unit.sim import simulate
 from .render import shade
 from .shading import asset_codes, cull_bits, to_levels, unit_codes
 from .skip import stream_rate

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.errors import UserError
+from tangent_unit.models.errors import UserError
 from .gltf import load_glb
 from .mesh import Mesh
 from .procedural import floor_mesh, sphere_mesh, torus_mesh

@@ -5,10 +5,10 @@ skips as the whole frame does) through the RTL cycle by cycle, with and without 
 
 import numpy as np
 
-from models.flags import Flag
-from models.fixed_model import transform_codes
-from rtl._dataflow import plan
-from sim import simulate
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.rtl._dataflow import plan
+from tangent_unit.sim import simulate
 from .shading import cull_bits, to_levels, unit_codes
 
 __all__ = ["skip_partner", "skip_figures", "stream_rate", "SKIP_PIXELS"]

@@ -9,7 +9,7 @@ functions by walking the datapath graph with the tied normal: each value is ``sc
 offset`` (exact integers) or unknown (it depends on ``ax`` or ``ay``, which are free).
 """
 
-from models.datapaths import datapath
+from tangent_unit.models.datapaths import datapath
 
 __all__ = ["tag_functions", "tag_cone", "TagPathError"]
 

@@ -18,8 +18,8 @@ shadow; each is asserted, so it is proven with the rest.
 from typing import NamedTuple
 import re
 
-from models.flags import RTL_FLAG_BITS
-from rtl.tangent_unit import carriers, output_layout
+from tangent_unit.models.flags import RTL_FLAG_BITS
+from tangent_unit.rtl.tangent_unit import carriers, output_layout
 from ._formal_tag import tag_cone, tag_functions
 
 __all__ = ["Probe", "wrapper", "verilog_names"]

@@ -4,15 +4,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-from models.axes import axis_index
-from models.baseline_budget import Contract, classic_bound
-from models.baseline_model import classic_reference
-from models.budget import NoBound, error_bound
-from models.fixed_model import decode_frame
-from models.flags import Flag, in_asset_frame
-from models.reference import asset_rotation, closed_form, normalize
-from rtl._dataflow import plan
-from rtl.tangent_unit import output_buffer_depth
+from tangent_unit.models.axes import axis_index
+from tangent_unit.models.baseline_budget import Contract, classic_bound
+from tangent_unit.models.baseline_model import classic_reference
+from tangent_unit.models.budget import NoBound, error_bound
+from tangent_unit.models.fixed_model import decode_frame
+from tangent_unit.models.flags import Flag, in_asset_frame
+from tangent_unit.models.reference import asset_rotation, closed_form, normalize
+from tangent_unit.rtl._dataflow import plan
+from tangent_unit.rtl.tangent_unit import output_buffer_depth
 from .results import Mismatch
 from .timing import closed_timing_errors, timing_errors
 

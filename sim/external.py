@@ -27,9 +27,9 @@ import time
 
 import numpy as np
 
-from models.fixed_model import extra_columns, transform_codes
-from models.flags import Flag, rtl_flag_bits, rtl_flags
-from rtl.export import JSON_FILE, VERILOG_FILE, write_export
+from tangent_unit.models.fixed_model import extra_columns, transform_codes
+from tangent_unit.models.flags import Flag, rtl_flag_bits, rtl_flags
+from tangent_unit.rtl.export import JSON_FILE, VERILOG_FILE, write_export
 from .checks import compare_outputs, stream_timing_mismatches
 from .harness import _check_codes
 from .results import SimResult

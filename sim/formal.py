@@ -38,10 +38,10 @@ import subprocess
 import sys
 import time
 
-from models.errors import ToolError
-from models.files import atomic_write
-from rtl import find_tool
-from rtl.export import VERILOG_FILE, export_files
+from tangent_unit.models.errors import ToolError
+from tangent_unit.models.files import atomic_write
+from tangent_unit.rtl import find_tool
+from tangent_unit.rtl.export import VERILOG_FILE, export_files
 from .checks import stream_reference
 from ._formal_wrapper import wrapper
 

@@ -19,11 +19,11 @@ import time
 import numpy as np
 from amaranth.sim import Simulator
 
-from models.files import atomic_output
-from models.fixed_model import as_codes, extra_columns, transform_codes
-from models.flags import Flag, rtl_flags
-from models.baseline_model import classic_codes
-from rtl.tangent_unit import OUTPUTS, TangentUnit, input_names
+from tangent_unit.models.files import atomic_output
+from tangent_unit.models.fixed_model import as_codes, extra_columns, transform_codes
+from tangent_unit.models.flags import Flag, rtl_flags
+from tangent_unit.models.baseline_model import classic_codes
+from tangent_unit.rtl.tangent_unit import OUTPUTS, TangentUnit, input_names
 from ._bench import Bench, pack_fields, unpack_fields
 from .checks import (budget_violations, classic_budget_violations, compare_outputs,
                      stream_timing_mismatches)

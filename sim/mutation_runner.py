@@ -29,7 +29,7 @@ import sys
 import tempfile
 import time
 
-from models.errors import ToolError
+from tangent_unit.models.errors import ToolError
 from .source_mutants import MUTANTS, mutant, mutated_text
 
 __all__ = ["SELECTION", "PYTEST_ARGS", "DEFAULT_TIMEOUT_S", "Outcome", "repository_root",
@@ -113,7 +113,8 @@ def _env(tree):
 
 def _check_imports(tree):
     """The copy's packages, not an installed checkout's, are the ones its tests import."""
-    probe = "import models, rtl, sim, tangent_unit; print(models.__file__, rtl.__file__)"
+    probe = ("from tangent_unit import models, rtl, sim; "
+             "print(models.__file__, rtl.__file__)")
     done = subprocess.run([sys.executable, "-c", probe], cwd=tree, env=_env(tree),
                           capture_output=True, text=True, check=False)
     paths = done.stdout.split()

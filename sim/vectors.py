@@ -3,8 +3,8 @@ Ny code."""
 
 import numpy as np
 
-from models.reference import normalize, random_unit_pairs, unit_normal
-from models.rom import cell_key_range, rom_ny_cells
+from tangent_unit.models.reference import normalize, random_unit_pairs, unit_normal
+from tangent_unit.models.rom import cell_key_range, rom_ny_cells
 
 __all__ = ["random_vectors", "rom_cell_vectors", "ny_sweep_vectors"]
 
@@ -70,7 +70,7 @@ def _rsqrt_cell_vectors(config, *, seed=0):
     from 1 .. 3 (h = m 4^-k down to 1/64, where the squares of Nz are still closer together
     than a cell is wide); Nx, Nz as for the h
     key, Ny the code that makes N nearest unit length."""
-    from models.rsqrt import rsqrt_layout
+    from tangent_unit.models.rsqrt import rsqrt_layout
     rng = np.random.default_rng(seed)
     fmt = config.in_format
     one = 1 << fmt.frac_bits

@@ -42,7 +42,7 @@ import signal
 import sys
 import threading
 
-from models.errors import ToolError, UserError
+from tangent_unit.models.errors import ToolError, UserError
 
 __all__ = ["main", "COMMANDS", "CommandError", "Terminated", "command_table", "version"]
 

@@ -48,9 +48,9 @@ def _command_output(argv):
 
 def _waveform(folder):
     """Simulate a few ``paper`` vectors under stalls with a VCD and draw its waveform."""
-    from models.config import preset
-    from models.reference import random_unit_pairs
-    from sim.harness import simulate
+    from tangent_unit.models.config import preset
+    from tangent_unit.models.reference import random_unit_pairs
+    from tangent_unit.sim.harness import simulate
     from .waveform import plot_waveform
 
     config = preset("paper")
@@ -74,12 +74,12 @@ def run_demo(output, *, progress=None):
     fpga.ToolError
         A synthesis result had to be made and a tool failed.
     """
-    from bench.plots import plot_pareto
-    from bench.report import format_report
-    from bench.run import run_bench
-    from models.config import preset
-    from rtl.export import write_export
-    from scenes import load_scene, write_scene
+    from tangent_unit.bench.plots import plot_pareto
+    from tangent_unit.bench.report import format_report
+    from tangent_unit.bench.run import run_bench
+    from tangent_unit.models.config import preset
+    from tangent_unit.rtl.export import write_export
+    from tangent_unit.scenes import load_scene, write_scene
 
     say = progress or (lambda step: None)
     target = os.path.abspath(output)
@@ -170,7 +170,7 @@ def _table(lines):
 
 def render_html(summary, *, budget, stress, bench, scenes):
     """The one-page report."""
-    from bench.report import error_table, hardware_table, software_table
+    from tangent_unit.bench.report import error_table, hardware_table, software_table
 
     def img(path, alt, width=None):
         style = f' style="width:{width}"' if width else ""

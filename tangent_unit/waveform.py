@@ -82,7 +82,7 @@ def plot_waveform(path_vcd, path_png, *, cycles=40, title="waveform"):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from models.files import atomic_output
+    from tangent_unit.models.files import atomic_output
 
     changes, widths, period = read_vcd(path_vcd)
     names = unit_signals(widths)

@@ -17,8 +17,8 @@ def paper_runs(synth_cache):
     """``{target: (result, tool runs)}`` of ``paper`` at seed 1, placed and routed for real."""
     if not TOOLS_INSTALLED:
         pytest.skip("the YoWASP tools are not installed")
-    from fpga import synthesize
-    from models.config import preset
+    from tangent_unit.fpga import synthesize
+    from tangent_unit.models.config import preset
     runs = {}
     for name in ("ecp5-25k", "ice40-up5k"):
         with counting_tools() as calls:
@@ -31,7 +31,7 @@ def paper_runs(synth_cache):
 @pytest.fixture(scope="session", autouse=True)
 def map_cache(tmp_path_factory):
     """Converted normal maps go to a scratch folder for the session, not ~/.cache."""
-    from scenes.mapcache import MAP_CACHE_ENV
+    from tangent_unit.scenes.mapcache import MAP_CACHE_ENV
     folder = tmp_path_factory.mktemp("map-cache")
     patch = pytest.MonkeyPatch()
     patch.setenv(MAP_CACHE_ENV, str(folder))
@@ -45,8 +45,8 @@ def board_run(synth_cache, tmp_path_factory):
     iCEBreaker (the cheapest board build), into the session's scratch cache."""
     if not TOOLS_INSTALLED:
         pytest.skip("the YoWASP tools are not installed")
-    from fpga import board_config, build_board
-    from models.config import preset
+    from tangent_unit.fpga import board_config, build_board
+    from tangent_unit.models.config import preset
     from tests.fpga.runs import counting_board_builds
     out = tmp_path_factory.mktemp("board-out")
     with counting_board_builds() as calls:

@@ -4,10 +4,10 @@ import argparse
 import json
 import os
 
-from models.baseline import CLASSIC_PRESETS
-from models.config import Config, PRESETS, preset
-from models.errors import UserError
-from models.files import atomic_write
+from tangent_unit.models.baseline import CLASSIC_PRESETS
+from tangent_unit.models.config import Config, PRESETS, preset
+from tangent_unit.models.errors import UserError
+from tangent_unit.models.files import atomic_write
 
 __all__ = ["add_config_argument", "config_from_args", "resolve_config", "refuse_together",
            "atomic_write", "print_json"]

@@ -1,11 +1,11 @@
 """``tangent-unit baseline``: the classic baseline's error per |Ny| band against float64,
 beside its error bound, term by term, and its stress cases."""
 
-from models.baseline import CLASSIC_PRESETS
-from models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT,
+from tangent_unit.models.baseline import CLASSIC_PRESETS
+from tangent_unit.models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT,
                                     classic_budget_table)
-from models.baseline_stress import format_classic_stress, run_classic_stress
-from models.datapaths import datapath
+from tangent_unit.models.baseline_stress import format_classic_stress, run_classic_stress
+from tangent_unit.models.datapaths import datapath
 from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy
 

@@ -9,10 +9,10 @@ tables, writes the JSON and draws the Pareto pictures.
 import json
 import os
 
-from bench.plots import plot_growth, plot_pareto
-from bench.report import format_report, render_doc
-from bench.run import run_bench
-from models.config import PRESETS
+from tangent_unit.bench.plots import plot_growth, plot_pareto
+from tangent_unit.bench.report import format_report, render_doc
+from tangent_unit.bench.run import run_bench
+from tangent_unit.models.config import PRESETS
 from ..cli import CommandError
 from ._common import atomic_write, refuse_together
 from ._progress import add_quiet_argument, busy

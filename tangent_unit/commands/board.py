@@ -1,11 +1,11 @@
 """``tangent-unit board``: a self-testing bitstream of the unit for a real board, through
 Amaranth's platform flow (amaranth-boards) and the YoWASP tools."""
 
-from fpga import (BOARDS, DEFAULT_VECTORS, MAX_VECTORS, ToolError, board, board_config,
+from tangent_unit.fpga import (BOARDS, DEFAULT_VECTORS, MAX_VECTORS, ToolError, board, board_config,
                   build_board, check_seed)
-from fpga.boards import led_pins
-from fpga.targets import target
-from models.config import TIMINGS
+from tangent_unit.fpga.boards import led_pins
+from tangent_unit.fpga.targets import target
+from tangent_unit.models.config import TIMINGS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 

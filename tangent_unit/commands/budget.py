@@ -3,9 +3,9 @@ and the operation count per vector."""
 
 import time
 
-from models.budget import BANDS, TERMS, NoBound, budget_table
-from models.errors import UserError
-from models.opcount import count_classic_ops, count_model_ops
+from tangent_unit.models.budget import BANDS, TERMS, NoBound, budget_table
+from tangent_unit.models.errors import UserError
+from tangent_unit.models.opcount import count_classic_ops, count_model_ops
 from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy
 

@@ -6,7 +6,7 @@ file is what this command prints).
 
 from dataclasses import fields
 
-from models.config import Config, PRESETS
+from tangent_unit.models.config import Config, PRESETS
 from ._common import add_config_argument, config_from_args, print_json, refuse_together
 
 __all__ = ["HELP", "add_arguments", "run"]

@@ -7,10 +7,10 @@ configuration saved as JSON."""
 
 import math
 
-from fpga import TARGETS, ToolError, synthesize, target
-from models.files import atomic_write
-from scenes import SCENES
-from scenes.fit import DEFAULT_BUDGET, fit_scene
+from tangent_unit.fpga import TARGETS, ToolError, synthesize, target
+from tangent_unit.models.files import atomic_write
+from tangent_unit.scenes import SCENES
+from tangent_unit.scenes.fit import DEFAULT_BUDGET, fit_scene
 from ..cli import CommandError
 from ._common import print_json
 from ._progress import add_quiet_argument, busy

@@ -5,9 +5,9 @@ import sys
 
 import numpy as np
 
-from models.errors import UserError
-from models.fixed_model import encode_inputs, transform_floats
-from models.flags import in_asset_frame
+from tangent_unit.models.errors import UserError
+from tangent_unit.models.fixed_model import encode_inputs, transform_floats
+from tangent_unit.models.flags import in_asset_frame
 from ._common import add_config_argument, atomic_write, config_from_args
 
 __all__ = ["HELP", "add_arguments", "run"]

@@ -8,9 +8,9 @@ import time
 
 import numpy as np
 
-from bench.run import machine
-from models.fixed_model import CHUNK, transform_codes, transform_columns
-from models.reference import closed_form, random_unit_pairs
+from tangent_unit.bench.run import machine
+from tangent_unit.models.fixed_model import CHUNK, transform_codes, transform_columns
+from tangent_unit.models.reference import closed_form, random_unit_pairs
 from ._common import print_json, resolve_config
 from ._progress import add_quiet_argument, progress
 

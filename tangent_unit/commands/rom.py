@@ -1,7 +1,7 @@
 """``tangent-unit rom``: the ROM contents file for FPGA tools, and its metadata."""
 
-from models.config import PRESETS
-from models.romfile import METADATA_BANDS, ROM_FORMATS, rom_contents, rom_metadata
+from tangent_unit.models.config import PRESETS
+from tangent_unit.models.romfile import METADATA_BANDS, ROM_FORMATS, rom_contents, rom_metadata
 import os
 
 from ._common import (add_config_argument, atomic_write, config_from_args, print_json,

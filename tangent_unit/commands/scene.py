@@ -5,9 +5,9 @@ the pictures, the error heat map and DIR/scene.json."""
 import sys
 import warnings
 
-from scenes import SCENES, SceneWarning, load_scene, write_scene
-from scenes.recommend import RECOMMENDED, recommended_config
-from scenes.skip import SKIP_PIXELS
+from tangent_unit.scenes import SCENES, SceneWarning, load_scene, write_scene
+from tangent_unit.scenes.recommend import RECOMMENDED, recommended_config
+from tangent_unit.scenes.skip import SKIP_PIXELS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
 from ._progress import add_quiet_argument, busy

@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 
-from models.baseline import is_classic
-from models.baseline_model import encode_frames, frame_inputs
-from sim.harness import simulate, simulate_classic
-from sim.results import MISMATCH_KINDS
-from sim.vectors import random_vectors
+from tangent_unit.models.baseline import is_classic
+from tangent_unit.models.baseline_model import encode_frames, frame_inputs
+from tangent_unit.sim.harness import simulate, simulate_classic
+from tangent_unit.sim.results import MISMATCH_KINDS
+from tangent_unit.sim.vectors import random_vectors
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy

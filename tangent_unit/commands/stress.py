@@ -1,6 +1,6 @@
 """``tangent-unit stress``: the stress suite for numerical stability, through the model."""
 
-from models.stress import DEFAULT_COUNT, format_report, run_stress
+from tangent_unit.models.stress import DEFAULT_COUNT, format_report, run_stress
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 

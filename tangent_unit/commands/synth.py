@@ -1,8 +1,8 @@
 """``tangent-unit synth``: place and route the unit on an FPGA target (YoWASP Yosys and
 nextpnr) in an out-of-context harness, beside its multiplier and ROM ceilings."""
 
-from fpga import TARGETS, ToolError, check_seed, synthesize, target
-from fpga.flow import RESULT_KEYS
+from tangent_unit.fpga import TARGETS, ToolError, check_seed, synthesize, target
+from tangent_unit.fpga.flow import RESULT_KEYS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 

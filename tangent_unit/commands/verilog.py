@@ -1,6 +1,6 @@
 """``tangent-unit verilog``: export the unit as Verilog with its ROM file and a JSON sheet."""
 
-from rtl.export import write_export
+from tangent_unit.rtl.export import write_export
 from ._common import add_config_argument, config_from_args
 
 __all__ = ["HELP", "add_arguments", "run"]

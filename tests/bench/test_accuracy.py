@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from bench.accuracy import (BANDS, QUANTILE, band_key, bench_vectors, errors_by_band,
+from tangent_unit.bench.accuracy import (BANDS, QUANTILE, band_key, bench_vectors, errors_by_band,
                             float32_formula9, floor_errors, model_errors, reference,
                             unit_stress_vectors)
-from bench.run import error_side
-from models.adversary import errors_of
-from models.config import preset
-from models.fixed import FixedFormat
+from tangent_unit.bench.run import error_side
+from tangent_unit.models.adversary import errors_of
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed import FixedFormat
 
 S114 = FixedFormat.parse("s1.14")
 

@@ -4,9 +4,9 @@ preset's arithmetic or to the floors makes it stale."""
 
 from pathlib import Path
 
-from bench.report import error_table
-from bench.run import BASELINES, accuracy_side
-from models.config import PRESETS
+from tangent_unit.bench.report import error_table
+from tangent_unit.bench.run import BASELINES, accuracy_side
+from tangent_unit.models.config import PRESETS
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "bench.md"
 
@@ -35,7 +35,7 @@ def test_doc_links_its_picture():
 def test_readme_headline_is_the_bench_json_s():
     import json
 
-    from bench.report import claim_summary, headline_table
+    from tangent_unit.bench.report import claim_summary, headline_table
 
     result = json.loads((DOC.parent / "bench.json").read_text(encoding="utf-8"))
     readme = (DOC.parents[1] / "README.md").read_text(encoding="utf-8")
@@ -53,7 +53,7 @@ def test_cheap_is_ten_times_under_paper_near_the_pole():
     over |Ny| <= 0.999 with the same 1024 words and at most one more multiplier)."""
     import json
 
-    from models.config import preset
+    from tangent_unit.models.config import preset
 
     result = json.loads((DOC.parent / "bench.json").read_text(encoding="utf-8"))
     error = {e["preset"]: e["error"] for e in result["configs"]}
@@ -69,7 +69,7 @@ def test_floor_is_within_one_ulp_of_the_floor():
     most 1024 ROM words and 8 multipliers that fit the UP5K's DSP blocks."""
     import json
 
-    from models.config import preset
+    from tangent_unit.models.config import preset
 
     result = json.loads((DOC.parent / "bench.json").read_text(encoding="utf-8"))
     config = preset("floor")
@@ -81,5 +81,5 @@ def test_floor_is_within_one_ulp_of_the_floor():
 
 
 def test_bench_says_what_the_unit_saves_on_a_real_asset():
-    from bench.report import real_asset_section
+    from tangent_unit.bench.report import real_asset_section
     assert "\n".join(real_asset_section()) in DOC.read_text(encoding="utf-8")

@@ -2,8 +2,8 @@
 
 import pytest
 
-from bench.growth import FAMILIES, WIDTHS, growth_config, hardware_points, right_choice
-from models.config import preset
+from tangent_unit.bench.growth import FAMILIES, WIDTHS, growth_config, hardware_points, right_choice
+from tangent_unit.models.config import preset
 
 
 def test_families_scale_their_preset():

@@ -3,9 +3,9 @@ rows (the real hardware rows are the synth tests' business)."""
 
 import pytest
 
-from bench.plots import pareto_front, plot_pareto
-from bench.report import error_table, format_report, hardware_table, render_doc
-from bench.run import accuracy_side
+from tangent_unit.bench.plots import pareto_front, plot_pareto
+from tangent_unit.bench.report import error_table, format_report, hardware_table, render_doc
+from tangent_unit.bench.run import accuracy_side
 
 
 def _result():
@@ -79,8 +79,8 @@ def test_plot_into_a_missing_folder_is_an_error(tmp_path):
 
 
 def test_growth_tables_and_plot(tmp_path):
-    from bench.plots import plot_growth
-    from bench.report import GOALS, growth_tables
+    from tangent_unit.bench.plots import plot_growth
+    from tangent_unit.bench.report import GOALS, growth_tables
 
     band = {"worst": 1e-3, "p999": 1e-3, "vectors": 1, "nonfinite": 0}
     error = {k: dict(band) for k in ("0.5", "0.9", "0.99", "0.999", "1")}
@@ -105,7 +105,7 @@ def test_growth_tables_and_plot(tmp_path):
 
 
 def test_claim_rows_scale_to_equal_throughput():
-    from bench.report import claim_rows, claim_table
+    from tangent_unit.bench.report import claim_rows, claim_table
 
     def band(worst):
         return {k: {"worst": worst} for k in ("0.5", "0.9", "0.99", "0.999", "1")}

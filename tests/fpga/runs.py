@@ -4,8 +4,8 @@ import contextlib
 
 import pytest
 
-from fpga import ToolError
-from fpga._tools import launcher
+from tangent_unit.fpga import ToolError
+from tangent_unit.fpga._tools import launcher
 
 __all__ = ["TOOLS_INSTALLED", "counting_tools", "counting_board_builds", "needs_tools",
            "requires_tools"]
@@ -32,7 +32,8 @@ needs_tools = [pytest.mark.slow, requires_tools]
 @contextlib.contextmanager
 def counting_tools():
     """Record each tool run of :mod:`fpga.flow` (the launcher's name) in the yielded list."""
-    import fpga.flow
+    import tangent_unit.fpga.flow
+    from tangent_unit import fpga
     calls, real = [], fpga.flow.run_tool
 
     def counted(name, *args, **kwargs):
@@ -47,7 +48,8 @@ def counting_tools():
 def counting_board_builds():
     """Record each run of Amaranth's build script by :mod:`fpga.bitstream` (the board's
     name)."""
-    import fpga.bitstream
+    import tangent_unit.fpga.bitstream
+    from tangent_unit import fpga
     calls, real = [], fpga.bitstream._run_script
 
     def counted(work, spec, *args):

@@ -6,11 +6,11 @@ from pathlib import Path
 
 import pytest
 
-from fpga import synthesize
-from fpga.baseline_doc import BASELINE_DOC_CONFIGS, render_baseline_synth
-from fpga.doc import HEADER, RANGE_COLUMN, row_cells
-from fpga.targets import TARGETS
-from models.baseline import classic_preset
+from tangent_unit.fpga import synthesize
+from tangent_unit.fpga.baseline_doc import BASELINE_DOC_CONFIGS, render_baseline_synth
+from tangent_unit.fpga.doc import HEADER, RANGE_COLUMN, row_cells
+from tangent_unit.fpga.targets import TARGETS
+from tangent_unit.models.baseline import classic_preset
 from tests.fpga.runs import requires_tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "baseline.md"

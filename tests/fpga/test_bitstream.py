@@ -7,10 +7,10 @@ import os
 
 import pytest
 
-from fpga import BOARDS, ToolError, board, board_config, check_clock
-from fpga.bitstream import DESIGN, RESULT_FILE, board_plan, build_board
-from fpga.boards import led_pins
-from models.config import preset
+from tangent_unit.fpga import BOARDS, ToolError, board, board_config, check_clock
+from tangent_unit.fpga.bitstream import DESIGN, RESULT_FILE, board_plan, build_board
+from tangent_unit.fpga.boards import led_pins
+from tangent_unit.models.config import preset
 from tests.fpga.runs import counting_board_builds, requires_tools
 
 PAPER = board_config(preset("paper"))
@@ -91,7 +91,8 @@ def test_a_design_slower_than_the_clock_is_refused():
 
 
 def test_a_missing_tool_is_one_line(monkeypatch, tmp_path):
-    import fpga._tools
+    import tangent_unit.fpga._tools
+    from tangent_unit import fpga
     monkeypatch.setenv("TMPDIR", str(tmp_path))
     monkeypatch.setattr("tempfile.tempdir", None)
     monkeypatch.setattr(fpga._tools, "find_tool", _missing)
@@ -156,7 +157,7 @@ def _gone(pid):
 def test_a_build_past_its_time_is_ended_with_its_tools(tmp_path):
     """A timeout ends the script and the tool it started (one process group)."""
     import time
-    from fpga.bitstream import _run_script
+    from tangent_unit.fpga.bitstream import _run_script
     (tmp_path / f"build_{DESIGN}.sh").write_text("sleep 60 &\necho $! > tool.pid\nwait\n")
     with pytest.raises(ToolError, match=rf"^the icebreaker build ran past 1 s; see "
                                         rf"{tmp_path}$"):
@@ -170,7 +171,7 @@ def test_a_build_past_its_time_is_ended_with_its_tools(tmp_path):
 
 
 def test_a_failing_step_is_named_with_its_log(tmp_path):
-    from fpga.bitstream import _run_script
+    from tangent_unit.fpga.bitstream import _run_script
     (tmp_path / f"build_{DESIGN}.sh").write_text(
         f"echo 'ERROR: Unable to place cell dsp, no BELs left' > {DESIGN}.tim\nexit 1\n")
     log = tmp_path / f"{DESIGN}.tim"
@@ -181,7 +182,7 @@ def test_a_failing_step_is_named_with_its_log(tmp_path):
 
 
 def test_a_design_too_big_for_the_fpga_says_what_overflowed(tmp_path):
-    from fpga.bitstream import _run_script
+    from tangent_unit.fpga.bitstream import _run_script
     (tmp_path / f"build_{DESIGN}.sh").write_text(
         f"printf 'Info: Device utilisation:\\nInfo:   ICESTORM_LC:  2000/  5280    37%%\\n"
         f"Info:   ICESTORM_DSP:    10/     8   125%%\\nERROR: Unable to place cell\\n' "
@@ -195,8 +196,9 @@ def test_a_design_too_big_for_the_fpga_says_what_overflowed(tmp_path):
 def test_a_design_that_does_not_fit_reports_what_was_measured(monkeypatch, tmp_path):
     """The result of a build nextpnr could not place: Yosys's counts and the packer's
     utilization, no Fmax and no bitstream; and it is not cached."""
-    import fpga.bitstream
-    from fpga import DoesNotFit
+    import tangent_unit.fpga.bitstream
+    from tangent_unit import fpga
+    from tangent_unit.fpga import DoesNotFit
     calls = []
 
     def overflow(work, spec, *args):

@@ -6,11 +6,11 @@ import re
 
 import pytest
 
-from fpga.bitstream import board_tool_versions
-from fpga.board_doc import BOARD_HEADER, BOARD_ROWS, row_cells
-from fpga.boards import BOARDS
-from models.config import preset
-from fpga import board_config
+from tangent_unit.fpga.bitstream import board_tool_versions
+from tangent_unit.fpga.board_doc import BOARD_HEADER, BOARD_ROWS, row_cells
+from tangent_unit.fpga.boards import BOARDS
+from tangent_unit.models.config import preset
+from tangent_unit.fpga import board_config
 from tests.fpga.runs import requires_tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "board.md"

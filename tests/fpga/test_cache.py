@@ -1,7 +1,7 @@
 import os
 
-from fpga import CACHE_ENV, default_cache_dir
-from fpga.cache import cache_file, load_result, store_result
+from tangent_unit.fpga import CACHE_ENV, default_cache_dir
+from tangent_unit.fpga.cache import cache_file, load_result, store_result
 
 KEY = {"config": {"name": "paper"}, "target": "ecp5-25k", "seed": 1, "tools": {"x": "1"}}
 
@@ -33,7 +33,7 @@ def test_cache_directory(monkeypatch, tmp_path):
 
 
 def test_shipped_results_hit_only_their_own_key(tmp_path):
-    from fpga.cache import load_shipped, shipped_text
+    from tangent_unit.fpga.cache import load_shipped, shipped_text
     path = tmp_path / "results.json"
     path.write_text(shipped_text([(KEY, {"fmax_mhz": 60.0}),
                                   ({**KEY, "seed": 3}, {"fmax_mhz": 61.0})]))
@@ -52,12 +52,15 @@ def test_synthesize_takes_a_shipped_result_without_tools(tmp_path, monkeypatch):
     ``shipped=False`` goes to the tools."""
     import pytest
 
-    import fpga.cache
-    import fpga.flow
-    from fpga import synthesize
-    from fpga.cache import shipped_text
-    from fpga.flow import result_key
-    from models.config import preset
+    import tangent_unit.fpga.cache
+
+    from tangent_unit import fpga
+    import tangent_unit.fpga.flow
+    from tangent_unit import fpga
+    from tangent_unit.fpga import synthesize
+    from tangent_unit.fpga.cache import shipped_text
+    from tangent_unit.fpga.flow import result_key
+    from tangent_unit.models.config import preset
 
     config = preset("paper")
     key = result_key(config, "ecp5-25k", 1)

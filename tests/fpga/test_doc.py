@@ -6,9 +6,9 @@ import re
 
 import pytest
 
-from fpga import tool_versions
-from fpga.doc import HEADER, RANGE_COLUMN, doc_configs, row_cells
-from fpga.targets import TARGETS
+from tangent_unit.fpga import tool_versions
+from tangent_unit.fpga.doc import HEADER, RANGE_COLUMN, doc_configs, row_cells
+from tangent_unit.fpga.targets import TARGETS
 from tests.fpga.runs import requires_tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "fpga.md"

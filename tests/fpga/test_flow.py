@@ -6,10 +6,10 @@ import tempfile
 
 import pytest
 
-from fpga import RESULT_KEYS, ToolError, synthesize, target
-from fpga import flow as flow_module
-from fpga._tools import launcher, run_tool
-from models.config import preset
+from tangent_unit.fpga import RESULT_KEYS, ToolError, synthesize, target
+from tangent_unit.fpga import flow as flow_module
+from tangent_unit.fpga._tools import launcher, run_tool
+from tangent_unit.models.config import preset
 from tests.fpga.runs import counting_tools, needs_tools
 
 pytestmark = needs_tools
@@ -141,8 +141,8 @@ def test_multipliers_beyond_the_dsp_blocks_go_to_logic(tmp_path):
 
 
 def test_soft_multipliers_are_those_beyond_the_dsp_blocks():
-    from fpga.flow import _soft_cells, soft_multipliers
-    from fpga.harness import MulShape
+    from tangent_unit.fpga.flow import _soft_cells, soft_multipliers
+    from tangent_unit.fpga.harness import MulShape
     assert soft_multipliers(preset("nxz"), target("ice40-up5k")) == 2
     assert soft_multipliers(preset("paper"), target("ice40-up5k")) == 0
     assert soft_multipliers(preset("nxz"), target("ecp5-25k")) == 0      # 28 blocks

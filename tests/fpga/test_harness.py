@@ -2,8 +2,8 @@ import re
 
 import pytest
 
-from fpga import MulShape, Port, harness_verilog, multiplier_verilog, rom_verilog
-from fpga.harness import XOR_FANIN
+from tangent_unit.fpga import MulShape, Port, harness_verilog, multiplier_verilog, rom_verilog
+from tangent_unit.fpga.harness import XOR_FANIN
 
 
 PORTS = [Port("rst", "in", 1), Port("a", "in", 16), Port("y", "out", 33), Port("ok", "out", 1)]

@@ -4,7 +4,7 @@ state sequence against stepping one bit at a time."""
 import numpy as np
 import pytest
 
-from fpga import lfsr
+from tangent_unit.fpga import lfsr
 
 PERIOD = 2**lfsr.WIDTH - 1
 #: The prime factors of 2^32 - 1.

@@ -3,9 +3,9 @@ DSP packing and the synthesis scripts' changes are checked on the netlist itself
 
 import pytest
 
-from fpga.netlist import run_netlist
-from models.config import preset
-from sim import icarus, random_vectors
+from tangent_unit.fpga.netlist import run_netlist
+from tangent_unit.models.config import preset
+from tangent_unit.sim import icarus, random_vectors
 from tests.fpga.runs import needs_tools
 
 pytestmark = [*needs_tools, pytest.mark.skipif(not icarus.available(),

@@ -3,8 +3,8 @@
 
 import pytest
 
-from fpga import MulShape, target
-from fpga.reports import (count_resources, critical_path, dsp_registration, log_errors,
+from tangent_unit.fpga import MulShape, target
+from tangent_unit.fpga.reports import (count_resources, critical_path, dsp_registration, log_errors,
                           log_utilisation, module_cells, placed_fmax, widest_shape)
 
 ICE40, ECP5 = target("ice40-up5k"), target("ecp5-25k")
@@ -132,8 +132,8 @@ def test_log_errors():
 def test_what_overflowed():
     """The unit's own counts name the overflow; else nextpnr's utilisation; a nextpnr
     failure with room to spare is a tool failure, not a design that does not fit."""
-    from fpga import ToolError
-    from fpga.flow import _overflow
+    from tangent_unit.fpga import ToolError
+    from tangent_unit.fpga.flow import _overflow
     fits = {"dsp": 5, "bram": 4, "lut": 465, "ff": 193}
     placed = {"report": {}}
     assert _overflow(fits, ICE40, placed) == []

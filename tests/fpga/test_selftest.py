@@ -9,11 +9,11 @@ from amaranth.hdl import Module, Signal
 from amaranth.lib import wiring
 from amaranth.sim import Simulator
 
-from fpga import SelfTest, board_config, stimulus
-from models.config import PRESETS, preset
-from models.fixed_model import transform_codes
-from models.flags import RTL_FLAG_BITS
-from rtl.tangent_unit import INPUTS, TangentUnit
+from tangent_unit.fpga import SelfTest, board_config, stimulus
+from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.models.flags import RTL_FLAG_BITS
+from tangent_unit.rtl.tangent_unit import INPUTS, TangentUnit
 
 pytestmark = pytest.mark.sim
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from amaranth.lib.crc.catalog import CRC32_ISO_HDLC
 
-from fpga import lfsr, stimulus
-from models.config import PRESETS, preset
-from models.fixed_model import transform_codes
+from tangent_unit.fpga import lfsr, stimulus
+from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.fixed_model import transform_codes
 
 PAPER = preset("paper")
 

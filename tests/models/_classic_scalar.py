@@ -3,7 +3,7 @@ written from the models.baseline docstring, one vector at a time. Slow; it exist
 the fast model (it shares only the table's words, which tests/models/test_baseline.py checks
 on their own)."""
 
-from models.baseline_datapath import rsqrt_tables
+from tangent_unit.models.baseline_datapath import rsqrt_tables
 
 
 def _q(value, shift, rounding):

@@ -2,7 +2,7 @@
 in plain Python integers, written from :mod:`models.rsqrt`'s docstring, one vector at a time.
 It shares only the table's words with the model."""
 
-from models.rsqrt import rsqrt_layout, rsqrt_tables
+from tangent_unit.models.rsqrt import rsqrt_layout, rsqrt_tables
 
 
 def _q(value, shift, rounding="nearest"):

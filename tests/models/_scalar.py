@@ -1,7 +1,7 @@
 """A second, independent implementation of the datapath in plain Python integers, written from
 the Config docstring, one vector at a time. Slow; it exists to check the fast model."""
 
-from models.rom import rom_codes
+from tangent_unit.models.rom import rom_codes
 
 
 def _q(value, shift, rounding):

@@ -4,12 +4,12 @@ gives, the same bits as the y-axis unit on permuted inputs, and the budget in th
 import numpy as np
 import pytest
 
-import models.axes as axes
-from models.axes import AXES, axis_index, from_unit_axes, to_unit_axes
-from models.budget import error_bound
-from models.config import preset
-from models.fixed_model import transform_codes
-from models.reference import closed_form, random_unit_pairs
+import tangent_unit.models.axes as axes
+from tangent_unit.models.axes import AXES, axis_index, from_unit_axes, to_unit_axes
+from tangent_unit.models.budget import error_bound
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.models.reference import closed_form, random_unit_pairs
 from tests.tolerances import FLOAT_IDENTITY, POLE_MARGIN
 
 

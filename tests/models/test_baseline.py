@@ -6,22 +6,22 @@ import math
 import numpy as np
 import pytest
 
-from models.baseline import (CLASSIC_INPUTS, CLASSIC_PRESETS, ClassicConfig, classic_preset,
+from tangent_unit.models.baseline import (CLASSIC_INPUTS, CLASSIC_PRESETS, ClassicConfig, classic_preset,
                              is_classic)
-from models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT, Contract,
+from tangent_unit.models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT, Contract,
                                     classic_band_errors, classic_bound, classic_budget_table,
                                     rsqrt_error)
-from models.baseline_datapath import rsqrt_contents, rsqrt_of_cells, rsqrt_tables, rsqrt_words
-from models.baseline_model import (SPREAD, classic_codes, classic_errors_of,
+from tangent_unit.models.baseline_datapath import rsqrt_contents, rsqrt_of_cells, rsqrt_tables, rsqrt_words
+from tangent_unit.models.baseline_model import (SPREAD, classic_codes, classic_errors_of,
                                    classic_model_errors, classic_reference, encode_frames,
                                    frame_inputs, frames_about)
-from models.reference import normalize, random_unit_pairs
-from models.baseline_stress import classic_cases, run_classic_stress
-from models.budget import NoBound
-from models.classic import classic_transform
-from models.config import preset
-from models.datapaths import datapath
-from models.flags import Flag
+from tangent_unit.models.reference import normalize, random_unit_pairs
+from tangent_unit.models.baseline_stress import classic_cases, run_classic_stress
+from tangent_unit.models.budget import NoBound
+from tangent_unit.models.classic import classic_transform
+from tangent_unit.models.config import preset
+from tangent_unit.models.datapaths import datapath
+from tangent_unit.models.flags import Flag
 from tests.tolerances import FLOAT_IDENTITY, FLOAT_RELATIVE
 from ._classic_scalar import classic_scalar, rsqrt_scalar
 
@@ -124,8 +124,8 @@ def test_graph_ports_products_and_widths():
 
 
 def test_window_index_refuses_a_signed_key():
-    from models.fixed import FixedFormat
-    from models.graph import GraphBuilder, GraphError
+    from tangent_unit.models.fixed import FixedFormat
+    from tangent_unit.models.graph import GraphBuilder, GraphError
     g = GraphBuilder("demo")
     g.input("k", FixedFormat.parse("s1.14"))
     g.window_index("addr", "k", flag="f", fraction="frac", shift=4, low=2, entries=16,

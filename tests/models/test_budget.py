@@ -3,12 +3,12 @@ import math
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
-from models.adversary import errors_of, measure_bands
-from models.budget import (BANDS, FRAME_TERM, TERMS, TIGHTNESS, bound_terms, budget_table, error_bound,
+from tangent_unit.models.adversary import errors_of, measure_bands
+from tangent_unit.models.budget import (BANDS, FRAME_TERM, TERMS, TIGHTNESS, bound_terms, budget_table, error_bound,
                            rounding_error)
-from models.config import Config, PRESETS, preset
-from models.flags import Flag
-from models.reference import random_unit_pairs
+from tangent_unit.models.config import Config, PRESETS, preset
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.reference import random_unit_pairs
 from tests.tolerances import FLOAT_RELATIVE
 
 #: Configurations beside the presets that exercise other roundings, formats and indexes.

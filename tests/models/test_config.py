@@ -3,11 +3,11 @@ import json
 import numpy as np
 import pytest
 
-from models.config import CONFIG_VERSION, Config, PRESETS, preset
-from models.datapaths import datapath
-from models.errors import UserError
-from models.fixed import FixedFormat
-from models.rom import rom_codes, rom_real_values
+from tangent_unit.models.config import CONFIG_VERSION, Config, PRESETS, preset
+from tangent_unit.models.datapaths import datapath
+from tangent_unit.models.errors import UserError
+from tangent_unit.models.fixed import FixedFormat
+from tangent_unit.models.rom import rom_codes, rom_real_values
 
 
 def test_paper_is_the_paper():

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from models.fixed import FixedFormat
+from tangent_unit.models.fixed import FixedFormat
 
 
 def test_parse_and_properties():

@@ -2,14 +2,14 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from models.budget import error_bound
-from models.config import Config, PRESETS, preset
-from models.datapaths import datapath
-from models.fixed_model import (transform_codes, transform_columns, transform_floats,
+from tangent_unit.models.budget import error_bound
+from tangent_unit.models.config import Config, PRESETS, preset
+from tangent_unit.models.datapaths import datapath
+from tangent_unit.models.fixed_model import (transform_codes, transform_columns, transform_floats,
                                 encode_inputs)
-from models.flags import Flag
-from models.reference import closed_form, normalize
-from models.rom import r_exact, rom_codes
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.reference import closed_form, normalize
+from tangent_unit.models.rom import r_exact, rom_codes
 from tests.models._scalar import scalar_transform
 
 CONFIGS = [preset(name) for name in PRESETS] + [

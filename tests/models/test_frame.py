@@ -4,11 +4,11 @@ float64 within the computed bound, and the RTL bit for bit."""
 import numpy as np
 import pytest
 
-from models.budget import FRAME_TERM, bound_terms, error_bound
-from models.config import preset
-from models.fixed_model import (decode_frame, encode_frame, frame_codes, transform_codes,
+from tangent_unit.models.budget import FRAME_TERM, bound_terms, error_bound
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed_model import (decode_frame, encode_frame, frame_codes, transform_codes,
                                 transform_floats)
-from models.reference import asset_rotation, closed_form, random_frames, random_unit_pairs
+from tangent_unit.models.reference import asset_rotation, closed_form, random_frames, random_unit_pairs
 
 PAPER_ASSET = preset("paper").replace(name="paper-asset", frame="asset")
 
@@ -70,8 +70,8 @@ def test_mirroring_negates_y_only():
 @pytest.mark.sim
 @pytest.mark.parametrize("timing", ["drawn", "closed"])
 def test_rtl_bit_exact_in_the_assets_frame(timing):
-    from sim.harness import simulate
-    from sim.vectors import random_vectors
+    from tangent_unit.sim.harness import simulate
+    from tangent_unit.sim.vectors import random_vectors
     config = PAPER_ASSET.replace(timing=timing)
     a, n, floats = random_vectors(400, config, seed=4)
     frame = encode_frame(random_frames(len(a), seed=5), config)

@@ -4,17 +4,17 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from models.config import Config, PRESETS, preset
-from models.datapaths import FRAME_PRODUCTS, datapath
-from models.evaluate import compile_graph
-from models.fixed import FixedFormat
-from models.flags import Flag
-from models.graph import GraphBuilder, GraphError, Value, bits_for
-from models.rom import pole_address, rom_address, rom_codes
+from tangent_unit.models.config import Config, PRESETS, preset
+from tangent_unit.models.datapaths import FRAME_PRODUCTS, datapath
+from tangent_unit.models.evaluate import compile_graph
+from tangent_unit.models.fixed import FixedFormat
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.graph import GraphBuilder, GraphError, Value, bits_for
+from tangent_unit.models.rom import pole_address, rom_address, rom_codes
 from amaranth.hdl import Signal, signed
-from rtl._arith import rom_address as rtl_rom_address
-from rtl.schedule import schedule_for
-from models.schedules import SCHEDULE_TABLE
+from tangent_unit.rtl._arith import rom_address as rtl_rom_address
+from tangent_unit.rtl.schedule import schedule_for
+from tangent_unit.models.schedules import SCHEDULE_TABLE
 
 S114 = FixedFormat.parse("s1.14")
 

@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 
-from models.classic import classic_transform
-from models.config import Config, preset
-from models.datapaths import datapath
-from models.opcount import OpCounter, count_classic_ops, count_model_ops
-from models.reference import implicit_frame, normalize, tbn_transform
+from tangent_unit.models.classic import classic_transform
+from tangent_unit.models.config import Config, preset
+from tangent_unit.models.datapaths import datapath
+from tangent_unit.models.opcount import OpCounter, count_classic_ops, count_model_ops
+from tangent_unit.models.reference import implicit_frame, normalize, tbn_transform
 from tests.tolerances import FLOAT_IDENTITY
 
 

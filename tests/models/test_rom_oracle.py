@@ -9,8 +9,8 @@ import itertools
 import numpy as np
 import pytest
 
-from models.config import PRESETS, preset
-from models.rom import rom_address, rom_cells, rom_codes
+from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.rom import rom_address, rom_cells, rom_codes
 
 getcontext().prec = 50
 

@@ -7,17 +7,17 @@ import math
 import numpy as np
 import pytest
 
-from models import evaluate
-from models.budget import BANDS, budget_table, error_bound
-from models.config import preset
-from models.datapaths import datapath
-from models.evaluate import compile_graph
-from models.fixed import FixedFormat
-from models.fixed_model import transform_codes
-from models.flags import Flag
-from models.graph import GraphBuilder, GraphError
-from models.rsqrt import c_of_cells, rsqrt_layout, rsqrt_tables, rsqrt_words
-from models.rsqrt_budget import RSQRT_TERMS, rsqrt_bound, table_error
+from tangent_unit.models import evaluate
+from tangent_unit.models.budget import BANDS, budget_table, error_bound
+from tangent_unit.models.config import preset
+from tangent_unit.models.datapaths import datapath
+from tangent_unit.models.evaluate import compile_graph
+from tangent_unit.models.fixed import FixedFormat
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.graph import GraphBuilder, GraphError
+from tangent_unit.models.rsqrt import c_of_cells, rsqrt_layout, rsqrt_tables, rsqrt_words
+from tangent_unit.models.rsqrt_budget import RSQRT_TERMS, rsqrt_bound, table_error
 from tests.models._rsqrt_scalar import rsqrt_scalar
 from tests.tolerances import FLOAT_RELATIVE
 
@@ -189,7 +189,7 @@ def test_model_matches_the_scalar_model_at_every_count():
 
 def _fresh_graph():
     """A new graph of the preset (so compiled anew: the compiled program is kept on it)."""
-    from models.rsqrt import rsqrt_datapath
+    from tangent_unit.models.rsqrt import rsqrt_datapath
     return rsqrt_datapath.__wrapped__(FLOOR)
 
 
@@ -220,7 +220,7 @@ def test_planted_model_faults_are_caught(fault, monkeypatch):
 
 
 def test_schedule_fits_eight_16_bit_multipliers():
-    from models.schedules import schedule_for
+    from tangent_unit.models.schedules import schedule_for
     graph = datapath(FLOOR)
     schedule = schedule_for(FLOOR)
     assert (schedule.ii, schedule.multipliers, len(schedule.slots)) == (2, 8, 15)
@@ -274,7 +274,7 @@ def test_bound_holds_on_random_and_stress_vectors(axis):
 
 def test_at_the_floor_in_every_band():
     """Issue 9's bar, measured on the benchmark's own vectors beside its floor."""
-    from bench.accuracy import bench_vectors, floor_errors, model_errors
+    from tangent_unit.bench.accuracy import bench_vectors, floor_errors, model_errors
     a, n = bench_vectors(100_000, seed=0)
     error = model_errors(FLOOR, a, n)
     floor = floor_errors(FLOOR.in_format, a, n)["floor"]

@@ -4,13 +4,13 @@ and nothing else, bit for bit, and takes exactly the vectors with cull set and A
 import numpy as np
 import pytest
 
-from models.config import preset
-from models.datapaths import datapath
-from models.fixed_model import encode_inputs, transform_codes, transform_columns, \
+from tangent_unit.models.config import preset
+from tangent_unit.models.datapaths import datapath
+from tangent_unit.models.fixed_model import encode_inputs, transform_codes, transform_columns, \
     transform_floats
-from models.flags import Flag, rtl_flag_bits
-from models.reference import random_unit_pairs
-from models.stress import stress_cases
+from tangent_unit.models.flags import Flag, rtl_flag_bits
+from tangent_unit.models.reference import random_unit_pairs
+from tangent_unit.models.stress import stress_cases
 
 #: Formula (9) as drawn, the paper's pole (clamp) and the axis frame (a select before the
 #: clear), and another schedule (the model does not care which).

@@ -3,12 +3,12 @@ import math
 import numpy as np
 import pytest
 
-from models.budget import error_bound
-from models.config import Config, preset
-from models.fixed_model import encode_inputs, transform_codes, transform_floats
-from models.flags import Flag
-from models.reference import polar_rotation
-from models.stress import (CASE_NAMES, LENGTH_TOLERANCE, OFF_POLE_NY, run_case, run_stress,
+from tangent_unit.models.budget import error_bound
+from tangent_unit.models.config import Config, preset
+from tangent_unit.models.fixed_model import encode_inputs, transform_codes, transform_floats
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.reference import polar_rotation
+from tangent_unit.models.stress import (CASE_NAMES, LENGTH_TOLERANCE, OFF_POLE_NY, run_case, run_stress,
                            stress_cases)
 from tests.models._scalar import scalar_transform
 from tests.tolerances import FLOAT_IDENTITY
@@ -313,7 +313,7 @@ def _case(name, unit, off_max, within, length_within):
 
 
 def test_verdict_fails_only_on_the_budget_s_promise():
-    from models.stress import verdict
+    from tangent_unit.models.stress import verdict
     ok = verdict([_case("a", True, 1e-3, True, False), _case("b", False, 9.0, None, None)],
                  2e-3)
     assert ok == {"pass": True, "failures": [], "not_unit_length": ["a"]}
@@ -323,8 +323,8 @@ def test_verdict_fails_only_on_the_budget_s_promise():
 
 
 def test_every_preset_passes_its_stress_verdict():
-    from models.config import PRESETS
-    from models.stress import format_report, run_stress
+    from tangent_unit.models.config import PRESETS
+    from tangent_unit.models.stress import format_report, run_stress
     for name, config in PRESETS.items():
         report = run_stress(config, count=256)
         assert report["verdict"]["pass"], (name, report["verdict"])

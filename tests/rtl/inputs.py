@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from models.reference import normalize, unit_normal
+from tangent_unit.models.reference import normalize, unit_normal
 
 __all__ = ["mixed_inputs"]
 

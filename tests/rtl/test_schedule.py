@@ -1,10 +1,10 @@
 import pytest
 from amaranth.hdl import Fragment
 
-from models.config import preset, Config
-from rtl._dataflow import plan
-from rtl.schedule import SCHEDULE_TABLE, Schedule, Slot, schedule_for
-from rtl.tangent_unit import TangentUnit
+from tangent_unit.models.config import preset, Config
+from tangent_unit.rtl._dataflow import plan
+from tangent_unit.rtl.schedule import SCHEDULE_TABLE, Schedule, Slot, schedule_for
+from tangent_unit.rtl.tangent_unit import TangentUnit
 
 EXPECTED = {  # preset: (multipliers, ii, latency)
     "paper": (5, 4, 5),
@@ -88,7 +88,7 @@ def test_product_before_its_operands(monkeypatch):
 def test_every_configured_schedule_has_a_table_and_no_other():
     # One source: a name in Config's SCHEDULES without a table (or a table no Config can
     # name) fails here, not as a KeyError in the RTL.
-    from models.config import SCHEDULES
+    from tangent_unit.models.config import SCHEDULES
     assert tuple(SCHEDULE_TABLE) == SCHEDULES
 
 

@@ -7,13 +7,13 @@ from amaranth.back import rtlil
 from amaranth.hdl import Fragment, Module, ResetSignal, Signal, signed
 from amaranth.sim import Simulator
 
-from models.config import Config, PRESETS, preset
-from models.rom import rom_address as model_rom_address
-from rtl._arith import rom_address
-from rtl._dataflow import DSP_WIDTH, plan
-from rtl.export import write_export
-from rtl.tangent_unit import TangentUnit, _label, carriers
-from sim.harness import simulate
+from tangent_unit.models.config import Config, PRESETS, preset
+from tangent_unit.models.rom import rom_address as model_rom_address
+from tangent_unit.rtl._arith import rom_address
+from tangent_unit.rtl._dataflow import DSP_WIDTH, plan
+from tangent_unit.rtl.export import write_export
+from tangent_unit.rtl.tangent_unit import TangentUnit, _label, carriers
+from tangent_unit.sim.harness import simulate
 from .inputs import mixed_inputs
 from .yosys import YOSYS, run_yosys
 
@@ -279,7 +279,7 @@ def test_carriers_name_every_register_of_the_plan(name, timing):
 def _broken_normalize(self, node):
     # Planted: the count's comparisons are off by one (x <= threshold).
     from amaranth.hdl import Signal
-    from rtl.tangent_unit import value_shape
+    from tangent_unit.rtl.tangent_unit import value_shape
     (x,), p = self._args(node), node.params
     below = [x <= (1 << max(p["bits"] - p["step"] * j, 0)) for j in range(1, p["limit"] + 1)]
     count = Signal(value_shape(self.graph.values[node.outputs[1]]))
@@ -308,7 +308,7 @@ def test_floor_is_bit_exact_at_every_normalization_count(timing):
 @pytest.mark.parametrize("fault", [_broken_normalize, _broken_scale],
                          ids=["normalize-threshold", "scale-short"])
 def test_planted_faults_in_the_new_ops_are_caught(fault, monkeypatch):
-    from rtl import tangent_unit
+    from tangent_unit.rtl import tangent_unit
     from tests.models.test_rsqrt import every_count_vectors
     monkeypatch.setattr(tangent_unit._Builder, "_op_" + fault.__name__.split("_")[-1], fault)
     config = preset("floor")

@@ -6,7 +6,7 @@ import pytest
 
 @pytest.fixture(scope="session")
 def doc_rows():
-    from scenes.doc import measure
+    from tangent_unit.scenes.doc import measure
     return measure()
 
 
@@ -14,7 +14,7 @@ def doc_rows():
 def asset_rows():
     """docs/assets.md's measurements (every asset before and after), which docs/scenes.md's
     table of every asset shares."""
-    from scenes.asset_doc import measure_assets
+    from tangent_unit.scenes.asset_doc import measure_assets
     return measure_assets()
 
 
@@ -22,5 +22,5 @@ def asset_rows():
 def barrel_gltf():
     """The barrel as pygltflib reads it; a test edits a deep copy."""
     import pygltflib
-    from scenes.scene import BARREL
+    from tangent_unit.scenes.scene import BARREL
     return pygltflib.GLTF2().load_binary(str(BARREL))

@@ -3,11 +3,11 @@ import importlib
 import numpy as np
 import pytest
 
-from models.reference import closed_form, implicit_frame, random_unit_pairs
-from scenes.convert import convert_normal_map, to_unit_frame, unit_frame
-from scenes.mesh import decode_normal_map
-from scenes.render import image_error, render
-from scenes.scene import load_scene
+from tangent_unit.models.reference import closed_form, implicit_frame, random_unit_pairs
+from tangent_unit.scenes.convert import convert_normal_map, to_unit_frame, unit_frame
+from tangent_unit.scenes.mesh import decode_normal_map
+from tangent_unit.scenes.render import image_error, render
+from tangent_unit.scenes.scene import load_scene
 from tests.tolerances import FLOAT_IDENTITY
 
 
@@ -70,7 +70,7 @@ def test_converted_map_lights_as_the_original_does(name):
 
 def test_without_the_conversion_the_pictures_part(monkeypatch):
     # The fault the conversion exists for: the asset's map used as if in the unit's frame.
-    render_module = importlib.import_module("scenes.render")
+    render_module = importlib.import_module("tangent_unit.scenes.render")
     scene = load_scene("torus")
     monkeypatch.setattr(render_module, "convert_normal_map",
                         lambda mesh, axis: type("Map", (), {"texels": mesh.normal_map})())
@@ -80,7 +80,7 @@ def test_without_the_conversion_the_pictures_part(monkeypatch):
 
 
 def test_chunks_of_texels_do_not_change_the_map(monkeypatch):
-    import scenes.convert as convert
+    import tangent_unit.scenes.convert as convert
     mesh = load_scene("sphere").mesh
     whole = convert.convert_normal_map(mesh)
     monkeypatch.setattr(convert, "CHUNK_TEXELS", 1000)

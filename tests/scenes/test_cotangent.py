@@ -4,18 +4,18 @@ import re
 import numpy as np
 import pytest
 
-import scenes.cotangent as cotangent
-from models import preset
-from models.datapaths import datapath
-from models.opcount import OpCounter, count_classic_ops
-from scenes.cotangent import (COTANGENT_OPS, cotangent_frame, cotangent_vectors,
+import tangent_unit.scenes.cotangent as cotangent
+from tangent_unit.models import preset
+from tangent_unit.models.datapaths import datapath
+from tangent_unit.models.opcount import OpCounter, count_classic_ops
+from tangent_unit.scenes.cotangent import (COTANGENT_OPS, cotangent_frame, cotangent_vectors,
                               screen_derivatives)
-from scenes.mesh import Mesh
-from scenes.mikktspace import mikktspace_tangents
-from scenes.render import image_error, shade
-from scenes.scene import Camera, Scene, load_scene
-from scenes.shading import classic_vectors
-from scenes.streams import pixel_streams
+from tangent_unit.scenes.mesh import Mesh
+from tangent_unit.scenes.mikktspace import mikktspace_tangents
+from tangent_unit.scenes.render import image_error, shade
+from tangent_unit.scenes.scene import Camera, Scene, load_scene
+from tangent_unit.scenes.shading import classic_vectors
+from tangent_unit.scenes.streams import pixel_streams
 
 #: Tolerances of this file (tests/tolerances.py is not this module's to edit).
 #: Unit T', B' directions against the MikkTSpace T, B where a quad's UV map is orthogonal:

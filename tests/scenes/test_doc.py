@@ -1,9 +1,9 @@
 from pathlib import Path
 
-from scenes.doc import TIME_HEADING, render_doc
+from tangent_unit.scenes.doc import TIME_HEADING, render_doc
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "scenes.md"
-STALE = "docs/scenes.md is stale: run `python -m scenes.doc > docs/scenes.md`"
+STALE = "docs/scenes.md is stale: run `python -m tangent_unit.scenes.doc > docs/scenes.md`"
 
 
 def test_doc_is_current(doc_rows, asset_rows):

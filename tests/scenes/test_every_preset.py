@@ -3,9 +3,9 @@ models.config.PRESETS is tested here)."""
 
 import pytest
 
-from models.config import PRESETS
-from scenes import load_scene
-from scenes.report import scene_summary
+from tangent_unit.models.config import PRESETS
+from tangent_unit.scenes import load_scene
+from tangent_unit.scenes.report import scene_summary
 
 pytestmark = pytest.mark.sim        # a tile through the RTL
 

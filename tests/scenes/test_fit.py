@@ -4,11 +4,11 @@ proved on the picture; the floor is the test of the axis (its normals are the pa
 import numpy as np
 import pytest
 
-from models.config import preset
-from scenes.scene import KHRONOS
-from scenes.fit import choose_axis, fit_scene, rom_bits
-from scenes.render import image_error, render
-from scenes.scene import load_scene
+from tangent_unit.models.config import preset
+from tangent_unit.scenes.scene import KHRONOS
+from tangent_unit.scenes.fit import choose_axis, fit_scene, rom_bits
+from tangent_unit.scenes.render import image_error, render
+from tangent_unit.scenes.scene import load_scene
 from tests.tolerances import CONVERSION_WORST_LEVELS, FIT_ROM_SAVING, SCENE_WORST_LEVELS
 
 
@@ -72,7 +72,7 @@ def test_the_barrel_fit_meets_its_budget(barrel_fits, budget):
 
 
 def test_the_barrel_fit_is_the_least_that_meets_it(barrel_fits):
-    from scenes import fit as fit_module
+    from tangent_unit.scenes import fit as fit_module
     config = barrel_fits[0.5].config
     fewer = config.replace(rom_format=f"u{config.rom_format.int_bits}."
                                       f"{config.rom_format.frac_bits - 1}")

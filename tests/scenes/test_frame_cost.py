@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from models.opcount import OpCounter
-from models.reference import random_unit_pairs
-from scenes.frame_cost import PIXEL_OPS, asset_pixel_frame, classic_pixel_frame
+from tangent_unit.models.opcount import OpCounter
+from tangent_unit.models.reference import random_unit_pairs
+from tangent_unit.scenes.frame_cost import PIXEL_OPS, asset_pixel_frame, classic_pixel_frame
 
 _NAMES = {"multiply": "multiplications", "add": "additions", "subtract": "additions",
           "power": "square_roots"}

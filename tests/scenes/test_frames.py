@@ -4,13 +4,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from models.axes import AXES
-from scenes import load_scene, pixel_streams
-from scenes.convert import unit_frame
-from scenes.frames import asset_frames, choose_axes, corner_angles, pixel_frames
-from scenes.refine import refine_mesh
-from scenes.render import image_error, shade
-from scenes.shading import classic_vectors
+from tangent_unit.models.axes import AXES
+from tangent_unit.scenes import load_scene, pixel_streams
+from tangent_unit.scenes.convert import unit_frame
+from tangent_unit.scenes.frames import asset_frames, choose_axes, corner_angles, pixel_frames
+from tangent_unit.scenes.refine import refine_mesh
+from tangent_unit.scenes.render import image_error, shade
+from tangent_unit.scenes.shading import classic_vectors
 from tests.tolerances import FLOAT_IDENTITY
 
 

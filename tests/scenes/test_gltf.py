@@ -14,11 +14,11 @@ import numpy as np
 from PIL import Image
 import pytest
 
-from models.errors import UserError
-from scenes import load_gltf as exported_load_gltf
-from scenes.gltf import SceneWarning, load_glb, load_gltf
-from scenes.mikktspace import mikktspace_tangents
-from scenes.scene import BARREL, load_scene
+from tangent_unit.models.errors import UserError
+from tangent_unit.scenes import load_gltf as exported_load_gltf
+from tangent_unit.scenes.gltf import SceneWarning, load_glb, load_gltf
+from tangent_unit.scenes.mikktspace import mikktspace_tangents
+from tangent_unit.scenes.scene import BARREL, load_scene
 from tests.tolerances import FLOAT_IDENTITY, MIKKTSPACE_DEGREES
 
 #: Khronos sample assets (glTF-Sample-Assets, CC BY 4.0), shipped with their licences.

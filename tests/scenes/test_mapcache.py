@@ -1,8 +1,8 @@
 import numpy as np
 
-from scenes.convert import convert_normal_map
-from scenes.mapcache import cached_normal_map, map_key
-from scenes.scene import load_scene
+from tangent_unit.scenes.convert import convert_normal_map
+from tangent_unit.scenes.mapcache import cached_normal_map, map_key
+from tangent_unit.scenes.scene import load_scene
 
 
 def test_a_map_is_converted_once_then_read(tmp_path):

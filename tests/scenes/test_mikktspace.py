@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from scenes.gltf import load_glb
-from scenes.mikktspace import mikktspace_tangents
-from scenes.scene import BARREL
+from tangent_unit.scenes.gltf import load_glb
+from tangent_unit.scenes.mikktspace import mikktspace_tangents
+from tangent_unit.scenes.scene import BARREL
 from tests.tolerances import MIKKTSPACE_DEGREES
 
 

@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from scenes import load_scene, pixel_streams
-from scenes.mesh import decode_normal_map
-from scenes.mipmap import level_of_detail, mip_chain, trilinear_normals
-from scenes.texture import sample_bilinear
+from tangent_unit.scenes import load_scene, pixel_streams
+from tangent_unit.scenes.mesh import decode_normal_map
+from tangent_unit.scenes.mipmap import level_of_detail, mip_chain, trilinear_normals
+from tangent_unit.scenes.texture import sample_bilinear
 
 
 def test_each_level_averages_two_by_two_texels():

@@ -1,6 +1,6 @@
 import numpy as np
 
-from scenes.raster import rasterize
+from tangent_unit.scenes.raster import rasterize
 
 
 def test_two_triangles_of_a_square_cover_each_pixel_once():
@@ -35,7 +35,7 @@ def test_the_nearer_triangle_wins():
 
 
 def test_chunks_do_not_change_the_result(monkeypatch):
-    import scenes.raster as raster
+    import tangent_unit.scenes.raster as raster
     rng = np.random.default_rng(1)
     xy = rng.uniform(-4, 36, size=(60, 2))
     depth = rng.uniform(0, 1, size=60)

@@ -3,10 +3,10 @@ import importlib
 import numpy as np
 import pytest
 
-from models.config import preset
-from scenes.render import render
-from scenes.rtl_tile import rtl_tile, tile_region
-from scenes.scene import load_scene
+from tangent_unit.models.config import preset
+from tangent_unit.scenes.render import render
+from tangent_unit.scenes.rtl_tile import rtl_tile, tile_region
+from tangent_unit.scenes.scene import load_scene
 
 pytestmark = pytest.mark.sim
 
@@ -30,7 +30,7 @@ def test_tile_through_the_rtl_is_bit_exact(sphere_frame, name):
 
 def test_a_model_the_rtl_does_not_match_is_counted(sphere_frame, monkeypatch):
     scene, frame = sphere_frame
-    module = importlib.import_module("scenes.rtl_tile")
+    module = importlib.import_module("tangent_unit.scenes.rtl_tile")
     real = module.transform_codes
 
     def off_by_one(a, n, config, **kwargs):

@@ -4,11 +4,11 @@ cycles per vector are what the short path's rule gives (2 after a skipped vector
 import numpy as np
 import pytest
 
-from models.config import preset
-from scenes import skip as skip_module
-from scenes.render import render
-from scenes.scene import load_scene
-from scenes.skip import skip_figures, skip_partner
+from tangent_unit.models.config import preset
+from tangent_unit.scenes import skip as skip_module
+from tangent_unit.scenes.render import render
+from tangent_unit.scenes.scene import load_scene
+from tangent_unit.scenes.skip import skip_figures, skip_partner
 
 pytestmark = pytest.mark.sim
 
@@ -47,7 +47,7 @@ def test_a_short_path_for_lit_vectors_would_change_the_picture(sphere, monkeypat
     # A planted fault: every culled vector (each light's) loses its x and y, lit or not. The
     # check that the picture is unchanged must fail.
     scene, _ = sphere
-    from scenes import shading
+    from tangent_unit.scenes import shading
     real = shading.transform_floats
 
     def every_culled(vectors, config, *, cull=None):

@@ -3,9 +3,9 @@ rotations into the unit's frame disagree."""
 
 import numpy as np
 
-from scenes.mesh import Mesh
-from scenes.procedural import floor_mesh
-from scenes.uvs import uv_report
+from tangent_unit.scenes.mesh import Mesh
+from tangent_unit.scenes.procedural import floor_mesh
+from tangent_unit.scenes.uvs import uv_report
 
 
 def _two_quads(second_uvs, second_tangent):

@@ -8,12 +8,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-from models.config import PRESETS, preset
-from models.fixed_model import encode_frame
-from models.flags import in_asset_frame
-from models.reference import random_frames
-from sim import icarus, verilator
-from sim.external import run_external
+from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.fixed_model import encode_frame
+from tangent_unit.models.flags import in_asset_frame
+from tangent_unit.models.reference import random_frames
+from tangent_unit.sim import icarus, verilator
+from tangent_unit.sim.external import run_external
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "verification.md"
 HEADER = ("| preset | Verilator vectors | cycles | cycles/s | Icarus vectors | cycles | "

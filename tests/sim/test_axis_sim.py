@@ -3,9 +3,9 @@ outputs the model's bit for bit and within the budget about that axis."""
 
 import pytest
 
-from models.config import preset
-from rtl.tangent_unit import TangentUnit
-from sim import random_vectors, simulate
+from tangent_unit.models.config import preset
+from tangent_unit.rtl.tangent_unit import TangentUnit
+from tangent_unit.sim import random_vectors, simulate
 
 pytestmark = pytest.mark.sim
 

@@ -6,8 +6,8 @@ from amaranth.hdl import signed, unsigned
 from amaranth.lib import data
 from hypothesis import given, strategies as st
 
-from rtl.tangent_unit import INPUTS, OUTPUTS
-from sim._bench import pack_fields, unpack_fields
+from tangent_unit.rtl.tangent_unit import INPUTS, OUTPUTS
+from tangent_unit.sim._bench import pack_fields, unpack_fields
 
 pytestmark = pytest.mark.sim
 

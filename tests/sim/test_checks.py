@@ -5,12 +5,12 @@ import re
 import numpy as np
 import pytest
 
-from models.budget import error_bound
-from models.config import preset
-from models.fixed_model import transform_codes
-from models.flags import Flag
-from sim.checks import BOUND_BINS, budget_violations, float_errors
-from sim.vectors import random_vectors
+from tangent_unit.models.budget import error_bound
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.models.flags import Flag
+from tangent_unit.sim.checks import BOUND_BINS, budget_violations, float_errors
+from tangent_unit.sim.vectors import random_vectors
 
 pytestmark = pytest.mark.sim
 

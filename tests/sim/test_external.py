@@ -8,14 +8,14 @@ import json
 import numpy as np
 import pytest
 
-from models.config import PRESETS, preset
-from models.rom import rom_address, rom_cells, rom_key, rom_ny_cells
-from sim import icarus, random_vectors, rom_cell_vectors, verilator
-from sim.external import run_external
-from sim.mutations import NotApplicable, mutate
-from sim.vectors import ny_sweep_vectors
-from rtl.export import export_files, VERILOG_FILE
-from rtl.schedule import schedule_for
+from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.rom import rom_address, rom_cells, rom_key, rom_ny_cells
+from tangent_unit.sim import icarus, random_vectors, rom_cell_vectors, verilator
+from tangent_unit.sim.external import run_external
+from tangent_unit.sim.mutations import NotApplicable, mutate
+from tangent_unit.sim.vectors import ny_sweep_vectors
+from tangent_unit.rtl.export import export_files, VERILOG_FILE
+from tangent_unit.rtl.schedule import schedule_for
 from tests.rtl.inputs import mixed_inputs
 from ._tools import require
 from .external_doc import doc_row, run_stream
@@ -73,7 +73,7 @@ def test_verilator_bit_exact_under_stalls(name, tmp_path, record_property):
         assert np.isin(np.concatenate([lo[used], hi[used]]), np.abs(n[:, 1])).all()
     elif config.r_from == "rsqrt":
         # The table on the normalized m: every cell from m = 1 up is read.
-        from models.rsqrt import rsqrt_address, rsqrt_layout
+        from tangent_unit.models.rsqrt import rsqrt_address, rsqrt_layout
         address, _, _ = rsqrt_address(n, config)
         low = rsqrt_layout(config)[2]
         assert set(range(low, config.rom_entries)) <= set(np.unique(address).tolist())
@@ -175,7 +175,7 @@ def test_run_time_skip_under_both_simulators(sim, tmp_path):
     assert np.count_nonzero(run.result.flags & 8) > len(a) // 8        # SKIP taken
     # The bench must really drive in_cull: checked against cull bits it did not drive, the
     # same run fails (a seen-to-fail check of the port's wiring).
-    from sim.external import check_run, read_outputs, write_stream
+    from tangent_unit.sim.external import check_run, read_outputs, write_stream
     bench = write_stream(tmp_path / "skip", a, n, SKIP, p_in=P_IN, p_out=P_OUT,
                          mean_stall=MEAN_STALL, seed=29, cull=cull)
     codes, flags, record = read_outputs(tmp_path / "skip", bench)

@@ -9,18 +9,18 @@ import functools
 import numpy as np
 import pytest
 
-from models.config import preset
-from models.fixed_model import transform_codes
-from rtl.export import VERILOG_FILE, export_files
-from sim import formal
-from sim.checks import stream_reference
-from sim._formal_tag import TagPathError, tag_functions
-from sim.mutations import mutate
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed_model import transform_codes
+from tangent_unit.rtl.export import VERILOG_FILE, export_files
+from tangent_unit.sim import formal
+from tangent_unit.sim.checks import stream_reference
+from tangent_unit.sim._formal_tag import TagPathError, tag_functions
+from tangent_unit.sim.mutations import mutate
 from ._tools import require
 
 #: Every preset (each runs one of the schedules: accurate the ii2 one with wider formats, nxz
 #: the pipelined one with ten multipliers), in both forms. ``floor`` (its six proofs take
-#: about 40 s on two cores) is proved by ``python -m sim.formal_doc`` only, for the table in
+#: about 40 s on two cores) is proved by ``python -m tangent_unit.sim.formal_doc`` only, for the table in
 #: docs/verification.md; its tag walk is checked below.
 PRESETS = ["paper", "paper-ii2", "paper-pipelined", "accurate", "nxz"]
 FORMS = ["drawn", "closed"]
@@ -125,7 +125,7 @@ def test_a_task_names_known_properties(tmp_path):
 
 
 def test_a_probe_the_export_lost_is_named():
-    from sim._formal_wrapper import _expected, wrapper
+    from tangent_unit.sim._formal_wrapper import _expected, wrapper
     config = _config("paper", "closed")
     with pytest.raises(ValueError, match=r"^the exported Verilog has no unit\.in_flight: the "
                        r"formal probes follow the builder's names \(sim/_formal_wrapper\.py\)$"):

@@ -5,14 +5,14 @@ import os
 import numpy as np
 import pytest
 
-from models.config import preset
-from models.fixed_model import FixedResult, transform_codes
-from rtl._dataflow import plan
-from rtl.tangent_unit import TangentUnit
-from rtl.schedule import schedule_for
-from sim import random_vectors, simulate
-from sim.stalls import stall_pattern
-from sim.timing import IN_READY, IN_VALID, OUT_READY, OUT_VALID, RESET, timing_errors
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed_model import FixedResult, transform_codes
+from tangent_unit.rtl._dataflow import plan
+from tangent_unit.rtl.tangent_unit import TangentUnit
+from tangent_unit.rtl.schedule import schedule_for
+from tangent_unit.sim import random_vectors, simulate
+from tangent_unit.sim.stalls import stall_pattern
+from tangent_unit.sim.timing import IN_READY, IN_VALID, OUT_READY, OUT_VALID, RESET, timing_errors
 from ._faults import make_fault
 
 pytestmark = pytest.mark.sim
@@ -293,11 +293,11 @@ def test_timing_check_by_hand():
 def test_the_timing_closed_model_catches_a_wrong_ready_or_valid():
     # A real run of a timing-closed unit agrees with the model in every cycle; one flipped
     # in_ready (a throughput loss, or a vector taken with no room) or out_valid is caught.
-    from models.config import preset as _preset
-    from rtl._dataflow import plan as _plan
-    from rtl.tangent_unit import output_buffer_depth
-    from sim import random_vectors
-    from sim.timing import IN_READY, OUT_VALID, closed_timing_errors
+    from tangent_unit.models.config import preset as _preset
+    from tangent_unit.rtl._dataflow import plan as _plan
+    from tangent_unit.rtl.tangent_unit import output_buffer_depth
+    from tangent_unit.sim import random_vectors
+    from tangent_unit.sim.timing import IN_READY, OUT_VALID, closed_timing_errors
 
     config = _preset("paper").replace(timing="closed")
     a, n, floats = random_vectors(60, config, seed=3)

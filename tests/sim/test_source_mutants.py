@@ -9,10 +9,10 @@ import subprocess
 
 import pytest
 
-from models.errors import ToolError
-from sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants, run_tests,
+from tangent_unit.models.errors import ToolError
+from tangent_unit.sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants, run_tests,
                                  score, source_files, with_report)
-from sim.source_mutants import KINDS, MUTANTS, NotApplicable, SourceMutant, mutant, mutated_text
+from tangent_unit.sim.source_mutants import KINDS, MUTANTS, NotApplicable, SourceMutant, mutant, mutated_text
 from tangent_unit.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]

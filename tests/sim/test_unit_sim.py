@@ -4,11 +4,11 @@ z and the flags) and against the float reference within the error budget."""
 import numpy as np
 import pytest
 
-from models.config import preset
-from models.flags import Flag
-from models.rom import rom_address, rom_key, rom_ny_cells
-from models.stress import UNIT_INPUT_TOLERANCE, stress_cases
-from sim import random_vectors, rom_cell_vectors, simulate
+from tangent_unit.models.config import preset
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.rom import rom_address, rom_key, rom_ny_cells
+from tangent_unit.models.stress import UNIT_INPUT_TOLERANCE, stress_cases
+from tangent_unit.sim import random_vectors, rom_cell_vectors, simulate
 
 pytestmark = pytest.mark.sim
 
@@ -57,7 +57,7 @@ def test_every_rom_cell_at_both_ends(name):
     a, n, address = rom_cell_vectors(config, seed=3)
     if config.r_from == "rsqrt":
         # The table is on the normalized m: every cell from m = 1 up.
-        from models.rsqrt import rsqrt_address, rsqrt_layout
+        from tangent_unit.models.rsqrt import rsqrt_address, rsqrt_layout
         used = np.arange(config.rom_entries) >= rsqrt_layout(config)[2]
         got, _, pole = rsqrt_address(n, config)
         pole = pole.any() or None
@@ -172,7 +172,7 @@ def test_skip_lets_the_next_vector_in_sooner():
 
 def _planted(monkeypatch, fault):
     """The unit of :data:`SKIP` built with one fault in its run-time skip."""
-    import rtl.tangent_unit as tu
+    import tangent_unit.rtl.tangent_unit as tu
 
     if fault == "soft-as-hard":         # never lets a vector in sooner: a throughput loss
         monkeypatch.setattr(tu._Builder, "_blocked", lambda self: tu.Cat(

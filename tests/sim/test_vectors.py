@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from models.config import preset
-from models.rom import rom_cells
-from sim import random_vectors, rom_cell_vectors
+from tangent_unit.models.config import preset
+from tangent_unit.models.rom import rom_cells
+from tangent_unit.sim import random_vectors, rom_cell_vectors
 from tests.tolerances import FLOAT_IDENTITY
 
 pytestmark = pytest.mark.sim

@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from fpga import CACHE_ENV
+from tangent_unit.fpga import CACHE_ENV
 from tangent_unit.cli import main
 from tests.fpga.runs import requires_tools
 from tests.tangent_unit._cli import usage_error

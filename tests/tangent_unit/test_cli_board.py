@@ -3,8 +3,8 @@ from pathlib import Path
 
 import pytest
 
-from fpga import CACHE_ENV, ToolError
-from fpga import bitstream as bitstream_module
+from tangent_unit.fpga import CACHE_ENV, ToolError
+from tangent_unit.fpga import bitstream as bitstream_module
 from tangent_unit.cli import main
 from tangent_unit.commands import board as board_command
 from tests.fpga.runs import requires_tools

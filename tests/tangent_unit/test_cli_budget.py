@@ -2,7 +2,7 @@ import json
 
 import pytest
 
-from models.budget import BANDS, TERMS
+from tangent_unit.models.budget import BANDS, TERMS
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 
@@ -46,7 +46,7 @@ def test_budget_usage_errors(argv, message, capsys):
 
 
 def test_budget_saturating_config_fails_in_one_line(tmp_path, capsys):
-    from models.config import preset
+    from tangent_unit.models.config import preset
     path = tmp_path / "narrow.json"
     path.write_text(preset("paper").replace(name="narrow", out_format="s0.10").to_json())
     assert main(["budget", "--config", str(path), "--random", "10"]) == 1

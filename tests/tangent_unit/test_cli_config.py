@@ -2,7 +2,7 @@
 
 import json
 
-from models.config import preset
+from tangent_unit.models.config import preset
 from tangent_unit.cli import main
 
 

@@ -2,9 +2,9 @@ import json
 
 import pytest
 
-from models.config import Config
-from scenes.scene import BARREL
-from scenes.scene import KHRONOS
+from tangent_unit.models.config import Config
+from tangent_unit.scenes.scene import BARREL
+from tangent_unit.scenes.scene import KHRONOS
 from tangent_unit.cli import main
 from tangent_unit.commands.fit import JSON_KEYS
 from tests.fpga.runs import TOOLS_INSTALLED

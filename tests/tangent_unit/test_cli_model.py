@@ -3,8 +3,8 @@ import json
 import numpy as np
 import pytest
 
-from models.config import preset
-from models.fixed_model import transform_floats
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed_model import transform_floats
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 
@@ -110,9 +110,9 @@ def test_unit_normals_give_no_warning(tmp_path, capsys):
 
 
 def test_a_unit_in_the_assets_frame_takes_its_frame_columns(tmp_path, capsys):
-    from models.config import preset
-    from models.fixed_model import encode_frame, transform_floats
-    from models.reference import random_unit_pairs
+    from tangent_unit.models.config import preset
+    from tangent_unit.models.fixed_model import encode_frame, transform_floats
+    from tangent_unit.models.reference import random_unit_pairs
     a, n = random_unit_pairs(50, seed=3)
     theta = np.linspace(-3, 3, 50)
     frame = np.stack([np.cos(theta), np.sin(theta), np.where(theta < 0, -1.0, 1.0)], axis=1)

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from models.config import PRESETS, preset
-from models.romfile import rom_contents, rom_metadata
+from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.romfile import rom_contents, rom_metadata
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 from tangent_unit.commands.rom import render_table

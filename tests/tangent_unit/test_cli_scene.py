@@ -2,9 +2,9 @@ import json
 
 import pytest
 
-from scenes.scene import KHRONOS
-from scenes.recommend import RECOMMENDED
-from scenes.report import FILES
+from tangent_unit.scenes.scene import KHRONOS
+from tangent_unit.scenes.recommend import RECOMMENDED
+from tangent_unit.scenes.report import FILES
 from tangent_unit.cli import main
 from tests.tolerances import SCENE_WORST_LEVELS
 from tests.tangent_unit._cli import usage_error
@@ -86,7 +86,7 @@ def test_missing_tangents_warn_on_stderr(tmp_path, capsys, barrel_without_tangen
 @pytest.fixture
 def barrel_without_tangents(tmp_path):
     import pygltflib
-    from scenes.scene import BARREL
+    from tangent_unit.scenes.scene import BARREL
     gltf = pygltflib.GLTF2().load_binary(str(BARREL))
     gltf.meshes[0].primitives[0].attributes.TANGENT = None
     path = tmp_path / "plain.glb"

@@ -4,9 +4,9 @@ import re
 
 import pytest
 
-from models.config import preset
-from models.fixed_model import FixedResult, transform_codes
-from sim.results import MISMATCH_KINDS
+from tangent_unit.models.config import preset
+from tangent_unit.models.fixed_model import FixedResult, transform_codes
+from tangent_unit.sim.results import MISMATCH_KINDS
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 import tangent_unit.commands.simulate as command

@@ -5,8 +5,8 @@ import re
 import numpy as np
 import pytest
 
-from models.config import preset
-from models.stress import CASE_NAMES, format_report, run_stress, stress_cases
+from tangent_unit.models.config import preset
+from tangent_unit.models.stress import CASE_NAMES, format_report, run_stress, stress_cases
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 

@@ -2,8 +2,8 @@ import json
 
 import pytest
 
-from fpga import CACHE_ENV, RESULT_KEYS, ToolError
-from fpga import flow as flow_module
+from tangent_unit.fpga import CACHE_ENV, RESULT_KEYS, ToolError
+from tangent_unit.fpga import flow as flow_module
 from tangent_unit.cli import main
 from tests.fpga.runs import requires_tools
 from tests.tangent_unit._cli import usage_error

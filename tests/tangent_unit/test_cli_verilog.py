@@ -6,10 +6,13 @@ import json
 
 import pytest
 
-import models.files
-from models.config import preset
-from rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, WAIVER_FILE
-import rtl.export
+import tangent_unit.models.files
+
+from tangent_unit import models
+from tangent_unit.models.config import preset
+from tangent_unit.rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, WAIVER_FILE
+import tangent_unit.rtl.export
+from tangent_unit import rtl
 from tangent_unit.cli import main
 
 NAMES = sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE])

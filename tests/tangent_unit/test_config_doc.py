@@ -1,7 +1,7 @@
 from dataclasses import fields
 from pathlib import Path
 
-from models.config import Config
+from tangent_unit.models.config import Config
 from tangent_unit.commands.config import FIELD_HELP, render_markdown
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "config.md"

@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from models.config import preset
-from models.reference import random_unit_pairs
-from sim.harness import simulate
-from sim.timing import IN_VALID, OUT_READY
+from tangent_unit.models.config import preset
+from tangent_unit.models.reference import random_unit_pairs
+from tangent_unit.sim.harness import simulate
+from tangent_unit.sim.timing import IN_VALID, OUT_READY
 from tangent_unit.waveform import plot_waveform, read_vcd, unit_signals
 
 
