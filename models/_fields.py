@@ -2,17 +2,11 @@
 :class:`~models.config.Config` and the baseline's :class:`~models.baseline.ClassicConfig`),
 with one wording of their errors."""
 
-import difflib
+from tangent_unit.registry import did_you_mean
 
 from .fixed import FixedFormat
 
 __all__ = ["did_you_mean", "check_name", "coerce_formats", "check_choices"]
-
-
-def did_you_mean(value, choices):
-    """``"; did you mean 'X'?"`` for the closest of ``choices``, or ``""``."""
-    close = difflib.get_close_matches(str(value), [str(c) for c in choices], n=1)
-    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 def check_name(instance):

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field, fields, replace
 import json
 import math
 
+from tangent_unit.registry import Registry
 from ._fields import check_choices, check_name, coerce_formats, did_you_mean
 from .fixed import FixedFormat, ROUNDINGS
 
@@ -186,12 +187,16 @@ def is_classic(config):
 
 #: The baseline's configurations. ``classic`` is the one the benchmark compares with: the
 #: linear-interpolated rsqrt was measured the best of the three (docs/baseline.md).
-CLASSIC_PRESETS = {
-    "classic": ClassicConfig(),
-    "classic-closed": ClassicConfig(name="classic-closed", timing="closed"),
-    # The alternatives the choice was measured against.
-    "classic-table": ClassicConfig(name="classic-table", rsqrt_method="table"),
-}
+def _classic_presets():
+    return {
+        "classic": ClassicConfig(),
+        "classic-closed": ClassicConfig(name="classic-closed", timing="closed"),
+        # The alternatives the choice was measured against.
+        "classic-table": ClassicConfig(name="classic-table", rsqrt_method="table"),
+    }
+
+
+CLASSIC_PRESETS = Registry('baseline configuration', loader=_classic_presets)
 
 
 def classic_preset(name):
@@ -200,9 +205,4 @@ def classic_preset(name):
     >>> classic_preset("classic").rsqrt_method
     'linear'
     """
-    try:
-        return CLASSIC_PRESETS[name]
-    except KeyError:
-        raise ValueError(f"unknown baseline configuration {name!r}; expected one of "
-                         f"{', '.join(CLASSIC_PRESETS)}"
-                         + did_you_mean(name, CLASSIC_PRESETS)) from None
+    return CLASSIC_PRESETS.lookup(name)

@@ -58,11 +58,11 @@ zeroes a frame without UV variation (where a GPU gives NaN) is not counted. The 
 unit's is formula (9).
 """
 
-import difflib
 
 import numpy as np
 
 from tangent_unit.models.classic import classic_transform
+from tangent_unit.registry import did_you_mean
 from .streams import view_projection
 
 __all__ = ["DERIVATIVES", "COTANGENT_OPS", "screen_derivatives", "schuler_frame",
@@ -175,10 +175,8 @@ def screen_derivatives(scene, streams, *, derivatives="exact"):
         ``derivatives`` is not one of :data:`DERIVATIVES`.
     """
     if derivatives not in DERIVATIVES:
-        close = difflib.get_close_matches(str(derivatives), DERIVATIVES, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
         raise ValueError(f"`derivatives` must be one of {', '.join(map(repr, DERIVATIVES))}, "
-                         f"not {derivatives!r}{hint}")
+                         f"not {derivatives!r}" + did_you_mean(derivatives, DERIVATIVES))
     corner, xy, inv_w, w = _corners(scene, streams)
     bx, by = _screen_gradients(xy)
     dx, dy = DERIVATIVES[derivatives](streams, bx, by, inv_w, w)

@@ -3,13 +3,13 @@ or any glTF 2.0 file, .glb or .gltf (its mesh, with a camera and lights fitted t
 bounds)."""
 
 from dataclasses import dataclass
-import difflib
 from functools import lru_cache
 import os
 from pathlib import Path
 
 import numpy as np
 
+from tangent_unit.registry import Registry
 from tangent_unit.models.errors import UserError
 from .gltf import load_glb
 from .mesh import Mesh
@@ -96,12 +96,12 @@ def _floor():
 
 
 #: The built-in scenes: name -> (what it is, builder).
-SCENES = {
+SCENES = Registry('scene', {
     "barrel": ("the real asset: Shannon Poole's barrel (CC BY 4.0), |Ny| 0.53..0.88", _barrel),
     "sphere": ("a unit sphere: every normal direction, both poles", _sphere),
     "floor": ("a y-up floor: every normal exactly on the paper's pole", _floor),
     "torus": ("a torus around y: every elevation, a ring of normals at each pole", _torus),
-}
+})
 
 
 @lru_cache(maxsize=8)
@@ -123,7 +123,4 @@ def load_scene(name):
         return _builtin(name)
     if name.lower().endswith((".glb", ".gltf")):
         return _fitted(Path(name).stem, load_glb(name))     # load_glb is load_gltf
-    close = difflib.get_close_matches(name, SCENES, n=1)
-    hint = f"; did you mean {close[0]!r}?" if close else ""
-    raise UserError(f"unknown scene {name!r}; expected one of {', '.join(SCENES)} or a "
-                    f"glTF file (.glb or .gltf){hint}")
+    raise SCENES.unknown(name, alternatives="a glTF file (.glb or .gltf)")

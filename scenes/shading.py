@@ -14,7 +14,8 @@ import numpy as np
 
 from tangent_unit.models.axes import AXES, axis_index
 from tangent_unit.models.classic import classic_transform
-from tangent_unit.models.fixed_model import encode_frame, encode_inputs, transform_codes, transform_floats
+from tangent_unit.models.fixed_model import (encode_frame, encode_inputs, transform_codes,
+                                             transform_floats)
 from tangent_unit.models.reference import asset_rotation, closed_form
 from .frames import pixel_frames
 from .convert import to_unit_frame

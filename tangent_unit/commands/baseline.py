@@ -3,7 +3,7 @@ beside its error bound, term by term, and its stress cases."""
 
 from tangent_unit.models.baseline import CLASSIC_PRESETS
 from tangent_unit.models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT,
-                                    classic_budget_table)
+                                                 classic_budget_table)
 from tangent_unit.models.baseline_stress import format_classic_stress, run_classic_stress
 from tangent_unit.models.datapaths import datapath
 from ._common import add_config_argument, config_from_args, print_json

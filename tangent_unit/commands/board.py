@@ -2,7 +2,7 @@
 Amaranth's platform flow (amaranth-boards) and the YoWASP tools."""
 
 from tangent_unit.fpga import (BOARDS, DEFAULT_VECTORS, MAX_VECTORS, ToolError, board, board_config,
-                  build_board, check_seed)
+                               build_board, check_seed)
 from tangent_unit.fpga.boards import led_pins
 from tangent_unit.fpga.targets import target
 from tangent_unit.models.config import TIMINGS

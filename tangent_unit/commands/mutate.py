@@ -4,7 +4,8 @@ run (:mod:`sim.source_mutants`, :mod:`sim.mutation_runner`)."""
 import json
 import sys
 
-from tangent_unit.sim.mutation_runner import DEFAULT_TIMEOUT_S, SELECTION, render_markdown, run_mutants, score
+from tangent_unit.sim.mutation_runner import (DEFAULT_TIMEOUT_S, SELECTION, render_markdown,
+                                              run_mutants, score)
 from tangent_unit.sim.source_mutants import MUTANTS
 from ..cli import CommandError
 from ._common import atomic_write

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from tangent_unit.bench.accuracy import (BANDS, QUANTILE, band_key, bench_vectors, errors_by_band,
-                            float32_formula9, floor_errors, model_errors, reference,
-                            unit_stress_vectors)
+                                         float32_formula9, floor_errors, model_errors, reference,
+                                         unit_stress_vectors)
 from tangent_unit.bench.run import error_side
 from tangent_unit.models.adversary import errors_of
 from tangent_unit.models.config import preset

@@ -5,7 +5,7 @@ import pytest
 
 from tangent_unit.fpga import MulShape, target
 from tangent_unit.fpga.reports import (count_resources, critical_path, dsp_registration, log_errors,
-                          log_utilisation, module_cells, placed_fmax, widest_shape)
+                                       log_utilisation, module_cells, placed_fmax, widest_shape)
 
 ICE40, ECP5 = target("ice40-up5k"), target("ecp5-25k")
 

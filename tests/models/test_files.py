@@ -4,7 +4,8 @@ import stat
 
 import pytest
 
-from tangent_unit.models.files import WriteError, atomic_output, atomic_write, atomic_write_many, output_directory
+from tangent_unit.models.files import (WriteError, atomic_output, atomic_write, atomic_write_many,
+                                       output_directory)
 
 
 def test_writes_text_and_bytes_with_normal_permissions(tmp_path):

@@ -6,7 +6,7 @@ from tangent_unit.models.budget import error_bound
 from tangent_unit.models.config import Config, PRESETS, preset
 from tangent_unit.models.datapaths import datapath
 from tangent_unit.models.fixed_model import (transform_codes, transform_columns, transform_floats,
-                                encode_inputs)
+                                             encode_inputs)
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.reference import closed_form, normalize
 from tangent_unit.models.rom import r_exact, rom_codes

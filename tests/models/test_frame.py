@@ -6,9 +6,10 @@ import pytest
 
 from tangent_unit.models.budget import FRAME_TERM, bound_terms, error_bound
 from tangent_unit.models.config import preset
-from tangent_unit.models.fixed_model import (decode_frame, encode_frame, frame_codes, transform_codes,
-                                transform_floats)
-from tangent_unit.models.reference import asset_rotation, closed_form, random_frames, random_unit_pairs
+from tangent_unit.models.fixed_model import (decode_frame, encode_frame, frame_codes,
+                                             transform_codes, transform_floats)
+from tangent_unit.models.reference import (asset_rotation, closed_form, random_frames,
+                                           random_unit_pairs)
 
 PAPER_ASSET = preset("paper").replace(name="paper-asset", frame="asset")
 

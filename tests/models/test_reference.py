@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from tangent_unit.models.reference import (closed_form, implicit_frame, inverse_transform, normalize,
-                              polar_rotation, tbn_transform)
+from tangent_unit.models.reference import (closed_form, implicit_frame, inverse_transform,
+                                           normalize, polar_rotation, tbn_transform)
 from tests.tolerances import FLOAT_FRAME, FLOAT_IDENTITY, POLE_MARGIN
 
 

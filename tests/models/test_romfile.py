@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from tangent_unit.models.config import Config, PRESETS, preset
-from tangent_unit.models.romfile import METADATA_BANDS, ROM_FORMATS, _width, rom_contents, rom_metadata
+from tangent_unit.models.romfile import (METADATA_BANDS, ROM_FORMATS, _width, rom_contents,
+                                         rom_metadata)
 from tangent_unit.models.rom import rom_codes
 from tests.models._scalar import _address, _address_nxz
 from tests.tolerances import FLOAT_RELATIVE

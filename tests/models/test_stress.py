@@ -8,8 +8,8 @@ from tangent_unit.models.config import Config, preset
 from tangent_unit.models.fixed_model import encode_inputs, transform_codes, transform_floats
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.reference import polar_rotation
-from tangent_unit.models.stress import (CASE_NAMES, LENGTH_TOLERANCE, OFF_POLE_NY, run_case, run_stress,
-                           stress_cases)
+from tangent_unit.models.stress import (CASE_NAMES, LENGTH_TOLERANCE, OFF_POLE_NY, run_case,
+                                        run_stress, stress_cases)
 from tests.models._scalar import scalar_transform
 from tests.tolerances import FLOAT_IDENTITY
 from tests.tolerances import FLOAT_RELATIVE

@@ -7,7 +7,8 @@ import pytest
 
 from tangent_unit.models.config import preset
 from tangent_unit.models.romfile import rom_contents
-from tangent_unit.rtl.export import JSON_FILE, WAIVER_FILE, ROM_FILE, VERILOG_FILE, port_table, write_export
+from tangent_unit.rtl.export import (JSON_FILE, WAIVER_FILE, ROM_FILE, VERILOG_FILE, port_table,
+                                     write_export)
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 from .yosys import YOSYS, run_yosys

@@ -10,7 +10,8 @@ from amaranth.back import verilog
 from tangent_unit.models.baseline import CLASSIC_PRESETS
 from tangent_unit.models.config import PRESETS, preset
 from tests.sim._tools import require
-from tangent_unit.rtl.export import TOP_NAME, TangentUnitTop, VERILOG_FILE, WAIVER_FILE, write_export
+from tangent_unit.rtl.export import (TOP_NAME, TangentUnitTop, VERILOG_FILE, WAIVER_FILE,
+                                     write_export)
 
 VERILATOR = shutil.which("verilator")
 CONFIGS = [preset(name) for name in PRESETS] + [

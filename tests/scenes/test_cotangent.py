@@ -9,7 +9,7 @@ from tangent_unit.models import preset
 from tangent_unit.models.datapaths import datapath
 from tangent_unit.models.opcount import OpCounter, count_classic_ops
 from tangent_unit.scenes.cotangent import (COTANGENT_OPS, cotangent_frame, cotangent_vectors,
-                              screen_derivatives)
+                                           screen_derivatives)
 from tangent_unit.scenes.mesh import Mesh
 from tangent_unit.scenes.mikktspace import mikktspace_tangents
 from tangent_unit.scenes.render import image_error, shade

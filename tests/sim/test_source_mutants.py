@@ -4,15 +4,20 @@ docs/verification.md."""
 
 import ast
 import json
+import shutil
 from pathlib import Path
 import subprocess
 
 import pytest
 
+import tangent_unit
+
 from tangent_unit.models.errors import ToolError
-from tangent_unit.sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants, run_tests,
-                                 score, source_files, with_report)
-from tangent_unit.sim.source_mutants import KINDS, MUTANTS, NotApplicable, SourceMutant, mutant, mutated_text
+from tangent_unit.sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants,
+                                              run_tests, score, source_files, with_report)
+from tangent_unit._layout import SUBPACKAGES
+from tangent_unit.sim.source_mutants import (KINDS, MUTANTS, NotApplicable, SourceMutant, mutant,
+                                             mutated_text)
 from tangent_unit.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -102,9 +107,12 @@ def test_the_runner_says_killed_and_survived(tmp_path, capsys):
 
 def _tree(root, test):
     """A small checkout whose one test is ``test``."""
-    for package in ("models", "rtl", "sim", "tangent_unit", "tests"):
+    for package in (*SUBPACKAGES, "tangent_unit", "tests"):
         (root / package).mkdir(parents=True)
         (root / package / "__init__.py").write_text("")
+    # The layout finder, which makes tangent_unit.models the checkout's models/.
+    for name in ("__init__.py", "_layout.py"):
+        shutil.copy(Path(tangent_unit.__file__).parent / name, root / "tangent_unit" / name)
     (root / "tests" / "test_one.py").write_text(test)
     subprocess.run(["git", "init", "-q", str(root)], check=True)
 
