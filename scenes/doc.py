@@ -15,6 +15,7 @@ from tangent_unit.models.axes import AXES
 from tangent_unit.models.config import preset
 from .asset_doc import asset_table, measure_assets
 from .fit import DEFAULT_BUDGET, POLE_QUANTILE, fit_scene
+from .formats import path_metavar
 from .images import HEAT_LIMIT
 from .mapcache import cached_normal_map
 from .render import image_error, render
@@ -247,7 +248,7 @@ def render_doc(rows, assets=None):
         "",
         "The unit exists to light pixels, so it is judged on scenes: a mesh with a normal map, "
         "point lights and a camera, whose pixels give the (A, N) stream. `tangent-unit scene "
-        "--scene NAME|PATH.glb|PATH.gltf --config NAME -o DIR` renders one and writes:",
+        f"--scene NAME|{path_metavar()} --config NAME -o DIR` renders one and writes:",
         "",
         "| file | what it is |",
         "|---|---|",
@@ -348,7 +349,7 @@ def render_doc(rows, assets=None):
         *_axes_section(rows),
         "## Fitting the unit to the scene",
         "",
-        "`tangent-unit fit --scene NAME|PATH.glb|PATH.gltf [--budget LEVELS|paper] [-o "
+        f"`tangent-unit fit --scene NAME|{path_metavar()} [--budget LEVELS|paper] [-o "
         "FILE.json] [--json]` (`scenes/fit.py`) first chooses the cure the UVs need "
         "(`scenes/uvs.py`: where shared or mirrored UVs give texels to surfaces whose frames "
         "disagree, no converted map serves them and the fit carries the asset's frame, "

@@ -1,6 +1,6 @@
 """A scene: a mesh with a normal map, point lights and a camera. The built-in ones by name,
-or any glTF 2.0 file, .glb or .gltf (its mesh, with a camera and lights fitted to its
-bounds)."""
+or a file of any format in :data:`scenes.formats.SCENE_FORMATS` (glTF 2.0, .glb or .gltf):
+its mesh, with a camera and lights fitted to its bounds."""
 
 from dataclasses import dataclass
 from functools import lru_cache
@@ -11,6 +11,7 @@ import numpy as np
 
 from tangent_unit.registry import Registry
 from tangent_unit.models.errors import UserError
+from .formats import files_text, scene_format
 from .gltf import load_glb
 from .mesh import Mesh
 from .procedural import floor_mesh, sphere_mesh, torus_mesh
@@ -110,17 +111,18 @@ def _builtin(name):
 
 
 def load_scene(name):
-    """A built-in scene by name, or a glTF 2.0 file by path (ending in ``.glb`` or
-    ``.gltf``).
+    """A built-in scene by name, or a scene file by path (ending in a suffix of
+    :data:`scenes.formats.SCENE_FORMATS`: ``.glb`` or ``.gltf``).
 
     Raises
     ------
     models.errors.UserError
-        Neither a built-in name nor a glTF path, or a file that is not a usable scene.
+        Neither a built-in name nor a scene file's path, or a file that is not a usable scene.
     """
     name = os.fspath(name)
     if name in SCENES:
         return _builtin(name)
-    if name.lower().endswith((".glb", ".gltf")):
-        return _fitted(Path(name).stem, load_glb(name))     # load_glb is load_gltf
-    raise SCENES.unknown(name, alternatives="a glTF file (.glb or .gltf)")
+    form = scene_format(name)
+    if form is not None:
+        return _fitted(Path(name).stem, form.load(name))
+    raise SCENES.unknown(name, alternatives=files_text())

@@ -11,6 +11,7 @@ from tangent_unit.fpga import TARGETS, ToolError, synthesize, target
 from tangent_unit.models.files import atomic_write
 from tangent_unit.scenes import SCENES
 from tangent_unit.scenes.fit import DEFAULT_BUDGET, fit_scene
+from tangent_unit.scenes.formats import files_text, path_metavar, suffixes_text
 from ..cli import CommandError
 from ._common import print_json
 from ._progress import add_quiet_argument, busy
@@ -18,9 +19,10 @@ from .scene import MAX_SIZE, load_scene_telling
 
 __all__ = ["HELP", "add_arguments", "run", "JSON_KEYS"]
 
-HELP = ("fit the unit to a scene (built-in or a .glb or .gltf file): the cure its UVs need (the "
-        "converted map or the asset's frame), the reference axis, the cheapest ROM and widths "
-        "within an image-error budget against the classic picture, saved as a configuration")
+HELP = (f"fit the unit to a scene (built-in or a {suffixes_text()} file): the cure its UVs need "
+        f"(the converted map or the asset's frame), the reference axis, the cheapest ROM and "
+        f"widths within an image-error budget against the classic picture, saved as a "
+        f"configuration")
 
 #: The keys ``--json`` prints first, in this order (more follow them).
 JSON_KEYS = ("scene", "config", "rom_bits", "paper_rom_bits", "dsp", "lut", "psnr_db",
@@ -43,9 +45,9 @@ _budget.__name__ = "budget"       # argparse's message: "invalid budget value: '
 
 
 def add_arguments(parser):
-    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb|PATH.gltf",
-                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF 2.0 file "
-                             f"(.glb or .gltf) with a normal map")
+    parser.add_argument("--scene", required=True, metavar=f"NAME|{path_metavar()}",
+                        help=f"a built-in scene ({', '.join(SCENES)}) or "
+                             f"{files_text(versions=True)} with a normal map")
     parser.add_argument("--budget", type=_budget, default=DEFAULT_BUDGET, metavar="LEVELS",
                         help=f"8-bit levels by which any pixel may be farther from the "
                              f"classic picture than float64 formula (9)'s (default: "

@@ -6,6 +6,7 @@ import sys
 import warnings
 
 from tangent_unit.scenes import SCENES, SceneWarning, load_scene, write_scene
+from tangent_unit.scenes.formats import files_text, path_metavar, suffixes_text
 from tangent_unit.scenes.recommend import RECOMMENDED, recommended_config
 from tangent_unit.scenes.skip import SKIP_PIXELS
 from ..cli import CommandError
@@ -14,7 +15,7 @@ from ._progress import add_quiet_argument, busy
 
 __all__ = ["HELP", "add_arguments", "run", "load_scene_telling", "MAX_SIZE"]
 
-HELP = ("render a scene (built-in or a .glb or .gltf file) the classic way and through a "
+HELP = (f"render a scene (built-in or a {suffixes_text()} file) the classic way and through a "
         "configuration (a tile through the RTL too): pictures, an error heat map and "
         "DIR/scene.json")
 
@@ -23,9 +24,9 @@ MAX_SIZE = 2048
 
 
 def add_arguments(parser):
-    parser.add_argument("--scene", required=True, metavar="NAME|PATH.glb|PATH.gltf",
-                        help=f"a built-in scene ({', '.join(SCENES)}) or a glTF 2.0 file "
-                             f"(.glb or .gltf) with a normal map")
+    parser.add_argument("--scene", required=True, metavar=f"NAME|{path_metavar()}",
+                        help=f"a built-in scene ({', '.join(SCENES)}) or "
+                             f"{files_text(versions=True)} with a normal map")
     add_config_argument(parser, default=None,
                         default_help=f"{RECOMMENDED}, the one the project recommends")
     parser.add_argument("-o", "--output", required=True, metavar="DIR",
