@@ -1,7 +1,11 @@
 """Rewrite the generated parts of docs/ from the code: ``python docs/regenerate.py``.
 
 The tests fail when any of these parts is stale; this puts them back in step. Each part is
-the output of a command, so a reader can run the same command and see the same text.
+the output of a command, so a reader can run the same command and see the same text. The
+generators live beside this file, in :mod:`docs.generators` (``python -m docs.generators.NAME``
+runs one); the formal table (``python -m docs.generators.formal --write``) and the external
+simulators' table (``python -m docs.generators.external --write``) of ``docs/verification.md``
+are rewritten only by their own commands.
 
 ``docs/baseline.md`` holds the classic baseline's measured choices, its ``tangent-unit
 baseline`` report and its ``tangent-unit synth`` rows (from the cache; ``--skip-fpga``
@@ -35,23 +39,24 @@ sys.path.insert(0, str(DOCS.parent))
 from tangent_unit.bench.growth import GROWTH_TARGET                                  # noqa: E402
 from tangent_unit.bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
 from tangent_unit.fpga import TARGETS, synthesize                                   # noqa: E402
-from tangent_unit.models.baseline import CLASSIC_PRESETS                             # noqa: E402
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS                             # noqa: E402
 from tangent_unit.fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
 from tangent_unit.fpga.flow import result_key                                       # noqa: E402
-from tangent_unit.fpga.baseline_doc import collect_baseline, render_baseline_synth    # noqa: E402
-from tangent_unit.fpga.board_doc import collect as collect_boards, render_board_doc  # noqa: E402
-from tangent_unit.fpga.doc import collect, render_fpga_doc, shipped_entries         # noqa: E402
-from tangent_unit.models.baseline_choices import choice_table                      # noqa: E402
+from tangent_unit.models.families.classic.choices import choice_table                      # noqa: E402
 from tangent_unit.models.config import preset                                        # noqa: E402
 from tangent_unit.models.files import atomic_write                                  # noqa: E402
 from tangent_unit.models.stress import format_report, run_stress                    # noqa: E402
-from tangent_unit.rtl.schedule_doc import render_schedule_doc                        # noqa: E402
-from tangent_unit.scenes.doc import measure as measure_scenes, render_doc as render_scenes_doc  # noqa: E402
-from tangent_unit.scenes.asset_doc import measure_assets, render_assets_doc          # noqa: E402
 from tangent_unit.sim.mutation_runner import with_report                             # noqa: E402
 from tangent_unit.cli import main                                      # noqa: E402
 from tangent_unit.commands.config import render_markdown               # noqa: E402
 from tangent_unit.commands.rom import render_table                     # noqa: E402
+from docs.generators.assets import measure_assets, render_assets_doc               # noqa: E402
+from docs.generators.baseline import collect_baseline, render_baseline_synth        # noqa: E402
+from docs.generators.board import collect as collect_boards, render_board_doc       # noqa: E402
+from docs.generators.fpga import collect, render_fpga_doc, shipped_entries          # noqa: E402
+from docs.generators.scenes import measure as measure_scenes                        # noqa: E402
+from docs.generators.scenes import render_doc as render_scenes_doc                  # noqa: E402
+from docs.generators.schedule import render_schedule_doc                            # noqa: E402
 
 STRESS_PRESETS = ("paper", "accurate")
 BUDGET_PRESETS = ("paper", "accurate")

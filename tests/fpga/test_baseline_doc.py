@@ -7,10 +7,10 @@ from pathlib import Path
 import pytest
 
 from tangent_unit.fpga import synthesize
-from tangent_unit.fpga.baseline_doc import BASELINE_DOC_CONFIGS, render_baseline_synth
-from tangent_unit.fpga.doc import HEADER, RANGE_COLUMN, row_cells
 from tangent_unit.fpga.targets import TARGETS
-from tangent_unit.models.baseline import classic_preset
+from tangent_unit.models.families.classic.config import classic_preset
+from docs.generators.baseline import BASELINE_DOC_CONFIGS, render_baseline_synth
+from docs.generators.fpga import HEADER, RANGE_COLUMN, row_cells
 from tests.fpga.runs import requires_tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "baseline.md"

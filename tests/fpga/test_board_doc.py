@@ -1,5 +1,5 @@
 """docs/board.md against the code: its rows, its tool versions, and its ``paper-closed``
-iCEBreaker row against the session's fresh build (see fpga/board_doc.py)."""
+iCEBreaker row against the session's fresh build (see docs/generators/board.py)."""
 
 from pathlib import Path
 import re
@@ -7,10 +7,10 @@ import re
 import pytest
 
 from tangent_unit.fpga.bitstream import board_tool_versions
-from tangent_unit.fpga.board_doc import BOARD_HEADER, BOARD_ROWS, row_cells
 from tangent_unit.fpga.boards import BOARDS
 from tangent_unit.models.config import preset
 from tangent_unit.fpga import board_config
+from docs.generators.board import BOARD_HEADER, BOARD_ROWS, row_cells
 from tests.fpga.runs import requires_tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "board.md"

@@ -1,5 +1,5 @@
 """docs/fpga.md against the code: its shape, its tool versions, and its seed-1 ``paper`` rows
-against the session's fresh runs (see fpga/doc.py for why not the whole table)."""
+against the session's fresh runs (see docs/generators/fpga.py for why not the whole table)."""
 
 from pathlib import Path
 import re
@@ -7,8 +7,8 @@ import re
 import pytest
 
 from tangent_unit.fpga import tool_versions
-from tangent_unit.fpga.doc import HEADER, RANGE_COLUMN, doc_configs, row_cells
 from tangent_unit.fpga.targets import TARGETS
+from docs.generators.fpga import HEADER, RANGE_COLUMN, doc_configs, row_cells
 from tests.fpga.runs import requires_tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "fpga.md"

@@ -1,13 +1,13 @@
 from pathlib import Path
 
-from tangent_unit.rtl.schedule_doc import render_schedule_doc
+from docs.generators.schedule import render_schedule_doc
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "schedule.md"
 
 
 def test_doc_matches_code():
     assert DOC.read_text(encoding="utf-8") == render_schedule_doc(), (
-        "docs/schedule.md is stale: run `python -m tangent_unit.rtl.schedule_doc > docs/schedule.md`")
+        "docs/schedule.md is stale: run `python -m docs.generators.schedule > docs/schedule.md`")
 
 
 def test_doc_states_ii_and_latency():

@@ -6,7 +6,7 @@ import pytest
 
 @pytest.fixture(scope="session")
 def doc_rows():
-    from tangent_unit.scenes.doc import measure
+    from docs.generators.scenes import measure
     return measure()
 
 
@@ -14,7 +14,7 @@ def doc_rows():
 def asset_rows():
     """docs/assets.md's measurements (every asset before and after), which docs/scenes.md's
     table of every asset shares."""
-    from tangent_unit.scenes.asset_doc import measure_assets
+    from docs.generators.assets import measure_assets
     return measure_assets()
 
 

@@ -4,14 +4,14 @@ from pathlib import Path
 
 import pytest
 
-from tangent_unit.scenes.asset_doc import ASSET_TIME_HEADING, render_assets_doc
+from docs.generators.assets import ASSET_TIME_HEADING, render_assets_doc
 from tangent_unit.scenes.recommend import BEST, RECOMMENDED
 from tests.tolerances import (BEST_SCENE_PSNR_DB, BEST_SCENE_WORST_LEVELS,
                               MIRRORED_CONVERTED_WORST_LEVELS, SCENE_PSNR_DB,
                               SCENE_WORST_LEVELS)
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "assets.md"
-STALE = "docs/assets.md is stale: run `python -m tangent_unit.scenes.asset_doc > docs/assets.md`"
+STALE = "docs/assets.md is stale: run `python -m docs.generators.assets > docs/assets.md`"
 #: The one asset whose bevels keep it off the bar (docs/assets.md says why).
 BEVELLED = "barrel"
 

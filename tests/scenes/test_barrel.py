@@ -4,7 +4,7 @@ map against the classic picture with the asset's map (the doc's measurements).""
 import pytest
 
 from tangent_unit.models.axes import AXES
-from tangent_unit.scenes.doc import DOC_PRESETS
+from docs.generators.scenes import DOC_PRESETS
 from tests.tolerances import BEST_PRESET_PSNR_DB, CONVERSION_PSNR_DB, CONVERSION_WORST_LEVELS
 
 

@@ -1,9 +1,9 @@
 from pathlib import Path
 
-from tangent_unit.scenes.doc import TIME_HEADING, render_doc
+from docs.generators.scenes import TIME_HEADING, render_doc
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "scenes.md"
-STALE = "docs/scenes.md is stale: run `python -m tangent_unit.scenes.doc > docs/scenes.md`"
+STALE = "docs/scenes.md is stale: run `python -m docs.generators.scenes > docs/scenes.md`"
 
 
 def test_doc_is_current(doc_rows, asset_rows):

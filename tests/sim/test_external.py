@@ -9,16 +9,16 @@ import numpy as np
 import pytest
 
 from tangent_unit.models.config import PRESETS, preset
-from tangent_unit.models.rom import rom_address, rom_cells, rom_key, rom_ny_cells
+from tangent_unit.models.families.formula9.rom import rom_address, rom_cells, rom_key, rom_ny_cells
 from tangent_unit.sim import icarus, random_vectors, rom_cell_vectors, verilator
 from tangent_unit.sim.external import run_external
 from tangent_unit.sim.mutations import NotApplicable, mutate
 from tangent_unit.sim.vectors import ny_sweep_vectors
 from tangent_unit.rtl.export import export_files, VERILOG_FILE
 from tangent_unit.rtl.schedule import schedule_for
+from docs.generators.external import doc_row, run_stream
 from tests.rtl.inputs import mixed_inputs
 from ._tools import require
-from .external_doc import doc_row, run_stream
 
 pytestmark = [pytest.mark.slow, pytest.mark.sim]
 
@@ -73,7 +73,7 @@ def test_verilator_bit_exact_under_stalls(name, tmp_path, record_property):
         assert np.isin(np.concatenate([lo[used], hi[used]]), np.abs(n[:, 1])).all()
     elif config.r_from == "rsqrt":
         # The table on the normalized m: every cell from m = 1 up is read.
-        from tangent_unit.models.rsqrt import rsqrt_address, rsqrt_layout
+        from tangent_unit.models.families.rsqrt.datapath import rsqrt_address, rsqrt_layout
         address, _, _ = rsqrt_address(n, config)
         low = rsqrt_layout(config)[2]
         assert set(range(low, config.rom_entries)) <= set(np.unique(address).tolist())
@@ -120,7 +120,7 @@ def _check_doc(name, column, run):
     assert row is not None and row[column:column + 2] == (len(run.result.codes),
                                                           run.result.cycles), (
         f"docs/verification.md's simulator table is stale for {name}: run python -m "
-        f"tests.sim.external_doc --write")
+        f"docs.generators.external --write")
 
 
 #: Planted bugs in the exported text and the kinds of mismatch each must raise.

@@ -20,7 +20,7 @@ from ._tools import require
 
 #: Every preset (each runs one of the schedules: accurate the ii2 one with wider formats, nxz
 #: the pipelined one with ten multipliers), in both forms. ``floor`` (its six proofs take
-#: about 40 s on two cores) is proved by ``python -m tangent_unit.sim.formal_doc`` only, for the table in
+#: about 40 s on two cores) is proved by ``python -m docs.generators.formal`` only, for the table in
 #: docs/verification.md; its tag walk is checked below.
 PRESETS = ["paper", "paper-ii2", "paper-pipelined", "accurate", "nxz"]
 FORMS = ["drawn", "closed"]

@@ -1,4 +1,4 @@
-"""The table of formal proofs in docs/verification.md is the one `python -m tangent_unit.sim.formal_doc`
+"""The table of formal proofs in docs/verification.md is the one `python -m docs.generators.formal`
 writes for the code as it is: every preset in both forms, every task, the code's k."""
 
 from pathlib import Path
@@ -6,10 +6,11 @@ from pathlib import Path
 import pytest
 
 from tangent_unit.sim import formal
-from tangent_unit.sim.formal_doc import END, expected_keys, main, render, table_keys
+from docs.generators.formal import END, expected_keys, main, render, table_keys
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "verification.md"
-STALE = "docs/verification.md's formal table is stale: run `python -m tangent_unit.sim.formal_doc --write`"
+STALE = ("docs/verification.md's formal table is stale: run `python -m docs.generators.formal "
+         "--write`")
 
 
 def test_the_doc_table_covers_every_proof_of_the_code():
@@ -39,4 +40,4 @@ def test_write_needs_every_preset(capsys):
         main(["--write", "--config", "paper"])
     assert stop.value.code == 2
     assert capsys.readouterr().err.splitlines()[-1] == \
-        "python -m tangent_unit.sim.formal_doc: error: --write needs every preset: leave out --config"
+        "python -m docs.generators.formal: error: --write needs every preset: leave out --config"

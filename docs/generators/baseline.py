@@ -6,10 +6,10 @@ is missing: about a minute a run); ``tests/fpga/test_baseline_doc.py`` checks th
 against the results.
 """
 
-from tangent_unit.models.baseline import CLASSIC_PRESETS
-from .doc import HEADER, RANGE_COLUMN, row_cells
-from .flow import synthesize
-from .targets import TARGETS
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
+from tangent_unit.fpga.flow import synthesize
+from tangent_unit.fpga.targets import TARGETS
+from .fpga import HEADER, RANGE_COLUMN, row_cells
 
 __all__ = ["BASELINE_DOC_CONFIGS", "collect_baseline", "render_baseline_synth"]
 

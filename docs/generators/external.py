@@ -1,6 +1,6 @@
 """The Verilator and Icarus table of ``docs/verification.md`` section 2, from the very streams
 the default test run simulates (``tests/sim/test_external.py``): ``python -m
-tests.sim.external_doc --write`` rewrites it (about two minutes). The vectors and cycles are
+docs.generators.external --write`` rewrites it (about two minutes). The vectors and cycles are
 exact functions of the streams' seeds, so the tests check them against the doc; the speeds
 are this machine's."""
 
@@ -15,7 +15,7 @@ from tangent_unit.models.reference import random_frames
 from tangent_unit.sim import icarus, verilator
 from tangent_unit.sim.external import run_external
 
-DOC = Path(__file__).resolve().parents[2] / "docs" / "verification.md"
+DOC = Path(__file__).resolve().parents[1] / "verification.md"
 HEADER = ("| preset | Verilator vectors | cycles | cycles/s | Icarus vectors | cycles | "
           "cycles/s |")
 

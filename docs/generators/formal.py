@@ -1,7 +1,7 @@
 """The table of formal proofs in docs/verification.md, measured.
 
-``python -m tangent_unit.sim.formal_doc`` runs every task of :data:`sim.formal.TASKS` (k-induction at
-:data:`sim.formal.INDUCTION_DEPTH`) on every preset in both forms, drawn and timing-closed,
+``python -m docs.generators.formal`` runs every task of :data:`sim.formal.TASKS` (k-induction
+at :data:`sim.formal.INDUCTION_DEPTH`) on every preset in both forms, drawn and timing-closed,
 and prints the table with the machine and the tool versions that made it; ``--write`` puts it
 into docs/verification.md between its markers. The tests check that the table in the doc
 covers the presets, forms, tasks and k of the code (:func:`table_keys`); its times are
@@ -20,15 +20,15 @@ import tempfile
 
 from tangent_unit.models.config import PRESETS
 from tangent_unit.models.files import atomic_write
-from . import formal
+from tangent_unit.sim import formal
 
 __all__ = ["FORMS", "BEGIN", "END", "measure", "machine", "render", "table_keys",
            "expected_keys", "main"]
 
 FORMS = ("drawn", "closed")
-BEGIN = "<!-- formal proofs: python -m tangent_unit.sim.formal_doc --write -->"
+BEGIN = "<!-- formal proofs: python -m docs.generators.formal --write -->"
 END = "<!-- end of formal proofs -->"
-DOC = Path(__file__).resolve().parent.parent / "docs" / "verification.md"
+DOC = Path(__file__).resolve().parents[1] / "verification.md"
 
 
 def _task(props):
@@ -132,8 +132,8 @@ def expected_keys():
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m tangent_unit.sim.formal_doc", description=__doc__
-                                     .split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m docs.generators.formal",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--write", action="store_true", help=f"rewrite the table in {DOC}")
     parser.add_argument("--config", action="append", choices=list(PRESETS),
                         help="only this preset (repeatable; the doc needs all)")
