@@ -2,13 +2,12 @@
 through Amaranth's own platform flow (amaranth-boards' platform, ``platform.prepare`` and
 the build script it writes), run with the YoWASP tools.
 
-The script runs what its environment names (``YOSYS``, ``NEXTPNR_ICE40``, ``ICEPACK``;
-``NEXTPNR_ECP5``, ``ECPPACK``): the YoWASP launchers beside this Python. Amaranth's options
-add to it:
+The script runs what its environment names (the family's ``build_tools``: ``YOSYS``,
+``NEXTPNR_*``, ``*PACK``): the YoWASP launchers beside this Python. Amaranth's options add
+to it:
 
-- ``synth_opts="-dsp"`` on iCE40: Amaranth's script runs ``synth_ice40`` without it, and
-  then Yosys maps every multiplier to logic (the ``paper`` unit took 0 SB_MAC16 and 89 % of
-  the UP5K's logic cells that way). ``synth_ecp5`` uses the MULT18X18D blocks by default.
+- ``synth_opts``: the family's ``board_synth_opts`` (iCE40: ``-dsp``, without which
+  Amaranth's script maps every multiplier to logic);
 - ``script_after_synth``: a ``stat -json`` of the synthesized design (the resources);
 - ``nextpnr_opts``: the placement seed, ``--report`` (Fmax and the placed utilization, read
   by :mod:`fpga.reports` as the synth flow reads them) and ``--timing-allow-fail``, so that a
@@ -72,11 +71,7 @@ def board_tool_versions(spec):
 
 
 def _options(target, seed, dsp):
-    if target.family == "ice40":
-        synth = "-dsp" if dsp else ""
-    else:
-        synth = "" if dsp else "-nodsp"
-    return {"synth_opts": synth,
+    return {"synth_opts": target.fpga_family.board_synth_opts[dsp],
             "script_after_synth": f"tee -q -o {DESIGN}.stat.json stat -json",
             "nextpnr_opts": f"--seed {seed} --timing-allow-fail --report {DESIGN}.report.json"}
 

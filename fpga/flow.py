@@ -182,7 +182,8 @@ def _write(directory, files):
 
 
 def _unit_cost(counts, target):
-    """What the unit takes of each capacity: carries take LUT positions on ECP5."""
+    """What the unit takes of each capacity: a carry takes the LUT positions its family
+    says (``carry_luts``: two on ECP5)."""
     return {"dsp": counts["dsp"], "bram": counts["bram"], "ff": counts["ff"],
             "lut": counts["lut"] + target.carry_luts * counts["carry"]}
 

@@ -4,7 +4,7 @@ Yosys synthesizes the exported ``tangent_unit.v`` alone with the commands :func:
 uses inside the harness (the target's script, its timing-closed variant for a timing-closed
 unit, the same multipliers in logic), and writes the netlist of vendor primitives (LUTs,
 carries, flip-flops, SB_MAC16 or MULT18X18D, block RAMs). A second Yosys run replaces each
-primitive by Yosys's own simulation model of it (``cells_sim.v`` of the target's family) and
+primitive by Yosys's own simulation model of it (the family's ``cell_models``) and
 writes plain Verilog, which the stream bench of :mod:`sim.external` runs under Icarus
 against the bit-exact model: every bit of every output and every cycle's handshake. This is
 what checks the DSP packing (which registers went into the blocks, which sums into their
@@ -19,6 +19,7 @@ from tangent_unit.sim import icarus
 from tangent_unit.sim.external import run_external
 from ._tools import TOOL_TIMEOUT_S, ToolError, read_json
 from .flow import _shapes, _yosys, unit_script
+from .families import FPGA_FAMILIES
 from .targets import TARGETS, target as find_target
 
 __all__ = ["netlist_verilog", "run_netlist", "NETLIST_FILE", "MODELLED_FAMILIES"]
@@ -26,8 +27,9 @@ __all__ = ["netlist_verilog", "run_netlist", "NETLIST_FILE", "MODELLED_FAMILIES"
 #: The synthesized netlist, as Yosys writes it (JSON), in the working folder.
 NETLIST_FILE = "netlist.json"
 #: The device families whose every primitive the flow uses has a simulation model in
-#: Yosys's library (ECP5's MULT18X18D and DP16KD have none there).
-MODELLED_FAMILIES = ("ice40",)
+#: Yosys's library (their ``cell_models``).
+MODELLED_FAMILIES = tuple(name for name, f in FPGA_FAMILIES.items()
+                          if f.cell_models is not None)
 
 
 def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIMEOUT_S):
@@ -43,11 +45,11 @@ def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIME
         Yosys is missing or failed (the message names its log).
     """
     spec = find_target(target)
-    if spec.family not in MODELLED_FAMILIES:
+    if spec.fpga_family.cell_models is None:
         raise ValueError(f"target {spec.name!r} cannot be simulated gate by gate: Yosys has "
                          f"no simulation model of its {spec.dsp_cell}; expected one of "
                          + ", ".join(t.name for t in TARGETS.values()
-                                     if t.family in MODELLED_FAMILIES))
+                                     if t.fpga_family.cell_models is not None))
     os.makedirs(directory, exist_ok=True)
     files = export_files(config)
     shapes = os.path.join(directory, "shapes")
@@ -69,7 +71,7 @@ def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIME
     # flattened into the unit.
     _yosys(directory, "\n".join([
         f"read_json {NETLIST_FILE}", f"delete =* ={TOP_NAME} %d",
-        f"read_verilog -overwrite +/{spec.family}/cells_sim.v",
+        f"read_verilog -overwrite {spec.fpga_family.cell_models}",
         "setattr -mod -unset lib_whitebox", "setattr -mod -unset whitebox",
         "setattr -mod -unset blackbox", f"hierarchy -top {TOP_NAME}", "proc", "flatten",
         "opt_clean", "write_verilog -noattr gates.v"]) + "\n",

@@ -5,6 +5,7 @@ Each reader takes the parsed JSON (or the log's text) and returns plain values, 
 can feed them small hand-written reports.
 """
 
+import functools
 import re
 
 from .harness import MulShape
@@ -94,12 +95,16 @@ def placed_utilization(report, target):
     return {resource: dict(util[name]) for resource, name in target.placed.items()}
 
 
-_SUFFIX = re.compile(r"(_(TRELLIS|SB|MULT18X18D|DP16KD|CCU2C|LUT4|PFUMX|L6MUX21)_.*"
-                     r"|\$CCU2.*|\$CARRY.*|_LC|_DSP|_RAM)$")
-
-
-#: What nextpnr appends to a Yosys cell's name when it packs it (iCE40 logic cells, DSPs, RAMs).
-_PACKED = re.compile(r"(_LC|_DSP|_RAM|_DFFLC)$")
+@functools.cache
+def _packing_patterns():
+    """What nextpnr appends to a cell's name when it packs it, any family's: ``(suffix,
+    name)``, the suffixes removed from a name told in words, and those behind which the Yosys
+    cell's own name stands."""
+    from .families import FPGA_FAMILIES
+    families = FPGA_FAMILIES.values()
+    suffix = "|".join(p for f in families for p in f.packed_suffixes)
+    name = "|".join(p for f in families for p in f.packed_names)
+    return re.compile(f"({suffix})$"), re.compile(f"({name})$")
 
 
 def _short(cell, prefix="dut."):
@@ -110,7 +115,7 @@ def _short(cell, prefix="dut."):
         name = cell[len(prefix):] if cell.startswith(prefix) else f"harness.{cell}"
     else:
         name = cell
-    return _SUFFIX.sub("", name) or name
+    return _packing_patterns()[0].sub("", name) or name
 
 
 def _cell_types(netlist):
@@ -136,13 +141,14 @@ def critical_path(report, netlist, target, *, prefix="dut."):
         return None
     steps = paths[0]["path"]
     types = _cell_types(netlist)
+    packed = _packing_patterns()[1]
     hard = set(target.cells["dsp"]) | set(target.cells["bram"])
     through = []
     for step in steps:
         if step["type"] != "logic":
             continue
         cell = step["from"]["cell"]
-        found = types.get(cell) or types.get(_PACKED.sub("", cell))
+        found = types.get(cell) or types.get(packed.sub("", cell))
         if found in hard and (not through or through[-1][1] != cell):
             through.append((found, cell))
     logic = sum(s["delay"] for s in steps if s["type"] != "routing")
@@ -150,7 +156,7 @@ def critical_path(report, netlist, target, *, prefix="dut."):
     source, sink = steps[0]["from"]["cell"], steps[-1]["to"]["cell"]
 
     def typed(cell):
-        found = types.get(cell) or types.get(_PACKED.sub("", cell))
+        found = types.get(cell) or types.get(packed.sub("", cell))
         return f"{found} {_short(cell, prefix)}" if found else _short(cell, prefix)
     middle = "".join(f" -> {typed(cell)}" for _, cell in through)
     logic_steps = sum(1 for s in steps if s["type"] == "logic")
@@ -162,32 +168,10 @@ def critical_path(report, netlist, target, *, prefix="dut."):
             "logic_steps": logic_steps}
 
 
-def _ice40_registered(p):
-    """SB_MAC16: operands from its input registers (A_REG, B_REG) and the product from a
-    register: the accumulator's (output select 01), the 16x16 pipeline register (select 11
-    with PIPELINE_16x16_MULT_REG2), or the partial-product registers Yosys's ``ice40_dsp``
-    packs an output register into (select 11 with PIPELINE_16x16_MULT_REG1 and both 8x8
-    registers)."""
-    partial = (p.get("PIPELINE_16x16_MULT_REG1") == 1 and p.get("TOP_8x8_MULT_REG") == 1
-               and p.get("BOT_8x8_MULT_REG") == 1)
-
-    def half(select):
-        return select == 1 or (select == 3 and (p.get("PIPELINE_16x16_MULT_REG2") == 1
-                                                or partial))
-    return (p.get("A_REG") == 1 and p.get("B_REG") == 1
-            and half(p.get("TOPOUTPUT_SELECT")) and half(p.get("BOTOUTPUT_SELECT")))
-
-
-def _ecp5_registered(p):
-    """MULT18X18D: both input registers and the output register clocked (default NONE)."""
-    return all(p.get(name, "NONE") not in ("NONE", None)
-               for name in ("REG_INPUTA_CLK", "REG_INPUTB_CLK", "REG_OUTPUT_CLK"))
-
-
 def dsp_registration(netlist, target, *, prefix=""):
     """``(registered, total)``: how many DSP cells whose name starts with ``prefix`` use their
-    own input and output registers."""
-    check = _ice40_registered if target.family == "ice40" else _ecp5_registered
+    own input and output registers (as the target's family judges them)."""
+    check = target.fpga_family.dsp_registered
     registered = total = 0
     for module in netlist["modules"].values():
         for name, cell in module["cells"].items():

@@ -47,7 +47,7 @@ def _coarse_of_the_help():
 @pytest.mark.slow
 @pytest.mark.skipif(not TOOLS_INSTALLED, reason="the YoWASP tools are not installed")
 def test_ice40_script_is_synth_ice40s_own_but_for_the_slice_width():
-    from tangent_unit.fpga.targets import ICE40_MIN_SLICE, ICE40_SYNTH
+    from tangent_unit.fpga.families.ice40 import ICE40_MIN_SLICE, ICE40_SYNTH
     assert ICE40_SYNTH[0] == "synth_ice40 -dsp -top {top} -run begin:coarse"
     assert ICE40_SYNTH[-1] == "synth_ice40 -dsp -top {top} -run map_ram:"
     ours = [line.replace(f"MINWIDTH={ICE40_MIN_SLICE} ", "MINWIDTH=2 ")
@@ -72,7 +72,7 @@ def test_the_timing_closed_ice40_script_keeps_products_in_their_registers():
     DSP packing: no sum folded into an SB_MAC16's adder (its output would run unregistered),
     and no synchronous reset inferred ahead of it (an operand register split into a reset
     bit and the rest is no input register of a block)."""
-    from tangent_unit.fpga.targets import ICE40_CLOSED_SYNTH, ICE40_SYNTH
+    from tangent_unit.fpga.families.ice40 import ICE40_CLOSED_SYNTH, ICE40_SYNTH
     changed = [(ours, closed) for ours, closed in zip(ICE40_SYNTH, ICE40_CLOSED_SYNTH)
                if ours != closed]
     assert len(ICE40_SYNTH) == len(ICE40_CLOSED_SYNTH)
