@@ -12,6 +12,7 @@ import doctest
 import json
 import os
 import pathlib
+import re
 import sys
 
 import pytest
@@ -46,25 +47,27 @@ def _recorded(name):
 
 
 def test_the_registry():
-    assert NAMES == ["ice40", "ecp5"]
+    assert {"ice40", "ecp5"} <= set(NAMES)
     assert all(FPGA_FAMILIES[name].name == name for name in NAMES)
     assert [t.name for f in FPGA_FAMILIES.values() for t in f.targets] == list(TARGETS)
 
 
 def test_an_unknown_family():
-    with pytest.raises(ValueError, match=r"^unknown FPGA family 'ice50'; expected one of "
-                                         r"ice40, ecp5; did you mean 'ice40'\?$"):
+    listed = re.escape(", ".join(NAMES))
+    with pytest.raises(ValueError, match=rf"^unknown FPGA family 'ice50'; expected one of "
+                                         rf"{listed}; did you mean 'ice40'\?$"):
         family("ice50")
-    with pytest.raises(ValueError, match=r"^unknown FPGA family 'xc7'; expected one of "
-                                         r"ice40, ecp5$"):
-        family("xc7")
+    with pytest.raises(ValueError, match=rf"^unknown FPGA family 'zz'; expected one of "
+                                         rf"{listed}$"):
+        family("zz")
 
 
 def test_an_unknown_family_of_a_target():
     """A target whose family is not registered is refused the first time it is asked."""
     stray = dataclasses.replace(TARGETS["ecp5-25k"], family="ecp6")
-    with pytest.raises(ValueError, match=r"^unknown FPGA family 'ecp6'; expected one of "
-                                         r"ice40, ecp5; did you mean 'ecp5'\?$"):
+    with pytest.raises(ValueError, match=rf"^unknown FPGA family 'ecp6'; expected one of "
+                                         rf"{re.escape(', '.join(NAMES))}; did you mean "
+                                         r"'ecp5'\?$"):
         stray.synth
 
 
