@@ -8,6 +8,7 @@ here.
 """
 
 from tangent_unit.fpga import TARGETS, synthesize
+from tangent_unit.models.rom import rom_image
 
 __all__ = ["HARDWARE_KEYS", "hardware", "rom_bits"]
 
@@ -20,17 +21,8 @@ HARDWARE_KEYS = ("fits", "overflow", "dsp", "lut", "carry", "ff", "bram", "fmax_
 def rom_bits(config):
     """Bits of the unit's ROM: entries x word width (the baseline's rsqrt table: R0 and D
     side by side in a word; the renormalizing datapath's: C0 and D)."""
-    from tangent_unit.models.baseline import is_classic
-    if is_classic(config):
-        from tangent_unit.models.baseline_datapath import rsqrt_words
-        words, width, _ = rsqrt_words(config)
-        return len(words) * width
-    if config.r_from == "rsqrt":
-        # The renormalizing datapath's table: C0 and D side by side in a word.
-        from tangent_unit.models.rsqrt import rsqrt_words
-        words, width, _ = rsqrt_words(config)
-        return len(words) * width
-    return config.rom_entries * config.rom_format.width
+    image = rom_image(config)
+    return len(image.words) * image.width
 
 
 def hardware(config, *, targets=tuple(TARGETS), seed=1, progress=None):

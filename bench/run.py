@@ -14,8 +14,9 @@ import numpy as np
 
 from tangent_unit.fpga import TARGETS, tool_versions
 from tangent_unit.fpga.measured import doc_configs
-from tangent_unit.models.baseline import CLASSIC_PRESETS
-from tangent_unit.models.baseline_model import classic_codes, classic_model_errors, frames_about
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
+from tangent_unit.models.families.classic.model import (classic_codes, classic_model_errors,
+                                                        frames_about)
 from tangent_unit.models.config import PRESETS
 from tangent_unit.models.fixed import FixedFormat
 from . import accuracy, growth, speed
@@ -101,7 +102,7 @@ def accuracy_side(*, presets=tuple(PRESETS), quick=False, seed=0, with_growth=Fa
 
 def baseline_error_side(config, a, n):
     """The baseline's error per band on the common vectors: each (A, N) pair given the
-    interpolated pixel frame :func:`models.baseline_model.frames_about` builds around N (its
+    interpolated pixel frame :func:`models.families.classic.model.frames_about` builds around N (its
     own stress cases are in ``tangent-unit baseline``)."""
     return accuracy.errors_by_band(classic_model_errors(config, a, n), n[:, 1])
 

@@ -39,10 +39,10 @@ sys.path.insert(0, str(DOCS.parent))
 from tangent_unit.bench.growth import GROWTH_TARGET                                  # noqa: E402
 from tangent_unit.bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
 from tangent_unit.fpga import TARGETS, synthesize                                   # noqa: E402
-from tangent_unit.models.baseline import CLASSIC_PRESETS                             # noqa: E402
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS                             # noqa: E402
 from tangent_unit.fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
 from tangent_unit.fpga.flow import result_key                                       # noqa: E402
-from tangent_unit.models.baseline_choices import choice_table                      # noqa: E402
+from tangent_unit.models.families.classic.choices import choice_table                      # noqa: E402
 from tangent_unit.models.config import preset                                        # noqa: E402
 from tangent_unit.models.files import atomic_write                                  # noqa: E402
 from tangent_unit.models.stress import format_report, run_stress                    # noqa: E402

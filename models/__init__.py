@@ -8,12 +8,13 @@ from .fixed_model import FixedResult, encode_inputs, transform_codes, transform_
     transform_floats
 from .reference import (closed_form, implicit_frame, inverse_transform, normalize,
                         polar_rotation, tbn_transform)
-from .rom import r_exact, rom_address, rom_cells, rom_codes
+from .families.formula9.rom import r_exact, rom_address, rom_cells
+from .rom import rom_codes
 from .romfile import rom_contents, rom_metadata
 from .budget import error_bound
 from .stress import run_stress, stress_cases
-from .baseline import CLASSIC_PRESETS, ClassicConfig, classic_preset
-from .baseline_model import classic_codes, classic_reference
+from .families.classic.config import CLASSIC_PRESETS, ClassicConfig, classic_preset
+from .families.classic.model import classic_codes, classic_reference
 
 __all__ = ["Config", "PRESETS", "preset", "FixedFormat", "Flag", "RTL_FLAG_BITS",
            "FixedResult", "encode_inputs", "transform_codes", "transform_columns",

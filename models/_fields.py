@@ -1,5 +1,5 @@
 """The field checks that every frozen configuration dataclass makes (formula (9)'s
-:class:`~models.config.Config` and the baseline's :class:`~models.baseline.ClassicConfig`),
+:class:`~models.config.Config` and the baseline's :class:`~models.families.classic.config.ClassicConfig`),
 with one wording of their errors."""
 
 from tangent_unit.registry import did_you_mean

@@ -7,10 +7,12 @@ import numpy as np
 
 from .reference import normalize, unit_normal
 
-__all__ = ["StressCase", "CASE_NAMES", "DEFAULT_COUNT", "stress_cases"]
+__all__ = ["StressCase", "CASE_NAMES", "DEFAULT_COUNT", "UNIT_INPUT_TOLERANCE", "stress_cases"]
 
 #: Random vectors in each randomly drawn case (the structured cases have their own sizes).
 DEFAULT_COUNT = 1024
+#: Intended vectors whose lengths are within this of 1 count as unit vectors (float64 noise).
+UNIT_INPUT_TOLERANCE = 1e-12
 
 #: The cases, in the order :func:`stress_cases` returns them.
 CASE_NAMES = ("pole-band", "pole-exact", "non-unit-a", "non-unit-n", "a-equals-n",

@@ -17,7 +17,7 @@ import numpy as np
 from .fixed_model import transform_codes
 from .flags import Flag
 from .reference import closed_form, implicit_frame, normalize, unit_normal
-from .rom import rom_ny_cells
+from .families.formula9.rom import rom_ny_cells
 
 __all__ = ["Measured", "errors_of", "adversarial_inputs", "measure_bands", "local_search"]
 

@@ -26,19 +26,12 @@ import math
 from tangent_unit.registry import Registry
 from ._fields import check_choices, check_name, coerce_formats, did_you_mean
 from .axes import AXES
+from .families import family_of, r_sources
 from .fixed import FixedFormat, ROUNDINGS
 
-__all__ = ["Config", "PRESETS", "preset", "R_SOURCES", "ROM_INDEXES", "ROM_VALUES",
+__all__ = ["Config", "PRESETS", "preset", "ROM_INDEXES", "ROM_VALUES",
            "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "SKIPS", "FRAMES", "CONFIG_VERSION"]
 
-#: Where R comes from (:mod:`models.rom`): ``"ny"``, a ROM indexed by |Ny| (the paper,
-#: R = 1 / sqrt(1 - Ny^2)); ``"nxz"``, a ROM indexed by h = Nx^2 + Nz^2 of the rounded normal
-#: (R = 1 / sqrt(h); two more products, no R^2 growth of the input rounding near the pole).
-#: ``"rsqrt"``, computed from h of the rounded normal (:mod:`models.rsqrt`): h normalized by
-#: an even shift into m in [1, 4), an interpolated table of 1 - 1/sqrt(m) (each word holds
-#: the cell's offset in ``rom_format`` and its rise), the numerators scaled by the same shift,
-#: and N renormalized to first order (15 products instead of 8).
-R_SOURCES = ("ny", "nxz", "rsqrt")
 #: ``"uniform"``: index = |Ny| with its low bits dropped (``index_rounding``), entries at
 #: Ny = k / rom_entries. ``"segmented"``: index on u = 1 - |Ny| in floating-point style,
 #: the position of its leading one (the segment) and the bits below it (the mantissa), small
@@ -101,7 +94,7 @@ _FORMAT_FIELDS = ("in_format", "out_format", "dot_format", "num_format", "rom_fo
                   "frame_format")
 _CHOICE_FIELDS = {
     "dot_rounding": ROUNDINGS, "num_rounding": ROUNDINGS, "out_rounding": ROUNDINGS,
-    "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "r_from": R_SOURCES,
+    "index_rounding": ROUNDINGS, "rom_rounding": ROUNDINGS, "r_from": None,
     "rom_index": ROM_INDEXES,
     "rom_value": ROM_VALUES,
     "pole_policy": POLE_POLICIES, "axis": AXES, "schedule": SCHEDULES, "timing": TIMINGS,
@@ -158,7 +151,9 @@ class Config:
         if not 4 <= self.in_format.frac_bits <= MAX_IN_FRAC_BITS:
             raise ValueError(f"`in_format` must have between 4 and {MAX_IN_FRAC_BITS} fraction "
                              f"bits, not {self.in_format}")
-        check_choices(self, _CHOICE_FIELDS)
+        # ``r_from`` names the datapath family (models.families: a family that a Config
+        # builds, each in its own folder).
+        check_choices(self, {**_CHOICE_FIELDS, "r_from": r_sources()})
         if self.frame_format.max_code < 1 << self.frame_format.frac_bits:
             raise ValueError(f"`frame_format` must hold +1.0 (a cosine of 1: at least one "
                              f"integer bit), not {self.frame_format}")
@@ -167,38 +162,28 @@ class Config:
                 or entries > 65536 or entries & (entries - 1)):
             raise ValueError(f"`rom_entries` must be a power of two between 16 and 65536, "
                              f"not {entries!r}")
-        if self.r_from == "nxz" and self.rom_index != "segmented":
-            raise ValueError(f"`rom_index` must be 'segmented' when `r_from` is 'nxz' (R = "
-                             f"1 / sqrt(h) needs cells that shrink as h goes to 0), not "
-                             f"{self.rom_index!r}")
-        if self.r_from == "rsqrt" and self.skip != "none":
-            raise ValueError(f"`skip` must be 'none' when `r_from` is 'rsqrt' (its datapath "
-                             f"has no short path: A . N is known only after its last "
-                             f"products), not {self.skip!r}")
-        if self.r_from == "rsqrt" and (self.rom_index, self.rom_value) != ("uniform", "minimax"):
-            raise ValueError(f"`rom_index` and `rom_value` must be 'uniform' and 'minimax' when "
-                             f"`r_from` is 'rsqrt' (cells on the normalized m, each centred "
-                             f"for its interpolation), not {self.rom_index!r} and "
-                             f"{self.rom_value!r}")
-        if self.r_from == "ny" and self.rom_index == "uniform" and self.rom_index_bits > self.in_format.frac_bits:
-            raise ValueError(f"`rom_entries` must be at most 2**{self.in_format.frac_bits} "
-                             f"for a uniform index on {self.in_format} inputs, not {entries}")
+        family = family_of(self)
+        family.check(self)
         if self.rom_index == "segmented" and self.rom_mantissa_bits < 1:
             raise ValueError(f"`rom_entries` must be at least {_segmented_minimum(self)} for a "
                              f"segmented index on {self.in_format} inputs, not {entries}")
         mults = self.multipliers
         if not isinstance(mults, int) or isinstance(mults, bool) or not 1 <= mults <= 16:
             raise ValueError(f"`multipliers` must be an integer between 1 and 16, not {mults!r}")
-        self._check_rom_range()
-        # Imported here: the datapath builds on this module. Building it checks every
+        family.check_rom(self)
+        # Imported here: the schedules build on this module. Building the graph checks every
         # intermediate's width (GraphError names the node).
-        from .datapaths import datapath
         from .schedules import schedule_for
         # The schedule must run the graph on the multipliers given (the RTL builds what
         # validates).
-        schedule_for(self, datapath(self))
+        schedule_for(self, family.graph(self))
 
     # -- derived quantities ------------------------------------------------------------
+
+    @property
+    def family(self):
+        """The datapath family's name (:data:`models.families.FAMILIES`): ``r_from``."""
+        return self.r_from
 
     @property
     def rom_index_bits(self):
@@ -216,31 +201,9 @@ class Config:
         of ``2**M`` cells. The table needs ``(K - M + 1) * 2**M`` entries; M is the largest
         that fits (0 if none does).
         """
-        from .rom import rom_key_bits
-        frac = rom_key_bits(self)
+        frac = family_of(self).rom_key_bits(self)
         fits = [mb for mb in range(1, frac + 1) if (frac - mb + 1) << mb <= self.rom_entries]
         return max(fits, default=0)
-
-    def _check_rom_range(self):
-        if self.r_from == "rsqrt":
-            from .rsqrt import rsqrt_tables
-            # x = X' - q(X') c and Y = Y' - q(Y') c are exact before their one rounding: c
-            # has at least the fraction bits that X' has beyond q(X')'s.
-            least = max(8, 2 * self.in_format.frac_bits - self.num_format.frac_bits)
-            if self.rom_format.frac_bits < least or self.rom_format.int_bits not in (-1, 0):
-                raise ValueError(f"`rom_format` must be u0.F or u-1.F with F >= {least} when "
-                                 f"`r_from` is 'rsqrt' (c = 1 - 1/sqrt(m) is in [0, 0.5)), "
-                                 f"not {self.rom_format}")
-            return
-        # Imported here: rom.py builds on this module.
-        from .rom import rom_codes, rom_real_values
-        if rom_codes(self).max() > self.rom_format.max_code:
-            largest = float(rom_real_values(self).max())
-            limit = self.rom_format.max_code * self.rom_format.ulp
-            need = max(1, math.ceil(math.log2(largest + self.rom_format.ulp)))
-            raise ValueError(f"`rom_format` {self.rom_format} cannot hold the largest ROM value "
-                             f"{largest:.4f} (max {limit:.4f}); it needs at least {need} "
-                             f"integer bits")
 
     # -- serialization -----------------------------------------------------------------
 
@@ -311,8 +274,7 @@ class Config:
 
 def _segmented_minimum(config):
     """The fewest entries (a power of two) a segmented index with M = 1 needs."""
-    from .rom import rom_key_bits
-    need = rom_key_bits(config) * 2
+    need = family_of(config).rom_key_bits(config) * 2
     return 1 << (need - 1).bit_length()
 
 
@@ -362,7 +324,7 @@ def _presets():
             out_rounding="nearest", rom_index="segmented", rom_entries=4096, rom_format="u8.10",
             rom_value="minimax", pole_policy="axis", schedule="ii2"),
         # At the floor of its s1.14 inputs: R = 1/sqrt(h) of the rounded normal's own h through
-        # an even-shift normalization and a linearly interpolated 1024-word table (models.rsqrt),
+        # an even-shift normalization and a linearly interpolated 1024-word table (models.families.rsqrt.datapath),
         # the numerators scaled by the same shift, N renormalized to first order, every
         # intermediate rounded to nearest in 16 bits, one rounding at the end: 15 products, all
         # 16 x 16, on 8 multipliers at II = 2 (a modulo schedule made from the graph).

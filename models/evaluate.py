@@ -14,11 +14,16 @@ condition is set.
 import numpy as np
 
 from .graph import COMBINATIONAL
-from .rom import rom_address
+from .families import family_of
 
 __all__ = ["Program", "compile_graph"]
 
 
+
+
+def _rom_address(key, config, *, out=None):
+    """The ROM address of a ``rom_index`` node's key: its family's index."""
+    return family_of(config).rom_address(key, config, out=out)
 
 def _emit(graph, node, var, buffer, consts):
     """Python lines that run ``node``: ``var`` maps value names to variables, ``buffer`` is
@@ -285,7 +290,7 @@ class Program:
         for value, slot in slot_of.items():
             if slot is not None:
                 var[value] = column(slot)
-        consts = {"np": np, "rom_address": rom_address}
+        consts = {"np": np, "rom_address": _rom_address}
         body = []
         for node in main:
             slot = slot_of.get(node.outputs[0])

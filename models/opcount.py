@@ -154,7 +154,8 @@ def _per_vector(counter, count, keep):
 def _classify_model(op, method, site, constant):
     if op == "take":
         return "rom_reads"
-    if site in ("rom_address", "_segmented") or op == "absolute":
+    # The ROM index: the table module's rom_address and its key's address (models.families).
+    if site in ("rom_address", "address", "segmented_address") or op == "absolute":
         return "index"
     if method == "reduce" or op in ("clip", "less", "greater", "bitwise_or"):
         return "saturation_checks"

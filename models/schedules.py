@@ -22,7 +22,8 @@ cycles never collides (no two slots of a multiplier in the same cycle modulo ``i
 import itertools
 from dataclasses import dataclass, field
 
-from .datapaths import FORMULA9_PRODUCTS, datapath
+from .datapaths import datapath
+from .families.formula9.datapath import FORMULA9_PRODUCTS
 from .graph import COMBINATIONAL
 
 __all__ = ["PRODUCTS", "Slot", "Schedule", "SCHEDULE_TABLE", "schedule_for",

@@ -10,7 +10,8 @@ where it is taken to be the frame of azimuth 0).
 
 import numpy as np
 
-from ._stress_cases import CASE_NAMES, DEFAULT_COUNT, StressCase, stress_cases
+from ._stress_cases import (CASE_NAMES, DEFAULT_COUNT, UNIT_INPUT_TOLERANCE, StressCase,
+                            stress_cases)
 from .budget import NoBound, error_bound
 from .fixed_model import transform_codes
 from .flags import Flag
@@ -29,8 +30,6 @@ LENGTH_TOLERANCE = 2.0 ** -9
 #: The A of the report's example outputs at N = (0, +-1, 0): a unit vector with no zero
 #: component, so every output component shows what the pole policy did.
 POLE_EXAMPLE_A = (0.48, 0.6, 0.64)
-#: Intended vectors whose lengths are within this of 1 count as unit vectors (float64 noise).
-UNIT_INPUT_TOLERANCE = 1e-12
 #: What the errors are measured against.
 REFERENCE = "polar_rotation(a_float, normalize(n_float))"
 

@@ -1,16 +1,17 @@
 """Amaranth versions of the model's integer steps that take more than an operator: the
 saturation and the ROM address.
 
-Each mirrors its NumPy twin in :mod:`models.evaluate` or :mod:`models.rom` bit for bit
+Each mirrors its NumPy twin in :mod:`models.evaluate` or :mod:`models.families.formula9.rom` bit for bit
+(a formula (9) key's own address: its family's ``rtl.py``, on :func:`segmented_address`)
 (the window index: :mod:`models.evaluate`'s ``rom_index`` with key ``"window"``);
 Amaranth arithmetic widens exactly, so only the explicit saturations lose information.
 """
 
 from amaranth.hdl import Cat, Const, Mux, Signal, signed, unsigned
 
-from tangent_unit.models.rom import pole_address, rom_key_bits, rom_scheme
+from tangent_unit.models.families.formula9.key import key_of
 
-__all__ = ["saturate", "rom_address", "window_address", "barrel_shift"]
+__all__ = ["saturate", "rom_address", "segmented_address", "window_address", "barrel_shift"]
 
 
 def saturate(m, x, fmt, source=None, *, name):
@@ -41,9 +42,9 @@ def _leading_one(m, u, width, *, name):
     return position
 
 
-def _segmented(m, u, pole, ubits, mbits, bits, *, name, stage):
+def segmented_address(m, u, pole, ubits, mbits, bits, *, name, stage):
     """Float-style address of the unsigned ``ubits``-bit ``u`` (see
-    :func:`models.rom._segmented`): u below 2**mbits is its own address, above it the
+    :func:`models.tables.segmented_address`): u below 2**mbits is its own address, above it the
     segment is the leading-one position e (minus mbits - 1) and the cell the mbits below the
     leading one. Returns the cell and the pole flag; with ``stage`` (see
     :func:`rom_address`), both a cycle after ``u`` and ``pole``."""
@@ -64,56 +65,14 @@ def _segmented(m, u, pole, ubits, mbits, bits, *, name, stage):
 
 
 def rom_address(m, key, config, *, stage=None):
-    """ROM address and pole flag of the key: the signed input ``ny`` (``r_from="ny"``) or
-    h = nx*nx + nz*nz (``"nxz"``). Mirrors :func:`models.rom.rom_address`.
+    """ROM address and pole flag of a ``rom_index`` node's key, as the configuration's key
+    builds it (:meth:`models.families.formula9.key.RomKey.rtl_address`: the ``ny`` and
+    ``nxz`` families' ``rtl.py``). Mirrors :func:`models.families.formula9.rom.rom_address`.
 
     ``stage``: for a segmented index in two cycles (a timing-closed unit), a function that
     returns a register holding its argument a cycle later; u, its leading-one position and
     the pole flag pass through it between the search and the shift."""
-    fmt = config.in_format
-    frac = fmt.frac_bits
-    entries = config.rom_entries
-    bits = config.rom_index_bits
-    address = Signal(unsigned(bits), name="rom_addr")
-    pole = Signal(name="pole")
-    scheme = rom_scheme(config)
-    if scheme == ("nxz", "segmented"):
-        ubits = rom_key_bits(config)
-        u = Signal(unsigned(ubits), name="rom_u")
-        cell, held = _segmented(m, u, pole, ubits, config.rom_mantissa_bits, bits, name="rom",
-                                stage=stage)
-        m.d.comb += [
-            u.eq(key >> frac),
-            pole.eq(~u.any()),
-            address.eq(Mux(held, pole_address(config), cell)),
-        ]
-        return address, held
-    ny = key
-    mag = Signal(unsigned(fmt.width), name="ny_mag")
-    m.d.comb += mag.eq(Mux(ny < 0, -ny, ny))
-    if scheme == ("ny", "uniform"):
-        shift = frac - bits
-        if config.index_rounding == "nearest" and shift > 0:
-            index = (mag + (1 << (shift - 1))) >> shift
-        else:
-            index = mag >> shift
-        m.d.comb += [
-            pole.eq(index >= entries),
-            address.eq(Mux(pole, pole_address(config), index)),
-        ]
-        return address, pole
-    # Segmented: u = the ones' complement of the F-bit |ny| (1 - ulp - |Ny|, 0 next to the
-    # pole); u below 2**mbits is its own address, above it the segment is the leading-one
-    # position e (minus mbits - 1) and the cell the mbits below the leading one.
-    u = Signal(unsigned(frac), name="rom_u")
-    cell, held = _segmented(m, u, pole, frac, config.rom_mantissa_bits, bits, name="rom",
-                            stage=stage)
-    m.d.comb += [
-        pole.eq(mag >= (1 << frac)),
-        u.eq(Mux(pole, 0, ~mag[:frac])),
-        address.eq(Mux(held, pole_address(config), cell)),
-    ]
-    return address, held
+    return key_of(config).rtl_address(m, key, config, stage=stage)
 
 
 def window_address(m, key, params):

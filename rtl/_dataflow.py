@@ -47,7 +47,6 @@ from dataclasses import dataclass, field
 from tangent_unit.models.datapaths import SKIP_VALUE, datapath
 from tangent_unit.models.flags import has_skip
 from tangent_unit.models.graph import COMBINATIONAL
-from tangent_unit.models.rom import rom_scheme
 from tangent_unit.models.schedules import operand_shape
 from .schedule import schedule_for
 
@@ -318,7 +317,7 @@ def _two_cycles(node):
     if node.op == "normalize" or (node.op == "add" and len(node.inputs) > 2):
         return True
     return (node.op == "rom_index" and node.params["key"] != "window"
-            and rom_scheme(node.params["config"])[1] == "segmented")
+            and node.params["config"].rom_index == "segmented")
 
 
 def _skip_plan(config, graph, schedule, cycle, uses):

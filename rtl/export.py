@@ -16,8 +16,7 @@ from amaranth.hdl import Module, Shape, signed, unsigned
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from tangent_unit.models.baseline import is_classic
-from tangent_unit.models.baseline_datapath import rsqrt_contents, rsqrt_words
+from tangent_unit.models.rom import rom_image
 from tangent_unit.models.romfile import rom_contents
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.files import atomic_write_many, output_directory
@@ -116,22 +115,12 @@ def _rom_sheet(config):
     datapath (``r_from = "rsqrt"``: C0 and D)."""
     note = ("tangent_unit.v initializes its ROM inline; the file is the same table for "
             "designs that instantiate their own")
-    if is_classic(config):
-        _, width, layout = rsqrt_words(config)
-        return ({"entries": config.rsqrt_entries, "width": width, "format": layout,
-                 "file_format": "$readmemh, one word a line",
-                 "note": note.replace("its ROM", "its tables") + " (one word a cell)"},
-                rsqrt_contents(config))
-    if config.r_from == "rsqrt":
-        from tangent_unit.models import rsqrt
-        _, width, layout = rsqrt.rsqrt_words(config)
-        return ({"entries": config.rom_entries, "width": width, "format": layout,
-                 "file_format": "$readmemh, one word a line",
-                 "note": note.replace("its ROM", "its tables") + " (one word a cell)"},
-                rom_contents(config, "hex"))
-    return ({"entries": config.rom_entries, "width": config.rom_format.width,
-             "format": str(config.rom_format), "file_format": "$readmemh, one word a line",
-             "note": note}, rom_contents(config, "hex"))
+    image = rom_image(config)
+    if image.tables:
+        note = note.replace("its ROM", "its tables") + " (one word a cell)"
+    return ({"entries": len(image.words), "width": image.width, "format": image.layout,
+             "file_format": "$readmemh, one word a line", "note": note},
+            rom_contents(config, "hex"))
 
 
 def _check_directory(directory):

@@ -38,7 +38,7 @@ import numpy as np
 from tangent_unit.models.axes import AXES, axis_index
 from tangent_unit.models.config import preset
 from tangent_unit.models.fixed import FixedFormat
-from tangent_unit.models.rom import rom_address
+from tangent_unit.models.families.formula9.rom import rom_address
 from .frames import asset_frames, pixel_frames
 from .mapcache import cached_normal_map
 from .mesh import decode_normal_map

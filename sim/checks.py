@@ -5,8 +5,9 @@ from typing import NamedTuple
 import numpy as np
 
 from tangent_unit.models.axes import axis_index
-from tangent_unit.models.baseline_budget import Contract, classic_bound
-from tangent_unit.models.baseline_model import classic_reference
+from tangent_unit.models.families import family_of
+from tangent_unit.models.families.classic.bound import Contract, classic_bound
+from tangent_unit.models.families.classic.model import classic_reference
 from tangent_unit.models.budget import NoBound, error_bound
 from tangent_unit.models.fixed_model import decode_frame
 from tangent_unit.models.flags import Flag, in_asset_frame
@@ -46,7 +47,7 @@ def float_errors(a, n, codes, config, *, floats=None, frame=None):
         af, nf = config.in_format.decode(a), config.in_format.decode(n)
     else:
         af, nf = floats[:, :3], floats[:, 3:]
-    if getattr(config, "r_from", None) == "rsqrt":
+    if family_of(config).renormalizes:
         # The renormalizing datapath treats N as a unit vector whatever its rounding (its
         # bound is against the frame of N / |N|); formula (9) in float64 would turn that
         # frame by (|N| - 1) R^2 where the decoded codes are not unit.

@@ -22,7 +22,7 @@ from amaranth.sim import Simulator
 from tangent_unit.models.files import atomic_output
 from tangent_unit.models.fixed_model import as_codes, extra_columns, transform_codes
 from tangent_unit.models.flags import Flag, rtl_flags
-from tangent_unit.models.baseline_model import classic_codes
+from tangent_unit.models.families.classic.model import classic_codes
 from tangent_unit.rtl.tangent_unit import OUTPUTS, TangentUnit, input_names
 from ._bench import Bench, pack_fields, unpack_fields
 from .checks import (budget_violations, classic_budget_violations, compare_outputs,
@@ -164,7 +164,7 @@ def simulate_classic(a, t, b, n, config, *, unit=None, floats=None, p_in=0.0, p_
                      mean_stall=None, idle="random", seed=0, vcd=None, reset_at=None,
                      reset_cycles=1, model=classic_codes, check_budget=True,
                      check_timing=True):
-    """:func:`simulate` for the classic baseline (:class:`models.baseline.ClassicConfig`):
+    """:func:`simulate` for the classic baseline (:class:`models.families.classic.config.ClassicConfig`):
     the vector ``a`` and the frame's rows ``t``, ``b``, ``n``, each (k, 3) codes of
     ``config.in_format``; ``floats`` (k, 12) the unrounded a, t, b, n for the float check
     against normalize(M a) within the baseline's error bound (over the contract that the

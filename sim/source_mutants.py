@@ -5,7 +5,8 @@ Each :class:`SourceMutant` replaces one exact piece of text of one file (found e
 a table that no longer matches its file fails its test instead of planting nothing) by
 another, which still parses: every mutant is a fault in what the code computes, not a syntax
 error. They cover the RTL arithmetic (:mod:`rtl._arith`) and builder
-(:mod:`rtl.tangent_unit`, :mod:`rtl._dataflow`), the ROM generator (:mod:`models.rom`), the
+(:mod:`rtl.tangent_unit`, :mod:`rtl._dataflow`), the ROM generator
+(:mod:`models.families.formula9.rom`, the keys of :mod:`models.families.ny` and ``nxz``), the
 model's shared pieces (the graph, the formats, the evaluator) and the flags.
 
 The graph (:mod:`models.datapaths`), the formats, the ROM contents and the flags feed the
@@ -58,8 +59,11 @@ def _m(id, path, old, new, kind, fault, equivalent=""):
     return SourceMutant(id, path, old, new, kind, fault, equivalent)
 
 
-_FIXED, _GRAPH, _PATHS = "models/fixed.py", "models/graph.py", "models/datapaths.py"
-_ROM, _EVAL, _FLAGS = "models/rom.py", "models/evaluate.py", "models/flags.py"
+_FIXED, _GRAPH = "models/fixed.py", "models/graph.py"
+_PATHS = "models/families/formula9/datapath.py"
+_ROM, _EVAL, _FLAGS = "models/families/formula9/rom.py", "models/evaluate.py", "models/flags.py"
+_TABLES, _NY, _NXZ = "models/tables.py", "models/families/ny/key.py", "models/families/nxz/key.py"
+_NY_RTL, _NXZ_RTL = "models/families/ny/rtl.py", "models/families/nxz/rtl.py"
 _ARITH, _UNIT, _PLAN = "rtl/_arith.py", "rtl/tangent_unit.py", "rtl/_dataflow.py"
 #: The comment between SAT and POLE in models/flags.py (the swap spans it).
 _POLE_DOC = ("    #: |Ny| fell beyond the last ROM cell (the pole, |Ny| = 1, or a non-unit N "
@@ -95,9 +99,9 @@ MUTANTS = (
        'g.quantize("D", "S", 2 * fin, c.dot_format, c.dot_rounding,',
        'g.quantize("D", "S", 2 * fin, c.dot_format, "truncate",',
        "rounding", "D always truncated (dot_rounding ignored)"),
-    _m("h-sign", _PATHS,
-       'key = g.add("h", [(1, "nx*nx"), (1, "nz*nz")])',
-       'key = g.add("h", [(1, "nx*nx"), (-1, "nz*nz")])',
+    _m("h-sign", _NXZ,
+       'return g.add("h", [(1, "nx*nx"), (1, "nz*nz")])',
+       'return g.add("h", [(1, "nx*nx"), (-1, "nz*nz")])',
        "sign", "the ROM key h = nx^2 - nz^2"),
     _m("pole-select-swapped", _PATHS,
        'x = g.select("x.pole", "pole", "x.axis", x)',
@@ -116,23 +120,23 @@ MUTANTS = (
        'sats = ["sat_xn",',
        "flags", "a saturated D raises no flag"),
     # -- the ROM: its index and its contents ------------------------------------------------
-    _m("uniform-index-shift", _ROM,
+    _m("uniform-index-shift", _NY,
        "shift = frac - config.rom_index_bits",
        "shift = frac - config.rom_index_bits + 1",
        "shift amount", "the uniform index drops one bit too many"),
-    _m("index-round-half-down", _ROM,
+    _m("index-round-half-down", _NY,
        "address = np.add(key, 1 << (shift - 1), out=out)",
        "address = np.add(key, (1 << (shift - 1)) - 1, out=out)",
        "rounding", "the nearest index rounds ties down"),
-    _m("segmented-pole-bound", _ROM,
+    _m("segmented-pole-bound", _NY,
        "pole = u < 0",
        "pole = u <= 0",
        "saturation bound", "|Ny| = 1 - ulp counted as the pole"),
-    _m("segment-offset", _ROM,
+    _m("segment-offset", _TABLES,
        "segment = np.maximum(exponent - mbits + 1, 0)",
        "segment = np.maximum(exponent - mbits, 0)",
        "ROM index", "the segment number one too small"),
-    _m("mantissa-shift", _ROM,
+    _m("mantissa-shift", _TABLES,
        "np.right_shift(u, np.maximum(exponent - mbits, 0))",
        "np.right_shift(u, np.maximum(exponent - mbits + 1, 0))",
        "shift amount", "the cell bits taken one place too low"),
@@ -140,21 +144,21 @@ MUTANTS = (
        'if config.rom_rounding == "nearest":',
        'if config.rom_rounding != "nearest":',
        "rounding", "ROM values truncated where they should round and the other way"),
-    _m("grid-half-cell-low", _ROM,
-       "grid = np.arange(config.rom_entries) / config.rom_entries",
-       "grid = (np.arange(config.rom_entries) - 0.5) / config.rom_entries",
+    _m("grid-half-cell-low", _NY,
+       "return np.arange(config.rom_entries) / config.rom_entries",
+       "return (np.arange(config.rom_entries) - 0.5) / config.rom_entries",
        "ROM value", "a uniform grid cell holds R half a cell below k / entries"),
     _m("minimax-arithmetic-mean", _ROM,
        "values = 2.0 / (1.0 / r_of_key(k_lo, config) + 1.0 / r_of_key(k_hi, config))",
        "values = (r_of_key(k_lo, config) + r_of_key(k_hi, config)) / 2.0",
        "ROM value", "a minimax cell holds the arithmetic mean of its ends"),
-    _m("h-cell-upper-end", _ROM,
-       "return lo * q, (hi + 1) * q",
-       "return lo * q, (hi + 2) * q",
+    _m("h-cell-upper-end", _NXZ,
+       "return lo * ulp, (hi + 1) * ulp",
+       "return lo * ulp, (hi + 2) * ulp",
        "ROM value", "an h cell's upper end one code past the next cell's first"),
-    _m("pole-address", _ROM,
-       '("ny", "uniform"): config.rom_entries - 1',
-       '("ny", "uniform"): config.rom_entries - 2',
+    _m("pole-address", _NY,
+       'return config.rom_entries - 1 if rom_scheme(config) == ("ny", "uniform") else 0',
+       'return config.rom_entries - 2 if rom_scheme(config) == ("ny", "uniform") else 0',
        "ROM index", "the clamp policy reads the second last entry at the pole"),
     # -- the bit-exact model's evaluator ----------------------------------------------------
     _m("model-shift-amount", _EVAL,
@@ -211,15 +215,15 @@ MUTANTS = (
        "out.eq(Mux(low, Const(lo, shape), Mux(high, Const(hi, shape), x)))",
        "out.eq(Mux(low, Const(hi, shape), Mux(high, Const(lo, shape), x)))",
        "multiplexer select", "saturation clips to the opposite end"),
-    _m("rtl-index-round-half-down", _ARITH,
+    _m("rtl-index-round-half-down", _NY_RTL,
        "index = (mag + (1 << (shift - 1))) >> shift",
        "index = (mag + (1 << (shift - 1)) - 1) >> shift",
        "rounding", "the nearest index rounds ties down"),
-    _m("rtl-segmented-pole-bound", _ARITH,
+    _m("rtl-segmented-pole-bound", _NY_RTL,
        "pole.eq(mag >= (1 << frac))",
        "pole.eq(mag > (1 << frac))",
        "saturation bound", "|Ny| = 1 exactly is not the pole"),
-    _m("rtl-ones-complement", _ARITH,
+    _m("rtl-ones-complement", _NY_RTL,
        "u.eq(Mux(pole, 0, ~mag[:frac]))",
        "u.eq(Mux(pole, 0, -mag[:frac]))",
        "ROM index", "u = 1 - |Ny| (two's complement), one code off"),
@@ -231,7 +235,7 @@ MUTANTS = (
        "segment.eq(Mux(normal, exponent - (mbits - 1), 0))",
        "segment.eq(Mux(normal, exponent - mbits, 0))",
        "ROM index", "the segment number one too small"),
-    _m("rtl-h-key-shift", _ARITH,
+    _m("rtl-h-key-shift", _NXZ_RTL,
        "u.eq(key >> frac)",
        "u.eq(key >> (frac - 1))",
        "shift amount", "the h key keeps one fraction bit too many"),

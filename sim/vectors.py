@@ -3,8 +3,8 @@ Ny code."""
 
 import numpy as np
 
+from tangent_unit.models.families import family_of
 from tangent_unit.models.reference import normalize, random_unit_pairs, unit_normal
-from tangent_unit.models.rom import cell_key_range, rom_ny_cells
 
 __all__ = ["random_vectors", "rom_cell_vectors", "ny_sweep_vectors"]
 
@@ -41,66 +41,7 @@ def rom_cell_vectors(config, *, seed=0):
     a, n : (2 * cells, 3) int64 codes
     address : (2 * cells,) int64, the ROM entry each vector reads
     """
-    if config.r_from == "rsqrt":
-        return _rsqrt_cell_vectors(config, seed=seed)
-    lo, hi, used = rom_ny_cells(config)
-    rng = np.random.default_rng(seed)
-    fmt = config.in_format
-    if config.r_from == "ny":
-        mag = np.stack([lo[used], hi[used]], axis=1).reshape(-1)
-        count = len(mag)
-        ny_code = mag * rng.choice(np.array([-1, 1]), count)
-        n, _ = fmt.encode(unit_normal(fmt.decode(ny_code), rng.uniform(-np.pi, np.pi, count)))
-        n[:, 1] = ny_code
-    else:
-        one = 1 << fmt.frac_bits
-        k_lo, k_hi = cell_key_range(config)
-        # The cell's h-hat codes (2F fraction bits) run from k_lo to just below k_hi.
-        ends = np.stack([k_lo[used] * one * one, k_hi[used] * one * one - 1], axis=1)
-        n = _normals_at_h(ends.reshape(-1), one, rng)
-        count = len(n)
-    a, _ = fmt.encode(normalize(rng.normal(size=(count, 3))))
-    # The entry each vector is built to read (the tests check the ROM index agrees).
-    return a, n, np.repeat(np.flatnonzero(used), 2)
-
-
-def _rsqrt_cell_vectors(config, *, seed=0):
-    """:func:`rom_cell_vectors` for ``r_from = "rsqrt"``: the table is on m = h 4^k, so each
-    cell is reached at its smallest and largest m through a normalization count k drawn
-    from 1 .. 3 (h = m 4^-k down to 1/64, where the squares of Nz are still closer together
-    than a cell is wide); Nx, Nz as for the h
-    key, Ny the code that makes N nearest unit length."""
-    from tangent_unit.models.rsqrt import rsqrt_layout
-    rng = np.random.default_rng(seed)
-    fmt = config.in_format
-    one = 1 << fmt.frac_bits
-    a_bits, _, low = rsqrt_layout(config)
-    cells = np.arange(low, config.rom_entries)
-    shift = 2 * fmt.frac_bits - a_bits
-    k = np.repeat(rng.integers(1, 4, len(cells)), 2)
-    ends = np.stack([cells << shift, ((cells + 1) << shift) - 1], axis=1).reshape(-1)
-    n = _normals_at_h((ends >> (2 * k)).astype(np.float64), one, rng)
-    a, _ = fmt.encode(normalize(rng.normal(size=(len(n), 3))))
-    return a, n, np.repeat(cells, 2)
-
-
-def _normals_at_h(target, one, rng):
-    """Normal codes whose h = Nx^2 + Nz^2 (``one`` the code of 1.0, so h has twice its
-    fraction bits) sits at each ``target``, taken in pairs (a cell's low end, then its high
-    end): a random azimuth, Nx truncated, then for a low end the smallest Nz with h at or
-    above the target and for a high end the largest with h at or below it (squares of Nz
-    are closer together than a cell is wide); Ny the code that makes N nearest unit length,
-    with a random sign."""
-    count = len(target)
-    beta = rng.uniform(-np.pi, np.pi, count)
-    nx = np.trunc(np.sqrt(target) * np.sin(beta))
-    rest = target - nx * nx
-    low_end = np.arange(count) % 2 == 0
-    nz = np.where(low_end, np.ceil(np.sqrt(rest)), np.floor(np.sqrt(rest)))
-    nz *= np.where(np.cos(beta) < 0, -1, 1)
-    ny = np.round(np.sqrt(np.maximum(one * one - target, 0.0)))
-    ny *= rng.choice(np.array([-1, 1]), count)
-    return np.stack([nx, ny, nz], axis=1).astype(np.int64)
+    return family_of(config).cell_vectors(config, seed=seed)
 
 
 def ny_sweep_vectors(config, *, seed=0):

@@ -77,6 +77,15 @@ class Registry(Mapping):
     def __repr__(self):
         return f"Registry({self.kind!r}, {list(self._items)!r})"
 
+    def register(self, name, value):
+        """Add ``value`` under ``name``: a plug-in registering itself when its module loads.
+        A second plug-in of another kind under the same name is refused."""
+        items = self._items
+        if name in items and type(items[name]) is not type(value):
+            raise ValueError(f"{self.kind} {name!r} is registered twice")
+        items[name] = value
+        return value
+
     def unknown(self, name, *, alternatives=""):
         """The one-line error for a ``name`` that is not here (``alternatives``: what else
         would have been accepted, e.g. ``"a glTF file (.glb or .gltf)"``)."""

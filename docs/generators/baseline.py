@@ -6,7 +6,7 @@ is missing: about a minute a run); ``tests/fpga/test_baseline_doc.py`` checks th
 against the results.
 """
 
-from tangent_unit.models.baseline import CLASSIC_PRESETS
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
 from tangent_unit.fpga.flow import synthesize
 from tangent_unit.fpga.targets import TARGETS
 from .fpga import HEADER, RANGE_COLUMN, row_cells

@@ -4,7 +4,7 @@ import argparse
 import json
 import os
 
-from tangent_unit.models.baseline import CLASSIC_PRESETS
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
 from tangent_unit.models.config import Config, PRESETS, preset
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.files import atomic_write
@@ -23,7 +23,7 @@ class _ConfigAction(argparse.Action):
 
 def add_config_argument(parser, *, default="paper", baseline=False, default_help=None):
     """``--config``; with ``baseline``, the classic baseline's configurations
-    (:data:`models.baseline.CLASSIC_PRESETS`) are accepted too; ``default_help`` says what
+    (:data:`models.families.classic.config.CLASSIC_PRESETS`) are accepted too; ``default_help`` says what
     the default is where it is not a name."""
     names = ", ".join([*PRESETS, *(CLASSIC_PRESETS if baseline else ())])
     parser.add_argument(
@@ -40,7 +40,7 @@ def config_from_args(args):
 
 def resolve_config(name, parser, *, baseline=False):
     """A preset name or a JSON file's path to a Config (with ``baseline``, a name of
-    :data:`~models.baseline.CLASSIC_PRESETS` to its ClassicConfig).
+    :data:`~models.families.classic.config.CLASSIC_PRESETS` to its ClassicConfig).
 
     An unknown preset name is a usage error (exit 2), with a hint where it names an existing
     file without ``.json``; a ``.json`` file that cannot be read or does not hold a valid

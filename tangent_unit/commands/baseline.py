@@ -1,10 +1,10 @@
 """``tangent-unit baseline``: the classic baseline's error per |Ny| band against float64,
 beside its error bound, term by term, and its stress cases."""
 
-from tangent_unit.models.baseline import CLASSIC_PRESETS
-from tangent_unit.models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT,
-                                                 classic_budget_table)
-from tangent_unit.models.baseline_stress import format_classic_stress, run_classic_stress
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
+from tangent_unit.models.families.classic.budget import BENCH_BANDS, classic_budget_table
+from tangent_unit.models.families.classic.bound import CLASSIC_TERMS, CONTRACT
+from tangent_unit.models.families.classic.stress import format_classic_stress, run_classic_stress
 from tangent_unit.models.datapaths import datapath
 from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy

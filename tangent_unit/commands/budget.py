@@ -3,7 +3,8 @@ and the operation count per vector."""
 
 import time
 
-from tangent_unit.models.budget import BANDS, TERMS, NoBound, budget_table
+from tangent_unit.models.budget import BANDS, NoBound, budget_table
+from tangent_unit.models.families import family_of
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.opcount import count_classic_ops, count_model_ops
 from ._common import add_config_argument, config_from_args, print_json
@@ -83,14 +84,14 @@ def _print_tables(config, rows, pole, ops, args):
               f"{r['measured_ulps']:>10.1f}  {r['component']} (cell {r['cell']})")
     print()
     print("terms of the bound (at the cell and component that reach it):")
-    terms = list(rows[0]["terms"]) if rows else list(TERMS)      # rsqrt: terms of its own
+    family = family_of(config)
+    terms = list(rows[0]["terms"]) if rows else list(family.terms)
     print(f"{'|Ny| <=':>8} " + " ".join(f"{t:>10}" for t in terms))
     for r in rows:
         print(f"{r['ny_max']:>8} " + " ".join(f"{r['terms'][t]:>10.3g}" for t in terms))
     print()
-    cells = ("the stress cases with unit inputs" if config.r_from == "rsqrt" else
-             "every ROM cell, adversarial A and N at both ends, then a local search")
-    print(f"measured: ratio = measured / bound, measured = the larger of 'cells' ({cells}) "
+    print(f"measured: ratio = measured / bound, measured = the larger of 'cells' "
+          f"({family.budget_cells}) "
           f"and 'random' "
           f"({args.random} random unit pairs, seed {args.seed}); {pole['random']} random and "
           f"{pole['cells']} adversarial vectors fell in the pole (POLE, outside every band)")

@@ -1,13 +1,13 @@
 """``tangent-unit simulate``: random unit vectors through the RTL, cycle by cycle, checked bit
 for bit against the model and within the error budget against the float reference (for the
-classic baseline, interpolated frames: :func:`models.baseline_model.frame_inputs`)."""
+classic baseline, interpolated frames: :func:`models.families.classic.model.frame_inputs`)."""
 
 import math
 
 import numpy as np
 
-from tangent_unit.models.baseline import is_classic
-from tangent_unit.models.baseline_model import encode_frames, frame_inputs
+from tangent_unit.models.families.classic.config import is_classic
+from tangent_unit.models.families.classic.model import encode_frames, frame_inputs
 from tangent_unit.sim.harness import simulate, simulate_classic
 from tangent_unit.sim.results import MISMATCH_KINDS
 from tangent_unit.sim.vectors import random_vectors

@@ -8,7 +8,7 @@ import pytest
 
 from tangent_unit.fpga import synthesize
 from tangent_unit.fpga.targets import TARGETS
-from tangent_unit.models.baseline import classic_preset
+from tangent_unit.models.families.classic.config import classic_preset
 from docs.generators.baseline import BASELINE_DOC_CONFIGS, render_baseline_synth
 from docs.generators.fpga import HEADER, RANGE_COLUMN, row_cells
 from tests.fpga.runs import requires_tools

@@ -1,9 +1,9 @@
 """A second, independent implementation of the classic baseline in plain Python integers,
-written from the models.baseline docstring, one vector at a time. Slow; it exists to check
+written from the models.families.classic.config docstring, one vector at a time. Slow; it exists to check
 the fast model (it shares only the table's words, which tests/models/test_baseline.py checks
 on their own)."""
 
-from tangent_unit.models.baseline_datapath import rsqrt_tables
+from tangent_unit.models.families.classic.datapath import rsqrt_tables
 
 
 def _q(value, shift, rounding):

@@ -1,8 +1,8 @@
 """A second, independent implementation of the renormalizing datapath (``r_from = "rsqrt"``)
-in plain Python integers, written from :mod:`models.rsqrt`'s docstring, one vector at a time.
+in plain Python integers, written from :mod:`models.families.rsqrt.datapath`'s docstring, one vector at a time.
 It shares only the table's words with the model."""
 
-from tangent_unit.models.rsqrt import rsqrt_layout, rsqrt_tables
+from tangent_unit.models.families.rsqrt.datapath import rsqrt_layout, rsqrt_tables
 
 
 def _q(value, shift, rounding="nearest"):

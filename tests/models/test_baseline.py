@@ -6,18 +6,19 @@ import math
 import numpy as np
 import pytest
 
-from tangent_unit.models.baseline import (CLASSIC_INPUTS, CLASSIC_PRESETS, ClassicConfig,
-                                          classic_preset, is_classic)
-from tangent_unit.models.baseline_budget import (BENCH_BANDS, CLASSIC_TERMS, CONTRACT, Contract,
-                                                 classic_band_errors, classic_bound,
-                                                 classic_budget_table, rsqrt_error)
-from tangent_unit.models.baseline_datapath import (rsqrt_contents, rsqrt_of_cells, rsqrt_tables,
-                                                   rsqrt_words)
-from tangent_unit.models.baseline_model import (SPREAD, classic_codes, classic_errors_of,
-                                                classic_model_errors, classic_reference,
-                                                encode_frames, frame_inputs, frames_about)
+from tangent_unit.models.families.classic.config import (CLASSIC_INPUTS, CLASSIC_PRESETS,
+                                                         ClassicConfig, classic_preset, is_classic)
+from tangent_unit.models.families.classic.budget import (BENCH_BANDS, classic_band_errors,
+                                                         classic_bound, classic_budget_table)
+from tangent_unit.models.families.classic.bound import (CLASSIC_TERMS, CONTRACT, Contract,
+                                                        rsqrt_error)
+from tangent_unit.models.families.classic.datapath import (rsqrt_contents, rsqrt_of_cells,
+                                                           rsqrt_tables, rsqrt_words)
+from tangent_unit.models.families.classic.model import (SPREAD, classic_codes, classic_errors_of,
+                                                        classic_model_errors, classic_reference,
+                                                        encode_frames, frame_inputs, frames_about)
 from tangent_unit.models.reference import normalize, random_unit_pairs
-from tangent_unit.models.baseline_stress import classic_cases, run_classic_stress
+from tangent_unit.models.families.classic.stress import classic_cases, run_classic_stress
 from tangent_unit.models.budget import NoBound
 from tangent_unit.models.classic import classic_transform
 from tangent_unit.models.config import preset

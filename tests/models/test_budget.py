@@ -4,8 +4,9 @@ import pytest
 from hypothesis import assume, given, settings, strategies as st
 
 from tangent_unit.models.adversary import errors_of, measure_bands
-from tangent_unit.models.budget import (BANDS, FRAME_TERM, TERMS, TIGHTNESS, bound_terms,
-                                        budget_table, error_bound, rounding_error)
+from tangent_unit.models.budget import (BANDS, FRAME_TERM, TIGHTNESS, bound_terms, budget_table,
+                                        error_bound, rounding_error)
+from tangent_unit.models.families.formula9.budget import TERMS
 from tangent_unit.models.config import Config, PRESETS, preset
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.reference import random_unit_pairs

@@ -7,7 +7,8 @@ from tangent_unit.models.config import CONFIG_VERSION, Config, PRESETS, preset
 from tangent_unit.models.datapaths import datapath
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.fixed import FixedFormat
-from tangent_unit.models.rom import rom_codes, rom_real_values
+from tangent_unit.models.families.formula9.rom import rom_real_values
+from tangent_unit.models.rom import rom_codes
 
 
 def test_paper_is_the_paper():

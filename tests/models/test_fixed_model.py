@@ -9,7 +9,8 @@ from tangent_unit.models.fixed_model import (transform_codes, transform_columns,
                                              encode_inputs)
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.reference import closed_form, normalize
-from tangent_unit.models.rom import r_exact, rom_codes
+from tangent_unit.models.families.formula9.rom import r_exact
+from tangent_unit.models.rom import rom_codes
 from tests.models._scalar import scalar_transform
 
 CONFIGS = [preset(name) for name in PRESETS] + [

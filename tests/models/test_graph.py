@@ -10,7 +10,8 @@ from tangent_unit.models.evaluate import compile_graph
 from tangent_unit.models.fixed import FixedFormat
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.graph import GraphBuilder, GraphError, Value, bits_for
-from tangent_unit.models.rom import pole_address, rom_address, rom_codes
+from tangent_unit.models.families.formula9.rom import pole_address, rom_address
+from tangent_unit.models.rom import rom_codes
 from amaranth.hdl import Signal, signed
 from tangent_unit.rtl._arith import rom_address as rtl_rom_address
 from tangent_unit.rtl.schedule import schedule_for

@@ -1,7 +1,7 @@
 """An independent oracle for every ROM scheme: the index, the cells and the contents computed
 a second way, from the definitions in the docstrings of models/config.py and models/rom.py,
 with Python integers (bit_length for the leading one) and 50-digit decimals for R, cell by
-cell, and compared with models.rom (which uses NumPy, frexp and float64)."""
+cell, and compared with models.families.formula9.rom (which uses NumPy, frexp and float64)."""
 
 from decimal import Decimal, getcontext, ROUND_FLOOR
 import itertools
@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from tangent_unit.models.config import PRESETS, preset
-from tangent_unit.models.rom import rom_address, rom_cells, rom_codes
+from tangent_unit.models.families.formula9.rom import rom_address, rom_cells
+from tangent_unit.models.rom import rom_codes
 
 getcontext().prec = 50
 

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from tangent_unit.models.config import Config, PRESETS, preset
-from tangent_unit.models.romfile import (METADATA_BANDS, ROM_FORMATS, _width, rom_contents,
+from tangent_unit.models.romfile import (METADATA_BANDS, ROM_FORMATS, rom_contents,
                                          rom_metadata)
+from tangent_unit.models.rom import rom_image
 from tangent_unit.models.rom import rom_codes
 from tests.models._scalar import _address, _address_nxz
 from tests.tolerances import FLOAT_RELATIVE
@@ -22,7 +23,7 @@ IDS = [c.name for c in CONFIGS]
 def _parse_hex(text, config):
     lines = text.split("\n")
     assert lines[-1] == "" and len(lines) == config.rom_entries + 1
-    digits = math.ceil(_width(config) / 4)
+    digits = math.ceil(rom_image(config).width / 4)
     for line in lines[:-1]:
         assert re.fullmatch(f"[0-9a-f]{{{digits}}}", line), line
     return [int(line, 16) for line in lines[:-1]]
@@ -66,11 +67,11 @@ def test_every_format_parses_back_to_the_rom(c):
     codes = rom_codes(c).tolist()
     assert _parse_hex(rom_contents(c, "hex"), c) == codes
     header, words = _parse_mif(rom_contents(c, "mif"))
-    assert header == {"WIDTH": str(_width(c)), "DEPTH": str(c.rom_entries),
+    assert header == {"WIDTH": str(rom_image(c).width), "DEPTH": str(c.rom_entries),
                       "ADDRESS_RADIX": "UNS", "DATA_RADIX": "HEX"}
     assert words == codes
     assert _parse_coe(rom_contents(c, "coe")) == codes
-    assert max(codes) < 1 << _width(c)
+    assert max(codes) < 1 << rom_image(c).width
 
 
 def test_default_format_is_hex():

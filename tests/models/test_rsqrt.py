@@ -1,4 +1,4 @@
-"""The renormalizing datapath (preset ``floor``, :mod:`models.rsqrt`): its graph ops
+"""The renormalizing datapath (preset ``floor``, :mod:`models.families.rsqrt.datapath`): its graph ops
 (``normalize``, ``scale``, ``add``'s offset and binary point), its table, its error bound,
 and planted faults that the checks here catch."""
 
@@ -16,8 +16,9 @@ from tangent_unit.models.fixed import FixedFormat
 from tangent_unit.models.fixed_model import transform_codes
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.graph import GraphBuilder, GraphError
-from tangent_unit.models.rsqrt import c_of_cells, rsqrt_layout, rsqrt_tables, rsqrt_words
-from tangent_unit.models.rsqrt_budget import RSQRT_TERMS, rsqrt_bound, table_error
+from tangent_unit.models.families.rsqrt.datapath import (c_of_cells, rsqrt_layout, rsqrt_tables,
+                                                         rsqrt_words)
+from tangent_unit.models.families.rsqrt.budget import RSQRT_TERMS, rsqrt_bound, table_error
 from tests.models._rsqrt_scalar import rsqrt_scalar
 from tests.tolerances import FLOAT_RELATIVE
 
@@ -189,7 +190,7 @@ def test_model_matches_the_scalar_model_at_every_count():
 
 def _fresh_graph():
     """A new graph of the preset (so compiled anew: the compiled program is kept on it)."""
-    from tangent_unit.models.rsqrt import rsqrt_datapath
+    from tangent_unit.models.families.rsqrt.datapath import rsqrt_datapath
     return rsqrt_datapath.__wrapped__(FLOOR)
 
 

@@ -6,8 +6,8 @@ import shutil
 
 import pytest
 
-from tangent_unit.models.baseline import CLASSIC_INPUTS, classic_preset
-from tangent_unit.models.baseline_datapath import rsqrt_contents, rsqrt_words
+from tangent_unit.models.families.classic.config import CLASSIC_INPUTS, classic_preset
+from tangent_unit.models.families.classic.datapath import rsqrt_contents, rsqrt_words
 from tangent_unit.rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, port_table
 from tangent_unit.cli import main
 from .yosys import YOSYS, run_yosys

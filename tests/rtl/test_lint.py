@@ -7,7 +7,7 @@ import subprocess
 import pytest
 from amaranth.back import verilog
 
-from tangent_unit.models.baseline import CLASSIC_PRESETS
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
 from tangent_unit.models.config import PRESETS, preset
 from tests.sim._tools import require
 from tangent_unit.rtl.export import (TOP_NAME, TangentUnitTop, VERILOG_FILE, WAIVER_FILE,

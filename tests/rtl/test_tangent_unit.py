@@ -8,7 +8,7 @@ from amaranth.hdl import Fragment, Module, ResetSignal, Signal, signed
 from amaranth.sim import Simulator
 
 from tangent_unit.models.config import Config, PRESETS, preset
-from tangent_unit.models.rom import rom_address as model_rom_address
+from tangent_unit.models.families.formula9.rom import rom_address as model_rom_address
 from tangent_unit.rtl._arith import rom_address
 from tangent_unit.rtl._dataflow import DSP_WIDTH, plan
 from tangent_unit.rtl.export import write_export

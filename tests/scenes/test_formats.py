@@ -8,8 +8,8 @@ import pygltflib
 import pytest
 
 from tangent_unit.models.errors import UserError
-from tangent_unit.scenes.formats import (SCENE_FORMATS, files_text, path_metavar,
-                                         scene_format, suffixes_text)
+from tangent_unit.scenes.formats import (SCENE_FORMATS, files_text, path_metavar, scene_format,
+                                         suffixes_text)
 from tangent_unit.scenes.mesh import Mesh
 from tangent_unit.scenes.scene import BARREL, load_scene
 

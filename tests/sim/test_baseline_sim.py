@@ -5,9 +5,9 @@ bound; its timing against the lockstep pipeline (or, timing-closed, the FIFO's).
 import numpy as np
 import pytest
 
-from tangent_unit.models.baseline import CLASSIC_PRESETS, classic_preset
-from tangent_unit.models.baseline_model import classic_codes, encode_frames, frame_inputs
-from tangent_unit.models.baseline_stress import classic_cases
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS, classic_preset
+from tangent_unit.models.families.classic.model import classic_codes, encode_frames, frame_inputs
+from tangent_unit.models.families.classic.stress import classic_cases
 from tangent_unit.models.flags import Flag
 from tangent_unit.sim.harness import simulate_classic
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from tangent_unit.models.config import PRESETS, preset
-from tangent_unit.models.rom import rom_address, rom_cells, rom_key, rom_ny_cells
+from tangent_unit.models.families.formula9.rom import rom_address, rom_cells, rom_key, rom_ny_cells
 from tangent_unit.sim import icarus, random_vectors, rom_cell_vectors, verilator
 from tangent_unit.sim.external import run_external
 from tangent_unit.sim.mutations import NotApplicable, mutate
@@ -73,7 +73,7 @@ def test_verilator_bit_exact_under_stalls(name, tmp_path, record_property):
         assert np.isin(np.concatenate([lo[used], hi[used]]), np.abs(n[:, 1])).all()
     elif config.r_from == "rsqrt":
         # The table on the normalized m: every cell from m = 1 up is read.
-        from tangent_unit.models.rsqrt import rsqrt_address, rsqrt_layout
+        from tangent_unit.models.families.rsqrt.datapath import rsqrt_address, rsqrt_layout
         address, _, _ = rsqrt_address(n, config)
         low = rsqrt_layout(config)[2]
         assert set(range(low, config.rom_entries)) <= set(np.unique(address).tolist())

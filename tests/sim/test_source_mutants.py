@@ -33,8 +33,11 @@ def test_the_table_covers_the_datapath_code():
     assert len(MUTANTS) >= 25
     assert len({m.id for m in MUTANTS}) == len(MUTANTS)
     assert {m.kind for m in MUTANTS} == set(KINDS)
-    assert {"rtl/_arith.py", "rtl/tangent_unit.py", "rtl/_dataflow.py", "models/rom.py",
-            "models/graph.py", "models/datapaths.py", "models/evaluate.py", "models/fixed.py",
+    assert {"rtl/_arith.py", "rtl/tangent_unit.py", "rtl/_dataflow.py",
+            "models/families/formula9/rom.py", "models/families/ny/key.py",
+            "models/families/nxz/key.py", "models/families/ny/rtl.py",
+            "models/families/nxz/rtl.py", "models/tables.py", "models/graph.py",
+            "models/families/formula9/datapath.py", "models/evaluate.py", "models/fixed.py",
             "models/flags.py"} == {m.path for m in MUTANTS}
     assert set(m.path for m in MUTANTS) <= set(source_files(ROOT))
 
@@ -69,7 +72,7 @@ def test_a_mutant_whose_text_is_gone_or_repeated_is_refused(tmp_path):
 def test_the_tests_of_the_mutated_room_run_first():
     """A model mutant meets the model's own tests first (so the killing test named is one of
     the model against the reference, not against the RTL); an RTL mutant meets them last."""
-    assert _ordered(SELECTION, "models/rom.py")[0] == "tests/models"
+    assert _ordered(SELECTION, "models/families/formula9/rom.py")[0] == "tests/models"
     assert _ordered(SELECTION, "rtl/_arith.py") == ["tests/rtl/test_tangent_unit.py",
                                                     "tests/sim/test_unit_sim.py",
                                                     "tests/models"]

@@ -6,7 +6,7 @@ import pytest
 
 from tangent_unit.models.config import preset
 from tangent_unit.models.flags import Flag
-from tangent_unit.models.rom import rom_address, rom_key, rom_ny_cells
+from tangent_unit.models.families.formula9.rom import rom_address, rom_key, rom_ny_cells
 from tangent_unit.models.stress import UNIT_INPUT_TOLERANCE, stress_cases
 from tangent_unit.sim import random_vectors, rom_cell_vectors, simulate
 
@@ -57,7 +57,7 @@ def test_every_rom_cell_at_both_ends(name):
     a, n, address = rom_cell_vectors(config, seed=3)
     if config.r_from == "rsqrt":
         # The table is on the normalized m: every cell from m = 1 up.
-        from tangent_unit.models.rsqrt import rsqrt_address, rsqrt_layout
+        from tangent_unit.models.families.rsqrt.datapath import rsqrt_address, rsqrt_layout
         used = np.arange(config.rom_entries) >= rsqrt_layout(config)[2]
         got, _, pole = rsqrt_address(n, config)
         pole = pole.any() or None

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from tangent_unit.models.config import preset
-from tangent_unit.models.rom import rom_cells
+from tangent_unit.models.families.formula9.rom import rom_cells
 from tangent_unit.sim import random_vectors, rom_cell_vectors
 from tests.tolerances import FLOAT_IDENTITY
 

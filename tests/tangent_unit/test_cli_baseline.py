@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from tangent_unit.models.baseline_budget import BENCH_BANDS
-from tangent_unit.models.baseline_choices import choice_table
+from tangent_unit.models.families.classic.bound import BENCH_BANDS
+from tangent_unit.models.families.classic.choices import choice_table
 from tangent_unit.cli import main
 from ._cli import usage_error
 

@@ -2,7 +2,8 @@ import json
 
 import pytest
 
-from tangent_unit.models.budget import BANDS, TERMS
+from tangent_unit.models.budget import BANDS
+from tangent_unit.models.families.formula9.budget import TERMS
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 

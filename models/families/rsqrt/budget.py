@@ -1,4 +1,4 @@
-"""The error bound of the renormalizing datapath (``r_from = "rsqrt"``, :mod:`models.rsqrt`).
+"""The error bound of the renormalizing datapath (``r_from = "rsqrt"``, :mod:`models.families.rsqrt.datapath`).
 
 Against float64 on the unrounded unit A, N, for true |Ny| <= ny_max, the error of each output
 component splits into the floor (exact arithmetic on the rounded inputs, N renormalized:
@@ -41,8 +41,10 @@ import math
 
 import numpy as np
 
-from .datapaths import datapath
-from .rsqrt import c_of_cells, rsqrt_layout
+from tangent_unit.models._stress_cases import UNIT_INPUT_TOLERANCE, stress_cases
+from tangent_unit.models.bounds import band_row
+from tangent_unit.models.reference import normalize
+from .datapath import c_of_cells, rsqrt_datapath, rsqrt_layout
 
 __all__ = ["RSQRT_TERMS", "RSQRT_TERM_HELP", "rsqrt_bound", "table_error", "band_vectors",
            "rsqrt_budget_table"]
@@ -104,7 +106,7 @@ def _renorm_error(h_q):
 
 def rsqrt_bound(config, ny_max):
     """The bound of the band |Ny| <= ``ny_max`` (in [0, 1)) with its terms."""
-    graph = datapath(config)
+    graph = rsqrt_datapath(config)
     x_terms, y_terms, z_terms = (graph.rounding_terms(v) for v in graph.output.params["values"])
     q = config.in_format.ulp
     h_q = q / 2
@@ -146,7 +148,6 @@ def rsqrt_bound(config, ny_max):
 def band_vectors(count, *, seed=0):
     """Unit A, N (float64, (3 count, 3)): N uniform on the sphere, with |Ny| uniform, and
     with 1 - |Ny| log-uniform down to 2^-20 (so that every band near the pole is full)."""
-    from .reference import normalize
     rng = np.random.default_rng(seed)
     sign = lambda k: rng.choice([-1.0, 1.0], size=k)    # noqa: E731
 
@@ -162,14 +163,11 @@ def band_vectors(count, *, seed=0):
     return a, n
 
 
-def rsqrt_budget_table(config, bands, *, random=1_000_000, seed=0):
+def rsqrt_budget_table(config, bands, *, random=1_000_000, seed=0, adversary):
     """:func:`models.budget.budget_table`'s rows for the renormalizing datapath: the bound
     beside the worst error of ``random`` vectors of each of :func:`band_vectors`'s three
     kinds and of the stress cases whose inputs are unit vectors (outputs flagged POLE or SAT
     left out, as there)."""
-    from .adversary import errors_of, measure_bands
-    from .budget import band_row
-    from .stress import UNIT_INPUT_TOLERANCE, stress_cases
     config = config.replace(axis="y")
     a, n = band_vectors(max(random // 3, 1), seed=seed)
     sa, sn = [a], [n]
@@ -180,10 +178,10 @@ def rsqrt_budget_table(config, bands, *, random=1_000_000, seed=0):
         sn.append(case.n_float[keep])
     stress_a, stress_n = np.concatenate(sa[1:]), np.concatenate(sn[1:])
     ulp = config.out_format.ulp
-    r_error, r_flags = errors_of(a, n, config)
-    rand = measure_bands(r_error, r_flags, n[:, 1], bands)
-    s_error, s_flags = errors_of(stress_a, stress_n, config)
-    cells = measure_bands(s_error, s_flags, stress_n[:, 1], bands)
+    r_error, r_flags = adversary.errors_of(a, n, config)
+    rand = adversary.measure_bands(r_error, r_flags, n[:, 1], bands)
+    s_error, s_flags = adversary.errors_of(stress_a, stress_n, config)
+    cells = adversary.measure_bands(s_error, s_flags, stress_n[:, 1], bands)
     rows = []
     for k, ny_max in enumerate(bands):
         b = rsqrt_bound(config, ny_max)

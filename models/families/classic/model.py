@@ -1,6 +1,6 @@
 """The classic baseline's bit-exact model, its float64 truth and its inputs.
 
-The model runs the baseline's graph (:func:`models.baseline_datapath.classic_datapath`) with
+The model runs the baseline's graph (:func:`models.families.classic.datapath.classic_datapath`) with
 the evaluator every preset uses (:mod:`models.evaluate`): integer codes in, codes and flags
 out, the contract the RTL matches bit for bit.
 
@@ -16,20 +16,18 @@ turned by a uniform angle up to ``spread`` about a uniform axis; the barycentric
 uniform over the triangle. So the rows are shorter than 1 (a blend of unit vectors) and not
 quite orthogonal, and the result needs its normalization; A' = (T . A, B . A, N . A) is
 from cos(spread) to 1 long (:func:`frame_inputs` says why), the error budget's contract
-(:mod:`models.baseline_budget`).
+(:mod:`models.families.classic.bound`).
 """
 
 import numpy as np
 
-from .fixed_model import CHUNK, as_codes, run_vectors
-from .reference import normalize, random_unit_pairs, tbn_transform
+from tangent_unit.models.fixed_model import CHUNK, as_codes, run_vectors
+from tangent_unit.models.reference import normalize, random_unit_pairs, tbn_transform
+from .bound import SPREAD
 
 __all__ = ["classic_codes", "classic_reference", "classic_errors_of", "classic_model_errors",
            "frame_inputs", "frames_about", "encode_frames", "SPREAD"]
 
-#: The largest turn of a vertex frame from the pixel's (radians): 25 degrees, so that the
-#: blended rows are 0.9 to 1.0 long (measured in docs/baseline.md).
-SPREAD = np.radians(25.0)
 
 
 def classic_codes(a, t, b, n, config, *, chunk=CHUNK):

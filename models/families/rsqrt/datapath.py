@@ -31,12 +31,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from .axes import unit_order
-from .fixed import FixedFormat
-from .flags import Flag, in_asset_frame
-from .datapaths import asset_frame, frame_inputs
-from .graph import GraphBuilder
-from .rom import pack_words
+from tangent_unit.models.axes import unit_order
+from tangent_unit.models.fixed import FixedFormat
+from tangent_unit.models.flags import Flag, in_asset_frame
+from tangent_unit.models.graph import GraphBuilder
+from tangent_unit.models.ports import asset_frame, frame_inputs
+from tangent_unit.models.tables import pack_words
 
 __all__ = ["rsqrt_datapath", "rsqrt_tables", "rsqrt_words", "rsqrt_layout", "c_of_cells",
            "rsqrt_address"]

@@ -1,7 +1,7 @@
 """The classic baseline's own stress cases: extreme lengths, near-zero results, every cell of
 the rsqrt table, the worst alignment of the input roundings, and inputs outside the table.
 
-Each case says the contract its inputs keep (:class:`~models.baseline_budget.Contract`), so
+Each case says the contract its inputs keep (:class:`~models.families.classic.bound.Contract`), so
 the report holds every output to the bound of its case; the cases outside the table must be
 flagged :data:`~models.flags.Flag.SAT` instead.
 """
@@ -11,13 +11,13 @@ import math
 
 import numpy as np
 
-from .baseline import L2_TOP
-from .baseline_budget import CONTRACT, Contract, classic_bound
-from .baseline_datapath import cell_edges
-from .baseline_model import classic_errors_of, frame_inputs
-from .budget import NoBound
-from .flags import Flag
-from .reference import normalize
+from tangent_unit.models.bounds import NoBound
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.reference import normalize
+from .bound import CONTRACT, Contract, classic_bound
+from .config import L2_TOP
+from .datapath import cell_edges
+from .model import classic_errors_of, frame_inputs
 
 __all__ = ["ClassicCase", "classic_cases", "contract_cases", "run_classic_stress",
            "format_classic_stress", "CASE_COUNT"]

@@ -1,10 +1,10 @@
-"""The classic baseline's error budget and its measured error per |Ny| band.
+"""The classic baseline's error bound (its measured error per band: :mod:`.budget`).
 
 The error is the largest absolute error of any output component of
-:func:`models.baseline_model.classic_codes`, run on float64 inputs rounded to
+:func:`models.families.classic.model.classic_codes`, run on float64 inputs rounded to
 ``config.in_format`` (to nearest), against the float64 truth normalize(v), v = M a (M the
 rows T, B, N), over every input with a unit A, rows at most ``row_max`` long and
-``length_min <= |v| <= length_max`` (the *contract*; :func:`models.baseline_model.frame_inputs`
+``length_min <= |v| <= length_max`` (the *contract*; :func:`models.families.classic.model.frame_inputs`
 keeps it with length_min = cos(spread), length_max = row_max = 1).
 
 With h half an input ulp, the model's v-hat = M-hat a-hat differs from v by w_j <= E in each
@@ -28,16 +28,12 @@ import math
 
 import numpy as np
 
-from .adversary import measure_bands
-from .baseline import L2_TOP
-from .baseline_datapath import rsqrt_of_cells
-from .budget import NoBound
-from .datapaths import datapath
-from .reference import normalize, random_unit_pairs
+from tangent_unit.models.bounds import NoBound
+from .config import L2_TOP
+from .datapath import classic_datapath, rsqrt_of_cells
 
-__all__ = ["CLASSIC_TERMS", "CLASSIC_TERM_HELP", "BENCH_BANDS", "Contract", "ClassicBound",
-           "classic_bound", "rsqrt_error", "classic_band_errors", "classic_budget_table",
-           "CONTRACT"]
+__all__ = ["CLASSIC_TERMS", "CLASSIC_TERM_HELP", "BENCH_BANDS", "SPREAD", "Contract",
+           "ClassicBound", "classic_bound", "rsqrt_error", "CONTRACT"]
 
 #: The |Ny| bands of the benchmark (each is |Ny| <= ny_max; 1.0 is every vector).
 BENCH_BANDS = (0.5, 0.9, 0.99, 0.999, 1.0)
@@ -63,13 +59,10 @@ class Contract:
     row_max: float
 
 
-#: The contract of :func:`models.baseline_model.frame_inputs` with its default spread.
-def _default_contract():
-    from .baseline_model import SPREAD
-    return Contract(length_min=math.cos(SPREAD), length_max=1.0, row_max=1.0)
-
-
-CONTRACT = _default_contract()
+#: How far the interpolated frames turn from N0 (:func:`models.families.classic.model.frames_about`).
+SPREAD = np.radians(25.0)
+#: The contract of :func:`models.families.classic.model.frame_inputs` with its default spread.
+CONTRACT = Contract(length_min=math.cos(SPREAD), length_max=1.0, row_max=1.0)
 
 
 @dataclass(frozen=True)
@@ -113,7 +106,7 @@ def classic_bound(config, contract=CONTRACT):
     NoBound
         The contract's |u| leaves the rsqrt table, or a format could saturate.
     """
-    g = datapath(config)
+    g = classic_datapath(config)
     h = config.in_format.ulp / 2
     e_dot = g.rounding_error("x.q")
     e_out = g.rounding_error("out_x.q")
@@ -141,55 +134,3 @@ def classic_bound(config, contract=CONTRACT):
         raise NoBound(f"the formats of configuration {config.name!r} could saturate on the "
                       f"contract's inputs; the error bound assumes nothing saturates")
     return ClassicBound(bound=bound, terms=terms, contract=contract)
-
-
-def _frame_ny(n):
-    """|Ny| of the direction of the normal row (the band of a stress case's vector)."""
-    return np.abs(normalize(n)[:, 1])
-
-
-def classic_band_errors(config, count, bands=BENCH_BANDS, *, seed=0):
-    """The model's worst error per |Ny| band on ``count`` seeded vectors: the presets' random
-    unit pairs A, N0 (:func:`models.reference.random_unit_pairs`, ``seed``) with the frame
-    interpolated about N0 (:func:`~models.baseline_model.frames_about`); the band is N0's
-    |Ny|, the presets' band.
-
-    Returns
-    -------
-    models.adversary.Measured (its ``pole`` counts nothing: the baseline has no pole)
-    """
-    from .baseline_model import classic_errors_of, frames_about
-    a, n0 = random_unit_pairs(count, seed=seed)
-    error, flags = classic_errors_of(*frames_about(a, n0, seed=seed), config)
-    return measure_bands(error, flags, n0[:, 1], bands)
-
-
-def classic_budget_table(config, bands=BENCH_BANDS, *, random=1_000_000, seed=0):
-    """The bound beside the measured worst error per band, in the shape of
-    :func:`models.budget.budget_table`'s rows where they mean the same.
-
-    Returns
-    -------
-    rows : list of dict: ``ny_max``, ``bound``, ``terms``, ``measured`` (the larger of
-        ``measured_random`` and ``measured_cells``, the stress cases that keep the
-        contract), ``ratio``, ``bound_ulps``, ``measured_ulps``, ``vectors_random``,
-        ``vectors_cells``
-    """
-    from .baseline_stress import contract_cases
-    from .baseline_model import classic_errors_of
-    b = classic_bound(config)
-    rand = classic_band_errors(config, random, bands, seed=seed)
-    cases = contract_cases(config, seed=seed)
-    a, t, bb, n = (np.concatenate([c.floats[k] for c in cases]) for k in range(4))
-    error, flags = classic_errors_of(a, t, bb, n, config)
-    cells = measure_bands(error, flags, _frame_ny(n), bands)
-    ulp = config.out_format.ulp
-    rows = []
-    for k, ny_max in enumerate(bands):
-        measured = float(max(rand.worst[k], cells.worst[k]))
-        rows.append({"ny_max": float(ny_max), "bound": b.bound, "terms": dict(b.terms),
-                     "measured": measured, "measured_random": float(rand.worst[k]),
-                     "measured_cells": float(cells.worst[k]), "ratio": measured / b.bound,
-                     "bound_ulps": b.bound / ulp, "measured_ulps": measured / ulp,
-                     "vectors_random": int(rand.count[k]), "vectors_cells": int(cells.count[k])})
-    return rows

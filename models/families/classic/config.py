@@ -30,16 +30,15 @@ import json
 import math
 
 from tangent_unit.registry import Registry
-from ._fields import check_choices, check_name, coerce_formats, did_you_mean
-from .fixed import FixedFormat, ROUNDINGS
+from tangent_unit.models._fields import check_choices, check_name, coerce_formats, did_you_mean
+from tangent_unit.models.fixed import FixedFormat, ROUNDINGS
+from .datapath import CLASSIC_INPUTS, classic_datapath
 
 __all__ = ["ClassicConfig", "CLASSIC_PRESETS", "classic_preset", "RSQRT_METHODS",
            "CLASSIC_INPUTS", "CLASSIC_VERSION", "is_classic"]
 
 #: How the rsqrt unit computes R from L2 (see the module docstring).
 RSQRT_METHODS = ("table", "linear")
-#: The input ports, in order: A, then the frame's rows T, B, N.
-CLASSIC_INPUTS = ("ax", "ay", "az", "tx", "ty", "tz", "bx", "by", "bz", "nx", "ny", "nz")
 #: Bumped whenever a field changes meaning or is added.
 CLASSIC_VERSION = 1
 #: The table covers L2 in [0, 2): with a power-of-two entry count its address is L2's top
@@ -129,10 +128,8 @@ class ClassicConfig:
         if largest > self.rsqrt_format.max_code * self.rsqrt_format.ulp * (1 + 2 ** -10):
             raise ValueError(f"`rsqrt_format` {self.rsqrt_format} cannot hold R = "
                              f"{largest:.4f} at L2 = rsqrt_min = {low:g}")
-        # Imported here: the datapath builds on this module. Building it checks every
-        # intermediate's width.
-        from .datapaths import datapath
-        datapath(self)
+        # Building the graph checks every intermediate's width.
+        classic_datapath(self)
 
     # -- derived quantities --------------------------------------------------------------
 
@@ -147,6 +144,11 @@ class ClassicConfig:
         return int(self.rsqrt_min * self.rsqrt_entries / L2_TOP)
 
     @property
+    def family(self):
+        """The datapath family's name (:data:`models.families.FAMILIES`)."""
+        return "classic"
+
+    @property
     def schedule(self):
         """One multiplier per product, a new vector every cycle."""
         return "pipelined"
@@ -154,8 +156,7 @@ class ClassicConfig:
     @property
     def multipliers(self):
         """Multipliers: one per product of the graph."""
-        from .datapaths import datapath
-        return len(datapath(self).products)
+        return len(classic_datapath(self).products)
 
     @property
     def rom_entries(self):

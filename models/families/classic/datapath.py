@@ -1,6 +1,6 @@
-"""The classic baseline's datapath graph and its rsqrt tables (:mod:`models.baseline`).
+"""The classic baseline's datapath graph and its rsqrt tables (:mod:`models.families.classic.config`).
 
-The tables are a function of the :class:`~models.baseline.ClassicConfig` alone, so the
+The tables are a function of the :class:`~models.families.classic.config.ClassicConfig` alone, so the
 model, the RTL's memories, the exported contents file and the error budget read the same
 words. Cell k serves L2 in [k, k + 1) * 2**-cell_bits; cells below ``low_address`` are never
 read (the address is clipped to it) and hold the first served cell's words.
@@ -10,15 +10,16 @@ from functools import lru_cache
 
 import numpy as np
 
-from .baseline import CLASSIC_INPUTS
-from .flags import Flag
-from .graph import GraphBuilder
-from .rom import pack_words
+from tangent_unit.models.flags import Flag
+from tangent_unit.models.graph import GraphBuilder
+from tangent_unit.models.tables import pack_words
 
-__all__ = ["classic_datapath", "rsqrt_tables", "rsqrt_of_cells", "rsqrt_words",
+__all__ = ["CLASSIC_INPUTS", "classic_datapath", "rsqrt_tables", "rsqrt_of_cells", "rsqrt_words",
            "rsqrt_contents", "cell_edges", "ROWS"]
 
 #: Output component -> the frame row that makes it.
+#: The input values, in port order: A, then the frame's rows T, B, N.
+CLASSIC_INPUTS = ("ax", "ay", "az", "tx", "ty", "tz", "bx", "by", "bz", "nx", "ny", "nz")
 ROWS = {"x": "t", "y": "b", "z": "n"}
 
 
@@ -100,7 +101,7 @@ def rsqrt_of_cells(config):
 
 @lru_cache(maxsize=16)
 def classic_datapath(config):
-    """The graph of the classic baseline (see :mod:`models.baseline`)."""
+    """The graph of the classic baseline (see :mod:`models.families.classic.config`)."""
     c = config
     fin, fd = c.in_format.frac_bits, c.dot_format.frac_bits
     fr = c.rsqrt_format.frac_bits

@@ -5,10 +5,10 @@ x, y, z and where rounding to nearest pays. ``docs/baseline.md`` prints :func:`c
 
 import numpy as np
 
-from .baseline import CLASSIC_PRESETS, ClassicConfig
-from .baseline_budget import classic_bound
-from .baseline_datapath import rsqrt_words
-from .baseline_model import classic_errors_of, frame_inputs
+from .bound import classic_bound
+from .config import CLASSIC_PRESETS, ClassicConfig
+from .datapath import rsqrt_words
+from .model import classic_errors_of, frame_inputs
 
 __all__ = ["CHOICES", "choice_rows", "choice_table"]
 
