@@ -2,15 +2,7 @@
 (A, N) stream; the pictures each way of bringing L and V into tangent space, and how far they
 are apart. Uses the models, and the simulation only for the RTL tile."""
 
-from .mesh import Mesh, decode_normal_map, encode_normal_map
-from .gltf import SceneWarning, load_glb, load_gltf
-from .mikktspace import mikktspace_tangents
-from .scene import BARREL, SCENES, Camera, Scene, load_scene
-from .raster import Fragments, rasterize
-from .streams import PixelStreams, pixel_streams
-from .convert import ConvertedMap, convert_normal_map, unit_frame
-from .render import Frame, image_error, render
-from .report import FILES, scene_summary, write_scene
+from tangent_unit._lazy import lazy_exports
 
 __all__ = ["Mesh", "decode_normal_map", "encode_normal_map", "SceneWarning", "load_glb",
            "load_gltf", "mikktspace_tangents", "BARREL", "SCENES", "Camera", "Scene",
@@ -18,3 +10,17 @@ __all__ = ["Mesh", "decode_normal_map", "encode_normal_map", "SceneWarning", "lo
            "Fragments", "rasterize", "PixelStreams", "pixel_streams", "ConvertedMap",
            "convert_normal_map", "unit_frame", "Frame", "image_error", "render", "FILES",
            "scene_summary", "write_scene"]
+
+# Each name from its module, imported on first use (importing one module imports no other).
+# ``render`` stays the function where scenes/render.py is imported first (tangent_unit._lazy).
+lazy_exports(__name__, {
+    ".mesh": ("Mesh", "decode_normal_map", "encode_normal_map"),
+    ".gltf": ("SceneWarning", "load_glb", "load_gltf"),
+    ".mikktspace": ("mikktspace_tangents",),
+    ".scene": ("BARREL", "SCENES", "Camera", "Scene", "load_scene"),
+    ".raster": ("Fragments", "rasterize"),
+    ".streams": ("PixelStreams", "pixel_streams"),
+    ".convert": ("ConvertedMap", "convert_normal_map", "unit_frame"),
+    ".render": ("Frame", "image_error", "render"),
+    ".report": ("FILES", "scene_summary", "write_scene"),
+})

@@ -9,10 +9,7 @@ from tangent_unit.models.datapaths import datapath
 from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy
 
-__all__ = ["HELP", "add_arguments", "run", "describe"]
-
-HELP = ("the classic baseline (3x3 TBN product, then the normalization): error per |Ny| band "
-        "against float64 beside its error bound, and its stress cases")
+__all__ = ["add_arguments", "run", "describe"]
 
 #: The most random vectors one run measures (the frames take about 400 bytes a vector).
 MAX_RANDOM = 5_000_000

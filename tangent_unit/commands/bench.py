@@ -17,11 +17,7 @@ from ..cli import CommandError
 from ._common import atomic_write, refuse_together
 from ._progress import add_quiet_argument, busy
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = ("run time against error for every preset: error per |Ny| band beside the floor, "
-        "hardware from place and route, model and simulator speeds; a table, JSON and Pareto "
-        "pictures")
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser):

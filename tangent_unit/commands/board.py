@@ -9,12 +9,7 @@ from tangent_unit.models.config import TIMINGS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 
-__all__ = ["HELP", "add_arguments", "run", "format_result"]
-
-HELP = ("build a self-test bitstream for a board (icebreaker, ulx3s-25f): an LFSR feeds the "
-        "unit, a CRC-32 of its outputs is checked against the model's, PASS/FAIL LEDs and a "
-        "heartbeat; DIR/selftest.bin or .bit and DIR/selftest-result.json (resources and "
-        "Fmax of the real place and route; cached)")
+__all__ = ["add_arguments", "run", "format_result"]
 
 
 def add_arguments(parser):

@@ -10,14 +10,11 @@ from tangent_unit.models.opcount import count_classic_ops, count_model_ops
 from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy
 
-__all__ = ["HELP", "add_arguments", "run"]
+__all__ = ["add_arguments", "run"]
 
 #: The most random vectors one run measures: the measurement keeps about 150 bytes per vector
 #: (measured: 233 MB at 1,000,000, 840 MB at 5,000,000), so this is about 3 GB.
 MAX_RANDOM = 20_000_000
-
-HELP = ("the error bound per |Ny| band, term by term, beside the bit-exact model's measured "
-        "error, and the operations per vector")
 
 
 def add_arguments(parser):

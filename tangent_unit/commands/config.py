@@ -9,9 +9,7 @@ from dataclasses import fields
 from tangent_unit.models.config import Config, PRESETS
 from ._common import add_config_argument, config_from_args, print_json, refuse_together
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "print a configuration as JSON (a starting point for a custom one) or the preset table"
+__all__ = ["add_arguments", "run"]
 
 #: What each field means, for the table (a test checks every field has a line).
 FIELD_HELP = {

@@ -3,12 +3,7 @@
 from ..demo import run_demo
 from ._progress import add_quiet_argument, busy
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = ("the main job on a built-in default: Verilog and ROM of paper, the error budget and "
-        "stress verdict, the barrel through paper and the best preset (an RTL tile too), a "
-        "short benchmark with its Pareto picture, a waveform of Figure 2's schedule, and a "
-        "one-page HTML report, in DIR (default out/demo)")
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser):

@@ -11,18 +11,13 @@ from tangent_unit.fpga import TARGETS, ToolError, synthesize, target
 from tangent_unit.models.files import atomic_write
 from tangent_unit.scenes import SCENES
 from tangent_unit.scenes.fit import DEFAULT_BUDGET, fit_scene
-from tangent_unit.scenes.formats import files_text, path_metavar, suffixes_text
+from tangent_unit.scenes.formats import files_text, path_metavar
 from ..cli import CommandError
 from ._common import print_json
 from ._progress import add_quiet_argument, busy
 from .scene import MAX_SIZE, load_scene_telling
 
-__all__ = ["HELP", "add_arguments", "run", "JSON_KEYS"]
-
-HELP = (f"fit the unit to a scene (built-in or a {suffixes_text()} file): the cure its UVs need "
-        f"(the converted map or the asset's frame), the reference axis, the cheapest ROM and "
-        f"widths within an image-error budget against the classic picture, saved as a "
-        f"configuration")
+__all__ = ["add_arguments", "run", "JSON_KEYS"]
 
 #: The keys ``--json`` prints first, in this order (more follow them).
 JSON_KEYS = ("scene", "config", "rom_bits", "paper_rom_bits", "dsp", "lut", "psnr_db",

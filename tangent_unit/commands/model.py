@@ -10,10 +10,7 @@ from tangent_unit.models.fixed_model import encode_inputs, transform_floats
 from tangent_unit.models.flags import in_asset_frame
 from ._common import add_config_argument, atomic_write, config_from_args
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = ("run the bit-exact model on IN.npy (n, 6: ax ay az nx ny nz; in the asset's frame "
-        "(n, 9): and c s w) and write OUT.npz")
+__all__ = ["add_arguments", "run"]
 
 #: A normal N with | |N| - 1 | above this is counted in a warning: the transform assumes a
 #: unit N (it is then a rotation). 0.01 is far above what rounding N to the input format

@@ -14,14 +14,12 @@ from tangent_unit.models.reference import closed_form, random_unit_pairs
 from ._common import print_json, resolve_config
 from ._progress import add_quiet_argument, progress
 
-__all__ = ["HELP", "add_arguments", "run"]
+__all__ = ["add_arguments", "run"]
 
 #: The most vectors per run: the benchmark keeps about 230 bytes per vector (float and code
 #: copies, outputs; measured: 327 MB at 1,000,000, 1.25 GB at 5,000,000), so this is about
 #: 2.5 GB.
 MAX_VECTORS = 10_000_000
-
-HELP = "measure the bit-exact model's speed (vectors per second) for several variants"
 
 
 def add_arguments(parser):

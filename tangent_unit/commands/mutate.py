@@ -10,10 +10,7 @@ from tangent_unit.sim.source_mutants import MUTANTS
 from ..cli import CommandError
 from ._common import atomic_write
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = ("plant each single-point bug of the datapath's source table in a copy of the tree, run "
-        "the tests on it and report which test killed it, with the score")
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser):

@@ -7,9 +7,7 @@ import os
 from ._common import (add_config_argument, atomic_write, config_from_args, print_json,
                       refuse_together)
 
-__all__ = ["HELP", "add_arguments", "run", "render_table"]
-
-HELP = "write the R ROM as a contents file (hex for $readmemh, Intel mif, Xilinx coe)"
+__all__ = ["add_arguments", "run", "render_table"]
 
 
 def add_arguments(parser):

@@ -6,18 +6,14 @@ import sys
 import warnings
 
 from tangent_unit.scenes import SCENES, SceneWarning, load_scene, write_scene
-from tangent_unit.scenes.formats import files_text, path_metavar, suffixes_text
+from tangent_unit.scenes.formats import files_text, path_metavar
 from tangent_unit.scenes.recommend import RECOMMENDED, recommended_config
 from tangent_unit.scenes.skip import SKIP_PIXELS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
 from ._progress import add_quiet_argument, busy
 
-__all__ = ["HELP", "add_arguments", "run", "load_scene_telling", "MAX_SIZE"]
-
-HELP = (f"render a scene (built-in or a {suffixes_text()} file) the classic way and through a "
-        "configuration (a tile through the RTL too): pictures, an error heat map and "
-        "DIR/scene.json")
+__all__ = ["add_arguments", "run", "load_scene_telling", "MAX_SIZE"]
 
 #: Pictures at most this many pixels wide and high (a frame keeps about 1 KB per pixel).
 MAX_SIZE = 2048

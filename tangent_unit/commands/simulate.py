@@ -15,10 +15,7 @@ from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 from ._progress import add_quiet_argument, busy
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = ("simulate the RTL on random unit vectors under random stalls and check every output "
-        "against the bit-exact model and the error budget")
+__all__ = ["add_arguments", "run"]
 
 #: Mismatches listed in the JSON report.
 SHOWN_MISMATCHES = 5

@@ -4,10 +4,7 @@ from tangent_unit.models.stress import DEFAULT_COUNT, format_report, run_stress
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = ("run the stress cases (pole, non-unit, extreme codes...) through the bit-exact model; "
-        "the last line is the verdict (exit status 1 on FAIL)")
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser):

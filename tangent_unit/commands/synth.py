@@ -6,11 +6,7 @@ from tangent_unit.fpga.flow import RESULT_KEYS
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
 
-__all__ = ["HELP", "add_arguments", "run", "format_result"]
-
-HELP = ("place and route the unit on an FPGA (ice40-up5k, ecp5-25k) in an out-of-context "
-        "harness: resources, Fmax against the multiplier and ROM ceilings, units and vectors "
-        "per second per chip (cached)")
+__all__ = ["add_arguments", "run", "format_result"]
 
 
 def add_arguments(parser):

@@ -3,11 +3,7 @@
 from tangent_unit.rtl.export import write_export
 from ._common import add_config_argument, config_from_args
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = ("export the unit as DIR/tangent_unit.v (lint-clean), DIR/tangent_unit_rom.hex, "
-        "DIR/tangent_unit.json (ports, formats, latency, initiation interval) and "
-        "DIR/tangent_unit.vlt (Verilator -Wall waivers, each with its reason)")
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser):

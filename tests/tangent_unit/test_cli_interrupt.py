@@ -1,6 +1,7 @@
 """Ctrl-C and SIGTERM: one line, exit 130 or 143, no temporary file left; counts too large
 for memory are usage errors before any work."""
 
+import re
 import signal
 import subprocess
 import sys
@@ -76,3 +77,45 @@ def test_a_signal_during_simulate_vcd_leaves_no_temporary(signum, status, word, 
 ])
 def test_counts_too_large_for_memory_are_usage_errors(argv, message, capsys):
     assert usage_error(argv, capsys) == f"tangent-unit {argv[0]}: error: {message}"
+
+
+def _default_sigint():
+    # A shell that starts the tests in the background has them ignore SIGINT: the child must
+    # take Ctrl-C as a terminal's program does.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.mark.parametrize("marker, delay", [
+    ("tangent_unit.cli", 0.0),                  # the command line loaded, main() starting
+    ("numpy", 0.0),                             # the command's module still importing
+    ("tangent_unit.commands._progress", 0.0),   # the command's module's last import: parsing
+    ("tangent_unit.commands._progress", 0.5),   # the simulation running
+])
+def test_ctrl_c_at_any_moment_is_one_line_and_130(marker, delay):
+    """``python -m tangent_unit`` gets SIGINT when it has imported ``marker`` (its ``-X
+    importtime`` line on stderr: the same moment on a quiet and a loaded machine), then
+    ``delay`` seconds later: exit 130, one line, no traceback."""
+    child = subprocess.Popen(
+        [sys.executable, "-X", "importtime", "-m", "tangent_unit", "simulate", "--vectors",
+         "100000", "--quiet"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+        preexec_fn=_default_sigint)
+    lines = []
+    try:
+        for line in child.stderr:
+            lines.append(line)
+            if line.startswith("import time:") and line.split("|")[-1].strip() == marker:
+                break
+        else:
+            pytest.fail(f"the child never imported {marker}:\n{''.join(lines)}")
+        time.sleep(delay)
+        child.send_signal(signal.SIGINT)
+        _, rest = child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()
+    said = [line for line in "".join(lines).splitlines() + rest.splitlines()
+            if not line.startswith("import time:")]
+    assert child.returncode == 130, said
+    assert len(said) == 1 and re.fullmatch(r"tangent-unit( simulate)?: interrupted", said[0]), said
