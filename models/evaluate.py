@@ -97,8 +97,8 @@ def _emit(graph, node, var, buffer, consts):
                 f"    {out[1]} = None"]
     if op == "rom_index":
         consts[f"config_{r}"] = p["config"]
-        key = f"np.abs({args[0]}, out={o})" if p["key"] == "ny" else args[0]
-        return [f"{r}, {out[1]} = rom_address({key}, config_{r}, out={o})"]
+        # The key's own address (its family's: |Ny| takes the magnitude of the signed Ny).
+        return [f"{r}, {out[1]} = rom_address({args[0]}, config_{r}, out={o})"]
     if op == "rom":
         consts[f"table_{r}"] = np.asarray(p["table"], dtype=np.int64)
         return [f"{r} = np.take(table_{r}, {args[0]}, out={o})"]

@@ -7,6 +7,7 @@ the file matches :func:`render_schedule_doc`.
 import sys
 
 from tangent_unit.models.config import preset
+from tangent_unit.models.families import family_of
 from tangent_unit.rtl._dataflow import plan
 
 __all__ = ["render_schedule_doc", "DOC_PRESETS"]
@@ -16,35 +17,6 @@ __all__ = ["render_schedule_doc", "DOC_PRESETS"]
 #: renormalizing datapath (``r_from = "rsqrt"``) is another graph under ``ii2``.
 DOC_PRESETS = ("paper", "paper-ii2", "accurate", "paper-pipelined", "floor")
 
-#: What each combinational step computes, per datapath (``Config.r_from``; formula (9)'s
-#: for ``ny`` and ``nxz`` alike).
-_STEPS = {"ny": {
-    "addr": "addr, pole = index(\\|ny\\|)",
-    "S": "S = ax\\*nx + ay\\*ny + az\\*nz",
-    "D": "D = q(S)",
-    "Xn": "Xn = q(ax\\*nz - az\\*nx)",
-    "Yn": "Yn = q(ay - ny\\*D)",
-    "out": "x = q(Xn\\*R), y = q(Yn\\*R), z = q(S); pole policy; saturate",
-}, "rsqrt": {
-    "axis": "the pole policy's x, y (ax, +-az)",
-    "h": "h = nx\\*nx + nz\\*nz",
-    "norm": "m, k = normalize(h); addr, pole, f = index(m)",
-    "c": "c = C0 + q(D\\*f)",
-    "S": "P = ax\\*nx + az\\*nz, S = P + ay\\*ny",
-    "Xn": "Xn = ax\\*nz - az\\*nx",
-    "Xk": "Xk = Xn 2^k, q(Xk)",
-    "x": "x = q(Xk - q(Xk)\\*c); pole policy; saturate",
-    "Hk": "Hk = h 2^k, q(Hk)",
-    "Pk": "Pk = P 2^k, q(Pk)",
-    "Yk": "Yk = ay\\*q(Hk) - ny\\*q(Pk), q(Yk)",
-    "Y": "Y = Yk - q(Yk)\\*c, q(Y)",
-    "n2": "d = q((1 - h - ny\\*ny) / 2)",
-    "D": "q(S)",
-    "y": "y = q(Y + q(q(Y)\\*d)); pole policy; saturate",
-    "z": "z = q(S + q(q(S)\\*d)); saturate",
-    "out": "flags",
-}}
-_STEPS["nxz"] = _STEPS["ny"]
 
 _REASONING = {
     "figure2": """\
@@ -132,7 +104,8 @@ def _section(name, timing="drawn"):
               f"multiplier output registers and the ROM read port)", ""]
     lines += [_REASONING.get(name, _REASONING.get(s.name)) if timing == "drawn" else _CLOSED,
               ""]
-    steps = _STEPS[config.r_from]
+    # What each combinational step computes: the datapath family's own formulas.
+    steps = family_of(config).schedule_steps
     roms = [n.outputs[0] for n in p.graph.nodes if n.op == "rom"]
     # Per-vector table.
     mults = range(1, s.multipliers + 1)

@@ -27,7 +27,7 @@ class RomImage(NamedTuple):
 
 
 #: The members every family has (the contract test checks each).
-MEMBERS = ("name", "summary", "r_from", "inputs", "terms", "term_help", "schedule_steps", "check",
+MEMBERS = ("name", "summary", "r_from", "takes_frames", "inputs", "terms", "term_help", "schedule_steps", "check",
            "check_rom", "rom_key_bits", "graph", "rom_address", "rom_image", "rom_header", "index_scheme", "rom_metadata", "bound_terms",
            "budget_table", "budget_cells", "cell_vectors", "renormalizes")
 
@@ -55,11 +55,14 @@ class DatapathFamily:
     r_from : bool
         A :class:`~models.config.Config` names the family by its ``r_from`` (False: the
         family has a configuration class of its own).
+    takes_frames : bool
+        The inputs are A and the frame's rows T, B, N (the classic baseline), not A and N.
     """
 
     name = summary = budget_cells = None
     renormalizes = False
     r_from = True
+    takes_frames = False
     inputs = terms = ()
     term_help = schedule_steps = {}
 

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from tangent_unit.models.families.classic.config import is_classic
+from tangent_unit.models.families import family_of
 from tangent_unit.models.families.classic.model import encode_frames, frame_inputs
 from tangent_unit.sim.harness import simulate, simulate_classic
 from tangent_unit.sim.results import MISMATCH_KINDS
@@ -58,7 +58,7 @@ def run(args):
         args._parser.error(f"--stall must be a probability in [0, 1), not {args.stall}")
     config = config_from_args(args)
     with busy(args, f"simulating {args.vectors} vectors"):
-        if is_classic(config):      # the baseline: interpolated frames
+        if family_of(config).takes_frames:      # the baseline: interpolated frames
             vectors = frame_inputs(args.vectors, seed=args.seed)
             result = simulate_classic(*encode_frames(*vectors, config), config,
                                       floats=np.concatenate(vectors, axis=1), p_in=args.stall,

@@ -46,7 +46,7 @@ def _configs(name):
 
 def _inputs(config, count, seed):
     """Code arrays in the model's argument order, and the floats they round."""
-    if FAMILIES[config.family].r_from:
+    if not FAMILIES[config.family].takes_frames:
         a, n, floats = random_vectors(count, config, seed=seed)
         return (a, n), floats
     floats = frame_inputs(count, seed=seed)
@@ -54,7 +54,8 @@ def _inputs(config, count, seed):
 
 
 def _model(config, codes):
-    return (transform_codes if FAMILIES[config.family].r_from else classic_codes)(*codes, config)
+    model = classic_codes if FAMILIES[config.family].takes_frames else transform_codes
+    return model(*codes, config)
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -101,7 +102,7 @@ def test_the_model_equals_the_family_oracle(name):
 def test_the_bound_holds_over_the_measured_error(name):
     for config in _configs(name):
         codes, floats = _inputs(config, 20_000, seed=6)
-        if FAMILIES[name].r_from:
+        if not FAMILIES[name].takes_frames:
             got = transform_codes(*codes, config)
             af, nf = floats[:, :3], floats[:, 3:]
             ref = closed_form(af, normalize(nf) if FAMILIES[name].renormalizes else nf)
@@ -121,7 +122,7 @@ def test_the_bound_holds_over_the_measured_error(name):
 def test_the_rtl_equals_the_model_under_stalls(name):
     config = _configs(name)[0]
     codes, floats = _inputs(config, 200, seed=7)
-    run = simulate if FAMILIES[name].r_from else simulate_classic
+    run = simulate_classic if FAMILIES[name].takes_frames else simulate
     result = run(*codes, config, floats=floats, p_in=0.3, p_out=0.3, seed=8)
     assert result.ok, result.summary()
     assert len(result.codes) == 200

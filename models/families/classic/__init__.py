@@ -25,6 +25,7 @@ class ClassicFamily(DatapathFamily):
     schedule_steps = {}
     budget_cells = "the stress cases that keep the contract"
     r_from = False
+    takes_frames = True
 
     def check(self, config):
         """A ClassicConfig checks itself (every field, then its graph)."""

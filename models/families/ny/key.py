@@ -30,9 +30,11 @@ class NyKey(RomKey):
         return r_exact(key)
 
     def address(self, key, config, *, out=None):
+        # The graph's key is the signed Ny (the ROM index reads its magnitude).
+        key = np.abs(key, out=out)
         frac = config.in_format.frac_bits
         entries = config.rom_entries
-        if rom_scheme(config) == ("ny", "uniform"):
+        if rom_scheme(config)[1] == "uniform":
             shift = frac - config.rom_index_bits
             if config.index_rounding == "nearest" and shift > 0:
                 address = np.add(key, 1 << (shift - 1), out=out)
@@ -60,13 +62,13 @@ class NyKey(RomKey):
         return lo, hi, used
 
     def grid(self, config, k_lo):
-        if rom_scheme(config) == ("ny", "uniform"):
+        if rom_scheme(config)[1] == "uniform":
             return np.arange(config.rom_entries) / config.rom_entries
         return k_lo
 
     def pole_address(self, config):
         # The last entry of a uniform index; address 0 (u = 0) of a segmented one.
-        return config.rom_entries - 1 if rom_scheme(config) == ("ny", "uniform") else 0
+        return config.rom_entries - 1 if rom_scheme(config)[1] == "uniform" else 0
 
     def rtl_address(self, m, key, config, *, stage=None):
         # Amaranth, imported where the RTL is built only.

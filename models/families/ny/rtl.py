@@ -23,7 +23,7 @@ def rtl_address(m, key, config, *, stage=None):
     ny = key
     mag = Signal(unsigned(fmt.width), name="ny_mag")
     m.d.comb += mag.eq(Mux(ny < 0, -ny, ny))
-    if scheme == ("ny", "uniform"):
+    if scheme[1] == "uniform":
         shift = frac - bits
         if config.index_rounding == "nearest" and shift > 0:
             index = (mag + (1 << (shift - 1))) >> shift
