@@ -4,6 +4,8 @@ preset's arithmetic or to the floors makes it stale."""
 
 from pathlib import Path
 
+import pytest
+
 from tangent_unit.bench.report import error_table
 from tangent_unit.bench.run import BASELINES, accuracy_side
 from tangent_unit.models.config import PRESETS
@@ -11,6 +13,7 @@ from tangent_unit.models.config import PRESETS
 DOC = Path(__file__).resolve().parents[2] / "docs" / "bench.md"
 
 
+@pytest.mark.slow       # over 10 s: the error table measured again
 def test_error_table_is_current():
     text = DOC.read_text(encoding="utf-8")
     assert "Benchmark (full)" in text, "docs/bench.md must come from a full run (no --quick)"

@@ -44,6 +44,7 @@ def plans():
             for name in BOARDS for dsp in (True, False)}
 
 
+@pytest.mark.slow       # the boards' plans (plans: about 10 s, the Verilog of four builds)
 @pytest.mark.parametrize("dsp, line", [(True, "synth_ice40 -dsp -top selftest"),
                                        (False, "synth_ice40  -top selftest")])
 def test_icebreaker_synthesis_maps_the_multipliers_to_dsps(plans, dsp, line):
@@ -52,6 +53,7 @@ def test_icebreaker_synthesis_maps_the_multipliers_to_dsps(plans, dsp, line):
     assert f"tee -q -o {DESIGN}.stat.json stat -json" in script
 
 
+@pytest.mark.slow       # the boards' plans (plans: about 10 s, the Verilog of four builds)
 @pytest.mark.parametrize("dsp, line", [(True, "synth_ecp5  -top selftest"),
                                        (False, "synth_ecp5 -nodsp -top selftest")])
 def test_ulx3s_synthesis(plans, dsp, line):
@@ -59,6 +61,7 @@ def test_ulx3s_synthesis(plans, dsp, line):
     assert line in [text.strip() for text in script.splitlines()]
 
 
+@pytest.mark.slow       # the boards' plans (plans: about 10 s, the Verilog of four builds)
 @pytest.mark.parametrize("name", list(BOARDS))
 def test_plan_pins_clock_and_tools(plans, name):
     spec = BOARDS[name]
@@ -72,6 +75,7 @@ def test_plan_pins_clock_and_tools(plans, name):
         assert (f" {pin}\n" in constraints) or (f'SITE "{pin}";' in constraints), pin
 
 
+@pytest.mark.slow       # the boards' plans (plans: about 10 s, the Verilog of four builds)
 def test_plan_digest_follows_the_design(plans):
     """The cache key's digest: the same design gives the same, another run length another."""
     same = plans["icebreaker", True].digest()

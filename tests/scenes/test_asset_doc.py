@@ -15,6 +15,9 @@ STALE = "docs/assets.md is stale: run `python -m docs.generators.assets > docs/a
 #: The one asset whose bevels keep it off the bar (docs/assets.md says why).
 BEVELLED = "barrel"
 
+# The tests read docs/assets.md's measurements (about 30 s on 2 cores).
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def rows(asset_rows):

@@ -7,6 +7,9 @@ from tangent_unit.models.axes import AXES
 from docs.generators.scenes import DOC_PRESETS
 from tests.tolerances import BEST_PRESET_PSNR_DB, CONVERSION_PSNR_DB, CONVERSION_WORST_LEVELS
 
+# Every test reads docs/scenes.md's measurements (doc_rows: about 50 s on 2 cores).
+pytestmark = pytest.mark.slow
+
 
 def _barrel(rows):
     return next(r for r in rows if r["scene"] == "barrel")

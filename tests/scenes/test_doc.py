@@ -1,9 +1,14 @@
 from pathlib import Path
 
+import pytest
+
 from docs.generators.scenes import TIME_HEADING, render_doc
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "scenes.md"
 STALE = "docs/scenes.md is stale: run `python -m docs.generators.scenes > docs/scenes.md`"
+
+# Every test reads docs/scenes.md's measurements (doc_rows: about 50 s on 2 cores).
+pytestmark = pytest.mark.slow
 
 
 def test_doc_is_current(doc_rows, asset_rows):

@@ -60,6 +60,7 @@ def test_paper_about_the_fitted_axis_lights_the_floor(floor_fit):
     assert worst <= 1 and paper > 10 * CONVERSION_WORST_LEVELS
 
 
+@pytest.mark.slow       # the barrel's fits (barrel_fits: about 25 s on 2 cores)
 @pytest.mark.parametrize("budget", [0.5, 1.0, "paper"])
 def test_the_barrel_fit_meets_its_budget(barrel_fits, budget):
     s = barrel_fits[budget].summary
@@ -71,6 +72,7 @@ def test_the_barrel_fit_meets_its_budget(barrel_fits, budget):
     assert s["rom_bits"] < s["paper_rom_bits"]
 
 
+@pytest.mark.slow       # the barrel's fits (barrel_fits: about 25 s on 2 cores)
 def test_the_barrel_fit_is_the_least_that_meets_it(barrel_fits):
     from tangent_unit.scenes import fit as fit_module
     config = barrel_fits[0.5].config
@@ -106,6 +108,7 @@ def test_a_scene_whose_uvs_are_its_own_keeps_the_converted_map():
     assert s["cure"] == "converted map" and s["uvs"]["disagree"] == 0
 
 
+@pytest.mark.slow       # the barrel's fits (barrel_fits: about 25 s on 2 cores)
 def test_a_worst_pixel_budget_of_one_level_saves_the_issues_share(barrel_fits):
     # Issue 10: at least 30% fewer ROM bits than paper; here with every pixel within one
     # level of formula (9), where paper's picture moves by four.

@@ -45,6 +45,7 @@ def test_fit_takes_a_glb_file_and_says_what_it_chose(tmp_path, capsys, monkeypat
     assert Config.from_json((tmp_path / "fit-barrel.json").read_text()).axis == "y"
 
 
+@pytest.mark.slow       # real synthesis and place and route (Yosys, nextpnr)
 @pytest.mark.skipif(not TOOLS_INSTALLED, reason="the YoWASP tools are not installed")
 def test_fit_reports_the_synthesized_resources(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("TANGENT_UNIT_CACHE", str(tmp_path / "synth"))
