@@ -13,136 +13,22 @@ condition is set.
 
 import numpy as np
 
-from .graph import COMBINATIONAL
 from .families import family_of
+from .graph import COMBINATIONAL
+from .ops import OPERATIONS, one_bit_clear
 
 __all__ = ["Program", "compile_graph"]
-
-
 
 
 def _rom_address(key, config, *, out=None):
     """The ROM address of a ``rom_index`` node's key: its family's index."""
     return family_of(config).rom_address(key, config, out=out)
 
+
 def _emit(graph, node, var, buffer, consts):
-    """Python lines that run ``node``: ``var`` maps value names to variables, ``buffer`` is
-    the variable of the column its result goes to, ``consts`` collects the constants."""
-    op, p = node.op, node.params
-    args = [var[v] for v in node.inputs]
-    out = [var[v] for v in node.outputs]
-    r, o = out[0], buffer
-    if op == "mul":
-        return [f"{r} = np.multiply({args[0]}, {args[1]}, out={o})"]
-    if op == "add":
-        signs = p["signs"]
-        lines, first = [], args[0]
-        if signs[0] < 0:
-            lines.append(f"np.negative({first}, out={o})")
-            first = o
-        for k, (sign, term) in enumerate(zip(signs[1:], args[1:])):
-            fn = "np.add" if sign > 0 else "np.subtract"
-            lines.append(f"{fn}({first if k == 0 else o}, {term}, out={o})")
-        if p.get("offset", 0):
-            lines.append(f"np.add({o}, {int(p['offset'])}, out={o})")
-        return lines + [f"{r} = {o}"]
-    if op == "normalize":
-        # The count first (a fresh array): the shifted value may overwrite x's column.
-        # k counts the thresholds 2**max(bits - step j, 0), j = 1 .. limit, above x: the
-        # negated thresholds (ascending) below -x.
-        step, x, k = p["step"], args[0], out[1]
-        consts[f"thresholds_{r}"] = np.sort(np.array(
-            [-(1 << max(p["bits"] - step * j, 0)) for j in range(1, p["limit"] + 1)],
-            dtype=np.int64))
-        return [f"{k} = np.searchsorted(thresholds_{r}, np.negative({x}), side='left')",
-                f"{r} = np.left_shift({x}, {_times(k, step)}, out={o})"]
-    if op == "scale":
-        return [f"{r} = np.left_shift({args[0]}, {_times(args[1], p['step'])}, out={o})"]
-    if op == "shift":
-        k, rounding = p["shift"], p["rounding"]
-        if k < 0:
-            return [f"{r} = np.left_shift({args[0]}, {-k}, out={o})"]
-        if k == 0:
-            return ([] if args[0] == o else [f"np.copyto({o}, {args[0]})"]) + [f"{r} = {o}"]
-        if rounding == "nearest":
-            return [f"np.add({args[0]}, {1 << (k - 1)}, out={o})",
-                    f"{r} = np.right_shift({o}, {k}, out={o})"]
-        return [f"{r} = np.right_shift({args[0]}, {k}, out={o})"]
-    if op == "saturate":
-        fmt = p["format"]
-        lo, hi = fmt.min_code, fmt.max_code
-        src = graph.values[node.inputs[0]]
-        lines = [] if args[0] == o else [f"np.copyto({o}, {args[0]})"]
-        lines.append(f"{r} = {o}")
-        if lo <= src.lo and src.hi <= hi:
-            return lines + [f"{out[1]} = None"]
-        return lines + [f"if {o}.min() < {lo} or {o}.max() > {hi}:",
-                        f"    {out[1]} = ({o} < {lo}) | ({o} > {hi})",
-                        f"    np.clip({o}, {lo}, {hi}, out={o})",
-                        "else:",
-                        f"    {out[1]} = None"]
-    if op == "negate":
-        return [f"{r} = np.negative({args[0]}, out={o})"]
-    if op == "is_negative":
-        return [f"{r} = np.less({args[0]}, 0)"]
-    if op == "rom_index" and p["key"] == "window":
-        # The fraction first (a fresh array): the address may overwrite the key's column.
-        shift, w, low, top = p["shift"], p["fraction_bits"], p["low"], p["entries"] - 1
-        return [f"{out[2]} = np.right_shift({args[0]}, {shift - w}) & {(1 << w) - 1}",
-                f"{r} = np.right_shift({args[0]}, {shift}, out={o})",
-                f"if {o}.min() < {low} or {o}.max() > {top}:",
-                f"    {out[1]} = ({o} < {low}) | ({o} > {top})",
-                f"    np.clip({o}, {low}, {top}, out={o})",
-                "else:",
-                f"    {out[1]} = None"]
-    if op == "rom_index":
-        consts[f"config_{r}"] = p["config"]
-        # The key's own address (its family's: |Ny| takes the magnitude of the signed Ny).
-        return [f"{r}, {out[1]} = rom_address({args[0]}, config_{r}, out={o})"]
-    if op == "rom":
-        consts[f"table_{r}"] = np.asarray(p["table"], dtype=np.int64)
-        return [f"{r} = np.take(table_{r}, {args[0]}, out={o})"]
-    if op == "select":
-        lines = [] if args[2] == o else [f"np.copyto({o}, {args[2]})"]
-        return lines + [f"if {args[0]} is not None:",
-                        f"    np.copyto({o}, {args[1]}, where={args[0]})",
-                        f"{r} = {o}"]
-    if op == "clear":
-        if _one_bit_clear(graph, node):
-            # A one-bit value: a boolean array, or None where none is set.
-            return [f"if {args[1]} is None:",
-                    f"    {r} = None",
-                    f"elif {args[0]} is None:",
-                    f"    {r} = np.not_equal({args[1]}, 0)",
-                    "else:",
-                    f"    {r} = np.not_equal({args[1]}, 0) & ~{args[0]}"]
-        lines = [] if args[1] == o else [f"np.copyto({o}, {args[1]})"]
-        return lines + [f"if {args[0]} is not None:",
-                        f"    np.copyto({o}, 0, where={args[0]})",
-                        f"{r} = {o}"]
-    if op == "pack":
-        # The flags column is the packed word: each set bit is OR-ed in where it is set.
-        lines = []
-        for bit, arg in zip(p["bits"], args):
-            lines += [f"if {arg} is not None:", f"    flags[{arg}] |= {int(bit)}"]
-        return lines
-    raise ValueError(f"node {node.name!r}: the evaluator cannot run a {op}")   # pragma: no cover
-
-
-def _one_bit_clear(graph, node):
-    """A ``clear`` of a one-bit value (a flag): a boolean array, like ``is_negative``'s."""
-    if node.op != "clear":
-        return False
-    x = graph.values[node.inputs[1]]
-    return 0 <= x.lo and x.hi <= 1
-
-
-def _times(count, step):
-    """``count * step`` for a shift amount: wiring where ``step`` is a power of two (the
-    instrumented operation count sees no multiplication)."""
-    if step & (step - 1) == 0:
-        return count if step == 1 else f"np.left_shift({count}, {step.bit_length() - 1})"
-    return f"{count} * {step}"
+    """Python lines that run ``node``: its operation's model code
+    (:meth:`models.ops.Operation.emit`)."""
+    return OPERATIONS[node.op].emit(graph, node, var, buffer, consts)
 
 
 def _is_noop(line):
@@ -151,12 +37,6 @@ def _is_noop(line):
     return bool(eq) and left == right
 
 
-#: Operand positions whose column a node's result may take over when the operand dies there
-#: (an add writes its first operand's column before reading the others; a select overwrites
-#: only where its condition holds, so it may take the ``otherwise`` column).
-_REUSE = {"mul": (0, 1), "add": (0,), "shift": (0,), "saturate": (0,), "negate": (0,),
-          "rom_index": (0,), "rom": (0,), "select": (2,), "clear": (1,), "normalize": (0,),
-          "scale": (0,)}
 
 
 class Program:
@@ -209,13 +89,13 @@ class Program:
         inputs_of_graph = {n.outputs[0] for n in graph.inputs}
         for k, node in enumerate(main):
             result = node.outputs[0]
-            if node.op in ("is_negative", "pack") or _one_bit_clear(graph, node):
+            if node.op in ("is_negative", "pack") or one_bit_clear(graph, node):
                 slot = None                 # a boolean array of its own, no column
             elif result in slot_of:
                 slot = slot_of[result]
             else:
                 slot = None
-                for pos in _REUSE[node.op]:
+                for pos in OPERATIONS[node.op].reuse:
                     source = node.inputs[pos]
                     s = slot_of.get(source)
                     if (source not in inputs_of_graph and s is not None and s >= 0
@@ -328,7 +208,7 @@ class Program:
         lines = [] if otherwise == out else [f"np.copyto({out}, {otherwise})"]
         lines += [f"if {cond} is not None:", "    _i = np.flatnonzero(" + cond + ")"]
         for inner in group:
-            if inner.op in ("is_negative", "pack") or _one_bit_clear(graph, inner):
+            if inner.op in ("is_negative", "pack") or one_bit_clear(graph, inner):
                 emitted = _emit(graph, inner, sub, None, consts)
             else:
                 emitted = ["t = np.empty(len(_i), dtype=np.int64)"] + \

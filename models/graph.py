@@ -60,6 +60,9 @@ The operations (``Node.op``):
 """
 
 from dataclasses import dataclass, field
+
+from .ops import OPERATIONS, GraphError
+
 __all__ = ["OPS", "Node", "Value", "Graph", "GraphBuilder", "GraphError", "MAX_BITS",
            "rounding_error"]
 
@@ -67,17 +70,13 @@ __all__ = ["OPS", "Node", "Value", "Graph", "GraphBuilder", "GraphError", "MAX_B
 #: this many bits (sign included), one to spare.
 MAX_BITS = 62
 
-OPS = ("input", "mul", "add", "shift", "saturate", "negate", "is_negative", "rom_index", "rom",
-       "select", "clear", "pack", "normalize", "scale", "output")
+#: The operations (:data:`models.ops.OPERATIONS`: each one's range rule, model code, count
+#: and RTL method in one entry).
+OPS = tuple(OPERATIONS)
 
 #: Operations that become combinational logic in hardware (``mul`` and ``rom`` have a
 #: register of their own; ``input`` and ``output`` are ports).
-COMBINATIONAL = ("add", "shift", "saturate", "negate", "is_negative", "rom_index", "select",
-                 "clear", "pack", "normalize", "scale")
-
-
-class GraphError(ValueError):
-    """A graph that cannot be built or run; the message names the node."""
+COMBINATIONAL = tuple(name for name, op in OPERATIONS.items() if op.combinational)
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,14 +137,6 @@ def rounding_error(src_frac, shift, rounding):
     return (2.0 ** shift - 1.0) * 2.0 ** -src_frac
 
 
-def _shifted(x, shift, rounding):
-    if shift <= 0:
-        return x << -shift
-    if rounding == "nearest":
-        x += 1 << (shift - 1)
-    return x >> shift
-
-
 class Graph:
     """A checked dataflow graph.
 
@@ -197,128 +188,9 @@ class Graph:
     # -- range inference -----------------------------------------------------------------
 
     def _infer(self, node):
-        """(frac, lo, hi, (inner_lo, inner_hi)) of each output of ``node``."""
-        v = [self.values[name] for name in node.inputs]
-        p, op = node.params, node.op
-
-        def bit():
-            return (0, 0, 1, (0, 1))
-
-        def need(count):
-            if len(v) != count:
-                raise GraphError(f"node {node.name!r} of {self.name}: {op} takes {count} "
-                                 f"inputs, not {len(v)}")
-
-        def same_point(values):
-            fracs = sorted({x.frac for x in values})
-            if len(fracs) > 1:
-                raise GraphError(f"node {node.name!r} of {self.name} combines values with "
-                                 f"{' and '.join(map(str, fracs))} fraction bits; align them "
-                                 f"with a shift first")
-        if op == "input":
-            fmt = p["format"]
-            return [(fmt.frac_bits, fmt.min_code, fmt.max_code, (fmt.min_code, fmt.max_code))]
-        if op == "mul":
-            need(2)
-            a, b = v
-            corners = [x * y for x in (a.lo, a.hi) for y in (b.lo, b.hi)]
-            lo = min(corners)
-            if p.get("square"):
-                # A value times itself is never negative.
-                lo = 0 if a.lo <= 0 <= a.hi else min(a.lo * a.lo, a.hi * a.hi)
-            return [(a.frac + b.frac, lo, max(corners), (lo, max(corners)))]
-        if op == "add":
-            signs = p["signs"]
-            if len(signs) != len(v) or len(v) < 2:
-                raise GraphError(f"node {node.name!r} of {self.name}: {len(signs)} signs for "
-                                 f"{len(v)} inputs")
-            same_point(v)
-            offset = p.get("offset", 0)
-            lo = sum(x.lo if s > 0 else -x.hi for s, x in zip(signs, v)) + offset
-            hi = sum(x.hi if s > 0 else -x.lo for s, x in zip(signs, v)) + offset
-            return [(p.get("frac", v[0].frac), lo, hi, (lo, hi))]
-        if op == "normalize":
-            need(1)
-            (x,), step, limit, top = v, p["step"], p["limit"], p["bits"]
-            if x.lo < 0:
-                raise GraphError(f"node {node.name!r} of {self.name}: normalize needs a value "
-                                 f"that is never negative, not {x.lo}..{x.hi}")
-            if step < 1 or limit < 1:
-                raise GraphError(f"node {node.name!r} of {self.name}: `step` and `limit` must "
-                                 f"be at least 1, not {step} and {limit}")
-            # Where k > 0 the shifted value is below 2**bits; where k = 0 it is x itself.
-            shifts = x.lo << step < (1 << top)
-            hi = max(x.hi, (1 << top) - 1) if shifts else x.hi
-            return [(x.frac, x.lo, hi, (x.lo, hi)), (0, 0, limit, (0, limit))]
-        if op == "scale":
-            need(2)
-            x, k = v
-            if k.lo < 0:
-                raise GraphError(f"node {node.name!r} of {self.name}: a scale count must "
-                                 f"never be negative, not {k.lo}..{k.hi}")
-            most = p["step"] * k.hi
-            lo, hi = min(x.lo, x.lo << most), max(x.hi, x.hi << most)
-            return [(x.frac, lo, hi, (lo, hi))]
-        if op == "shift":
-            need(1)
-            (x,), k, rounding = v, p["shift"], p["rounding"]
-            inner = (x.lo, x.hi)
-            if k > 0 and rounding == "nearest":
-                inner = (x.lo + (1 << (k - 1)), x.hi + (1 << (k - 1)))
-            return [(x.frac - k, _shifted(x.lo, k, rounding), _shifted(x.hi, k, rounding),
-                     inner)]
-        if op == "saturate":
-            need(1)
-            (x,), fmt = v, p["format"]
-            if x.frac != fmt.frac_bits:
-                raise GraphError(f"node {node.name!r} of {self.name} saturates a value with "
-                                 f"{x.frac} fraction bits to {fmt}")
-            lo = min(max(x.lo, fmt.min_code), fmt.max_code)
-            hi = max(min(x.hi, fmt.max_code), fmt.min_code)
-            return [(x.frac, lo, hi, (x.lo, x.hi)), bit()]
-        if op == "negate":
-            need(1)
-            return [(v[0].frac, -v[0].hi, -v[0].lo, (-v[0].hi, -v[0].lo))]
-        if op == "is_negative":
-            need(1)
-            return [bit()]
-        if op == "rom_index":
-            need(1)
-            entries = p["entries"]
-            address = (0, 0, entries - 1, (0, entries - 1))
-            if p["key"] != "window":
-                return [address, bit()]
-            if v[0].lo < 0:
-                raise GraphError(f"node {node.name!r} of {self.name}: a window index needs "
-                                 f"a key that is never negative, not {v[0].lo}..{v[0].hi}")
-            w = p["fraction_bits"]
-            if not 0 < w <= p["shift"]:
-                raise GraphError(f"node {node.name!r} of {self.name}: `fraction_bits` must "
-                                 f"be between 1 and the shift {p['shift']}, not {w}")
-            low = (0, p["low"], entries - 1, (p["low"], entries - 1))
-            return [low, bit(), (w, 0, (1 << w) - 1, (0, (1 << w) - 1))]
-        if op == "rom":
-            need(1)
-            table = p["table"]
-            return [(p["frac"], int(min(table)), int(max(table)),
-                     (int(min(table)), int(max(table))))]
-        if op == "select":
-            need(3)
-            same_point(v[1:])
-            lo, hi = min(v[1].lo, v[2].lo), max(v[1].hi, v[2].hi)
-            return [(v[1].frac, lo, hi, (lo, hi))]
-        if op == "clear":
-            need(2)
-            x = v[1]
-            lo, hi = min(x.lo, 0), max(x.hi, 0)
-            return [(x.frac, lo, hi, (lo, hi))]
-        if op == "pack":
-            if len(p["bits"]) != len(v):
-                raise GraphError(f"node {node.name!r} of {self.name}: {len(p['bits'])} bits "
-                                 f"for {len(v)} inputs")
-            top = sum(set(int(b) for b in p["bits"]))
-            return [(0, 0, top, (0, top))]
-        return []   # output
+        """(frac, lo, hi, (inner_lo, inner_hi)) of each output of ``node``: its operation's
+        range rule (:meth:`models.ops.Operation.infer`)."""
+        return OPERATIONS[node.op].infer(self, node, [self.values[name] for name in node.inputs])
 
     # -- queries -------------------------------------------------------------------------
 
@@ -384,24 +256,7 @@ class Graph:
         count = dict.fromkeys(("multiplications", "additions", "rounding_additions",
                                "rom_reads", "shifts", "index", "saturations", "selects"), 0)
         for n in self.nodes:
-            if n.op == "mul":
-                count["multiplications"] += 1
-            elif n.op == "add":
-                count["additions"] += len(n.inputs) - 1
-                # An offset is a constant added, as a rounding adder's half ulp is.
-                count["rounding_additions"] += bool(n.params.get("offset"))
-            elif n.op == "shift":
-                count["shifts"] += 1
-                if n.params["shift"] > 0 and n.params["rounding"] == "nearest":
-                    count["rounding_additions"] += 1
-            elif n.op == "rom":
-                count["rom_reads"] += 1
-            elif n.op == "rom_index":
-                count["index"] += 1
-            elif n.op == "saturate":
-                count["saturations"] += 1
-            elif n.op == "select":
-                count["selects"] += 1
+            OPERATIONS[n.op].count(n, count)
         count["additions"] += count["rounding_additions"]
         return count
 

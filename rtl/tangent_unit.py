@@ -26,6 +26,7 @@ from tangent_unit.models.flags import rtl_flag_bits
 from ._buffer import OutputBuffer
 from ._arith import barrel_shift, rom_address, saturate, window_address
 from tangent_unit.models.graph import COMBINATIONAL
+from tangent_unit.models.ops import OPERATIONS
 from tangent_unit.models.schedules import operand_shape
 from ._dataflow import operand_split, plan
 
@@ -188,7 +189,7 @@ class _Builder:
         for node in graph.inputs:
             self._define(node.name, unit.i.payload[node.params.get("port", node.name)])
         for node in self.plan.nodes:
-            getattr(self, "_op_" + node.op)(node)
+            getattr(self, OPERATIONS[node.op].rtl)(node)
         self._drive_multipliers()
         if self.plan.skip is not None:
             m.d.comb += blocked.eq(self._blocked())

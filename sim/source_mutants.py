@@ -61,7 +61,7 @@ def _m(id, path, old, new, kind, fault, equivalent=""):
 
 _FIXED, _GRAPH = "models/fixed.py", "models/graph.py"
 _PATHS = "models/families/formula9/datapath.py"
-_ROM, _EVAL, _FLAGS = "models/families/formula9/rom.py", "models/evaluate.py", "models/flags.py"
+_ROM, _OPS, _FLAGS = "models/families/formula9/rom.py", "models/ops.py", "models/flags.py"
 _TABLES, _NY, _NXZ = "models/tables.py", "models/families/ny/key.py", "models/families/nxz/key.py"
 _NY_RTL, _NXZ_RTL = "models/families/ny/rtl.py", "models/families/nxz/rtl.py"
 _ARITH, _UNIT, _PLAN = "rtl/_arith.py", "rtl/tangent_unit.py", "rtl/_dataflow.py"
@@ -79,7 +79,7 @@ MUTANTS = (
        "np.floor(values * (1 << self.frac_bits) + 0.5)",
        "np.floor(values * (1 << self.frac_bits))",
        "rounding", "float inputs truncated to codes instead of rounded"),
-    _m("graph-subtrahend-range", _GRAPH,
+    _m("graph-subtrahend-range", _OPS,
        "lo = sum(x.lo if s > 0 else -x.hi for s, x in zip(signs, v))",
        "lo = sum(x.lo if s > 0 else -x.lo for s, x in zip(signs, v))",
        "value range", "a difference's lowest value taken from the wrong end of the subtrahend"),
@@ -161,27 +161,27 @@ MUTANTS = (
        'return config.rom_entries - 2 if rom_scheme(config)[1] == "uniform" else 0',
        "ROM index", "the clamp policy reads the second last entry at the pole"),
     # -- the bit-exact model's evaluator ----------------------------------------------------
-    _m("model-shift-amount", _EVAL,
+    _m("model-shift-amount", _OPS,
        'return [f"{r} = np.right_shift({args[0]}, {k}, out={o})"]',
        'return [f"{r} = np.right_shift({args[0]}, {k + 1}, out={o})"]',
        "shift amount", "a truncating shift drops one bit more"),
-    _m("model-round-half-down", _EVAL,
+    _m("model-round-half-down", _OPS,
        'return [f"np.add({args[0]}, {1 << (k - 1)}, out={o})",',
        'return [f"np.add({args[0]}, {(1 << (k - 1)) - 1}, out={o})",',
        "rounding", "round to nearest rounds ties down"),
-    _m("model-sat-flag-at-max", _EVAL,
+    _m("model-sat-flag-at-max", _OPS,
        'f"    {out[1]} = ({o} < {lo}) | ({o} > {hi})"',
        'f"    {out[1]} = ({o} < {lo}) | ({o} >= {hi})"',
        "saturation bound", "the largest code raises SAT"),
-    _m("model-clip-skipped", _EVAL,
+    _m("model-clip-skipped", _OPS,
        "if lo <= src.lo and src.hi <= hi:",
        "if lo <= src.lo or src.hi <= hi:",
        "saturation bound", "no clip where one side of the range fits"),
-    _m("model-select-inverted", _EVAL,
+    _m("model-select-inverted", _OPS,
        'f"    np.copyto({o}, {args[1]}, where={args[0]})",',
        'f"    np.copyto({o}, {args[1]}, where=~{args[0]})",',
        "multiplexer select", "a select takes its then-side where the condition is 0"),
-    _m("model-flags-overwrite", _EVAL,
+    _m("model-flags-overwrite", _OPS,
        'f"    flags[{arg}] |= {int(bit)}"',
        'f"    flags[{arg}] = {int(bit)}"',
        "flags", "each flag overwrites the word instead of OR-ing its bit in"),
@@ -189,7 +189,7 @@ MUTANTS = (
        "key = np.abs(key, out=out)",
        "key = key",
        "ROM index", "the ROM indexed by Ny, not |Ny|"),
-    _m("model-negative-at-zero", _EVAL,
+    _m("model-negative-at-zero", _OPS,
        'return [f"{r} = np.less({args[0]}, 0)"]',
        'return [f"{r} = np.less_equal({args[0]}, 0)"]',
        "sign", "zero counts as negative"),

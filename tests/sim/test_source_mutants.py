@@ -37,7 +37,7 @@ def test_the_table_covers_the_datapath_code():
             "models/families/formula9/rom.py", "models/families/ny/key.py",
             "models/families/nxz/key.py", "models/families/ny/rtl.py",
             "models/families/nxz/rtl.py", "models/tables.py", "models/graph.py",
-            "models/families/formula9/datapath.py", "models/evaluate.py", "models/fixed.py",
+            "models/families/formula9/datapath.py", "models/ops.py", "models/fixed.py",
             "models/flags.py"} == {m.path for m in MUTANTS}
     assert set(m.path for m in MUTANTS) <= set(source_files(ROOT))
 
