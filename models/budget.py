@@ -79,7 +79,7 @@ def _asset_frame_bound(config, ny_max):
 def error_bound(config, ny_max):
     """Largest absolute error of any output component for unit inputs with |Ny| <= ny_max.
 
-    >>> from models.config import preset
+    >>> from tangent_unit.models.config import preset
     >>> 0.004 < error_bound(preset("paper"), 0.9) < 0.006
     True
     """

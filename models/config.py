@@ -20,6 +20,7 @@ Every ``q`` saturates and sets :data:`~models.flags.Flag.SAT`.
 """
 
 from dataclasses import dataclass, field, fields, replace
+from functools import partial
 import json
 import math
 
@@ -287,15 +288,16 @@ def _presets():
     return {
         # Formula (9), 1024 entries R(k/1024), index = |Ny| truncated to 10 fraction bits,
         # Figure 2's five multipliers. Every dropped bit is truncated (no rounding adders).
-        "paper": Config(**_PAPER),
+        "paper": partial(Config, **_PAPER),
         # The same arithmetic, bit for bit, on the same five multipliers, a vector every 2 cycles.
-        "paper-ii2": Config(name="paper-ii2", schedule="ii2"),
+        "paper-ii2": partial(Config, name="paper-ii2", schedule="ii2"),
         # The same arithmetic on eight multipliers, a vector every cycle.
-        "paper-pipelined": Config(name="paper-pipelined", schedule="pipelined", multipliers=8),
+        "paper-pipelined": partial(Config, name="paper-pipelined", schedule="pipelined",
+                                   multipliers=8),
         # The ROM fixed near the pole: a segmented index on 1 - |Ny| (cells shrink as R grows),
         # minimax cell values, wider intermediates, rounding to nearest, the axis frame at the pole;
         # four multipliers at II = 2, the products by R on one of them (four UP5K SB_MAC16).
-        "accurate": Config(
+        "accurate": partial(Config, 
             name="accurate", dot_format="s1.16", num_format="s1.16",
             dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
             rom_index="segmented", rom_entries=4096, rom_format="u7.10", rom_value="minimax",
@@ -303,7 +305,7 @@ def _presets():
         # R from a ROM on h = Nx^2 + Nz^2 of the rounded normal (two more products), segmented
         # in floating-point style: the datapath that only the graph describes (no code of its
         # own in the model or the RTL), one multiplier per product.
-        "nxz": Config(
+        "nxz": partial(Config, 
             name="nxz", dot_format="s1.16", num_format="s1.16", dot_rounding="nearest",
             num_rounding="nearest", out_rounding="nearest", r_from="nxz", rom_index="segmented",
             rom_entries=1024, rom_format="u7.10", rom_value="minimax", pole_policy="axis",
@@ -312,23 +314,24 @@ def _presets():
         # the ROM changed: segmented on 1 - |Ny|, minimax values in u7.9 (16 bits, one iCE40
         # SB_MAC16 per product), and the axis frame at the pole (a unit vector there). Over
         # |Ny| <= 0.999 its worst error is a fourteenth of the paper's.
-        "cheap": Config(
+        "cheap": partial(Config, 
             name="cheap", rom_index="segmented", rom_format="u7.9", rom_value="minimax",
             pole_policy="axis"),
         # Wider inputs and outputs, s1.16 (18 bits, what an ECP5 MULT18X18D takes), every
         # operand at most 18 bits (R in u8.10), rounding to nearest, 4096 segmented minimax
         # words: how the error and its floor move with the format.
-        "wide": Config(
+        "wide": partial(Config, 
             name="wide", in_format="s1.16", out_format="s1.16", dot_format="s1.16",
             num_format="s1.16", dot_rounding="nearest", num_rounding="nearest",
             out_rounding="nearest", rom_index="segmented", rom_entries=4096, rom_format="u8.10",
             rom_value="minimax", pole_policy="axis", schedule="ii2"),
         # At the floor of its s1.14 inputs: R = 1/sqrt(h) of the rounded normal's own h through
-        # an even-shift normalization and a linearly interpolated 1024-word table (models.families.rsqrt.datapath),
+        # an even-shift normalization and a linearly interpolated 1024-word table
+        # (models.families.rsqrt.datapath),
         # the numerators scaled by the same shift, N renormalized to first order, every
         # intermediate rounded to nearest in 16 bits, one rounding at the end: 15 products, all
         # 16 x 16, on 8 multipliers at II = 2 (a modulo schedule made from the graph).
-        "floor": Config(
+        "floor": partial(Config, 
             name="floor", dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
             r_from="rsqrt", rom_entries=1024, rom_format="u-1.17", rom_value="minimax",
             pole_policy="axis", schedule="ii2", multipliers=8),
@@ -336,9 +339,9 @@ def _presets():
         # asset's own normal map was baked in (inputs fc, fs, fw: the angle of the asset's tangent
         # per vertex, interpolated), four more products in Figure 2's idle slots, the same five
         # multipliers at II = 4 (docs/assets.md).
-        "paper-asset": Config(name="paper-asset", frame="asset"),
+        "paper-asset": partial(Config, name="paper-asset", frame="asset"),
         # floor's arithmetic in the asset's frame: 19 products on 10 multipliers at II = 2.
-        "floor-asset": Config(
+        "floor-asset": partial(Config, 
             name="floor-asset", dot_rounding="nearest", num_rounding="nearest",
             out_rounding="nearest", r_from="rsqrt", rom_entries=1024, rom_format="u-1.17",
             rom_value="minimax", pole_policy="axis", schedule="ii2", multipliers=10,
@@ -346,7 +349,8 @@ def _presets():
     }
 
 
-PRESETS = Registry('configuration', loader=_presets)
+#: Each preset is made (and checked) when it is first looked up.
+PRESETS = Registry("configuration", loader=_presets, each=True)
 
 
 def preset(name):

@@ -264,7 +264,7 @@ class Graph:
 class GraphBuilder:
     """Builds a :class:`Graph` one operation at a time; each method returns its value's name.
 
-    >>> from models.fixed import FixedFormat
+    >>> from tangent_unit.models.fixed import FixedFormat
     >>> g = GraphBuilder("demo")
     >>> a = g.input("a", FixedFormat.parse("s1.14"))
     >>> g.mul("a*a", a, a)

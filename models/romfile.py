@@ -37,7 +37,7 @@ def rom_contents(config, fmt="hex"):
     str
         The file's text, ending in a newline.
 
-    >>> from models.config import preset
+    >>> from tangent_unit.models.config import preset
     >>> rom_contents(preset("paper")).splitlines()[:2]
     ['0800', '0800']
     """

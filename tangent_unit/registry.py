@@ -50,14 +50,18 @@ class Registry(Mapping):
         The entries, in the order the help texts list them.
     loader : callable, optional
         Instead of ``entries``: called once, on first use, and returns them.
+    each : bool
+        Each entry is a function of no arguments that makes the thing, called when the
+        entry is first looked up (the names are known without making any).
     """
 
-    def __init__(self, kind, entries=None, *, loader=None):
+    def __init__(self, kind, entries=None, *, loader=None, each=False):
         if (entries is None) == (loader is None):
             raise TypeError("a Registry takes entries or a loader, one of them")
         self.kind = kind
         self._entries = None if entries is None else dict(entries)
         self._loader = loader
+        self._made = {} if each else None
 
     @property
     def _items(self):
@@ -66,7 +70,12 @@ class Registry(Mapping):
         return self._entries
 
     def __getitem__(self, name):
-        return self._items[name]
+        value = self._items[name]
+        if self._made is None:
+            return value
+        if name not in self._made:
+            self._made[name] = value()
+        return self._made[name]
 
     def __iter__(self):
         return iter(self._items)
@@ -99,6 +108,7 @@ class Registry(Mapping):
         """The entry called ``name``, or :class:`~tangent_unit.models.errors.UserError` (a
         ValueError) naming it, the names there are and the closest one."""
         try:
-            return self._items[name]
+            self._items[name]
         except (KeyError, TypeError):
             raise self.unknown(name, alternatives=alternatives) from None
+        return self[name]

@@ -33,17 +33,7 @@ def _modules():
     return found
 
 
-#: Examples that import the models as ``models.config``, the name from before the one installed
-#: name: a second copy of the package, whose datapath families register twice. For the models'
-#: owners to mend (``from tangent_unit.models.config import preset``); strict, so a mended one
-#: fails here until it leaves this table.
-STALE = {name: "imports `models.config`, a second copy of the package"
-         for name in ("tangent_unit.models.budget", "tangent_unit.models.romfile")}
-
-
-@pytest.mark.parametrize("name", [
-    pytest.param(name, marks=pytest.mark.xfail(reason=STALE[name])) if name in STALE else name
-    for name in _modules()])
+@pytest.mark.parametrize("name", _modules())
 def test_doctests(name):
     module = importlib.import_module(name)
     tests = [t for t in doctest.DocTestFinder().find(module, name) if t.examples]
