@@ -13,4 +13,4 @@ lazy_exports(__name__, {
     ".export": ("TangentUnitTop", "export_files", "port_table", "write_export"),
     "._lint": ("find_tool",),
 })
-# rtl.schedule_doc (the docs/schedule.md renderer) is run as `python -m tangent_unit.rtl.schedule_doc`.
+# docs/schedule.md is rendered by docs/generators/schedule.py (`python -m docs.generators.schedule`).

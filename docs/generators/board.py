@@ -61,10 +61,13 @@ def collect(*, rows=BOARD_ROWS, out_dir, cache_dir=None, progress=None):
 
 
 def _synthesis(result):
-    family = target(BOARDS[result["board"]].target).family
-    if family == "ice40":
-        return "synth_ice40 -dsp" if result["dsp_inference"] else "synth_ice40 (Amaranth's default)"
-    return "synth_ecp5" if result["dsp_inference"] else "synth_ecp5 -nodsp"
+    """The board build's synthesis: the family's ``synth_<family>`` with its option for DSP
+    inference on or off (the build's options empty: Amaranth's default)."""
+    family = target(BOARDS[result["board"]].target).fpga_family
+    options = family.board_synth_opts[bool(result["dsp_inference"])]
+    if options:
+        return f"synth_{family.name} {options}"
+    return f"synth_{family.name}" + ("" if result["dsp_inference"] else " (Amaranth's default)")
 
 
 def _placed(result, resource):

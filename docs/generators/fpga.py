@@ -128,7 +128,7 @@ def render_fpga_doc(results):
         "excludes carries: on ECP5 a CCU2C takes the two LUT4s of a slice, on iCE40 an "
         "SB_CARRY sits beside the LUT4 of its logic cell. FF counts every flip-flop.",
         "- **Synthesis**: `synth_ecp5`, and on iCE40 `synth_ice40 -dsp` with one change "
-        "(`ICE40_SYNTH` in `fpga/targets.py`): a product wider than the SB_MAC16's 16 bits "
+        "(`ICE40_SYNTH` in `fpga/families/ice40.py`): a product wider than the SB_MAC16's 16 bits "
         "is split by Yosys into a 16 x 16 block and slices of the bits beyond, and a slice "
         "under 4 bits goes to logic rather than to an SB_MAC16 of its own (Yosys's default, "
         "2 bits, gave an 18 x 18 product three blocks). A timing-closed form on iCE40 "

@@ -172,7 +172,7 @@ def render_schedule_doc():
         "",
         "The first four schedules compute the same arithmetic (formula (9), "
         "`models/fixed_model.py` bit for bit); `floor`'s computes its renormalizing datapath "
-        "(`models/rsqrt.py`, R = 1/sqrt(Nx^2 + Nz^2) from an interpolated table). Cycle 0 is the cycle of the input transfer. A product started in cycle c "
+        "(`models/families/rsqrt/datapath.py`, R = 1/sqrt(Nx^2 + Nz^2) from an interpolated table). Cycle 0 is the cycle of the input transfer. A product started in cycle c "
         "is in its multiplier's output register in cycle c + 1; additions, quantization, "
         "saturation and the ROM address are combinational in the first cycle their inputs "
         "exist; the ROM is read synchronously (R exists one cycle after its address). The "

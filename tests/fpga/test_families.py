@@ -32,9 +32,8 @@ SOURCE = ("models", "rtl", "sim", "fpga", "bench", "scenes", "tangent_unit", "do
 #: Where a family's name may be compared with: the families' own modules.
 FAMILIES_DIR = ROOT / "fpga" / "families"
 #: Files outside that still compare with a family's name, and how many times (one that no
-#: longer does must leave this list: the test checks the counts). The board document's
-#: generator names the family's synthesis command in words (it is moving from fpga/).
-PENDING = {"docs/generators/board.py": 1, "fpga/board_doc.py": 1}
+#: longer does must leave this list: the test checks the counts). None is left.
+PENDING = {}
 
 
 def _recorded(name):
