@@ -11,7 +11,8 @@ from amaranth.hdl import Cat, Const, Mux, Signal, signed, unsigned
 
 from tangent_unit.models.families.formula9.key import key_of
 
-__all__ = ["saturate", "rom_address", "segmented_address", "window_address", "barrel_shift"]
+__all__ = ["saturate", "rom_address", "address_signals", "segmented_address", "window_address",
+           "barrel_shift"]
 
 
 def saturate(m, x, fmt, source=None, *, name):
@@ -62,6 +63,11 @@ def segmented_address(m, u, pole, ubits, mbits, bits, *, name, stage):
         mantissa.eq(u >> shift),
     ]
     return Cat(mantissa, segment), pole
+
+
+def address_signals(config):
+    """The ROM address (``rom_index_bits`` wide) and the pole flag a key's index drives."""
+    return Signal(unsigned(config.rom_index_bits), name="rom_addr"), Signal(name="pole")
 
 
 def rom_address(m, key, config, *, stage=None):

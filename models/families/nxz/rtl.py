@@ -5,7 +5,7 @@ from amaranth.hdl import Mux, Signal, unsigned
 
 from tangent_unit.models.families.formula9.key import rom_scheme
 from tangent_unit.models.families.formula9.rom import pole_address, rom_key_bits
-from tangent_unit.rtl._arith import segmented_address
+from tangent_unit.rtl._arith import address_signals, segmented_address
 
 __all__ = ["rtl_address"]
 
@@ -16,8 +16,7 @@ def rtl_address(m, key, config, *, stage=None):
     fmt = config.in_format
     frac = fmt.frac_bits
     bits = config.rom_index_bits
-    address = Signal(unsigned(bits), name="rom_addr")
-    pole = Signal(name="pole")
+    address, pole = address_signals(config)
     rom_scheme(config)
     ubits = rom_key_bits(config)
     u = Signal(unsigned(ubits), name="rom_u")

@@ -5,7 +5,7 @@ from amaranth.hdl import Mux, Signal, unsigned
 
 from tangent_unit.models.families.formula9.key import rom_scheme
 from tangent_unit.models.families.formula9.rom import pole_address
-from tangent_unit.rtl._arith import segmented_address
+from tangent_unit.rtl._arith import address_signals, segmented_address
 
 __all__ = ["rtl_address"]
 
@@ -17,8 +17,7 @@ def rtl_address(m, key, config, *, stage=None):
     frac = fmt.frac_bits
     entries = config.rom_entries
     bits = config.rom_index_bits
-    address = Signal(unsigned(bits), name="rom_addr")
-    pole = Signal(name="pole")
+    address, pole = address_signals(config)
     scheme = rom_scheme(config)
     ny = key
     mag = Signal(unsigned(fmt.width), name="ny_mag")
