@@ -13,7 +13,9 @@ one output folder with a one-page HTML report.
 
 The folder is made under a temporary name beside the target and renamed into place at the
 end (an existing target is replaced only then), so a failed or interrupted run leaves the old
-folder as it was and no half-made one.
+folder as it was, no half-made one and none of the parents it made. The target must be new,
+an empty folder or an earlier output of the demo (a folder that holds nothing but the
+demo's own files): a folder with anything else, or a file, is refused before any work.
 """
 
 import contextlib
@@ -26,7 +28,8 @@ import shutil
 import tempfile
 import time
 
-__all__ = ["DEMO_PRESETS", "BEST_PRESET", "DEMO_SCENE", "run_demo", "render_html"]
+__all__ = ["DEMO_PRESETS", "BEST_PRESET", "DEMO_SCENE", "OUTPUT_NAMES", "check_target",
+           "run_demo", "render_html"]
 
 #: The presets of the demo's benchmark, and the one shown on the scene beside ``paper``.
 DEMO_PRESETS = ("paper", "cheap", "accurate", "nxz", "floor")
@@ -34,6 +37,29 @@ BEST_PRESET = "accurate"
 DEMO_SCENE = "barrel"
 #: The picture size and the RTL tile of the demo's scenes (pixels).
 SCENE_SIZE, RTL_TILE = 512, 32
+#: What a demo folder holds: an existing folder with nothing else is an earlier output, which
+#: a new run may replace.
+OUTPUT_NAMES = frozenset({"verilog", "budget.txt", "stress.txt", "bench.txt", "bench.json",
+                          "pareto.png", "waveform.png", "summary.json", "report.html",
+                          *(f"scene-{name}" for name in ("paper", BEST_PRESET))})
+
+
+def check_target(output):
+    """The absolute folder the demo will write, refused (UserError, one line) where that
+    would replace what the demo did not make: a file, or a folder holding anything but an
+    earlier demo's output."""
+    from tangent_unit.models.errors import UserError
+    target = os.path.abspath(output)
+    if os.path.lexists(target) and not os.path.isdir(target):
+        raise UserError(f"output {output!r} is a file; expected a folder (a new one, or an "
+                        f"earlier demo output, which is replaced)")
+    if os.path.isdir(target):
+        foreign = sorted(set(os.listdir(target)) - OUTPUT_NAMES)
+        if foreign:
+            raise UserError(f"output folder {output!r} holds {foreign[0]!r}, which the demo "
+                            f"did not make; expected a new folder, an empty one or an earlier "
+                            f"demo output (it is replaced)")
+    return target
 
 
 def _command_output(argv):
@@ -74,6 +100,8 @@ def run_demo(output, *, progress=None):
     fpga.ToolError
         A synthesis result had to be made and a tool failed.
     """
+    # The output first, before anything is imported or computed.
+    target = check_target(output)
     from tangent_unit.bench.plots import plot_pareto
     from tangent_unit.bench.report import format_report
     from tangent_unit.bench.run import run_bench
@@ -82,10 +110,13 @@ def run_demo(output, *, progress=None):
     from tangent_unit.scenes import load_scene, write_scene
 
     say = progress or (lambda step: None)
-    target = os.path.abspath(output)
-    parent = os.path.dirname(target)
-    os.makedirs(parent, exist_ok=True)
-    work = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.tmp-", dir=parent)
+    made = _make_parents(os.path.dirname(target))
+    work = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.tmp-",
+                            dir=os.path.dirname(target))
+    # mkdtemp's folder is private (0700): the output gets the mode any folder gets here.
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(work, 0o777 & ~umask)
     started = time.perf_counter()
     try:
         summary = {"seconds": {}}
@@ -140,8 +171,22 @@ def run_demo(output, *, progress=None):
         _replace(work, target)
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
+        for folder in made:             # deepest first; only those still empty
+            with contextlib.suppress(OSError):
+                os.rmdir(folder)
         raise
     return summary
+
+
+def _make_parents(folder):
+    """Make ``folder`` and its missing parents; the ones made, deepest first."""
+    made = []
+    while not os.path.isdir(folder):
+        made.append(folder)
+        folder = os.path.dirname(folder)
+    for path in reversed(made):
+        os.makedirs(path, exist_ok=True)
+    return made
 
 
 def _replace(work, target):

@@ -2,6 +2,7 @@
 that leaves the old folder as it was."""
 
 import json
+import os
 import re
 
 import pytest
@@ -40,7 +41,7 @@ def test_demo_makes_the_whole_folder(tmp_path, capsys):
 def test_failed_run_leaves_the_old_folder(tmp_path, monkeypatch):
     out = tmp_path / "demo"
     out.mkdir()
-    (out / "old.txt").write_text("old")
+    (out / "summary.json").write_text("old")         # an earlier run's
 
     def fail(*args, **kwargs):
         raise KeyboardInterrupt
@@ -48,10 +49,71 @@ def test_failed_run_leaves_the_old_folder(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         demo.run_demo(str(out))
     assert [p.name for p in tmp_path.iterdir()] == ["demo"]
-    assert [p.name for p in out.iterdir()] == ["old.txt"]
+    assert [p.name for p in out.iterdir()] == ["summary.json"]
+    assert (out / "summary.json").read_text() == "old"
 
 
 def test_html_table_from_markdown():
     html = demo._table(["| a | b \\| c |", "|---|---|", "| `x` | <y> |"])
     assert html == ("<table><tr><th>a</th><th>b | c</th></tr>\n"
                     "<tr><td>x</td><td>&lt;y&gt;</td></tr></table>")
+
+
+@pytest.mark.parametrize("given", [".", "", "mine"])
+def test_a_folder_with_the_users_files_is_refused_and_kept(given, tmp_path, monkeypatch,
+                                                           capsys):
+    """``demo -o .`` (or ``-o ""``, the current folder) in a folder with the user's files
+    used to replace the whole folder; now it is refused before any work, and nothing moves."""
+    monkeypatch.chdir(tmp_path)
+    folder = tmp_path if given in (".", "") else tmp_path / given
+    folder.mkdir(exist_ok=True)
+    (folder / "thesis.tex").write_text("mine")
+    monkeypatch.setattr(demo, "_command_output", lambda *a: pytest.fail("work was started"))
+    assert main(["demo", "-o", given]) == 1
+    assert capsys.readouterr().err.strip() == (
+        f"tangent-unit demo: error: output folder {given!r} holds 'thesis.tex', which the demo "
+        f"did not make; expected a new folder, an empty one or an earlier demo output (it is "
+        f"replaced)")
+    assert (folder / "thesis.tex").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["thesis.tex"] if given in (".", "") else ["mine"])
+
+
+def test_a_file_is_refused_not_renamed(tmp_path, capsys):
+    out = tmp_path / "report"
+    out.write_text("mine")
+    assert main(["demo", "-o", str(out)]) == 1
+    assert capsys.readouterr().err.strip() == (
+        f"tangent-unit demo: error: output {str(out)!r} is a file; expected a folder (a new "
+        f"one, or an earlier demo output, which is replaced)")
+    assert [p.name for p in tmp_path.iterdir()] == ["report"] and out.read_text() == "mine"
+
+
+def test_an_earlier_output_or_an_empty_folder_is_accepted(tmp_path):
+    earlier = tmp_path / "earlier"
+    (earlier / "verilog").mkdir(parents=True)
+    for name in ("report.html", "summary.json", "bench.json"):
+        (earlier / name).write_text("{}")
+    (tmp_path / "empty").mkdir()
+    assert demo.check_target(str(earlier)) == str(earlier)
+    assert demo.check_target(str(tmp_path / "empty")) == str(tmp_path / "empty")
+    assert demo.check_target(str(tmp_path / "new")) == str(tmp_path / "new")
+
+
+def test_an_interrupted_run_leaves_no_parent_it_made_and_a_folder_gets_the_umask(tmp_path,
+                                                                                 monkeypatch):
+    modes = []
+
+    def stop(argv):
+        work = [p for p in (tmp_path / "a" / "b").iterdir() if p.name.startswith(".demo")]
+        modes.append(work[0].stat().st_mode & 0o777)
+        raise KeyboardInterrupt
+    monkeypatch.setattr(demo, "_command_output", stop)
+    old = os.umask(0o022)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            demo.run_demo(str(tmp_path / "a" / "b" / "demo"))
+    finally:
+        os.umask(old)
+    assert modes == [0o755]
+    assert list(tmp_path.iterdir()) == []
