@@ -266,6 +266,9 @@ class Config:
             data = json.loads(text)
         except json.JSONDecodeError as error:
             raise ValueError(f"a configuration must be valid JSON: {error}") from None
+        except RecursionError:
+            raise ValueError("a configuration must be one JSON object of fields, not values "
+                             "nested deeper than the JSON reader goes") from None
         return cls.from_dict(data)
 
     def replace(self, **changes):

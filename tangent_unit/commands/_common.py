@@ -10,7 +10,7 @@ from tangent_unit.models.errors import UserError
 from tangent_unit.models.files import atomic_write
 
 __all__ = ["add_config_argument", "config_from_args", "resolve_config", "refuse_together",
-           "atomic_write", "print_json"]
+           "atomic_write", "print_json", "seed"]
 
 
 class _ConfigAction(argparse.Action):
@@ -19,6 +19,18 @@ class _ConfigAction(argparse.Action):
     def __call__(self, parser, namespace, values, option_string=None):
         setattr(namespace, self.dest, values)
         namespace._config_given = True
+
+
+def seed(text):
+    """An argparse type: a random generator's seed, a non-negative integer."""
+    import argparse
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, not {text!r}")
+    return value
 
 
 def add_config_argument(parser, *, default="paper", baseline=False, default_help=None):
@@ -60,8 +72,11 @@ def resolve_config(name, parser, *, baseline=False):
         except OSError as error:
             raise UserError(f"cannot read configuration file {name!r}: "
                             f"{error.strerror}") from None
+        except UnicodeDecodeError as error:
+            raise UserError(f"cannot read configuration file {name!r}: not UTF-8 text (byte "
+                            f"0x{error.object[error.start]:02x} at offset {error.start})") from None
         try:
-            return Config.from_json(text)
+            return _buildable(Config.from_json(text))
         except ValueError as error:     # from_json's JSON check, from_dict's UserErrors
             raise UserError(f"{name}: {error}") from None
     if name not in PRESETS and os.path.isfile(name):
@@ -71,6 +86,16 @@ def resolve_config(name, parser, *, baseline=False):
         return preset(name)
     except ValueError as error:
         parser.error(str(error))
+
+
+def _buildable(config):
+    """``config``, refused (ValueError) where the RTL cannot build it: run-time skip on a
+    schedule where it gains nothing is caught by the timing plan, not by the configuration's
+    own checks (which know nothing of the RTL)."""
+    if config.skip != "none":
+        from tangent_unit.rtl._dataflow import plan
+        plan(config)
+    return config
 
 
 def refuse_together(args, option, given, others):

@@ -6,7 +6,7 @@ from tangent_unit.models.families.classic.budget import BENCH_BANDS, classic_bud
 from tangent_unit.models.families.classic.bound import CLASSIC_TERMS, CONTRACT
 from tangent_unit.models.families.classic.stress import format_classic_stress, run_classic_stress
 from tangent_unit.models.datapaths import datapath
-from ._common import add_config_argument, config_from_args, print_json
+from ._common import add_config_argument, config_from_args, print_json, seed
 from ._progress import add_quiet_argument, busy
 
 __all__ = ["add_arguments", "run", "describe"]
@@ -20,7 +20,7 @@ def add_arguments(parser):
     parser.add_argument("--random", type=int, default=1_000_000, metavar="N",
                         help=f"random interpolated frames to measure (default: 1000000, at "
                              f"most {MAX_RANDOM})")
-    parser.add_argument("--seed", type=int, default=0, metavar="S",
+    parser.add_argument("--seed", type=seed, default=0, metavar="S",
                         help="seed of the random vectors and stress cases (default: 0)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of tables")
     add_quiet_argument(parser)

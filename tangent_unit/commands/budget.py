@@ -7,7 +7,7 @@ from tangent_unit.models.budget import BANDS, NoBound, budget_table
 from tangent_unit.models.families import family_of
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.opcount import count_classic_ops, count_model_ops
-from ._common import add_config_argument, config_from_args, print_json
+from ._common import add_config_argument, config_from_args, print_json, seed
 from ._progress import add_quiet_argument, busy
 
 __all__ = ["add_arguments", "run"]
@@ -22,7 +22,7 @@ def add_arguments(parser):
     parser.add_argument("--random", type=int, default=1_000_000, metavar="N",
                         help=f"random unit vector pairs to measure (default: 1000000, at most "
                              f"{MAX_RANDOM})")
-    parser.add_argument("--seed", type=int, default=0, metavar="S",
+    parser.add_argument("--seed", type=seed, default=0, metavar="S",
                         help="seed of the random and adversarial vectors (default: 0)")
     parser.add_argument("--bands", default=",".join(map(str, BANDS)), metavar="B,B,...",
                         help="the bands |Ny| <= B, each in [0, 1) (default: "

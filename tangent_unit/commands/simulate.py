@@ -12,7 +12,7 @@ from tangent_unit.sim.harness import simulate, simulate_classic
 from tangent_unit.sim.results import MISMATCH_KINDS
 from tangent_unit.sim.vectors import random_vectors
 from ..cli import CommandError
-from ._common import add_config_argument, config_from_args, print_json
+from ._common import add_config_argument, config_from_args, print_json, seed
 from ._progress import add_quiet_argument, busy
 
 __all__ = ["add_arguments", "run"]
@@ -29,7 +29,7 @@ def add_arguments(parser):
     add_config_argument(parser, baseline=True)
     parser.add_argument("--vectors", type=int, default=1000, metavar="N",
                         help=f"random unit vectors to run (default: 1000, at most {MAX_VECTORS})")
-    parser.add_argument("--seed", type=int, default=0, help="seeds vectors and stalls")
+    parser.add_argument("--seed", type=seed, default=0, help="seeds vectors and stalls")
     parser.add_argument("--stall", type=float, default=0.0, metavar="P",
                         help="chance that input valid and output ready are each withheld in a "
                              "cycle, in [0, 1) (default: 0)")

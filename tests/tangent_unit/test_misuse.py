@@ -1,0 +1,64 @@
+"""Misuse of the command line, as one table (issue 20's sweep): each case is a command with
+its input, the exit code and the message's exact line it must give (one ``error:`` line, no
+traceback). Every case here gave a traceback or a wrong result before its fix."""
+
+import json
+
+import pytest
+
+from tangent_unit.cli import main
+
+
+def _paper(tmp_path, **changes):
+    """A configuration file of ``paper`` with ``changes``."""
+    from tangent_unit.models.config import preset
+    data = {**preset("paper").to_dict(), **changes}
+    path = tmp_path / "mine.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return str(path)
+
+
+def _bytes(tmp_path, data, name="mine.json"):
+    path = tmp_path / name
+    path.write_bytes(data)
+    return str(path)
+
+
+#: (id, argv with {file} for the case's file, the file's maker, exit code, stderr's last line).
+CASES = [
+    ("simulate-negative-seed", ["simulate", "--seed", "-5"], None, 2,
+     "tangent-unit simulate: error: argument --seed: must be a non-negative integer, not '-5'"),
+    ("budget-word-seed", ["budget", "--seed", "x"], None, 2,
+     "tangent-unit budget: error: argument --seed: must be a non-negative integer, not 'x'"),
+    ("config-not-utf8", ["config", "--config", "{file}"],
+     lambda tmp: _bytes(tmp, b"\xff\xfe{}"), 1,
+     "tangent-unit config: error: cannot read configuration file '{file}': not UTF-8 text "
+     "(byte 0xff at offset 0)"),
+    ("config-nested-deep", ["config", "--config", "{file}"],
+     lambda tmp: _bytes(tmp, b"[" * 100_000 + b"]" * 100_000), 1,
+     "tangent-unit config: error: {file}: a configuration must be one JSON object of fields, "
+     "not values nested deeper than the JSON reader goes"),
+] + [
+    (f"{command}-skip-on-pipelined", [command, "--config", "{file}", *extra],
+     lambda tmp: _paper(tmp, skip="facing", schedule="pipelined", multipliers=8), 1,
+     f"tangent-unit {command}: error: {{file}}: `skip` 'facing' gains nothing on schedule "
+     f"'pipelined' as drawn: a vector decides its short path in cycle 1, and the next may "
+     f"enter no sooner than the initiation interval 1 after it")
+    for command, extra in (("config", []), ("verilog", ["-o", "out-v"]),
+                           ("simulate", ["--vectors", "10"]))
+]
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
+def test_misuse(case, tmp_path, monkeypatch, capsys):
+    _, argv, make, code, line = case
+    monkeypatch.chdir(tmp_path)
+    file = make(tmp_path) if make else ""
+    try:
+        status = main([a.format(file=file) for a in argv])
+    except SystemExit as done:          # argparse's usage errors
+        status = done.code
+    assert status == code
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1] == line.format(file=file)
