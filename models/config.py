@@ -155,9 +155,14 @@ class Config:
         # ``r_from`` names the datapath family (models.families: a family that a Config
         # builds, each in its own folder).
         check_choices(self, {**_CHOICE_FIELDS, "r_from": r_sources()})
-        if self.frame_format.max_code < 1 << self.frame_format.frac_bits:
-            raise ValueError(f"`frame_format` must hold +1.0 (a cosine of 1: at least one "
-                             f"integer bit), not {self.frame_format}")
+        # A unit vector's component reaches 1 (an output may saturate there: the flags say
+        # so, and the tests exercise it).
+        for name, what in (("in_format", "a unit vector's component"),
+                           ("frame_format", "a cosine of 1")):
+            fmt = getattr(self, name)
+            if fmt.max_code < 1 << fmt.frac_bits:
+                raise ValueError(f"`{name}` must hold +1.0 ({what}: at least one integer "
+                                 f"bit), not {fmt}")
         entries = self.rom_entries
         if (not isinstance(entries, int) or isinstance(entries, bool) or entries < 16
                 or entries > 65536 or entries & (entries - 1)):

@@ -7,6 +7,7 @@ from tangent_unit.models.budget import BANDS, NoBound, budget_table
 from tangent_unit.models.families import family_of
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.opcount import count_classic_ops, count_model_ops
+from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json, seed
 from ._progress import add_quiet_argument, busy
 
@@ -49,8 +50,6 @@ def run(args):
         args._parser.error(f"--random must be at most {MAX_RANDOM} (the measurement keeps "
                            f"about 150 bytes per vector), not {args.random}")
     config = config_from_args(args)
-    if args.seed < 0:
-        args._parser.error(f"--seed must be a non-negative integer, not {args.seed}")
     bands = _bands(args)
     start = time.perf_counter()
     try:
@@ -64,9 +63,21 @@ def run(args):
         print_json({"config": config.to_dict(), "bands": rows, "pole": pole,
                     "random": args.random, "seed": args.seed,
                     "out_ulp": config.out_format.ulp, "ops": ops, "seconds": seconds})
-        return 0
-    _print_tables(config, rows, pole, ops, args)
+    else:
+        _print_tables(config, rows, pole, ops, args)
+    _check_held(config, rows)
     return 0
+
+
+def _check_held(config, rows):
+    """A bound that the measurement exceeds is a failed run, not a table to read past."""
+    broken = [r for r in rows if r["measured"] > r["bound"]]
+    if broken:
+        r = broken[0]
+        raise CommandError(f"the error bound of {config.name} does not hold in {len(broken)} of "
+                           f"{len(rows)} bands: |Ny| <= {r['ny_max']} measured "
+                           f"{r['measured']:.4g} > bound {r['bound']:.4g} (ratio "
+                           f"{r['ratio']:.3f})")
 
 
 def _print_tables(config, rows, pole, ops, args):

@@ -49,10 +49,10 @@ def test_budget_usage_errors(argv, message, capsys):
 def test_budget_saturating_config_fails_in_one_line(tmp_path, capsys):
     from tangent_unit.models.config import preset
     path = tmp_path / "narrow.json"
-    path.write_text(preset("paper").replace(name="narrow", out_format="s0.10").to_json())
+    path.write_text(preset("paper").replace(name="narrow", num_format="s0.14").to_json())
     assert main(["budget", "--config", str(path), "--random", "10"]) == 1
     err = capsys.readouterr().err
-    assert err.startswith("tangent-unit budget: error: `out_format` s0.10 of configuration "
+    assert err.startswith("tangent-unit budget: error: `num_format` s0.14 of configuration "
                           "'narrow' cannot hold") and err.count("\n") == 1
 
 

@@ -38,6 +38,10 @@ CASES = [
      lambda tmp: _bytes(tmp, b"[" * 100_000 + b"]" * 100_000), 1,
      "tangent-unit config: error: {file}: a configuration must be one JSON object of fields, "
      "not values nested deeper than the JSON reader goes"),
+    ("in-format-without-one", ["budget", "--config", "{file}"],
+     lambda tmp: _paper(tmp, in_format="s-3.14"), 1,
+     "tangent-unit budget: error: {file}: `in_format` must hold +1.0 (a unit vector's "
+     "component: at least one integer bit), not s-3.14"),
 ] + [
     (f"{command}-skip-on-pipelined", [command, "--config", "{file}", *extra],
      lambda tmp: _paper(tmp, skip="facing", schedule="pipelined", multipliers=8), 1,
@@ -62,3 +66,23 @@ def test_misuse(case, tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert "Traceback" not in err
     assert err.strip().splitlines()[-1] == line.format(file=file)
+
+
+def test_a_bound_that_does_not_hold_fails_the_budget(monkeypatch, capsys):
+    """``budget`` printed "ratio 904.959" and exited 0 on a configuration its bound did not
+    cover; a measured error above the bound is now a failed run (planted here: the table's
+    worst band measured above its bound)."""
+    import tangent_unit.commands.budget as command
+    real = command.budget_table
+
+    def broken(config, bands, **kwargs):
+        rows, pole = real(config, bands, **kwargs)
+        rows[1] = {**rows[1], "measured": rows[1]["bound"] * 2, "ratio": 2.0}
+        return rows, pole
+    monkeypatch.setattr(command, "budget_table", broken)
+    assert main(["budget", "--random", "1000", "--quiet"]) == 1
+    lines = capsys.readouterr()
+    assert lines.err.strip().splitlines()[-1].startswith(
+        "tangent-unit budget: error: the error bound of paper does not hold in 1 of 4 bands: "
+        "|Ny| <= 0.9 measured ")
+    assert "ratio 2.000" in lines.err and "error budget of paper" in lines.out
