@@ -239,15 +239,19 @@ class Config:
             raise UserError(f"a configuration must be a JSON object, not {type(data).__name__}")
         data = dict(data)
         version = data.pop("version", None)
+        if type(version) is not int or not 1 <= version <= CONFIG_VERSION:   # not True
+            raise UserError(f"configuration `version` must be an integer from 1 to "
+                            f"{CONFIG_VERSION}, not {version!r}")
         if version != CONFIG_VERSION:
             # An older file meant the defaults of the fields added since (and names none).
-            meant = next((dict(kv for v, added in _ADDED.items() if v > old
-                               for kv in added.items())
-                          for old in range(1, CONFIG_VERSION) if version == old), None)
-            if meant is None or meant.keys() & data.keys():
-                raise UserError(f"configuration `version` must be {CONFIG_VERSION}, not "
-                                f"{version!r}")
-            data.update(meant)
+            for added_in, added in _ADDED.items():
+                if added_in > version:
+                    given = sorted(added.keys() & data.keys())
+                    if given:
+                        raise UserError(f"a configuration of `version` {version} cannot give "
+                                        f"{given[0]!r}, added in version {added_in}; a file "
+                                        f"with it says `version` {CONFIG_VERSION}")
+                    data.update(added)
         names = [f.name for f in fields(cls)]
         for key in data:
             if key not in names:

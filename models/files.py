@@ -28,7 +28,8 @@ import shutil
 import stat
 import tempfile
 
-__all__ = ["atomic_write", "atomic_write_many", "atomic_output", "output_directory", "WriteError"]
+__all__ = ["atomic_write", "atomic_write_many", "atomic_output", "output_directory", "WriteError",
+           "check_writable", "check_output_folder"]
 
 
 class WriteError(OSError):
@@ -159,6 +160,47 @@ def atomic_output(path, *, suffix=""):
         target.discard()
 
 
+def check_writable(path):
+    """Refuse now, before any work, a ``path`` that :func:`atomic_write` could not write (a
+    folder there, its folder missing or not writable): the same preparation, undone.
+
+    Raises
+    ------
+    WriteError
+    """
+    target = _Target(path, "")
+    try:
+        target.prepare()
+    except OSError as error:
+        if isinstance(error, WriteError):
+            raise
+        raise _write_error(error, target.path) from None
+    finally:
+        target.discard()
+
+
+def check_output_folder(path):
+    """Refuse now, before any work, a folder ``path`` that :func:`output_directory` could not
+    make: a file there or in place of a parent, or the nearest existing parent not writable.
+
+    Raises
+    ------
+    WriteError
+    """
+    given = os.fspath(path)
+    path = parent = os.path.abspath(given)
+    while not os.path.lexists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        raise WriteError(errno.ENOTDIR, "it is a file, not a folder" if parent == path else
+                         f"{parent!r} is a file, not a folder", given)
+    try:
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as error:
+        raise _write_error(error, given) from None
+
+
 def _write(path, data):
     binary = isinstance(data, bytes)
     with open(path, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) \
@@ -217,6 +259,7 @@ def output_directory(path):
     WriteError
         A folder could not be made.
     """
+    check_output_folder(path)
     path = os.path.abspath(os.fspath(path))
     missing = []
     parent = path

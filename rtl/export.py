@@ -130,13 +130,14 @@ def _check_directory(directory):
     while not os.path.lexists(existing):
         existing = os.path.dirname(existing)
     if not os.path.isdir(existing):
-        raise UserError(f"`directory` must be a writable directory, not {directory!r} "
-                        f"(not a directory)")
+        if existing == os.path.abspath(directory):
+            raise UserError(f"output folder {directory!r} is a file; expected a folder")
+        raise UserError(f"output folder {directory!r} cannot be made: {existing!r} is a file")
     try:
         with tempfile.TemporaryFile(dir=existing):
             pass
     except OSError as error:
-        raise UserError(f"`directory` must be a writable directory, not {directory!r} "
+        raise UserError(f"output folder {directory!r} cannot be written "
                         f"({error.strerror.lower()})") from None
 
 

@@ -13,6 +13,7 @@ from tangent_unit.bench.plots import plot_growth, plot_pareto
 from tangent_unit.bench.report import format_report, render_doc
 from tangent_unit.bench.run import run_bench
 from tangent_unit.models.config import PRESETS
+from tangent_unit.models.files import check_writable
 from ..cli import CommandError
 from ._common import atomic_write, refuse_together
 from ._progress import add_quiet_argument, busy
@@ -53,6 +54,8 @@ def run(args):
                               ("--growth-plot", args.growth_plot, ".png")):
         if path is not None and not path.endswith(ext):
             args._parser.error(f"{option} must name a {ext} file, not {path!r}")
+        if path is not None:
+            check_writable(path)            # before the work, not after it
     refuse_together(args, "--growth-plot", args.growth_plot is not None,
                     [("--quick", args.quick)])
     with busy(args, "bench") as bar:

@@ -8,7 +8,7 @@ configuration saved as JSON."""
 import math
 
 from tangent_unit.fpga import TARGETS, ToolError, synthesize, target
-from tangent_unit.models.files import atomic_write
+from tangent_unit.models.files import atomic_write, check_writable
 from tangent_unit.scenes import SCENES
 from tangent_unit.scenes.fit import DEFAULT_BUDGET, fit_scene
 from tangent_unit.scenes.formats import files_text, path_metavar
@@ -72,6 +72,7 @@ def run(args):
     output = args.output or f"fit-{scene.name}.json"
     if not output.endswith(".json"):
         args._parser.error(f"--output must end in .json, not {output!r}")
+    check_writable(output)                  # before the work, not after it
     with busy(args, f"fitting {scene.name}"):
         try:
             result = fit_scene(scene, budget=args.budget, size=args.size)

@@ -5,6 +5,7 @@ the pictures, the error heat map and DIR/scene.json."""
 import sys
 import warnings
 
+from tangent_unit.models.files import check_output_folder
 from tangent_unit.scenes import SCENES, SceneWarning, load_scene, write_scene
 from tangent_unit.scenes.formats import files_text, path_metavar
 from tangent_unit.scenes.recommend import RECOMMENDED, recommended_config
@@ -30,9 +31,10 @@ def add_arguments(parser):
     parser.add_argument("--size", type=int, default=512, metavar="PIXELS",
                         help=f"the picture's width and height (default: 512, at most "
                              f"{MAX_SIZE})")
-    parser.add_argument("--rtl-tile", type=int, default=64, metavar="PIXELS",
+    parser.add_argument("--rtl-tile", type=int, default=None, metavar="PIXELS",
                         help="the side of the square tile run through the RTL, cycle by cycle "
-                             "(default: 64, about 15 s; 0: none)")
+                             "(default: 64, about 15 s, or --size where that is smaller; 0: "
+                             "none)")
     parser.add_argument("--skip-pixels", type=int, default=SKIP_PIXELS, metavar="PIXELS",
                         help=f"pixels of the frame, evenly spread, whose vectors run through "
                              f"the RTL with and without run-time skip for scene.json's skip "
@@ -59,12 +61,15 @@ def load_scene_telling(name, command):
 def run(args):
     if not 16 <= args.size <= MAX_SIZE:
         args._parser.error(f"--size must be between 16 and {MAX_SIZE}, not {args.size}")
+    if args.rtl_tile is None:           # not given: the default, within the picture
+        args.rtl_tile = min(64, args.size)
     if not 0 <= args.rtl_tile <= args.size:
         args._parser.error(f"--rtl-tile must be between 0 and --size ({args.size}), "
                            f"not {args.rtl_tile}")
     if not 0 <= args.skip_pixels <= args.size * args.size:
         args._parser.error(f"--skip-pixels must be between 0 and the picture's "
                            f"{args.size * args.size} pixels, not {args.skip_pixels}")
+    check_output_folder(args.output)        # before the work, not after it
     scene = load_scene_telling(args.scene, "scene")
     config = recommended_config(scene) if args.config is None else config_from_args(args)
     with busy(args, f"rendering {scene.name}"):

@@ -114,8 +114,13 @@ def test_from_dict_errors():
     with pytest.raises(ValueError, match=r"^unknown configuration field 'rom_entires'; "
                                          r"did you mean 'rom_entries'\?$"):
         Config.from_dict({**data, "rom_entires": 1024})
-    with pytest.raises(ValueError, match=r"^configuration `version` must be 5, not 99$"):
+    with pytest.raises(ValueError, match=r"^configuration `version` must be an integer from 1 "
+                                         r"to 5, not 99$"):
         Config.from_dict({**data, "version": 99})
+    # True == 1 in Python: it used to read as version 1.
+    with pytest.raises(ValueError, match=r"^configuration `version` must be an integer from 1 "
+                                         r"to 5, not True$"):
+        Config.from_dict({**data, "version": True})
     with pytest.raises(ValueError, match=r"^a configuration must be valid JSON: "):
         Config.from_json("{nope")
     with pytest.raises(ValueError, match=r"^a configuration must be a JSON object, not list$"):
@@ -137,7 +142,8 @@ def test_version_2_files_meant_the_paper_axis():
     del data["axis"], data["skip"], data["frame"], data["frame_format"]
     assert Config.from_dict({**data, "version": 2}) == preset("accurate")
     # A version 2 file that names an axis is not a version 2 file.
-    with pytest.raises(UserError, match=r"^configuration `version` must be 5, not 2$"):
+    with pytest.raises(UserError, match=r"^a configuration of `version` 2 cannot give 'axis', "
+                                        r"added in version 3; a file with it says `version` 5$"):
         Config.from_dict({**data, "version": 2, "axis": "z"})
     with pytest.raises(UserError, match=r"^configuration lacks fields 'axis', 'skip', "
                                         r"'frame', 'frame_format'$"):
@@ -148,7 +154,8 @@ def test_version_3_files_meant_no_skip():
     data = preset("paper").replace(skip="facing").to_dict()
     del data["skip"], data["frame"], data["frame_format"]
     assert Config.from_dict({**data, "version": 3}) == preset("paper")
-    with pytest.raises(UserError, match=r"^configuration `version` must be 5, not 3$"):
+    with pytest.raises(UserError, match=r"^a configuration of `version` 3 cannot give 'skip', "
+                                        r"added in version 4; a file with it says `version` 5$"):
         Config.from_dict({**data, "version": 3, "skip": "facing"})
     with pytest.raises(UserError, match=r"^configuration lacks fields 'skip', 'frame', "
                                         r"'frame_format'$"):
@@ -159,7 +166,8 @@ def test_version_4_files_meant_the_unit_frame():
     data = preset("paper").replace(frame="asset", frame_format="s1.7").to_dict()
     del data["frame"], data["frame_format"]
     assert Config.from_dict({**data, "version": 4}) == preset("paper")
-    with pytest.raises(UserError, match=r"^configuration `version` must be 5, not 4$"):
+    with pytest.raises(UserError, match=r"^a configuration of `version` 4 cannot give 'frame', "
+                                        r"added in version 5; a file with it says `version` 5$"):
         Config.from_dict({**data, "version": 4, "frame": "asset"})
     with pytest.raises(UserError, match=r"^configuration lacks fields 'frame', "
                                         r"'frame_format'$"):

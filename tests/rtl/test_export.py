@@ -65,15 +65,14 @@ def test_output_is_a_file(tmp_path, capsys):
     target.write_text("x")
     assert main(["verilog", "--config", "paper", "-o", str(target)]) == 1
     err = capsys.readouterr().err
-    assert err == (f"tangent-unit verilog: error: `directory` must be a writable directory, "
-                   f"not {str(target)!r} (not a directory)\n")
+    assert err == (f"tangent-unit verilog: error: output folder {str(target)!r} is a file; "
+                   f"expected a folder\n")
     assert target.read_text() == "x"
 
 
 def test_output_cannot_be_written():
     # /proc refuses new files even to root, which a chmod does not.
-    with pytest.raises(ValueError, match=r"^`directory` must be a writable directory, "
-                                         r"not '/proc' \(.+\)$"):
+    with pytest.raises(ValueError, match=r"^output folder '/proc' cannot be written \(.+\)$"):
         write_export(preset("paper"), "/proc")
 
 
@@ -81,8 +80,8 @@ def test_output_cannot_be_written():
 def test_output_without_permission(tmp_path):
     locked = tmp_path / "locked"
     locked.mkdir(mode=0o500)
-    with pytest.raises(ValueError, match=r"^`directory` must be a writable directory, "
-                                         r"not .* \(permission denied\)$"):
+    with pytest.raises(ValueError, match=r"^output folder .* cannot be written "
+                                         r"\(permission denied\)$"):
         write_export(preset("paper"), str(locked))
     assert os.listdir(locked) == []
 

@@ -42,6 +42,23 @@ CASES = [
      lambda tmp: _paper(tmp, in_format="s-3.14"), 1,
      "tangent-unit budget: error: {file}: `in_format` must hold +1.0 (a unit vector's "
      "component: at least one integer bit), not s-3.14"),
+    ("verilog-output-is-a-file", ["verilog", "-o", "{file}"],
+     lambda tmp: _bytes(tmp, b"mine", "out"), 1,
+     "tangent-unit verilog: error: output folder '{file}' is a file; expected a folder"),
+    ("scene-output-is-a-file", ["scene", "--scene", "sphere", "--size", "32", "-o", "{file}"],
+     lambda tmp: _bytes(tmp, b"mine", "out"), 1,
+     "tangent-unit scene: error: cannot write '{file}': it is a file, not a folder"),
+    ("scene-output-under-a-file", ["scene", "--scene", "sphere", "--size", "32", "-o",
+                                   "{file}/pictures"],
+     lambda tmp: _bytes(tmp, b"mine", "out"), 1,
+     "tangent-unit scene: error: cannot write '{file}/pictures': '{file}' is a file, not a "
+     "folder"),
+    ("bench-json-in-a-missing-folder", ["bench", "--quick", "--json", "{file}/b.json"],
+     lambda tmp: str(tmp / "nowhere"), 1,
+     "tangent-unit bench: error: cannot write '{file}/b.json': No such file or directory"),
+    ("fit-output-is-a-folder", ["fit", "--scene", "sphere", "-o", "{file}"],
+     lambda tmp: (tmp / "out.json").mkdir() or str(tmp / "out.json"), 1,
+     "tangent-unit fit: error: cannot write '{file}': Is a directory"),
 ] + [
     (f"{command}-skip-on-pipelined", [command, "--config", "{file}", *extra],
      lambda tmp: _paper(tmp, skip="facing", schedule="pipelined", multipliers=8), 1,
@@ -53,10 +70,22 @@ CASES = [
 ]
 
 
+#: Cases refused before any work: the work they must not reach (module, name).
+BEFORE_WORK = {
+    "bench-json-in-a-missing-folder": ("tangent_unit.commands.bench", "run_bench"),
+    "fit-output-is-a-folder": ("tangent_unit.commands.fit", "fit_scene"),
+    "scene-output-is-a-file": ("tangent_unit.commands.scene", "write_scene"),
+    "scene-output-under-a-file": ("tangent_unit.commands.scene", "write_scene"),
+}
+
+
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
 def test_misuse(case, tmp_path, monkeypatch, capsys):
-    _, argv, make, code, line = case
+    name, argv, make, code, line = case
     monkeypatch.chdir(tmp_path)
+    if name in BEFORE_WORK:
+        module, attr = BEFORE_WORK[name]
+        monkeypatch.setattr(f"{module}.{attr}", lambda *a, **k: pytest.fail("work started"))
     file = make(tmp_path) if make else ""
     try:
         status = main([a.format(file=file) for a in argv])
@@ -86,3 +115,18 @@ def test_a_bound_that_does_not_hold_fails_the_budget(monkeypatch, capsys):
         "tangent-unit budget: error: the error bound of paper does not hold in 1 of 4 bands: "
         "|Ny| <= 0.9 measured ")
     assert "ratio 2.000" in lines.err and "error budget of paper" in lines.out
+
+
+def test_a_small_picture_gets_a_tile_it_holds(tmp_path, monkeypatch):
+    """``scene --size 32`` failed on the default --rtl-tile (64), which the user never gave;
+    the default is now at most the picture."""
+    import tangent_unit.commands.scene as command
+    seen = {}
+
+    def write_scene(scene, config, output, *, size, tile, **kwargs):
+        seen.update(size=size, tile=tile)
+        raise SystemExit(0)
+    monkeypatch.setattr(command, "write_scene", write_scene)
+    with pytest.raises(SystemExit):
+        main(["scene", "--scene", "sphere", "--size", "32", "-o", str(tmp_path / "s")])
+    assert seen == {"size": 32, "tile": 32}
