@@ -33,10 +33,19 @@ def seed(text):
     return value
 
 
-def add_config_argument(parser, *, default="paper", baseline=False, default_help=None):
+def add_config_argument(parser, *, default="paper", baseline=False, default_help=None,
+                        baseline_only=False):
     """``--config``; with ``baseline``, the classic baseline's configurations
-    (:data:`models.families.classic.config.CLASSIC_PRESETS`) are accepted too; ``default_help`` says what
-    the default is where it is not a name."""
+    (:data:`models.families.classic.config.CLASSIC_PRESETS`) are accepted too, with
+    ``baseline_only`` they alone (the help lists what the command takes, nothing it refuses);
+    ``default_help`` says what the default is where it is not a name."""
+    if baseline_only:
+        parser.add_argument(
+            "--config", default=default, metavar="NAME", action=_ConfigAction,
+            help=f"a baseline configuration ({', '.join(CLASSIC_PRESETS)}) (default: "
+                 f"{default_help or default})")
+        parser.set_defaults(_config_given=False, _baseline=True)
+        return
     names = ", ".join([*PRESETS, *(CLASSIC_PRESETS if baseline else ())])
     parser.add_argument(
         "--config", default=default, metavar="NAME|FILE.json", action=_ConfigAction,

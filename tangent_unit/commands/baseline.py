@@ -16,7 +16,7 @@ MAX_RANDOM = 5_000_000
 
 
 def add_arguments(parser):
-    add_config_argument(parser, default="classic", baseline=True)
+    add_config_argument(parser, default="classic", baseline_only=True)
     parser.add_argument("--random", type=int, default=1_000_000, metavar="N",
                         help=f"random interpolated frames to measure (default: 1000000, at "
                              f"most {MAX_RANDOM})")

@@ -130,3 +130,13 @@ def test_a_small_picture_gets_a_tile_it_holds(tmp_path, monkeypatch):
     with pytest.raises(SystemExit):
         main(["scene", "--scene", "sphere", "--size", "32", "-o", str(tmp_path / "s")])
     assert seen == {"size": 32, "tile": 32}
+
+
+def test_baseline_help_lists_only_what_it_takes(capsys):
+    """``baseline --help`` listed every preset, then refused all but the baseline's."""
+    with pytest.raises(SystemExit):
+        main(["baseline", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "a baseline configuration (classic, classic-closed, classic- table)" in out or \
+        "a baseline configuration (classic, classic-closed, classic-table)" in out
+    assert "paper" not in out and "floor" not in out
