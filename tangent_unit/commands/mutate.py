@@ -8,6 +8,7 @@ from tangent_unit.sim.mutation_runner import (DEFAULT_TIMEOUT_S, SELECTION, rend
                                               run_mutants, score)
 from tangent_unit.sim.source_mutants import MUTANTS
 from ..cli import CommandError
+from tangent_unit.models.files import check_writable
 from ._common import atomic_write
 
 __all__ = ["add_arguments", "run"]
@@ -25,7 +26,8 @@ def add_arguments(parser):
                              f"{DEFAULT_TIMEOUT_S}); past it the mutant counts as killed")
     parser.add_argument("--json", metavar="FILE", help="write the report as JSON to FILE")
     parser.add_argument("--list", action="store_true",
-                        help="list the mutants (id, file, kind, fault) and run nothing")
+                        help="list the mutants (id, file, kind, fault) and run nothing (with "
+                             "--json, also as JSON to FILE)")
 
 
 def _line(m, outcome):
@@ -42,9 +44,15 @@ def run(args):
                                f"mutate --list` lists them")
     if args.timeout < 1:
         args._parser.error(f"--timeout must be at least 1 second, not {args.timeout}")
+    if args.json:
+        check_writable(args.json)           # before the run, not after it
     if args.list:
         for m in MUTANTS:
             print(f"{m.id}\t{m.path}\t{m.kind}\t{m.fault}")
+        if args.json:
+            atomic_write(args.json, json.dumps(
+                [{"id": m.id, "path": m.path, "kind": m.kind, "fault": m.fault}
+                 for m in MUTANTS], indent=2) + "\n")
         return 0
     mutants = [known[name] for name in dict.fromkeys(args.only)] if args.only else MUTANTS
     report = run_mutants(mutants, selection=tuple(args.tests) or SELECTION,

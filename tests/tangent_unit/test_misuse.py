@@ -56,6 +56,10 @@ CASES = [
     ("bench-json-in-a-missing-folder", ["bench", "--quick", "--json", "{file}/b.json"],
      lambda tmp: str(tmp / "nowhere"), 1,
      "tangent-unit bench: error: cannot write '{file}/b.json': No such file or directory"),
+    ("mutate-json-in-a-missing-folder", ["mutate", "--only", "fixed-max-code", "--json",
+                                         "{file}/m.json"],
+     lambda tmp: str(tmp / "nowhere"), 1,
+     "tangent-unit mutate: error: cannot write '{file}/m.json': No such file or directory"),
     ("fit-output-is-a-folder", ["fit", "--scene", "sphere", "-o", "{file}"],
      lambda tmp: (tmp / "out.json").mkdir() or str(tmp / "out.json"), 1,
      "tangent-unit fit: error: cannot write '{file}': Is a directory"),
@@ -74,6 +78,7 @@ CASES = [
 BEFORE_WORK = {
     "bench-json-in-a-missing-folder": ("tangent_unit.commands.bench", "run_bench"),
     "fit-output-is-a-folder": ("tangent_unit.commands.fit", "fit_scene"),
+    "mutate-json-in-a-missing-folder": ("tangent_unit.commands.mutate", "run_mutants"),
     "scene-output-is-a-file": ("tangent_unit.commands.scene", "write_scene"),
     "scene-output-under-a-file": ("tangent_unit.commands.scene", "write_scene"),
 }
@@ -140,3 +145,15 @@ def test_baseline_help_lists_only_what_it_takes(capsys):
     assert "a baseline configuration (classic, classic-closed, classic- table)" in out or \
         "a baseline configuration (classic, classic-closed, classic-table)" in out
     assert "paper" not in out and "floor" not in out
+
+
+def test_mutate_list_writes_its_json(tmp_path, capsys):
+    """``mutate --list --json FILE`` ignored --json."""
+    from tangent_unit.sim.source_mutants import MUTANTS
+    out = tmp_path / "list.json"
+    assert main(["mutate", "--list", "--json", str(out)]) == 0
+    listed = json.loads(out.read_text(encoding="utf-8"))
+    assert [m["id"] for m in listed] == [m.id for m in MUTANTS]
+    assert listed[0] == {"id": MUTANTS[0].id, "path": MUTANTS[0].path, "kind": MUTANTS[0].kind,
+                         "fault": MUTANTS[0].fault}
+    assert len(capsys.readouterr().out.splitlines()) == len(MUTANTS)
