@@ -1,6 +1,6 @@
 """The project's own errors: a mistake the user can fix, and an external tool that failed."""
 
-__all__ = ["UserError", "ToolError"]
+__all__ = ["UserError", "UnknownName", "ToolError"]
 
 
 class UserError(ValueError):
@@ -11,6 +11,11 @@ class UserError(ValueError):
     command line catches this class, not every ValueError, so a ValueError raised by a bug
     is not reported as the user's mistake.
     """
+
+
+class UnknownName(UserError):
+    """A name that no registry holds (a preset, a scene, a target, a board): the command line
+    reports it as a usage error (exit 2), as argparse does an invalid choice."""
 
 
 class ToolError(RuntimeError):

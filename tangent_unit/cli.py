@@ -15,7 +15,8 @@ Exit status, the same rule in every command:
   budget), or the run's own check fails (``simulate``'s mismatches). One line on stderr,
   ``tangent-unit COMMAND: error: ...``.
 - 2: a usage error: the command line itself is wrong (an unknown option, a value out of its
-  range, options that exclude each other, an unknown preset name, a file name with the wrong
+  range, options that exclude each other, a name that no registry holds: a preset, a scene, a
+  target, a board, :class:`models.errors.UnknownName`, a file name with the wrong
   extension). argparse's ``error()``: the usage, then one line.
 - 130: interrupted by Ctrl-C (SIGINT); 143: terminated by SIGTERM, which is turned into the
   :class:`Terminated` exception so that cleanups run. One line, ``tangent-unit COMMAND:
@@ -240,9 +241,11 @@ def main(argv=None):
 
 
 def _run(args, prog):
-    from tangent_unit.models.errors import ToolError, UserError
+    from tangent_unit.models.errors import ToolError, UnknownName, UserError
     try:
         return args._run(args)
+    except UnknownName as error:        # a name no registry holds: the usage is wrong
+        args._parser.error(str(error))
     except BrokenPipeError:
         # The reader went away (``| head``): stop quietly, as other command-line tools do.
         devnull = os.open(os.devnull, os.O_WRONLY)

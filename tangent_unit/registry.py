@@ -7,7 +7,7 @@ formats): one lookup, one "did you mean", one message shape.
 >>> colours.lookup("gren")
 Traceback (most recent call last):
 ...
-tangent_unit.models.errors.UserError: unknown colour 'gren'; expected one of red, green; did you mean 'green'?
+tangent_unit.models.errors.UnknownName: unknown colour 'gren'; expected one of red, green; did you mean 'green'?
 
 A registry may be filled on first use (``loader``), so that importing the module that holds
 it builds nothing: the command line's start-up pays only for what a command asks for.
@@ -98,15 +98,15 @@ class Registry(Mapping):
     def unknown(self, name, *, alternatives=""):
         """The one-line error for a ``name`` that is not here (``alternatives``: what else
         would have been accepted, e.g. ``"a glTF file (.glb or .gltf)"``)."""
-        from .models.errors import UserError
+        from .models.errors import UnknownName
         names = ", ".join(self._items)
         also = f" or {alternatives}" if alternatives else ""
-        return UserError(f"unknown {self.kind} {name!r}; expected one of {names}{also}"
-                         + did_you_mean(name, self._items))
+        return UnknownName(f"unknown {self.kind} {name!r}; expected one of {names}{also}"
+                           + did_you_mean(name, self._items))
 
     def lookup(self, name, *, alternatives=""):
-        """The entry called ``name``, or :class:`~tangent_unit.models.errors.UserError` (a
-        ValueError) naming it, the names there are and the closest one."""
+        """The entry called ``name``, or :class:`~tangent_unit.models.errors.UnknownName` (a
+        UserError, a ValueError) naming it, the names there are and the closest one."""
         try:
             self._items[name]
         except (KeyError, TypeError):

@@ -67,9 +67,12 @@ def test_bad_arguments_are_usage_errors(argv, message, capsys):
     assert err.startswith(f"tangent-unit fit: error: {message}")
 
 
-def test_unknown_scene_is_one_line(capsys):
-    assert main(["fit", "--scene", "bareel", "--no-synth"]) == 1
-    assert capsys.readouterr().err.startswith("tangent-unit fit: error: unknown scene 'bareel'")
+def test_unknown_scene_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as done:
+        main(["fit", "--scene", "bareel", "--no-synth"])
+    assert done.value.code == 2
+    assert capsys.readouterr().err.splitlines()[-1].startswith(
+        "tangent-unit fit: error: unknown scene 'bareel'")
 
 
 def test_fit_carries_the_assets_frame_where_uvs_are_shared(tmp_path, capsys, monkeypatch):

@@ -57,12 +57,14 @@ def test_scene_without_a_tile(tmp_path):
     assert "rtl" not in json.loads((out / "scene.json").read_text())
 
 
-def test_unknown_scene_is_one_line_and_no_folder(tmp_path, capsys):
+def test_unknown_scene_is_a_usage_error_and_no_folder(tmp_path, capsys):
     out = tmp_path / "x"
-    assert main(["scene", "--scene", "bareel", "-o", str(out)]) == 1
-    assert capsys.readouterr().err == (
+    with pytest.raises(SystemExit) as done:
+        main(["scene", "--scene", "bareel", "-o", str(out)])
+    assert done.value.code == 2
+    assert capsys.readouterr().err.splitlines()[-1] == (
         "tangent-unit scene: error: unknown scene 'bareel'; expected one of barrel, sphere, "
-        "floor, torus or a glTF file (.glb or .gltf); did you mean 'barrel'?\n")
+        "floor, torus or a glTF file (.glb or .gltf); did you mean 'barrel'?")
     assert not out.exists()
 
 

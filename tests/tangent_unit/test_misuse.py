@@ -157,3 +157,33 @@ def test_mutate_list_writes_its_json(tmp_path, capsys):
     assert listed[0] == {"id": MUTANTS[0].id, "path": MUTANTS[0].path, "kind": MUTANTS[0].kind,
                          "fault": MUTANTS[0].fault}
     assert len(capsys.readouterr().out.splitlines()) == len(MUTANTS)
+
+
+#: One rule for exit codes: a name that no registry holds is a usage error (2), whichever
+#: command reads it and whatever it names; a file that cannot be read is bad input (1).
+NAMES = [
+    (["scene", "--scene", "barell", "-o", "out"], "unknown scene 'barell'"),
+    (["fit", "--scene", "barell"], "unknown scene 'barell'"),
+    (["config", "--config", "papr"], "unknown configuration 'papr'"),
+    (["verilog", "--config", "papr", "-o", "out"], "unknown configuration 'papr'"),
+    (["synth", "--target", "up6k"], "unknown target 'up6k'"),
+    (["board", "--board", "icebraker", "-o", "out"], "unknown board 'icebraker'"),
+]
+
+
+@pytest.mark.parametrize("argv, start", NAMES, ids=[" ".join(a[:2]) for a, _ in NAMES])
+def test_an_unknown_name_is_a_usage_error_in_every_command(argv, start, tmp_path, monkeypatch,
+                                                          capsys):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as done:
+        main(argv)
+    assert done.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: ") and f"error: {start}" in err.splitlines()[-1]
+
+
+def test_a_missing_scene_file_is_bad_input(tmp_path, capsys):
+    assert main(["scene", "--scene", str(tmp_path / "none.glb"), "-o", str(tmp_path / "o")]) == 1
+    assert capsys.readouterr().err.strip() == (
+        f"tangent-unit scene: error: cannot read scene file {str(tmp_path / 'none.glb')!r}: "
+        f"No such file or directory")
