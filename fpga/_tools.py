@@ -8,16 +8,23 @@ the folder that holds its files, with relative paths.
 import importlib.metadata
 import json
 import os
+import re
 import subprocess
 
 from tangent_unit.models.errors import ToolError
 from tangent_unit.rtl import find_tool
 
-__all__ = ["ToolError", "launcher", "run_tool", "package_versions", "TOOL_TIMEOUT_S",
+__all__ = ["ToolError", "path_safe", "launcher", "run_tool", "package_versions", "TOOL_TIMEOUT_S",
            "read_json", "read_text"]
 
 #: The longest one tool run may take (the largest preset places and routes in under a minute).
 TOOL_TIMEOUT_S = 900
+
+
+def path_safe(name, most=40):
+    """``name`` (a configuration's, free text) as part of a file name: every character but
+    letters, digits, ``.``, ``_`` and ``-`` replaced by ``_``, at most ``most`` long."""
+    return re.sub(r"[^A-Za-z0-9._-]", "_", str(name))[:most] or "_"
 
 
 def launcher(name):

@@ -28,8 +28,8 @@ import subprocess
 import tempfile
 
 from tangent_unit.models.files import atomic_write, atomic_write_many, output_directory
-from ._tools import (TOOL_TIMEOUT_S, ToolError, launcher, package_versions, read_json,
-                     read_text)
+from ._tools import (TOOL_TIMEOUT_S, ToolError, launcher, package_versions, path_safe,
+                     read_json, read_text)
 from .boards import BoardTop, board as find_board
 from .cache import cache_file, default_cache_dir, load_result, store_result
 from .reports import (count_resources, critical_path, dsp_registration, log_errors,
@@ -256,7 +256,7 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
     if result is not None and _digest_of(stored) == result["bitstream_sha256"]:
         return _deliver(result, stored, out_dir, bitstream_name)
     env = _environment(spec)            # a missing tool is refused before any folder exists
-    work = tempfile.mkdtemp(prefix=f"tangent-unit-board-{config.name}-{spec.name}-")
+    work = tempfile.mkdtemp(prefix=f"tangent-unit-board-{path_safe(config.name)}-{spec.name}-")
     # A ToolError leaves ``work`` in place: its message names a log in it. An interrupt
     # removes it.
     common = dict(config=config, seed=seed, dsp=dsp, vectors=vectors,

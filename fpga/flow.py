@@ -26,7 +26,8 @@ import tempfile
 
 from tangent_unit.models.schedules import schedule_for
 from tangent_unit.rtl.export import JSON_FILE, ROM_FILE, TOP_NAME, VERILOG_FILE, export_files
-from ._tools import TOOL_TIMEOUT_S, ToolError, package_versions, read_json, read_text, run_tool
+from ._tools import (TOOL_TIMEOUT_S, ToolError, package_versions, path_safe, read_json,
+                     read_text, run_tool)
 from .cache import default_cache_dir, load_result, load_shipped, store_result
 from .harness import HARNESS_TOP, MulShape, Port, harness_verilog, multiplier_verilog, rom_verilog
 from .reports import (count_resources, critical_path, dsp_registration, log_errors,
@@ -378,7 +379,7 @@ def synthesize(config, target, *, seed=1, cache=True, cache_dir=None, shipped=Tr
         if hit is not None:
             # The same hardware, perhaps made by a configuration of another name.
             return {**hit, "config": config.name, "config_json": config.to_dict()}
-    work = tempfile.mkdtemp(prefix=f"tangent-unit-synth-{config.name}-{spec.name}-")
+    work = tempfile.mkdtemp(prefix=f"tangent-unit-synth-{path_safe(config.name)}-{spec.name}-")
     try:
         meta, shape, runs = _measure(config, spec, seed, files, work, timeout)
     except ToolError:

@@ -187,3 +187,19 @@ def test_a_missing_scene_file_is_bad_input(tmp_path, capsys):
     assert capsys.readouterr().err.strip() == (
         f"tangent-unit scene: error: cannot read scene file {str(tmp_path / 'none.glb')!r}: "
         f"No such file or directory")
+
+
+def test_a_configuration_name_with_a_slash_makes_a_work_folder(tmp_path, monkeypatch):
+    """A configuration called ``my/unit`` broke ``synth --no-cache`` (and ``board``) with an
+    internal temporary path: the name was a part of the work folder's name."""
+    import tempfile
+    from tangent_unit.fpga import flow
+    from tangent_unit.models.config import preset
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+
+    def stop(*args, **kwargs):
+        raise KeyboardInterrupt         # the work folder was made: the tools would run now
+    monkeypatch.setattr(flow, "_measure", stop)
+    with pytest.raises(KeyboardInterrupt):
+        flow.synthesize(preset("paper").replace(name="my/unit"), "ice40-up5k", cache=False)
+    assert list(tmp_path.iterdir()) == []           # and it is gone again
