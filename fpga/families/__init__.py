@@ -10,7 +10,7 @@ nothing else in the flow names it. The modules are imported on first use.
 >>> family("ice50")
 Traceback (most recent call last):
 ...
-tangent_unit.models.errors.UserError: unknown FPGA family 'ice50'; expected one of ice40, ecp5; did you mean 'ice40'?
+tangent_unit.models.errors.UnknownName: unknown FPGA family 'ice50'; expected one of ice40, ecp5; did you mean 'ice40'?
 """
 
 import importlib
