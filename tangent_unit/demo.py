@@ -202,12 +202,18 @@ def _replace(work, target):
 
 def _table(lines):
     """A Markdown pipe table (header, rule, rows) as HTML."""
-    rows = [re.split(r"(?<!\\) \| ", line.strip()[1:-1].strip())
+    # The outer pipes off, then split on every unescaped pipe: an empty cell (the corner
+    # of a table whose rows are named) stays a cell.
+    rows = [[c.strip() for c in re.split(r"(?<!\\)\|", line.strip()[1:-1])]
             for line in lines if line.startswith("|")]
     if len(rows) < 2:
         return ""
     head, body = rows[0], rows[2:]
-    cell = lambda text: html.escape(text.replace("\\|", "|").strip("`"))   # noqa: E731
+
+    def cell(text):
+        # Markdown's inline code as HTML's, and nothing of its backticks left over.
+        text = html.escape(text.replace("\\|", "|"))
+        return re.sub(r"`([^`]*)`", r"<code>\1</code>", text).replace("`", "")
     out = ["<table><tr>" + "".join(f"<th>{cell(c)}</th>" for c in head) + "</tr>"]
     out += ["<tr>" + "".join(f"<td>{cell(c)}</td>" for c in row) + "</tr>" for row in body]
     return "\n".join(out) + "</table>"

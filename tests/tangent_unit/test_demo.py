@@ -56,7 +56,56 @@ def test_failed_run_leaves_the_old_folder(tmp_path, monkeypatch):
 def test_html_table_from_markdown():
     html = demo._table(["| a | b \\| c |", "|---|---|", "| `x` | <y> |"])
     assert html == ("<table><tr><th>a</th><th>b | c</th></tr>\n"
-                    "<tr><td>x</td><td>&lt;y&gt;</td></tr></table>")
+                    "<tr><td><code>x</code></td><td>&lt;y&gt;</td></tr></table>")
+    # An empty corner cell stays a cell; no stray backtick is left.
+    assert demo._table(["|  | 0.5 |", "|---|---|", "| `paper` (5) x` | 1 |"]) == (
+        "<table><tr><th></th><th>0.5</th></tr>\n"
+        "<tr><td><code>paper</code> (5) x</td><td>1</td></tr></table>")
+
+
+def _cells(html_text):
+    """Per table row of ``html_text``: the texts of its cells (th or td)."""
+    from html.parser import HTMLParser
+
+    class Rows(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.rows, self.text = [], None
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "tr":
+                self.rows.append([])
+            elif tag in ("th", "td"):
+                self.text = ""
+
+        def handle_endtag(self, tag):
+            if tag in ("th", "td"):
+                self.rows[-1].append(self.text)
+                self.text = None
+
+        def handle_data(self, data):
+            if self.text is not None:
+                self.text += data
+    parser = Rows()
+    parser.feed(html_text)
+    return parser.rows
+
+
+def test_the_reports_tables_stand_their_titles_over_their_numbers():
+    """The report's HTML, not only its data: every row of the benchmark's tables (from the
+    committed docs/bench.json) has as many cells as the header, the error table's corner is
+    empty and its first title is the first band's (the corner was lost, and every band title
+    stood one column left of its numbers)."""
+    from pathlib import Path
+    from tangent_unit.bench.report import error_table, hardware_table, software_table
+    bench = json.loads((Path(__file__).resolve().parents[2] / "docs" / "bench.json")
+                       .read_text(encoding="utf-8"))
+    for table in (error_table, hardware_table, software_table):
+        rows = _cells(demo._table(table(bench)))
+        assert len(rows) > 2 and all(len(r) == len(rows[0]) for r in rows), table.__name__
+        assert not any("`" in c for r in rows for c in r), table.__name__
+    head = _cells(demo._table(error_table(bench)))[0]
+    assert head[0] == "" and head[1].startswith(f"|Ny| <= {bench['bands'][0]}: worst")
 
 
 @pytest.mark.parametrize("given", [".", "", "mine"])
