@@ -105,15 +105,27 @@ def run(args):
               f"pixels: " + ", ".join(f"{a} {q:.4f}"
                                       for a, q in summary["axis_quantiles"].items()) + ")")
     print(f"  chose {c.rom_index} ROM of {c.rom_entries} x {c.rom_format} = "
-          f"{summary['rom_bits']} bits ({saving:+.0%} against paper's "
+          f"{summary['rom_bits']} bits ({_against(saving)} paper's "
           f"{summary['paper_rom_bits']}), Axyz {c.dot_format}, numerators {c.num_format}")
     print(f"  the picture is at most {summary['unit_levels']:.3f} levels farther from the "
           f"classic one than formula (9)'s (budget {summary['limits']['worst_levels']:g}; "
           f"paper {summary['paper_unit_levels']:.3f}); against the classic picture "
           f"{'identical' if psnr is None else f'PSNR {psnr:.2f} dB'}, worst "
-          f"{summary['worst_levels']} levels (paper {summary['paper']['psnr_db']} dB, "
-          f"{summary['paper']['worst_levels']})")
+          f"{summary['worst_levels']} levels (paper {_psnr(summary['paper']['psnr_db'])}, "
+          f"worst {summary['paper']['worst_levels']} levels)")
     if summary["dsp"] is not None:
         print(f"  {args.target}: {summary['dsp']} DSP, {summary['lut']} LUT")
     print(f"  saved -> {output}")
     return 0
+
+
+def _against(saving):
+    """The ROM's size beside paper's, in words: a saving is "smaller", not "+12%"."""
+    if round(saving * 100) == 0:
+        return "the same size as"
+    return f"{abs(saving):.0%} {'smaller' if saving > 0 else 'larger'} than"
+
+
+def _psnr(db):
+    """A picture's PSNR against the classic one: None is an identical picture."""
+    return "identical" if db is None else f"PSNR {db:.2f} dB"

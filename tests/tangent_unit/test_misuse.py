@@ -203,3 +203,13 @@ def test_a_configuration_name_with_a_slash_makes_a_work_folder(tmp_path, monkeyp
     with pytest.raises(KeyboardInterrupt):
         flow.synthesize(preset("paper").replace(name="my/unit"), "ice40-up5k", cache=False)
     assert list(tmp_path.iterdir()) == []           # and it is gone again
+
+
+@pytest.mark.parametrize("saving, words", [
+    (0.12, "12% smaller than"), (-0.25, "25% larger than"), (0.001, "the same size as")])
+def test_fit_says_a_saving_in_words(saving, words):
+    """``fit`` printed "+12% against paper's" for a ROM 12% smaller."""
+    from tangent_unit.commands.fit import _against, _psnr
+    assert _against(saving) == words
+    # ... and "(paper None dB, 0)" for a picture identical to the classic one.
+    assert _psnr(None) == "identical" and _psnr(48.123) == "PSNR 48.12 dB"
