@@ -93,7 +93,9 @@ def load_vectors(path):
 
 def _warn_non_unit(vectors):
     """Say on stderr how many normals are not unit vectors (the run goes on)."""
-    length = np.linalg.norm(np.asarray(vectors, dtype=np.float64)[:, 3:], axis=1)
+    # A length that overflows is infinite, and not unit: no RuntimeWarning of NumPy's.
+    with np.errstate(over="ignore", invalid="ignore"):
+        length = np.linalg.norm(np.asarray(vectors, dtype=np.float64)[:, 3:], axis=1)
     count = int(np.count_nonzero(np.abs(length - 1) > UNIT_TOLERANCE))
     if count:
         print(f"tangent-unit model: warning: {count} of {len(length)} normals are not unit "

@@ -213,3 +213,15 @@ def test_fit_says_a_saving_in_words(saving, words):
     assert _against(saving) == words
     # ... and "(paper None dB, 0)" for a picture identical to the classic one.
     assert _psnr(None) == "identical" and _psnr(48.123) == "PSNR 48.12 dB"
+
+
+def test_huge_inputs_leak_no_numpy_warning(tmp_path, capsys):
+    """``model`` on inputs of 1e300 printed NumPy's RuntimeWarning (overflow in the normals'
+    length) on stderr beside its own warning."""
+    import numpy as np
+    np.save(tmp_path / "huge.npy", np.full((4, 6), 1e300))
+    assert main(["model", str(tmp_path / "huge.npy"), str(tmp_path / "out.npz")]) == 0
+    err = capsys.readouterr().err
+    assert "RuntimeWarning" not in err and err.startswith(
+        "tangent-unit model: warning: 4 of 4 normals are not unit vectors")
+
