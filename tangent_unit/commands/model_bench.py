@@ -68,6 +68,9 @@ def run(args):
             a, _ = config.in_format.encode(a_f)
             n, _ = config.in_format.encode(n_f)
             columns = np.ascontiguousarray(np.concatenate([a, n], axis=1).T)
+            # Warm: the graph compiled and its buffers made before any timing, so that a
+            # configuration timed first (the ratios' base) is not the only cold one.
+            transform_columns(np.ascontiguousarray(columns[:, :CHUNK]), config)
             variants = [
                 (f"columns, chunk {CHUNK}", lambda: transform_columns(columns, config)),
                 ("(n, 3) arrays, chunk %d" % CHUNK, lambda: transform_codes(a, n, config)),

@@ -225,3 +225,21 @@ def test_huge_inputs_leak_no_numpy_warning(tmp_path, capsys):
     assert "RuntimeWarning" not in err and err.startswith(
         "tangent-unit model: warning: 4 of 4 normals are not unit vectors")
 
+
+
+
+def test_model_bench_times_every_configuration_warm(tmp_path, monkeypatch, capsys):
+    """``model-bench --configs paper,paper`` took its ratios against a cold first row (the
+    graph compiled inside the first timing); each configuration is now compiled before any
+    of its timings."""
+    import tangent_unit.commands.model_bench as command
+    import tangent_unit.models.evaluate as evaluate
+    events = []
+    real_best, real_program = command._best, evaluate.Program
+    monkeypatch.setattr(command, "_best", lambda *a: events.append("time") or real_best(*a))
+    monkeypatch.setattr(evaluate, "Program",
+                        lambda graph: events.append("compile") or real_program(graph))
+    path = _paper(tmp_path, name="never-compiled", out_rounding="nearest")
+    assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs", path,
+                 "--json"]) == 0
+    assert events[0] == "compile" and events.count("compile") == 1
