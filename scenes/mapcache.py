@@ -4,8 +4,9 @@ conversion (the barrel's 2048x2048 map takes seconds to convert, a frame a fract
 A map is stored under the SHA-256 of everything it follows from: the mesh's arrays (the
 asset's geometry, UVs, tangents and normal texture), the reference axis, the padding, and
 the source of the code that converts it (so an edit to the conversion is a miss, never a
-stale map). A file is written atomically and holds its key; one whose key differs, or that
-cannot be read, is a miss and is made again.
+stale map). A file is written atomically and holds its key; one whose key differs, whose
+arrays are not the shape and type of the mesh's map (``texels`` (h, w, 3) uint8, ``covered``
+(h, w) bool), or that cannot be read, is a miss and is made again.
 """
 
 from dataclasses import dataclass
@@ -74,14 +75,20 @@ class CachedMap:
     hit: bool
 
 
-def _load(path, key, axis):
+def _load(path, key, axis, shape):
+    """The map stored at ``path`` under ``key``, where it is what a conversion of a map of
+    ``shape`` (h, w) makes; else None (a miss)."""
     try:
         with np.load(path, allow_pickle=False) as data:
             if str(data["key"]) != key:
                 return None
-            return ConvertedMap(texels=data["texels"], covered=data["covered"], axis=axis)
+            texels, covered = data["texels"], data["covered"]
     except (OSError, ValueError, KeyError, zipfile.BadZipFile):
         return None
+    if (texels.shape != (*shape, 3) or texels.dtype != np.uint8
+            or covered.shape != shape or covered.dtype != np.bool_):
+        return None
+    return ConvertedMap(texels=texels, covered=covered, axis=axis)
 
 
 def cached_normal_map(mesh, *, axis="y", cache_dir=None, use_cache=True):
@@ -99,7 +106,7 @@ def cached_normal_map(mesh, *, axis="y", cache_dir=None, use_cache=True):
         return CachedMap(converted, time.perf_counter() - start, False)
     key = map_key(mesh, axis=axis)
     path = os.path.join(cache_dir or default_map_cache_dir(), f"{key}.npz")
-    converted = _load(path, key, axis)
+    converted = _load(path, key, axis, tuple(mesh.normal_map.shape[:2]))
     if converted is not None:
         return CachedMap(converted, time.perf_counter() - start, True)
     converted = convert_normal_map(mesh, axis=axis)

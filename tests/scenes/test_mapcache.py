@@ -35,3 +35,21 @@ def test_a_damaged_or_foreign_file_is_a_miss(tmp_path):
     path.rename(other)
     other.rename(tmp_path / f"{map_key(mesh, axis='x')}.npz")
     assert not cached_normal_map(mesh, axis="x", cache_dir=tmp_path).hit
+
+
+def test_an_entry_with_the_key_but_not_the_maps_shape_is_a_miss(tmp_path):
+    """An entry with the right key and the wrong shape was trusted (the barrel came out at
+    9 dB, exit 0): what is read is checked against the mesh's map."""
+    mesh = load_scene("floor").mesh
+    first = cached_normal_map(mesh, axis="y", cache_dir=tmp_path)
+    (path,) = tmp_path.iterdir()
+    key = map_key(mesh, axis="y")
+    h, w = mesh.normal_map.shape[:2]
+    for texels, covered in ((first.converted.texels[: h // 2], first.converted.covered[: h // 2]),
+                            (first.converted.texels.astype(np.float64),
+                             first.converted.covered),
+                            (first.converted.texels, first.converted.covered.astype(np.uint8))):
+        np.savez(path, key=np.array(key), texels=texels, covered=covered)
+        again = cached_normal_map(mesh, axis="y", cache_dir=tmp_path)
+        assert not again.hit
+        assert np.array_equal(again.converted.texels, first.converted.texels)
