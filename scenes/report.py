@@ -1,6 +1,7 @@
 """``tangent-unit scene``'s work: render a scene every way, measure each against the classic
 picture, run a tile through the RTL, and write the pictures and ``scene.json``."""
 
+import contextlib
 import json
 import os
 
@@ -164,4 +165,9 @@ def write_scene(scene, config, output, *, size=512, tile=64, cache_dir=None, use
     files["scene.json"] = json.dumps(summary, indent=2) + "\n"
     with output_directory(output) as folder:
         atomic_write_many({os.path.join(folder, name): data for name, data in files.items()})
+        # An earlier run's picture that this run does not make (its RTL tile, say) would be
+        # read as this run's: it goes. Nothing but the scene's own names is touched.
+        for name in set(FILES) - files.keys():
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(os.path.join(folder, name))
     return summary

@@ -149,3 +149,16 @@ def test_a_clamped_pole_on_the_picture_is_warned_of(tmp_path, capsys):
     summary = json.loads((tmp_path / "b" / "scene.json").read_text())
     assert summary["pole_pixels"] == 0.0 and summary["warnings"] == []
     assert capsys.readouterr().err == ""
+
+
+def test_a_run_into_an_earlier_runs_folder_leaves_no_stale_picture(tmp_path):
+    """A run with --rtl-tile 0 into the folder of a run with a tile left the old
+    rtl-tile.png beside the new pictures, as if it were theirs; a file of the user's stays."""
+    out = tmp_path / "s"
+    assert main(["scene", "--scene", "sphere", "--size", "32", "--rtl-tile", "8",
+                 "--skip-pixels", "0", "-o", str(out), "-q"]) == 0
+    assert (out / "rtl-tile.png").exists()
+    (out / "notes.txt").write_text("mine")
+    assert main(["scene", "--scene", "sphere", "--size", "32", "--rtl-tile", "0",
+                 "--skip-pixels", "0", "-o", str(out), "-q"]) == 0
+    assert not (out / "rtl-tile.png").exists() and (out / "notes.txt").read_text() == "mine"
