@@ -169,11 +169,16 @@ def run_demo(output, *, progress=None):
             file.write(render_html(summary, budget=budget, stress=stress, bench=bench,
                                    scenes=scenes))
         _replace(work, target)
-    except BaseException:
+    except BaseException as error:
         shutil.rmtree(work, ignore_errors=True)
         for folder in made:             # deepest first; only those still empty
             with contextlib.suppress(OSError):
                 os.rmdir(folder)
+        if isinstance(error, OSError) and error.errno is not None:
+            # A full disk, say, while the folder was being made: the message names the
+            # output the user asked for, not the temporary folder beside it.
+            from tangent_unit.models.files import WriteError
+            raise WriteError(error.errno, error.strerror, output) from None
         raise
     return summary
 

@@ -166,3 +166,16 @@ def test_an_interrupted_run_leaves_no_parent_it_made_and_a_folder_gets_the_umask
         os.umask(old)
     assert modes == [0o755]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_full_disk_names_the_output_not_the_temporary_folder(tmp_path, monkeypatch, capsys):
+    import errno
+
+    def full(config, folder):
+        raise OSError(errno.ENOSPC, "No space left on device", folder + "/tangent_unit.v")
+    monkeypatch.setattr("tangent_unit.rtl.export.write_export", full)
+    out = tmp_path / "demo"
+    assert main(["demo", "-o", str(out), "-q"]) == 1
+    assert capsys.readouterr().err.strip() == (
+        f"tangent-unit demo: error: cannot write {str(out)!r}: No space left on device")
+    assert list(tmp_path.iterdir()) == []
