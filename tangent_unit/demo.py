@@ -228,9 +228,23 @@ def render_html(summary, *, budget, stress, bench, scenes):
     """The one-page report."""
     from tangent_unit.bench.report import error_table, hardware_table, software_table
 
+    from tangent_unit.scenes.images import HEAT_LIMIT
+    from tangent_unit.scenes.report import FILES
+
     def img(path, alt, width=None):
         style = f' style="width:{width}"' if width else ""
         return f'<img src="{html.escape(path)}" alt="{html.escape(alt)}"{style}>'
+
+    def figure(folder, name):
+        """A scene's picture with its caption (what it is: scenes.report.FILES); the heat
+        map's with its scale."""
+        caption = html.escape(FILES[name])
+        if name == "heat.png":
+            caption += (f"<div class='scale'></div><div class='ticks'><span>0</span>"
+                        f"<span>{HEAT_LIMIT // 2}</span><span>{HEAT_LIMIT}+ levels</span>"
+                        f"</div>")
+        return (f"<figure>{img(f'{folder}/{name}', FILES[name])}"
+                f"<figcaption>{caption}</figcaption></figure>")
 
     scene_rows = []
     for name, s in scenes.items():
@@ -239,9 +253,9 @@ def render_html(summary, *, budget, stress, bench, scenes):
             f"<h3>{html.escape(DEMO_SCENE)} through <code>{html.escape(name)}</code>: PSNR "
             f"{s['psnr_db']:.1f} dB against the classic path, worst {s['worst_levels']} "
             f"levels; RTL tile {rtl.get('vectors', 0)} vectors, {rtl.get('mismatches', 0)} "
-            f"mismatches</h3><p>"
-            + " ".join(img(f"scene-{name}/{f}", f, "24%") for f in
-                       ("classic.png", "model.png", "heat.png", "rtl-tile.png")) + "</p>")
+            f"mismatches</h3><div class='pictures'>"
+            + "".join(figure(f"scene-{name}", f) for f in
+                      ("classic.png", "model.png", "heat.png", "rtl-tile.png")) + "</div>")
         skip = s.get("skip") or {}
         if skip.get("available"):
             scene_rows.append(
@@ -256,7 +270,10 @@ def render_html(summary, *, budget, stress, bench, scenes):
         "<!doctype html><html><head><meta charset='utf-8'><title>tangent-unit demo</title>",
         "<style>body{font-family:sans-serif;max-width:1200px;margin:auto}"
         "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;"
-        "padding:2px 5px}img{max-width:100%}pre{font-size:11px;overflow-x:auto}</style>",
+        "padding:2px 5px}img{max-width:100%}pre{font-size:11px;overflow-x:auto}"
+        ".pictures{display:flex;gap:8px}figure{flex:1;margin:0}figcaption{font-size:12px}"
+        ".scale{height:10px;background:linear-gradient(to right,#000,#fff);"
+        "border:1px solid #999}.ticks{display:flex;justify-content:space-between}</style>",
         "</head><body>",
         "<h1>tangent-unit: the demo</h1>",
         "<p>The paper's tangent-space transform (two rotations by the polar angles of N, "

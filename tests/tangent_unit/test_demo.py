@@ -179,3 +179,26 @@ def test_a_full_disk_names_the_output_not_the_temporary_folder(tmp_path, monkeyp
     assert capsys.readouterr().err.strip() == (
         f"tangent-unit demo: error: cannot write {str(out)!r}: No space left on device")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_every_scene_picture_has_its_caption_and_the_heat_map_its_scale():
+    """The report's scene pictures carried no captions: which is the classic render, which
+    the unit's, what the heat map's shades mean."""
+    from tangent_unit.scenes.images import HEAT_LIMIT
+    from tangent_unit.scenes.report import FILES
+    scene = {"psnr_db": 40.0, "worst_levels": 3, "rtl": {"vectors": 10, "mismatches": 0}}
+    summary = {"seconds": {"total": 1.0}, "waveform": {"vectors": 1, "cycles": 2,
+                                                       "mismatches": 0}}
+    bench = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2] / "docs"
+                        / "bench.json").read_text(encoding="utf-8"))
+    page = demo.render_html(summary, budget="", stress="", bench=bench,
+                            scenes={"paper": scene})
+    figures = re.findall(r"<figure><img src=\"([^\"]+)\"[^>]*><figcaption>(.*?)</figcaption>"
+                         r"</figure>", page)
+    assert [src for src, _ in figures] == [f"scene-paper/{n}" for n in
+                                           ("classic.png", "model.png", "heat.png",
+                                            "rtl-tile.png")]
+    for src, caption in figures:
+        assert caption.startswith(__import__("html").escape(FILES[src.split("/")[1]]))
+    heat = dict(figures)["scene-paper/heat.png"]
+    assert "class='scale'" in heat and f"{HEAT_LIMIT}+ levels" in heat
