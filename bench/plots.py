@@ -7,7 +7,7 @@ is better on both axes) is joined; ``paper`` and the floor of the s1.14 inputs a
 
 from tangent_unit.models.files import atomic_output
 
-__all__ = ["PLOT_BAND", "pareto_front", "plot_pareto", "plot_growth"]
+__all__ = ["PLOT_BAND", "pareto_front", "plot_pareto", "plot_growth", "place_labels"]
 
 #: The band whose worst error the pictures show.
 PLOT_BAND = "0.999"
@@ -35,6 +35,7 @@ def plot_pareto(result, path):
     fig, axes = plt.subplots(len(targets), len(_AXES), figsize=(15, 4.2 * len(targets)),
                              squeeze=False)
     floor = result["floor"].get("s1.14", {}).get("floor", {}).get(PLOT_BAND, {}).get("worst")
+    labels = []
     for row, t in enumerate(targets):
         for col, (key, label) in enumerate(_AXES):
             ax = axes[row][col]
@@ -49,8 +50,7 @@ def plot_pareto(result, path):
                 ax.scatter([cost], [error], marker=marker, s=36,
                            color="tab:red" if entry["preset"] == "paper" else (
                                "tab:green" if entry.get("kind") == "baseline" else "tab:blue"))
-                ax.annotate(entry["name"], (cost, error), fontsize=7,
-                            xytext=(4, 3), textcoords="offset points")
+                labels.append((ax, cost, error, entry["name"]))
             front = pareto_front(points)
             if len(front) > 1:
                 ax.plot(*zip(*front), color="tab:gray", linewidth=1, zorder=0)
@@ -60,12 +60,16 @@ def plot_pareto(result, path):
                             xycoords=("axes fraction", "data"), fontsize=7,
                             xytext=(0, 3), textcoords="offset points")
             ax.set_yscale("log")
+            if points:      # room above the highest points for their labels
+                low, high = ax.get_ylim()
+                ax.set_ylim(low, high * 2.5)
             ax.set_xlabel(f"{label}, {t}")
             ax.set_ylabel(f"worst error, |Ny| <= {PLOT_BAND}")
             ax.grid(True, which="both", linewidth=0.3)
     fig.suptitle("Error against cost (red square: paper; green diamond: classic baseline; "
                  "line: Pareto front)")
     fig.tight_layout()
+    place_labels(fig, labels)
     _save(fig, path, plt)
 
 
@@ -117,6 +121,99 @@ def plot_growth(result, path):
     fig.suptitle("Growth with the work: error, cost and run time against the input width")
     fig.tight_layout()
     _save(fig, path, plt)
+
+
+#: Where a label may stand beside its point, in points (x, y) and its alignment, the first
+#: that overlaps nothing is taken; then the same twice as far, with a leader line.
+_OFFSETS = ((5, 3, "left", "bottom"), (5, -3, "left", "top"), (-5, 3, "right", "bottom"),
+            (-5, -3, "right", "top"), (0, 7, "center", "bottom"), (0, -7, "center", "top"))
+#: How far out the offsets are tried, in turn (beyond the first, with a leader line).
+_SCALES = (1, 2.5, 4.5, 7)
+#: Then labels stacked above and below the point, a line of text apart, with a leader line.
+_STACKED = tuple((dx, sy * (3 + 10 * k), ha, "bottom" if sy > 0 else "top")
+                 for k in range(1, 8) for sy in (1, -1)
+                 for dx, ha in ((6, "left"), (-6, "right")))
+#: Points closer than this on the screen (pixels) share one label.
+_SAME_POINT_PX = 8
+
+
+def _groups(ax, points):
+    """``points`` (x, y, name) of one axes merged where they stand on the same spot: (x, y,
+    names), in the order of their first point."""
+    groups = []
+    for x, y, name in points:
+        here = ax.transData.transform((x, y))
+        for group in groups:
+            if abs(group[3][0] - here[0]) <= _SAME_POINT_PX and \
+                    abs(group[3][1] - here[1]) <= _SAME_POINT_PX:
+                group[2].append(name)
+                break
+        else:
+            groups.append((x, y, [name], here))
+    return [(x, y, names) for x, y, names, _ in groups]
+
+
+def _label_text(names, width=28):
+    """The names of one spot, wrapped into lines of about ``width`` characters."""
+    lines, line = [], ""
+    for name in names:
+        piece = name if not line else f"{line}, {name}"
+        if line and len(piece) > width:
+            lines.append(line + ",")
+            line = name
+        else:
+            line = piece
+    return "\n".join(lines + [line])
+
+
+def _overlap(a, b):
+    return max(0.0, min(a.x1, b.x1) - max(a.x0, b.x0)) * max(0.0, min(a.y1, b.y1) - max(a.y0, b.y0))
+
+
+def place_labels(fig, labels, *, fontsize=7):
+    """Name each point of ``labels`` ((axes, x, y, name)) where its label overlaps no other
+    label, no point and nothing outside its axes: points on one spot share a label, and each
+    label takes the first free place of :data:`_OFFSETS` (then twice as far, with a leader
+    line), or where it overlaps least. Call after the layout is final."""
+    from matplotlib.text import Text
+    from matplotlib.transforms import Bbox
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    by_axes = {}
+    for ax, x, y, name in labels:
+        by_axes.setdefault(ax, []).append((x, y, name))
+    for ax, points in by_axes.items():
+        frame = ax.get_window_extent(renderer)
+        # The points and the axes' own texts (the floor's) are in the way too.
+        taken = [Bbox.from_bounds(*(ax.transData.transform((x, y)) - 4), 8, 8)
+                 for x, y, _ in points]
+        taken += [text.get_window_extent(renderer).padded(1) for text in ax.texts]
+        for x, y, names in sorted(_groups(ax, points), key=lambda g: -g[1]):
+            best = None
+            places = [(dx * s, dy * s, ha, va, s > 1) for s in _SCALES
+                      for dx, dy, ha, va in _OFFSETS] + [(*p, True) for p in _STACKED]
+            for dx, dy, ha, va, leader in places:
+                arrow = {"arrowprops": {"arrowstyle": "-", "color": "gray", "lw": 0.5}} \
+                    if leader else {}
+                note = ax.annotate(_label_text(names), (x, y), fontsize=fontsize,
+                                   xytext=(dx, dy), ha=ha, va=va, textcoords="offset points",
+                                   **arrow)
+                # The text's own box (an Annotation's includes its leader line, which
+                # starts on the point's marker).
+                note.update_positions(renderer)
+                box = Text.get_window_extent(note, renderer).padded(1)
+                clash = sum(_overlap(box, other) for other in taken)
+                outside = box.width * box.height - _overlap(box, frame)
+                cost = clash + 4 * outside
+                if best is None or cost < best[0]:
+                    if best is not None:
+                        best[1].remove()
+                    best = (cost, note, box)
+                else:
+                    note.remove()
+                if cost == 0:
+                    break
+            taken.append(best[2])
 
 
 def _save(fig, path, plt):
