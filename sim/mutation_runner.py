@@ -60,7 +60,7 @@ class Outcome:
 
     Attributes
     ----------
-    status : str, one of :data:`STATUSES`
+    status : str, one of :data:`STATUSES` (the unmutated tree's: ``"passed"``)
     killer : str, the first failing test (its node id), or why the run failed; empty where
         the selection passed
     seconds : float, wall time of the run
@@ -230,11 +230,13 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFA
         _copy(root, files, base)
         _check_imports(base)
         baseline = run_tests(base, selection, timeout=timeout)
-        if progress:
-            progress(None, baseline)
         if baseline.status != "survived":
             raise ToolError(f"the unmutated tree fails the selection ({baseline.status}: "
                             f"{baseline.killer}); fix that before running mutants")
+        # Its tests passed: "survived" is a mutant's word for that, not the tree's.
+        baseline = Outcome("passed", baseline.killer, baseline.seconds)
+        if progress:
+            progress(None, baseline)
         results = []
         for k, m in enumerate(mutants):
             tree = Path(work) / f"mutant-{k}"

@@ -98,14 +98,14 @@ def test_the_runner_says_killed_and_survived(tmp_path, capsys):
     assert captured.err.strip().splitlines()[-1] == \
         "tangent-unit mutate: error: 1 mutant survived: rtl-sat-high-bound"
     report = json.loads(out.read_text())
-    assert report["unmutated"]["status"] == "survived"
+    assert report["unmutated"]["status"] == "passed"
     assert report["selection"] == ["tests/models/test_fixed.py"]
     verdicts = {r["id"]: (r["status"], r["killer"]) for r in report["mutants"]}
     assert verdicts == {
         "fixed-max-code": ("killed", "tests/models/test_fixed.py::test_parse_and_properties"),
         "rtl-sat-high-bound": ("survived", "")}
     assert captured.out == render_markdown(report)
-    assert "(unmutated tree): survived" in captured.err
+    assert "(unmutated tree): passed" in captured.err
 
 
 def _tree(root, test):
@@ -189,4 +189,4 @@ def test_the_doc_is_the_report_of_this_table():
     text = DOC.read_text(encoding="utf-8")
     assert with_report(text, report) == text, STALE
     assert score(report["mutants"])["survived"] == []
-    assert report["unmutated"]["status"] == "survived"
+    assert report["unmutated"]["status"] == "passed"
