@@ -23,7 +23,8 @@ class Bound:
     Attributes
     ----------
     bound : float, largest absolute error of an output component
-    terms : dict of the family's terms (:data:`models.budget.TERMS` for formula (9)) to float, non-negative, summing to ``bound``
+    terms : dict of the family's terms (``DatapathFamily.terms``) to float, non-negative,
+        summing to ``bound``
     component : ``"x"``, ``"y"`` or ``"z"``, the output the bound is reached on
     cell : int, the ROM address of the cell that reaches it
     """
@@ -41,15 +42,16 @@ def check_ny_max(ny_max):
     return float(ny_max)
 
 
-def check_no_saturation(config, bound):
-    # The bound holds where nothing saturates: every intermediate and output of a band vector
-    # is at most 1 + bound in magnitude.
+def check_no_saturation(config, bound, formats=("dot_format", "num_format", "out_format")):
+    """Refuse (NoBound) a bound where one of ``formats`` (names of the configuration's) cannot
+    hold 1 + ``bound``: the bound holds where nothing saturates, and every intermediate and
+    output of a band vector is at most that in magnitude."""
     need = 1.0 + bound
-    for name in ("dot_format", "num_format", "out_format"):
+    for name in formats:
         fmt = getattr(config, name)
         if fmt.max_code * fmt.ulp < need:
             raise NoBound(f"`{name}` {fmt} of configuration {config.name!r} cannot hold "
-                             f"{need:.6g}; the error bound assumes nothing saturates")
+                          f"{need:.6g}; the error bound assumes nothing saturates")
 
 
 def band_row(ny_max, bound, worst_cells, worst_random, ulp, count_cells, count_random, wa, wn):

@@ -51,8 +51,9 @@ def bound_terms(config, ny_max):
     ny_max = check_ny_max(ny_max)
     if in_asset_frame(config):
         return _asset_frame_bound(config, ny_max)
-    bound = family_of(config).bound_terms(config, ny_max)
-    check_no_saturation(config, bound.bound)
+    family = family_of(config)
+    bound = family.bound_terms(config, ny_max)
+    check_no_saturation(config, bound.bound, family.bounded_formats)
     return bound
 
 

@@ -75,7 +75,7 @@ SKIPS = ("none", "facing")
 #: ``fc`` and sine ``fs`` (in ``frame_format``) of the angle of the asset's tangent about N
 #: in the unit's frame, and the handedness bit ``fw`` (1: the bitangent is -N x T), with
 #: which the unit rotates its x, y: x' = fc x + fs y, y' = +-(fc y - fs x) (four more
-#: products; :mod:`models.datapaths`).
+#: products; :mod:`models.ports`).
 FRAMES = ("unit", "asset")
 #: Bumped whenever a field changes meaning or is added; JSON of another version is refused,
 #: except the older versions, each of which meant the defaults of the fields added since:
@@ -178,11 +178,12 @@ class Config:
             raise ValueError(f"`multipliers` must be an integer between 1 and 16, not {mults!r}")
         family.check_rom(self)
         # Imported here: the schedules build on this module. Building the graph checks every
-        # intermediate's width (GraphError names the node).
+        # intermediate's width (GraphError names the node); it is cached for every later use.
+        from .datapaths import datapath
         from .schedules import schedule_for
         # The schedule must run the graph on the multipliers given (the RTL builds what
         # validates).
-        schedule_for(self, family.graph(self))
+        schedule_for(self, datapath(self))
 
     # -- derived quantities ------------------------------------------------------------
 

@@ -31,9 +31,10 @@ The operations (``Node.op``):
                         that it clipped
 ``negate``              the exact negation
 ``is_negative``         1 where the input is below zero
-``rom_index``           the ROM address of a key (``params["key"]``: ``"ny"``, the signed Ny
-                        code, indexed by |Ny|, or ``"nxz"``, the code of Nx^2 + Nz^2), and
-                        the 1-bit pole flag: the key is beyond the last cell; or, with
+``rom_index``           the ROM address of a key (``params["key"]``: a formula (9) family's
+                        name, whose key indexes it: ``"ny"``, the signed Ny code, indexed by
+                        |Ny|, or ``"nxz"``, the code of Nx^2 + Nz^2), and the 1-bit pole
+                        flag: the key is beyond the last cell; or, with
                         ``"window"``, three outputs: the address ``key >> params["shift"]``
                         clipped to ``params["low"]`` .. ``params["entries"] - 1``, the 1-bit
                         flag that it clipped, and the ``params["fraction_bits"]`` bits of the

@@ -1,8 +1,8 @@
 """The ROM's contents files for FPGA tools, and the numbers that describe the table.
 
-:func:`rom_contents` writes the codes of :func:`models.families.formula9.rom.rom_codes` as a Verilog
-``$readmemh`` file (``"hex"``), an Intel Memory Initialization File (``"mif"``) or a Xilinx
-coefficient file (``"coe"``). :func:`rom_metadata` says what the table is and how far its
+:func:`rom_contents` writes the words of the configuration's table
+(:func:`models.rom.rom_image`) as a Verilog ``$readmemh`` file (``"hex"``), an Intel Memory
+Initialization File (``"mif"``) or a Xilinx coefficient file (``"coe"``). :func:`rom_metadata` says what the table is and how far its
 stored values are from the exact R over the |Ny| codes each entry serves. The words, the
 header and the metadata are the configuration's family's (:mod:`models.families`).
 """

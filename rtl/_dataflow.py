@@ -45,6 +45,7 @@ and is refused.
 from dataclasses import dataclass, field
 
 from tangent_unit.models.datapaths import SKIP_VALUE, datapath
+from tangent_unit.models.families.formula9.key import key_of
 from tangent_unit.models.flags import has_skip
 from tangent_unit.models.graph import COMBINATIONAL
 from tangent_unit.models.schedules import operand_shape
@@ -317,7 +318,7 @@ def _two_cycles(node):
     if node.op == "normalize" or (node.op == "add" and len(node.inputs) > 2):
         return True
     return (node.op == "rom_index" and node.params["key"] != "window"
-            and node.params["config"].rom_index == "segmented")
+            and key_of(node.params["config"]).two_cycle_index(node.params["config"]))
 
 
 def _skip_plan(config, graph, schedule, cycle, uses):

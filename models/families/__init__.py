@@ -6,24 +6,32 @@
 - ``rsqrt`` (:mod:`.rsqrt`): the renormalizing datapath;
 - ``classic`` (:mod:`.classic`): the classic TBN baseline.
 
-A new family is a folder here that defines ``FAMILY`` and one line of :func:`_families`.
-The core finds a configuration's family with :func:`family_of` and never names one.
+A new family is a folder here that defines ``FAMILY`` and its name in :data:`NAMES`. The
+core finds a configuration's family with :func:`family_of` and never names one. The
+registry loads each family's folder by its name (``importlib``) when it is first asked:
+importing this package loads none, and no module imports a family's folder but the
+registry, so the families' own code may ask the registry (a formula (9) table its
+configuration's key) without an import circle.
 """
+
+import importlib
 
 from tangent_unit.registry import Registry
 from ._interface import MEMBERS, DatapathFamily, RomImage
 
-__all__ = ["FAMILIES", "family_of", "r_sources", "DatapathFamily", "RomImage", "MEMBERS"]
+__all__ = ["FAMILIES", "NAMES", "family_of", "r_sources", "DatapathFamily", "RomImage", "MEMBERS"]
+
+
+#: The families, in the order help texts and messages list them: one folder each.
+NAMES = ("ny", "nxz", "rsqrt", "classic")
 
 
 def _families():
-    # In the order help texts and messages list them (the formula (9) keys register as their
-    # families load).
-    from . import ny
-    from . import nxz
-    from . import rsqrt
-    from . import classic
-    return {module.FAMILY.name: module.FAMILY for module in (ny, nxz, rsqrt, classic)}
+    families = {}
+    for name in NAMES:
+        family = importlib.import_module(f"{__name__}.{name}").FAMILY
+        families[family.name] = family
+    return families
 
 
 #: Every datapath family, by name (loaded on first use).

@@ -6,7 +6,7 @@ classic TBN baseline (``classic``). Each lives in a folder of its own under
 :mod:`models.families` and exposes one :class:`DatapathFamily`; the core (the graph and its
 evaluator, the RTL builder, the ROM files, the budget and stress drivers, the exports, the
 benchmark) asks the family of a configuration (:func:`models.families.family_of`) and never
-names one. A new family is a folder and one line of :data:`models.families.FAMILIES`.
+names one. A new family is a folder and its name in :data:`models.families.NAMES`.
 """
 
 from typing import NamedTuple
@@ -27,13 +27,14 @@ class RomImage(NamedTuple):
 
 
 #: The members every family has (the contract test checks each).
-MEMBERS = ("name", "summary", "r_from", "takes_frames", "inputs", "terms", "term_help", "schedule_steps", "check",
+MEMBERS = ("name", "summary", "r_from", "takes_frames", "bounded_formats", "inputs", "terms", "term_help", "schedule_steps", "check",
            "check_rom", "rom_key_bits", "graph", "rom_address", "rom_image", "rom_header", "index_scheme", "rom_metadata", "bound_terms",
            "budget_table", "budget_cells", "cell_vectors", "renormalizes")
 
 
 class DatapathFamily:
-    """The interface (every member raises until a family defines it).
+    """The interface (every method raises until a family defines it; the attributes have
+    the defaults of a formula (9)-like family).
 
     Attributes
     ----------
@@ -57,12 +58,16 @@ class DatapathFamily:
         family has a configuration class of its own).
     takes_frames : bool
         The inputs are A and the frame's rows T, B, N (the classic baseline), not A and N.
+    bounded_formats : tuple of str
+        The configuration's formats the budget driver checks can hold 1 + the bound (the
+        bound assumes nothing saturates); empty where the family's bound checks itself.
     """
 
     name = summary = budget_cells = None
     renormalizes = False
     r_from = True
     takes_frames = False
+    bounded_formats = ("dot_format", "num_format", "out_format")
     inputs = terms = ()
     term_help = schedule_steps = {}
 

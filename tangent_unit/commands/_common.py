@@ -72,8 +72,8 @@ def resolve_config(name, parser, *, baseline=False):
         if baseline:
             return CLASSIC_PRESETS[name]
         parser.error(f"{name!r} is the classic baseline, which this command does not run "
-                     f"(formula (9) only); `tangent-unit baseline`, `verilog`, `simulate` "
-                     f"and `synth` take it")
+                     f"(only the unit's own datapaths); `tangent-unit baseline`, `verilog`, "
+                     f"`simulate` and `synth` take it")
     if name.endswith(".json"):
         try:
             with open(name, encoding="utf-8") as file:

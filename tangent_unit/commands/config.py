@@ -7,6 +7,7 @@ file is what this command prints).
 from dataclasses import fields
 
 from tangent_unit.models.config import Config, PRESETS
+from tangent_unit.models.families import FAMILIES, r_sources
 from ._common import add_config_argument, config_from_args, print_json, refuse_together
 
 __all__ = ["add_arguments", "run"]
@@ -21,9 +22,8 @@ FIELD_HELP = {
     "dot_rounding": "rounding of Axyz to dot_format",
     "num_rounding": "rounding of the numerators to num_format",
     "out_rounding": "rounding of the outputs to out_format",
-    "r_from": "the ROM key: |Ny| (the paper) or Nx^2 + Nz^2 (two more products); rsqrt: "
-              "R computed from Nx^2 + Nz^2 normalized by an even shift, an interpolated "
-              "table, N renormalized (15 products)",
+    "r_from": "the datapath family (models/families/): " + "; ".join(
+        f"{name}, {FAMILIES[name].summary}" for name in r_sources()),
     "rom_index": "how the key picks a ROM entry",
     "rom_entries": "ROM depth (a power of two)",
     "index_rounding": "uniform index: |Ny| truncated or rounded to the entry grid",

@@ -47,8 +47,9 @@ def _family_names():
 
 
 def _dispatches(path, tree, names):
-    """Where ``tree`` chooses by a datapath family's name: a comparison of ``r_from`` or
-    ``family`` with one, a table indexed by ``r_from``, an ``is_classic`` test."""
+    """Where ``tree`` chooses by a datapath family's name: a comparison of ``r_from``,
+    ``family`` or a node's ``params["key"]`` with one, a table indexed by ``r_from``, an
+    ``is_classic`` or ``isinstance(..., ClassicConfig)`` test."""
     found = []
     for node in ast.walk(tree):
         if isinstance(node, ast.Compare):
@@ -60,12 +61,20 @@ def _dispatches(path, tree, names):
                         for e in p.elts if isinstance(e, ast.Constant)]
             if named and set(literal) & names:
                 found.append(f"{path}:{node.lineno}")
+            keyed = [p for p in parts if isinstance(p, ast.Subscript)
+                     and isinstance(p.slice, ast.Constant) and p.slice.value == "key"]
+            if keyed and set(literal) & names:
+                found.append(f'{path}:{node.lineno}: ["key"]')
         if (isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Attribute)
                 and node.slice.attr == "r_from"):
             found.append(f"{path}:{node.lineno}: [r_from]")
         if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
                 and node.func.id == "is_classic"):
             found.append(f"{path}:{node.lineno}: is_classic")
+        if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                and node.func.id == "isinstance" and len(node.args) == 2
+                and isinstance(node.args[1], ast.Name) and node.args[1].id == "ClassicConfig"):
+            found.append(f"{path}:{node.lineno}: isinstance ClassicConfig")
     return found
 
 
@@ -84,6 +93,26 @@ def test_no_datapath_family_is_named_outside_its_folder():
 
 def test_a_planted_family_dispatch_is_found():
     tree = ast.parse('if config.r_from == "nxz":\n    pass\n'
-                     'steps = STEPS[config.r_from]\nif is_classic(config):\n    pass\n')
+                     'steps = STEPS[config.r_from]\nif is_classic(config):\n    pass\n'
+                     'if node.params["key"] == "ny":\n    pass\n'
+                     'if isinstance(config, ClassicConfig):\n    pass\n')
     assert _dispatches("x.py", tree, _family_names()) == [
-        "x.py:1", "x.py:3: [r_from]", "x.py:4: is_classic"]
+        "x.py:1", "x.py:3: [r_from]", "x.py:4: is_classic", 'x.py:6: ["key"]',
+        "x.py:8: isinstance ClassicConfig"]
+
+
+def test_the_models_import_no_hardware_but_the_keys_rtl():
+    """models/ is NumPy: only a formula (9) key's own RTL index (models/families/*/rtl.py,
+    loaded where the RTL is built) imports Amaranth or the RTL."""
+    models = ROOT / "models"
+    found = []
+    for path, tree in _sources():
+        if models not in path.parents or path.name == "rtl.py":
+            continue
+        for node in ast.walk(tree):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                     [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            for name in names:
+                if name.split(".")[0] == "amaranth" or name.startswith("tangent_unit.rtl"):
+                    found.append(f"{path.relative_to(ROOT)}:{node.lineno}: {name}")
+    assert found == []

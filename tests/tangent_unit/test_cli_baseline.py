@@ -25,7 +25,8 @@ def test_json_report(capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["budget", "--config", "classic"], "tangent-unit budget: error: 'classic' is the classic "
-     "baseline, which this command does not run (formula (9) only); `tangent-unit baseline`, "
+     "baseline, which this command does not run (only the unit's own datapaths); "
+     "`tangent-unit baseline`, "
      "`verilog`, `simulate` and `synth` take it"),
     (["baseline", "--config", "paper"], "tangent-unit baseline: error: --config must name a "
      "baseline configuration (classic, classic-closed, classic-table), not 'paper'"),

@@ -4,7 +4,6 @@ T, B, N, through an rsqrt table), its configuration (:mod:`.config`), graph
 (:mod:`.budget`), stress cases (:mod:`.stress`) and the measured choice of its rsqrt
 (:mod:`.choices`)."""
 
-from tangent_unit.models.errors import UserError
 from tangent_unit.models.families._interface import DatapathFamily, RomImage
 from .bound import CLASSIC_TERM_HELP, CLASSIC_TERMS, classic_bound
 from .datapath import CLASSIC_INPUTS, classic_datapath, rsqrt_words
@@ -26,6 +25,7 @@ class ClassicFamily(DatapathFamily):
     budget_cells = "the stress cases that keep the contract"
     r_from = False
     takes_frames = True
+    bounded_formats = ()        # classic_bound refuses a saturating configuration itself
 
     def check(self, config):
         """A ClassicConfig checks itself (every field, then its graph)."""
@@ -34,15 +34,17 @@ class ClassicFamily(DatapathFamily):
         """The rsqrt table's format is checked with the configuration."""
 
     def rom_key_bits(self, config):
-        raise UserError(f"configuration {config.name!r} is the classic baseline: its table "
-                        f"is on L2 = |M A|^2, not on a key of N")
+        raise NotImplementedError(
+            f"configuration {config.name!r} is the classic baseline: its table is on L2 = |M A|^2,"
+            f" not on a key of N")
 
     def graph(self, config):
         return classic_datapath(config)
 
     def rom_address(self, key, config, *, out=None):
-        raise UserError(f"configuration {config.name!r} is the classic baseline: its table's "
-                        f"address is the window of L2 (a 'window' rom_index node), not a key's")
+        raise NotImplementedError(
+            f"configuration {config.name!r} is the classic baseline: its table's address is the "
+            f"window of L2 (a 'window' rom_index node), not a key's")
 
     def rom_image(self, config):
         return RomImage(*rsqrt_words(config), tables=True)
@@ -57,21 +59,23 @@ class ClassicFamily(DatapathFamily):
                 f"the cells below {config.low_address} (L2 < {config.rsqrt_min:g}) are not read")
 
     def rom_metadata(self, config):
-        raise UserError(f"configuration {config.name!r} is the classic baseline: its table's "
-                        f"error is in `tangent-unit baseline` (docs/baseline.md)")
+        raise NotImplementedError(
+            f"configuration {config.name!r} is the classic baseline: its table's error is in "
+            f"`tangent-unit baseline` (docs/baseline.md)")
 
     def bound_terms(self, config, ny_max):
         return classic_bound(config)
 
     def budget_table(self, config, bands, *, random, seed, per_point, search, adversary,
                      bound):
-        raise UserError(f"configuration {config.name!r} is the classic baseline: its budget "
-                        f"table is `tangent-unit baseline`")
+        raise NotImplementedError(
+            f"configuration {config.name!r} is the classic baseline: its budget table is `tangent-"
+            f"unit baseline`")
 
     def cell_vectors(self, config, *, seed=0):
-        raise UserError(f"configuration {config.name!r} is the classic baseline: its inputs "
-                        f"are frames; its cell cases are "
-                        f"models.families.classic.stress.contract_cases")
+        raise NotImplementedError(
+            f"configuration {config.name!r} is the classic baseline: its inputs are frames; its "
+            f"cell cases are models.families.classic.stress.contract_cases")
 
 
 FAMILY = ClassicFamily()

@@ -36,9 +36,9 @@ import math
 import numpy as np
 
 from tangent_unit.models.bounds import Bound, band_row
+from tangent_unit.models.datapaths import datapath
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.reference import random_unit_pairs
-from .datapath import formula9_datapath
 from .key import key_of
 from .rom import cell_key_range, r_exact, r_of_key, rom_cells, rom_codes, rom_real_values
 
@@ -97,7 +97,7 @@ def _rom_terms(config, cells):
 def _component_terms(config, cells):
     """Per cell, per component: the term arrays."""
     # Each rounding of the datapath, from the graph's rounding nodes (each names its term).
-    graph = formula9_datapath(config)
+    graph = datapath(config)
     x_terms, y_terms, z_terms = (graph.rounding_terms(v) for v in graph.output.params["values"])
     e_xn, e_out = x_terms.get("round_xn", 0.0), x_terms.get("round_out", 0.0)
     e_d, e_yn = y_terms.get("round_d", 0.0), y_terms.get("round_yn", 0.0)

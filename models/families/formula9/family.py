@@ -6,7 +6,6 @@ import math
 from tangent_unit.models.families._interface import DatapathFamily, RomImage
 from .budget import TERM_HELP, TERMS, formula9_bound, formula9_budget_table
 from .datapath import formula9_datapath
-from .key import register_key
 from .rom import rom_address, rom_codes, rom_real_values
 from .romfile import rom_header, rom_metadata
 from .vectors import cell_vectors
@@ -33,7 +32,7 @@ class Formula9Family(DatapathFamily):
     budget_cells = "every ROM cell, adversarial A and N at both ends, then a local search"
 
     def __init__(self, key, summary, schedule_steps):
-        self.key = register_key(key)
+        self.key = key
         self.name = key.name
         self.summary = summary
         self.schedule_steps = schedule_steps

@@ -1,11 +1,11 @@
 """What formula (9)'s R table asks of its key: the ``ny`` family's |Ny| and the ``nxz``
-family's h = Nx^2 + Nz^2 each implement :class:`RomKey` in their own folder and register it
-here (:func:`register_key`) when their family is loaded; the shared table code
-(:mod:`models.families.formula9.rom`) asks :func:`key_of` and names neither."""
+family's h = Nx^2 + Nz^2 each implement :class:`RomKey` in their own folder, as their
+family's ``key``; the shared table code (:mod:`models.families.formula9.rom`) asks
+:func:`key_of` (the configuration's family's key) and names neither."""
 
-from tangent_unit.registry import Registry
+from tangent_unit.models.families import FAMILIES, family_of
 
-__all__ = ["RomKey", "KEYS", "register_key", "key_of", "rom_scheme"]
+__all__ = ["RomKey", "key_of", "rom_scheme"]
 
 
 class RomKey:
@@ -65,6 +65,12 @@ class RomKey:
         :meth:`address`; ``stage`` as :func:`tangent_unit.rtl._arith.rom_address` says."""
         raise NotImplementedError
 
+    def two_cycle_index(self, config):
+        """Whether a timing-closed unit gives the index two cycles (a segmented index: its
+        leading-one search in the first, the shift and the address multiplexer in the
+        second)."""
+        raise NotImplementedError
+
     def graph_key(self, g, config):
         """Add the key's nodes to the graph builder ``g``; the name of the key value."""
         raise NotImplementedError
@@ -94,19 +100,14 @@ class RomKey:
         raise NotImplementedError
 
 
-#: The keys of the loaded formula (9) families, by ``Config.r_from``.
-KEYS = Registry("formula (9) ROM key", {})
-
-
-def register_key(key):
-    """Make ``key`` the one :func:`key_of` gives for configurations of its family."""
-    return KEYS.register(key.name, key)
-
-
 def key_of(config):
-    """The :class:`RomKey` of ``config`` (its family is loaded: a Config is validated by its
-    family before it exists)."""
-    return KEYS.lookup(config.r_from)
+    """The :class:`RomKey` of ``config``'s family (a formula (9) family's)."""
+    family = family_of(config)
+    key = getattr(family, "key", None)
+    if key is None:
+        raise TypeError(f"family {family.name!r} of configuration {config.name!r} has no "
+                        f"formula (9) ROM key")
+    return key
 
 
 def rom_scheme(config):
@@ -114,7 +115,8 @@ def rom_scheme(config):
     index: a new ``rom_index`` must be built by a key, not fall through to another's."""
     key = key_of(config)
     if config.rom_index not in key.indexes:
-        schemes = ", ".join(f"{k.name}/{i}" for k in KEYS.values() for i in k.indexes)
+        keys = [f.key for f in FAMILIES.values() if getattr(f, "key", None) is not None]
+        schemes = ", ".join(f"{k.name}/{i}" for k in keys for i in k.indexes)
         raise ValueError(f"no ROM index for `r_from` {config.r_from!r} with `rom_index` "
                          f"{config.rom_index!r}; expected one of {schemes}")
     return key.name, config.rom_index

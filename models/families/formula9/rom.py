@@ -55,7 +55,7 @@ def rom_address(key, config, *, out=None):
 
     Parameters
     ----------
-    key : int64 array, the key (:func:`rom_key`), non-negative
+    key : int64 array, the key (:func:`rom_key`; for |Ny|, the signed Ny code also serves)
     out : int64 array for the addresses (may be ``key`` itself)
 
     Returns

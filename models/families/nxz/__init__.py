@@ -6,5 +6,8 @@ from .key import NxzKey
 
 __all__ = ["FAMILY"]
 
+#: Formula (9)'s steps, with the key h and its index.
+NXZ_STEPS = {**FORMULA9_STEPS, "h": "h = nx\\*nx + nz\\*nz", "addr": "addr, pole = index(h)"}
+
 FAMILY = Formula9Family(NxzKey(), "formula (9), R from a ROM on Nx^2 + Nz^2 (two more "
-                        "products)", FORMULA9_STEPS)
+                        "products)", NXZ_STEPS)

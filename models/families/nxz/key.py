@@ -69,6 +69,10 @@ class NxzKey(RomKey):
         from .rtl import rtl_address
         return rtl_address(m, key, config, stage=stage)
 
+    def two_cycle_index(self, config):
+        rom_scheme(config)
+        return True                 # segmented, always
+
     def graph_key(self, g, config):
         g.step = "h"
         g.mul("nx*nx", "nx", "nx")

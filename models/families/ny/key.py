@@ -75,6 +75,9 @@ class NyKey(RomKey):
         from .rtl import rtl_address
         return rtl_address(m, key, config, stage=stage)
 
+    def two_cycle_index(self, config):
+        return rom_scheme(config)[1] == "segmented"
+
     def graph_key(self, g, config):
         return "ny"
 

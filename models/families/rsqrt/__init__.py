@@ -2,7 +2,6 @@
 own h through an even-shift normalization and an interpolated table, N renormalized to first
 order (:mod:`.datapath`; its bound :mod:`.budget`, its table's metadata :mod:`.romfile`)."""
 
-from tangent_unit.models.errors import UserError
 from tangent_unit.models.families._interface import DatapathFamily, RomImage
 from .budget import RSQRT_TERM_HELP, RSQRT_TERMS, rsqrt_bound, rsqrt_budget_table
 from .datapath import rsqrt_datapath, rsqrt_words
@@ -66,15 +65,17 @@ class RsqrtFamily(DatapathFamily):
                              f"not {config.rom_format}")
 
     def rom_key_bits(self, config):
-        raise UserError(f"configuration {config.name!r} renormalizes: its table is on the "
-                        f"normalized m = h 4^k, not a segmented key")
+        raise NotImplementedError(
+            f"configuration {config.name!r} renormalizes: its table is on the normalized m = h "
+            f"4^k, not a segmented key")
 
     def graph(self, config):
         return rsqrt_datapath(config)
 
     def rom_address(self, key, config, *, out=None):
-        raise UserError(f"configuration {config.name!r} renormalizes: its table's address is "
-                        f"the window of m (a 'window' rom_index node), not a key's")
+        raise NotImplementedError(
+            f"configuration {config.name!r} renormalizes: its table's address is the window of m "
+            f"(a 'window' rom_index node), not a key's")
 
     def rom_image(self, config):
         return RomImage(*rsqrt_words(config), tables=True)
