@@ -6,10 +6,10 @@ budget), ``tangent_unit.rtl`` (the Amaranth unit and its Verilog export), ``tang
 boards), ``tangent_unit.bench`` (the benchmark) and ``tangent_unit.scenes`` (pictures through
 the unit), and the ``tangent-unit`` command line (:mod:`tangent_unit.cli`).
 
->>> from tangent_unit.rtl import TangentUnit
+>>> from tangent_unit.rtl import TangentUnit, export_files
 >>> from tangent_unit.models import preset
->>> TangentUnit(preset("paper")).ii
-4
+>>> sorted(export_files(preset("paper")))[0]
+'tangent_unit.json'
 """
 
 from ._layout import install_source_layout

@@ -3,7 +3,9 @@
 as pytest's ``--doctest-modules`` would import a checkout's folder), one test per module."""
 
 import doctest
+import gc
 import importlib
+import warnings
 from pathlib import Path
 
 import pytest
@@ -40,6 +42,14 @@ def test_doctests(name):
     assert tests, f"{name} holds '>>>' but no example doctest can find"
     runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
     report = []
-    for test in tests:
-        runner.run(test, out=report.append)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for test in tests:
+            runner.run(test, out=report.append)
+        for test in tests:
+            test.globs.clear()          # what the examples made, collected now, not later
+        gc.collect()
     assert runner.failures == 0, "".join(report)
+    # An example that leaves an Amaranth component unused would warn when it is collected,
+    # inside whatever test runs then (a demo's, say): it is this module's fault, said here.
+    assert [str(w.message) for w in caught] == []
