@@ -243,3 +243,16 @@ def test_model_bench_times_every_configuration_warm(tmp_path, monkeypatch, capsy
     assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs", path,
                  "--json"]) == 0
     assert events[0] == "compile" and events.count("compile") == 1
+
+
+def test_an_rsqrt_table_finer_than_its_inputs_is_one_line():
+    """An rsqrt configuration whose table's cells are finer than h's bits failed with NumPy's
+    "negative shift count"."""
+    from tangent_unit.models.config import preset
+    with pytest.raises(ValueError, match=r"^`rom_entries` must be at most 2\*\*13 for an rsqrt "
+                                         r"table on s1.6 inputs with `rom_format` u-1.17 \(a "
+                                         r"cell must leave m a bit to interpolate on\), not "
+                                         r"65536$"):
+        preset("floor").replace(rom_entries=65536, in_format="s1.6")
+    # The largest it allows builds.
+    assert preset("floor").replace(rom_entries=8192, in_format="s1.6").rom_entries == 8192

@@ -49,6 +49,14 @@ class RsqrtFamily(DatapathFamily):
             raise ValueError(f"`skip` must be 'none' when `r_from` is 'rsqrt' (its datapath "
                              f"has no short path: A . N is known only after its last "
                              f"products), not {config.skip!r}")
+        # The table interpolates on the bits of m below its address: at least one must be
+        # left of h's 2F fraction bits and of the offset's (rsqrt_layout's W >= 1).
+        most = min(2 * config.in_format.frac_bits - 1, config.rom_format.frac_bits + 3) + 2
+        if config.rom_index_bits > most:
+            raise ValueError(f"`rom_entries` must be at most 2**{most} for an rsqrt table on "
+                             f"{config.in_format} inputs with `rom_format` {config.rom_format}"
+                             f" (a cell must leave m a bit to interpolate on), not "
+                             f"{config.rom_entries}")
         if (config.rom_index, config.rom_value) != ("uniform", "minimax"):
             raise ValueError(f"`rom_index` and `rom_value` must be 'uniform' and 'minimax' when "
                              f"`r_from` is 'rsqrt' (cells on the normalized m, each centred "
