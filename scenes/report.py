@@ -27,7 +27,8 @@ FILES = {
     "formula.png": "(ii) float64 formula (9) with the map converted to the unit's frame",
     "model.png": "(iii) the bit-exact model of the configuration: the converted map, or in the "
                  "asset's frame the asset's own map",
-    "heat.png": f"|model - classic| per pixel, black 0 to white {HEAT_LIMIT} levels or more",
+    "heat.png": f"|model - classic| per pixel on a black-red-yellow-white ramp, white at "
+                f"{HEAT_LIMIT} levels or more; dark blue: no surface",
     "rtl-tile.png": "(iv) the tile run through the RTL, shaded from its own outputs",
     "normal-map-unit.png": "the normal map converted to the unit's frame",
     "scene.json": "the measurements",

@@ -240,9 +240,11 @@ def render_html(summary, *, budget, stress, bench, scenes):
         map's with its scale."""
         caption = html.escape(FILES[name])
         if name == "heat.png":
+            # The ramp of scenes.images.heat_map: red at a third of HEAT_LIMIT, yellow at two
+            # thirds, white at the limit.
             caption += (f"<div class='scale'></div><div class='ticks'><span>0</span>"
-                        f"<span>{HEAT_LIMIT // 2}</span><span>{HEAT_LIMIT}+ levels</span>"
-                        f"</div>")
+                        f"<span>{HEAT_LIMIT / 3:.3g}</span><span>{2 * HEAT_LIMIT / 3:.3g}</span>"
+                        f"<span>{HEAT_LIMIT}+ levels</span></div>")
         return (f"<figure>{img(f'{folder}/{name}', FILES[name])}"
                 f"<figcaption>{caption}</figcaption></figure>")
 
@@ -272,7 +274,8 @@ def render_html(summary, *, budget, stress, bench, scenes):
         "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;"
         "padding:2px 5px}img{max-width:100%}pre{font-size:11px;overflow-x:auto}"
         ".pictures{display:flex;gap:8px}figure{flex:1;margin:0}figcaption{font-size:12px}"
-        ".scale{height:10px;background:linear-gradient(to right,#000,#fff);"
+        ".scale{height:10px;background:linear-gradient(to right,#000,#f00 33.3%,#ff0 66.7%,"
+        "#fff);"
         "border:1px solid #999}.ticks{display:flex;justify-content:space-between}</style>",
         "</head><body>",
         "<h1>tangent-unit: the demo</h1>",

@@ -202,3 +202,22 @@ def test_every_scene_picture_has_its_caption_and_the_heat_map_its_scale():
         assert caption.startswith(__import__("html").escape(FILES[src.split("/")[1]]))
     heat = dict(figures)["scene-paper/heat.png"]
     assert "class='scale'" in heat and f"{HEAT_LIMIT}+ levels" in heat
+
+
+def test_the_heat_maps_scale_is_its_ramp(monkeypatch):
+    """The caption said "black 0 to white": the map is a black-red-yellow-white ramp on a dark
+    blue background. The report's scale has the ramp's stops, read off heat_map itself."""
+    import numpy as np
+    import tangent_unit.scenes.images as images
+    monkeypatch.setattr(images, "HEAT_LIMIT", 3)        # levels 1, 2, 3 are the stops
+    levels = np.array([[0, 1, 2, 3, 0]], dtype=np.uint8)
+    covered = np.array([[True] * 4 + [False]])
+    ramp = images.heat_map(levels, np.zeros_like(levels), covered)[0].tolist()
+    assert ramp == [[0, 0, 0], [255, 0, 0], [255, 255, 0], [255, 255, 255], [0, 0, 48]]
+    page = demo.render_html({"seconds": {"total": 1.0}, "waveform": {
+        "vectors": 1, "cycles": 2, "mismatches": 0}}, budget="", stress="",
+        bench=json.loads((__import__("pathlib").Path(__file__).resolve().parents[2] / "docs"
+                          / "bench.json").read_text(encoding="utf-8")), scenes={})
+    assert "linear-gradient(to right,#000,#f00 33.3%,#ff0 66.7%,#fff)" in page
+    from tangent_unit.scenes.report import FILES
+    assert "black-red-yellow-white ramp" in FILES["heat.png"] and "dark blue" in FILES["heat.png"]
