@@ -24,6 +24,51 @@ def _bytes(tmp_path, data, name="mine.json"):
     return str(path)
 
 
+def _gltf(tmp_path, edit):
+    """A small glTF asset (the quad of tests/scenes/test_gltf.py) with ``edit`` made to it."""
+    from tests.scenes.test_gltf import _glb, _quad
+    asset = _quad()
+    edit(asset)
+    return _glb(tmp_path, asset)
+
+
+def _nan_position(asset):
+    import math
+    import struct
+    accessor = asset.doc["accessors"][asset.prim["attributes"]["POSITION"]]
+    view = asset.doc["bufferViews"][accessor["bufferView"]]
+    start = view["byteOffset"] + 2 * (view["byteLength"] // 4)
+    asset.blob[start:start + 4] = struct.pack("<f", math.nan)
+
+
+def _degenerate(asset):
+    from tests.scenes.test_gltf import _quad
+    quad = _quad(indices=[[0, 0, 1], [2, 3, 3]])
+    asset.doc, asset.blob = quad.doc, quad.blob
+
+
+#: glTF files as a new user's exporter might write them: one error line each, exit 1.
+GLTF = [
+    ("gltf-degenerate", _degenerate,
+     "no triangle is left to draw: every triangle of mesh 0 primitive 0 has zero area"),
+    ("gltf-nan-position", _nan_position,
+     "mesh 0 primitive 0 POSITION has a non-finite value at vertex 2"),
+    ("gltf-zero-scale", lambda a: a.doc["nodes"][0].update(scale=[1, 0, 1]),
+     "node 0's scale [1.0, 0.0, 1.0] is singular (a zero), so its normals cannot be "
+     "transformed"),
+    ("gltf-matrix-of-12", lambda a: a.doc["nodes"][0].update(matrix=[1.0] * 12),
+     "node 0's matrix must be 16 finite numbers, not [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, "
+     "1.0, 1.0, 1.0, 1.0]"),
+    ("gltf-scene-index", lambda a: a.doc.update(scene=3),
+     "the default scene: scene 3 does not exist"),
+    ("gltf-node-index", lambda a: a.doc["scenes"][0].update(nodes=[5]),
+     "scene 0: node 5 does not exist"),
+    ("gltf-node-cycle", lambda a: a.doc.update(nodes=[{"children": [1]},
+                                                      {"children": [0], "mesh": 0}]),
+     "the nodes form a cycle: node 0 -> node 1 -> node 0 (each a child of the one before)"),
+]
+
+
 #: (id, argv with {file} for the case's file, the file's maker, exit code, stderr's last line).
 CASES = [
     ("simulate-negative-seed", ["simulate", "--seed", "-5"], None, 2,
@@ -63,6 +108,10 @@ CASES = [
     ("fit-output-is-a-folder", ["fit", "--scene", "sphere", "-o", "{file}"],
      lambda tmp: (tmp / "out.json").mkdir() or str(tmp / "out.json"), 1,
      "tangent-unit fit: error: cannot write '{file}': Is a directory"),
+] + [
+    (name, ["scene", "--scene", "{file}", "--size", "32", "-o", "out"],
+     lambda tmp, edit=edit: _gltf(tmp, edit), 1, f"tangent-unit scene: error: {{file}}: {line}")
+    for name, edit, line in GLTF
 ] + [
     (f"{command}-skip-on-pipelined", [command, "--config", "{file}", *extra],
      lambda tmp: _paper(tmp, skip="facing", schedule="pipelined", multipliers=8), 1,
