@@ -33,12 +33,12 @@ def add_arguments(parser):
                              f"{MAX_SIZE})")
     parser.add_argument("--rtl-tile", type=int, default=None, metavar="PIXELS",
                         help="the side of the square tile run through the RTL, cycle by cycle "
-                             "(default: 64, about 15 s, or --size where that is smaller; 0: "
-                             "none)")
+                             "(default: 64, about 7 s on the barrel, or --size where that is "
+                             "smaller; 0: none)")
     parser.add_argument("--skip-pixels", type=int, default=SKIP_PIXELS, metavar="PIXELS",
                         help=f"pixels of the frame, evenly spread, whose vectors run through "
                              f"the RTL with and without run-time skip for scene.json's skip "
-                             f"figures (default: {SKIP_PIXELS}, about 6 s; 0: none)")
+                             f"figures (default: {SKIP_PIXELS}, about 4 s; 0: none)")
     add_quiet_argument(parser)
 
 
