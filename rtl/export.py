@@ -8,7 +8,6 @@ The top module ``tangent_unit`` has flat ports for integration in any FPGA desig
 
 import json
 import os
-import tempfile
 
 import amaranth
 from amaranth.back import rtlil
@@ -19,7 +18,8 @@ from amaranth.lib.wiring import In, Out
 from tangent_unit.models.rom import rom_image
 from tangent_unit.models.romfile import rom_contents
 from tangent_unit.models.errors import UserError
-from tangent_unit.models.files import atomic_write_many, output_directory
+from tangent_unit.models.files import (WriteError, atomic_write_many, check_output_folder,
+                                      output_directory)
 from ._dataflow import plan
 from ._lint import WAIVERS, clean_verilog
 from .tangent_unit import OUTPUTS, TangentUnit, input_layout, input_names, output_layout
@@ -124,21 +124,13 @@ def _rom_sheet(config):
 
 
 def _check_directory(directory):
-    """Refuse a ``directory`` that cannot become the export's folder, creating nothing: it,
-    or the nearest of its parents that exists, must be a writable directory."""
-    existing = os.path.abspath(directory)
-    while not os.path.lexists(existing):
-        existing = os.path.dirname(existing)
-    if not os.path.isdir(existing):
-        if existing == os.path.abspath(directory):
-            raise UserError(f"output folder {directory!r} is a file; expected a folder")
-        raise UserError(f"output folder {directory!r} cannot be made: {existing!r} is a file")
+    """Refuse a ``directory`` that cannot become the export's folder, creating nothing (the
+    one check of an output folder, :func:`models.files.check_output_folder`), as the
+    UserError (a ValueError) this function has always raised."""
     try:
-        with tempfile.TemporaryFile(dir=existing):
-            pass
-    except OSError as error:
-        raise UserError(f"output folder {directory!r} cannot be written "
-                        f"({error.strerror.lower()})") from None
+        check_output_folder(directory)
+    except WriteError as error:
+        raise UserError(str(error)) from None
 
 
 def write_export(config, directory):

@@ -65,14 +65,14 @@ def test_output_is_a_file(tmp_path, capsys):
     target.write_text("x")
     assert main(["verilog", "--config", "paper", "-o", str(target)]) == 1
     err = capsys.readouterr().err
-    assert err == (f"tangent-unit verilog: error: output folder {str(target)!r} is a file; "
-                   f"expected a folder\n")
+    assert err == (f"tangent-unit verilog: error: cannot write {str(target)!r}: it is a file, "
+                   f"not a folder\n")
     assert target.read_text() == "x"
 
 
 def test_output_cannot_be_written():
     # /proc refuses new files even to root, which a chmod does not.
-    with pytest.raises(ValueError, match=r"^output folder '/proc' cannot be written \(.+\)$"):
+    with pytest.raises(ValueError, match=r"^cannot write '/proc': .+$"):
         write_export(preset("paper"), "/proc")
 
 
@@ -80,8 +80,7 @@ def test_output_cannot_be_written():
 def test_output_without_permission(tmp_path):
     locked = tmp_path / "locked"
     locked.mkdir(mode=0o500)
-    with pytest.raises(ValueError, match=r"^output folder .* cannot be written "
-                                         r"\(permission denied\)$"):
+    with pytest.raises(ValueError, match=r"^cannot write .*: Permission denied$"):
         write_export(preset("paper"), str(locked))
     assert os.listdir(locked) == []
 

@@ -89,7 +89,7 @@ CASES = [
      "component: at least one integer bit), not s-3.14"),
     ("verilog-output-is-a-file", ["verilog", "-o", "{file}"],
      lambda tmp: _bytes(tmp, b"mine", "out"), 1,
-     "tangent-unit verilog: error: output folder '{file}' is a file; expected a folder"),
+     "tangent-unit verilog: error: cannot write '{file}': it is a file, not a folder"),
     ("scene-output-is-a-file", ["scene", "--scene", "sphere", "--size", "32", "-o", "{file}"],
      lambda tmp: _bytes(tmp, b"mine", "out"), 1,
      "tangent-unit scene: error: cannot write '{file}': it is a file, not a folder"),
