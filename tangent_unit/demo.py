@@ -40,7 +40,8 @@ SCENE_SIZE, RTL_TILE = 512, 32
 #: What a demo folder holds: an existing folder with nothing else is an earlier output, which
 #: a new run may replace.
 OUTPUT_NAMES = frozenset({"verilog", "budget.txt", "stress.txt", "bench.txt", "bench.json",
-                          "pareto.png", "waveform.png", "summary.json", "report.html",
+                          "pareto.png", "waveform.png", "paper.vcd", "summary.json",
+                          "report.html",
                           *(f"scene-{name}" for name in ("paper", BEST_PRESET))})
 
 

@@ -36,6 +36,10 @@ def test_demo_makes_the_whole_folder(tmp_path, capsys):
         assert (out / name).stat().st_size > 0, name
     # Nothing but the folder itself beside it.
     assert [p.name for p in tmp_path.iterdir()] == ["demo"]
+    # What it made is what it takes for an earlier output: running it again is allowed (the
+    # list missed paper.vcd, so a second run into the same folder was refused).
+    assert {p.name for p in out.iterdir()} <= demo.OUTPUT_NAMES
+    assert demo.check_target(str(out)) == str(out)
 
 
 def test_failed_run_leaves_the_old_folder(tmp_path, monkeypatch):

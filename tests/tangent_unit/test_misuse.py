@@ -190,9 +190,10 @@ def test_baseline_help_lists_only_what_it_takes(capsys):
     """``baseline --help`` listed every preset, then refused all but the baseline's."""
     with pytest.raises(SystemExit):
         main(["baseline", "--help"])
-    out = " ".join(capsys.readouterr().out.split())
-    assert "a baseline configuration (classic, classic-closed, classic- table)" in out or \
-        "a baseline configuration (classic, classic-closed, classic-table)" in out
+    import re
+    # The help's lines joined again (argparse may break a name after its hyphen).
+    out = re.sub(r"-\s+", "-", " ".join(capsys.readouterr().out.split()))
+    assert "a baseline configuration (classic, classic-closed, classic-table)" in out
     assert "paper" not in out and "floor" not in out
 
 
