@@ -5,7 +5,8 @@ listed). Everything else is in pyproject.toml."""
 
 from setuptools import find_packages, setup
 
-#: The design card's folders (tangent_unit/_layout.py's SUBPACKAGES).
+#: The design card's folders: tangent_unit/_layout.py's SUBPACKAGES (setup.py cannot import the
+#: package it installs; tests/house holds the two equal).
 FOLDERS = ("models", "rtl", "sim", "fpga", "bench", "scenes")
 
 setup(

@@ -3,13 +3,14 @@
 import ast
 from pathlib import Path
 
+from tangent_unit._layout import SUBPACKAGES
+
 __all__ = ["ROOT", "PACKAGES", "module_files", "import_graph", "circles"]
 
 ROOT = Path(__file__).resolve().parents[2]
 #: The installed package and the design card's folders it installs as its subpackages.
-PACKAGES = {"tangent_unit": ROOT / "tangent_unit", **{
-    f"tangent_unit.{name}": ROOT / name
-    for name in ("models", "rtl", "sim", "fpga", "bench", "scenes")}}
+PACKAGES = {"tangent_unit": ROOT / "tangent_unit",
+            **{f"tangent_unit.{name}": ROOT / name for name in SUBPACKAGES}}
 
 
 def module_files():

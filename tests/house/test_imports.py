@@ -116,3 +116,13 @@ def test_the_models_import_no_hardware_but_the_keys_rtl():
                 if name.split(".")[0] == "amaranth" or name.startswith("tangent_unit.rtl"):
                     found.append(f"{path.relative_to(ROOT)}:{node.lineno}: {name}")
     assert found == []
+
+
+def test_the_packaged_folders_are_the_layouts():
+    """setup.py cannot import the package it installs: its folder list is a copy of
+    tangent_unit._layout.SUBPACKAGES, held to it here."""
+    from tangent_unit._layout import SUBPACKAGES
+    tree = ast.parse((ROOT / "setup.py").read_text(encoding="utf-8"))
+    folders = next(ast.literal_eval(node.value) for node in tree.body
+                   if isinstance(node, ast.Assign) and node.targets[0].id == "FOLDERS")
+    assert folders == SUBPACKAGES
