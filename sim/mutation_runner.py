@@ -33,7 +33,7 @@ from tangent_unit.models.errors import ToolError
 from .source_mutants import MUTANTS, mutant, mutated_text
 
 __all__ = ["SELECTION", "PYTEST_ARGS", "DEFAULT_TIMEOUT_S", "Outcome", "repository_root",
-           "source_files", "run_tests", "run_mutants", "score", "render_markdown",
+           "source_files", "run_tests", "run_mutants", "tests_of", "score", "render_markdown",
            "with_report", "DOC_BEGIN", "DOC_END"]
 
 #: The tests each mutant runs against: part of the default test run, about 80 s on two
@@ -198,13 +198,23 @@ def _ordered(selection, path):
     return sorted(selection, key=lambda test: (test + "/").startswith("tests/models/") != first)
 
 
-def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFAULT_TIMEOUT_S,
-                progress=None):
-    """Run every mutant of ``mutants`` against ``selection``.
+def tests_of(m, selection=SELECTION, *, own=True):
+    """The tests mutant ``m`` runs against: the ones that exist for it (``m.tests``) where it
+    names some and ``own`` holds, else ``selection``, ordered by :func:`_ordered`."""
+    if own and m.tests:
+        return tuple(m.tests)
+    return tuple(_ordered(selection, m.path))
+
+
+def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, own=True,
+                timeout=DEFAULT_TIMEOUT_S, progress=None):
+    """Run every mutant of ``mutants`` against its tests (:func:`tests_of`).
 
     Parameters
     ----------
     root : the checkout to copy (default: :func:`repository_root`)
+    selection : the tests of a mutant that names none (and of every mutant where ``own`` is
+        false: ``tangent-unit mutate --tests``)
     progress : called with ``(mutant or None for the unmutated tree, Outcome)`` after each run
 
     Returns
@@ -221,7 +231,10 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFA
     """
     root = Path(root or repository_root())
     files = source_files(root)
-    missing = [test for test in selection if not (root / test.split("::")[0]).exists()]
+    plans = [tests_of(m, selection, own=own) for m in mutants]
+    # The unmutated tree must pass every test a mutant's verdict rests on.
+    union = tuple(dict.fromkeys([*selection, *(t for plan in plans for t in plan)]))
+    missing = [test for test in union if not (root / test.split("::")[0]).exists()]
     if missing:
         raise ToolError(f"the test selection names {', '.join(missing)}, which {root} does "
                         f"not have")
@@ -229,7 +242,7 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFA
         base = Path(work) / "unmutated"
         _copy(root, files, base)
         _check_imports(base)
-        baseline = run_tests(base, selection, timeout=timeout)
+        baseline = run_tests(base, _covering(union), timeout=timeout)
         if baseline.status != "survived":
             raise ToolError(f"the unmutated tree fails the selection ({baseline.status}: "
                             f"{baseline.killer}); fix that before running mutants")
@@ -238,22 +251,31 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, timeout=DEFA
         if progress:
             progress(None, baseline)
         results = []
-        for k, m in enumerate(mutants):
+        for k, (m, plan) in enumerate(zip(mutants, plans)):
             tree = Path(work) / f"mutant-{k}"
             _copy(root, files, tree)
             (tree / m.path).write_text(mutated_text(m, root), encoding="utf-8")
-            outcome = run_tests(tree, _ordered(selection, m.path), timeout=timeout)
+            outcome = run_tests(tree, plan, timeout=timeout)
             shutil.rmtree(tree)
             if progress:
                 progress(m, outcome)
             results.append({"id": m.id, "path": m.path, "kind": m.kind, "fault": m.fault,
-                            "old": m.old, "new": m.new, "status": outcome.status,
+                            "old": m.old, "new": m.new, "tests": list(plan),
+                            "status": outcome.status,
                             "killer": outcome.killer, "seconds": round(outcome.seconds, 1)})
     return {"command": "tangent-unit mutate", "date": datetime.date.today().isoformat(),
             "commit": _commit(root), "versions": _versions(), "selection": list(selection),
             "pytest_args": list(PYTEST_ARGS), "timeout_s": timeout,
             "unmutated": {"status": baseline.status, "seconds": round(baseline.seconds, 1)},
             "mutants": results}
+
+
+def _covering(tests):
+    """``tests`` without the node ids and files that a folder or file among them holds
+    already (pytest would run such a test twice)."""
+    def inside(test, other):
+        return test != other and (test.startswith(other + "/") or test.startswith(other + "::"))
+    return tuple(t for t in tests if not any(inside(t, other) for other in tests))
 
 
 def _commit(root):
@@ -302,9 +324,11 @@ def render_markdown(report):
         f"`{report['command']}` on {report['date']} (commit {report['commit']}), Python "
         f"{v['python']}, pytest {v['pytest']}, Hypothesis {v['hypothesis']}, NumPy "
         f"{v['numpy']}, Amaranth {v['amaranth']}; each mutant runs `pytest "
-        f"{' '.join(report['pytest_args'])}` on "
+        f"{' '.join(report['pytest_args'])}` on the tests that exist for it where the table "
+        f"names them (after its fault), else on "
         + ", ".join(f"`{t}`" for t in report["selection"])
-        + f" (the unmutated tree passes it in {report['unmutated']['seconds']:.0f} s).",
+        + f" (the unmutated tree passes all of them in "
+          f"{report['unmutated']['seconds']:.0f} s).",
         "",
         "| mutant | file | kind | fault planted | verdict | killed by (first failing test) | s |",
         "| --- | --- | --- | --- | --- | --- | --- |",
@@ -312,7 +336,10 @@ def render_markdown(report):
     for r in report["mutants"]:
         verdict = r["status"] + (" (equivalent)" if r["status"] == "survived" and
                                  _equivalent(r) else "")
-        lines.append(f"| `{r['id']}` | `{r['path']}` | {r['kind']} | {_cell(r['fault'])} | "
+        fault = _cell(r["fault"])
+        if set(r.get("tests", report["selection"])) != set(report["selection"]):
+            fault += "; against " + ", ".join(f"`{_cell(t)}`" for t in r["tests"])
+        lines.append(f"| `{r['id']}` | `{r['path']}` | {r['kind']} | {fault} | "
                      f"{verdict} | {_cell(r['killer']) and '`' + _cell(r['killer']) + '`'} | "
                      f"{r['seconds']:.0f} |")
     lines += ["", f"**Score: {s['killed']} of {s['mutants'] - s['equivalent']} killable "

@@ -15,44 +15,25 @@ model-against-RTL comparisons cannot see it, and it must be killed by the tests 
 model against something else (the float64 reference within the error budget, the second
 scalar model, the ROM's independent oracle). That is what the mutants of those files show.
 
+The rooms beyond the datapath (the renderer, the benchmark, the command line, the FPGA reports
+and the timing-closed plan) have tables of their own in :mod:`sim.mutants`, joined here into
+:data:`MUTANTS`; each of their mutants names the tests that exist for its bug.
+
 The mutants of the Verilog text the RTL exports are :mod:`sim.mutations`.
 """
 
-from dataclasses import dataclass
-from pathlib import Path
+import importlib
 
-__all__ = ["SourceMutant", "MUTANTS", "KINDS", "NotApplicable", "mutant", "mutated_text"]
+from ._mutant import NotApplicable, SourceMutant, mutated_text
+from .mutants import TABLES
 
-#: What a mutant plants, one word for the table.
-KINDS = ("saturation bound", "shift amount", "rounding", "ROM value", "ROM index", "flags",
-         "multiplexer select", "valid timing", "ready gating", "sign", "value range")
+__all__ = ["SourceMutant", "MUTANTS", "KINDS", "NotApplicable", "mutant", "mutated_text",
+           "DATAPATH_KINDS"]
 
-
-class NotApplicable(ValueError):
-    """The mutant's text is not exactly once in its file."""
-
-
-@dataclass(frozen=True)
-class SourceMutant:
-    """One planted bug.
-
-    Attributes
-    ----------
-    id : str, its name on the command line
-    path : str, the file, relative to the repository root
-    old, new : str, the text replaced (exactly once in the file) and its replacement
-    kind : str, one of :data:`KINDS`
-    fault : str, what the bug does, in a few words
-    equivalent : str, where the mutant cannot change any result, why (empty: it must be killed)
-    """
-
-    id: str
-    path: str
-    old: str
-    new: str
-    kind: str
-    fault: str
-    equivalent: str = ""
+#: What a mutant of the datapath's code plants, one word for the table.
+DATAPATH_KINDS = ("saturation bound", "shift amount", "rounding", "ROM value", "ROM index",
+                  "flags", "multiplexer select", "valid timing", "ready gating", "sign",
+                  "value range")
 
 
 def _m(id, path, old, new, kind, fault, equivalent=""):
@@ -69,7 +50,7 @@ _ARITH, _UNIT, _PLAN = "rtl/_arith.py", "rtl/tangent_unit.py", "rtl/_dataflow.py
 _POLE_DOC = ("    #: |Ny| fell beyond the last ROM cell (the pole, |Ny| = 1, or a non-unit N "
              "past it);\n    #: the configuration's ``pole_policy`` decided the output.\n    ")
 
-MUTANTS = (
+_DATAPATH = (
     # -- the formats and the graph (shared by the model and the RTL) --------------------------
     _m("fixed-max-code", _FIXED,
        "return (1 << (self.int_bits + self.frac_bits)) - 1",
@@ -350,25 +331,18 @@ MUTANTS = (
 )
 
 
+_ROOMS = [importlib.import_module(f"{__package__}.mutants.{name}") for name in TABLES]
+
+#: Every planted bug: the datapath's, then each room's (:data:`sim.mutants.TABLES`).
+MUTANTS = _DATAPATH + tuple(m for room in _ROOMS for m in room.MUTANTS)
+
+#: Every kind a mutant plants, the datapath's and then each room's own.
+KINDS = tuple(dict.fromkeys((*DATAPATH_KINDS, *(k for room in _ROOMS for k in room.KINDS))))
+
+
 def mutant(id):
     """The mutant called ``id``."""
     for m in MUTANTS:
         if m.id == id:
             return m
     raise ValueError(f"unknown mutant {id!r}; expected one of {', '.join(m.id for m in MUTANTS)}")
-
-
-def mutated_text(m, root):
-    """The text of ``m.path`` under ``root`` with the mutant applied.
-
-    Raises
-    ------
-    NotApplicable
-        The old text is not exactly once in the file.
-    """
-    text = (Path(root) / m.path).read_text(encoding="utf-8")
-    found = text.count(m.old)
-    if found != 1:
-        raise NotApplicable(f"mutant {m.id!r}: its old text is {found} times in {m.path}, "
-                            f"expected once: {m.old!r}")
-    return text.replace(m.old, m.new)

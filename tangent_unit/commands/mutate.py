@@ -19,8 +19,9 @@ def add_arguments(parser):
                         help="run only this mutant (repeat for several; default: all "
                              f"{len(MUTANTS)})")
     parser.add_argument("--tests", action="append", metavar="PATH", default=[],
-                        help="a test file or folder each mutant runs against (repeat for "
-                             f"several; default: {' '.join(SELECTION)})")
+                        help="a test file or folder every mutant runs against (repeat for "
+                             f"several; default: the tests the table names for a mutant, "
+                             f"else {' '.join(SELECTION)})")
     parser.add_argument("--timeout", type=int, default=DEFAULT_TIMEOUT_S, metavar="S",
                         help=f"seconds one mutant's tests may take (default: "
                              f"{DEFAULT_TIMEOUT_S}); past it the mutant counts as killed")
@@ -55,7 +56,7 @@ def run(args):
                  for m in MUTANTS], indent=2) + "\n")
         return 0
     mutants = [known[name] for name in dict.fromkeys(args.only)] if args.only else MUTANTS
-    report = run_mutants(mutants, selection=tuple(args.tests) or SELECTION,
+    report = run_mutants(mutants, selection=tuple(args.tests) or SELECTION, own=not args.tests,
                          timeout=args.timeout,
                          progress=lambda m, o: print(_line(m, o), file=sys.stderr, flush=True))
     if args.json:

@@ -38,8 +38,32 @@ def test_the_table_covers_the_datapath_code():
             "models/families/nxz/key.py", "models/families/ny/rtl.py",
             "models/families/nxz/rtl.py", "models/tables.py", "models/graph.py",
             "models/families/formula9/datapath.py", "models/ops.py", "models/fixed.py",
-            "models/flags.py"} == {m.path for m in MUTANTS}
+            "models/flags.py"} == {m.path for m in MUTANTS if not m.tests}
     assert set(m.path for m in MUTANTS) <= set(source_files(ROOT))
+
+
+def test_every_room_mutant_names_tests_that_exist_for_it():
+    """A mutant of the rooms beyond the datapath (sim/mutants/) runs against the tests that
+    exist for its bug, not the datapath's selection: each names some, and they are there."""
+    from tangent_unit.sim.mutants import TABLES
+    import importlib
+    for name in TABLES:
+        room = importlib.import_module(f"tangent_unit.sim.mutants.{name}")
+        assert set(room.KINDS) >= {m.kind for m in room.MUTANTS}, name
+        for m in room.MUTANTS:
+            assert m.tests, m.id
+            for test in m.tests:
+                assert (ROOT / test.split("::")[0]).exists(), (m.id, test)
+
+
+def test_a_mutant_runs_its_own_tests_unless_told_otherwise():
+    from tangent_unit.sim.mutation_runner import tests_of
+    own = SourceMutant("x", "scenes/texture.py", "a", "b", "sign", "f",
+                       tests=("tests/scenes/test_texture.py",))
+    assert tests_of(own) == ("tests/scenes/test_texture.py",)
+    assert tests_of(own, ("tests/models",), own=False) == ("tests/models",)
+    plain = SourceMutant("y", "rtl/_arith.py", "a", "b", "sign", "f")
+    assert tests_of(plain) == tuple(_ordered(SELECTION, "rtl/_arith.py"))
 
 
 @pytest.mark.parametrize("m", MUTANTS, ids=lambda m: m.id)
