@@ -75,6 +75,25 @@ def test_floor_is_exact_on_exact_codes_and_below_formula9():
     assert (floors["floor"] <= 2 * S114.ulp * 1000).all()
 
 
+def test_formula9_beside_the_floor_is_formula_9_on_the_rounded_n_as_it_is():
+    """The bug it exists for: a sign of formula (9) beside the floor (docs/bench.md's "formula
+    (9) exact on s1.14 inputs" rows) wrong, which only the doc's numbers would show. Inputs
+    that are s1.14 codes already (no rounding), N = (0.5, 0.5, 0.75) of length sqrt(17)/4:
+    the floor renormalizes it, so its error is 0; formula (9) trusts |N| = 1. By hand:
+    A.N = 0.9375, R = 1/sqrt(1 - 0.25) = 2/sqrt(3), y = (0.25 - 0.5 * 0.9375) R =
+    -0.4375/sqrt(3), z = 0.9375, x = (0.5 * 0.75 - 0.75 * 0.5) R = 0; the truth, with the
+    unit N = (2, 2, 3)/sqrt(17): y = -3.25/sqrt(221), z = 3.75/sqrt(17), x = 0. At the pole,
+    N = (0, 1, 0), formula (9) has no value and the frame of azimuth 0 stands in: error 0."""
+    a = np.array([[0.5, 0.25, 0.75], [0.5, 0.25, 0.75]])
+    n = np.array([[0.5, 0.5, 0.75], [0.0, 1.0, 0.0]])
+    floors = floor_errors(S114, a, n)
+    y_error = abs(-0.4375 / np.sqrt(3.0) + 3.25 / np.sqrt(221.0))
+    z_error = abs(0.9375 - 3.75 / np.sqrt(17.0))
+    assert y_error > z_error > 0.02                      # the premise: y decides
+    assert floors["formula9"] == pytest.approx([y_error, 0.0], abs=1e-12)
+    assert floors["floor"] == pytest.approx([0.0, 0.0], abs=1e-12)
+
+
 def test_float32_matches_reference_off_the_pole():
     a, n = bench_vectors(1000, seed=3)
     off = np.abs(n[:, 1]) < 0.99

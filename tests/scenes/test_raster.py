@@ -80,3 +80,22 @@ def test_each_pixel_takes_the_nearest_then_the_first_listed():
     assert frags.pixels.tolist() == sorted(expected)
     assert frags.triangles.tolist() == [expected[p] for p in sorted(expected)]
     assert len(set(frags.triangles.tolist())) > 5
+
+
+def test_a_depth_tie_across_chunks_goes_to_the_first_listed(monkeypatch):
+    """The bug it exists for: a later chunk's candidate replacing an earlier chunk's at equal
+    depth (the first-listed rule held only inside a chunk). Two triangles cover the same
+    pixels at the same depth, each in a chunk of its own (a chunk of one pixel row holds one
+    triangle): the first listed must win every pixel, whichever of them is first."""
+    import tangent_unit.scenes.raster as raster
+    xy = np.array([[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]] * 2)
+    tris = np.array([[0, 1, 2], [3, 5, 4]])             # the second of the other winding
+    depth = np.full(6, 0.25)
+    monkeypatch.setattr(raster, "CHUNK_ROWS", 1)
+    for order in ([0, 1], [1, 0]):
+        frags = rasterize(xy, depth, tris[order], 8, 8)
+        assert len(frags.pixels) == 36             # the centres with c + r + 1 <= 8: 8+7+...+1
+        assert (frags.triangles == 0).all()
+    # Nearer still wins across chunks, listed first or not.
+    nearer = np.r_[np.full(3, 0.5), np.full(3, 0.25)]
+    assert (rasterize(xy, nearer, tris, 8, 8).triangles == 1).all()

@@ -86,3 +86,89 @@ def test_fit_carries_the_assets_frame_where_uvs_are_shared(tmp_path, capsys, mon
     assert lines[1].startswith("  axis per triangle")
     config = Config.from_json((tmp_path / "fit-NormalTangentMirrorTest.json").read_text())
     assert config.frame == "asset"
+
+
+class _Reached(Exception):
+    """The arguments passed every check: the fit itself would start now."""
+
+
+def _stop_at_the_fit(monkeypatch):
+    """``fit_scene`` replaced by one that records what it was asked and stops."""
+    import tangent_unit.commands.fit as command
+    seen = {}
+
+    def fit_scene(scene, *, budget, size):
+        seen.update(budget=budget, size=size)
+        raise _Reached
+    monkeypatch.setattr(command, "fit_scene", fit_scene)
+    return seen
+
+
+@pytest.mark.parametrize("size", [16, 2048])
+def test_the_size_bounds_are_taken(size, tmp_path, monkeypatch):
+    """The bug it exists for: a bound of --size off by one (16 or 2048 refused)."""
+    seen = _stop_at_the_fit(monkeypatch)
+    with pytest.raises(_Reached):
+        main(["fit", "--scene", "floor", "--no-synth", "--size", str(size), "-o",
+              str(tmp_path / "f.json")])
+    assert seen["size"] == size
+
+
+@pytest.mark.parametrize("size", [15, 2049])
+def test_one_past_a_size_bound_is_refused(size, capsys):
+    """The smallest refused on either side, with the one-line message."""
+    err = usage_error(["fit", "--scene", "floor", "--no-synth", "--size", str(size)], capsys)
+    assert err == f"tangent-unit fit: error: --size must be between 16 and 2048, not {size}"
+
+
+@pytest.mark.parametrize("text, value", [("5e-324", 5e-324), ("1e308", 1e308),
+                                         ("paper", "paper"), ("0.5", 0.5)])
+def test_the_smallest_and_largest_budgets_are_taken(text, value, tmp_path, monkeypatch):
+    """The bug it exists for: the budget's bound taken as >= 0 (zero levels accepted) or the
+    largest finite budget refused."""
+    seen = _stop_at_the_fit(monkeypatch)
+    with pytest.raises(_Reached):
+        main(["fit", "--scene", "floor", "--no-synth", "--budget", text, "-o",
+              str(tmp_path / "f.json")])
+    assert seen["budget"] == value
+
+
+@pytest.mark.parametrize("text", ["0", "-0", "0.0", "-5e-324", "inf", "nan", "1e309"])
+def test_a_budget_of_zero_or_infinite_is_refused(text, capsys):
+    """Zero levels and the values on either side of the finite ones are refused."""
+    # --budget=TEXT: argparse would take a lone "-5e-324" for an option.
+    err = usage_error(["fit", "--scene", "floor", "--no-synth", f"--budget={text}"], capsys)
+    assert err == f"tangent-unit fit: error: argument --budget: invalid budget value: '{text}'"
+
+
+def _fitted(monkeypatch, rom_bits):
+    """``fit_scene`` replaced by one that returns a made-up fit of ``rom_bits`` ROM bits (a
+    segmented 1024 x u7.7 ROM: 14336 bits)."""
+    import tangent_unit.commands.fit as command
+    from tangent_unit.models.config import preset
+    from tangent_unit.scenes.fit import FitResult
+    config = preset("paper").replace(name="fit-floor", rom_index="segmented", rom_entries=1024,
+                                     rom_value="minimax", rom_format="u7.7", pole_policy="axis")
+    summary = {"scene": "floor", "config": config.name, "rom_bits": rom_bits,
+               "paper_rom_bits": 16384, "dsp": None, "lut": None, "psnr_db": 60.0,
+               "worst_levels": 1, "cure": "converted map",
+               "uvs": {"shared": 0.0, "disagree": 0.0, "mirrored": 0.0,
+                       "verdict": "converted map serves"},
+               "axis": "y", "axis_quantiles": {"x": 0.5, "y": 0.25, "z": 0.75},
+               "limits": {"worst_levels": 0.5, "rms_levels": None}, "unit_levels": 0.4,
+               "paper_unit_levels": 4.0, "paper": {"psnr_db": 50.0, "worst_levels": 9}}
+    monkeypatch.setattr(command, "fit_scene", lambda scene, **kw: FitResult(config, summary))
+
+
+@pytest.mark.parametrize("rom_bits, words", [
+    (14336, "12% smaller than"), (20480, "25% larger than"), (16384, "the same size as")])
+def test_the_printed_saving_has_its_sign(rom_bits, words, tmp_path, capsys, monkeypatch):
+    """The bug it exists for: the saving against paper's ROM computed the wrong way round, so
+    a smaller ROM printed as larger. 14336 bits against 16384 is 1 - 14336/16384 = 12.5%
+    smaller, printed as 12% (round half to even); 20480 bits is 25% larger."""
+    _fitted(monkeypatch, rom_bits)
+    assert main(["fit", "--scene", "floor", "--no-synth", "-q", "-o",
+                 str(tmp_path / "f.json")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[2] == (f"  chose segmented ROM of 1024 x u7.7 = {rom_bits} bits ({words} "
+                        f"paper's 16384), Axyz s1.14, numerators s1.14")
