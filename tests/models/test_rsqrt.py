@@ -15,6 +15,7 @@ from tangent_unit.models.evaluate import compile_graph
 from tangent_unit.models.fixed import FixedFormat
 from tangent_unit.models.fixed_model import transform_codes
 from tangent_unit.models.flags import Flag
+from tangent_unit.models.reference import random_unit_pairs
 from tangent_unit.models.graph import GraphBuilder, GraphError
 from tangent_unit.models.families.rsqrt.datapath import (c_of_cells, rsqrt_layout, rsqrt_tables,
                                                          rsqrt_words)
@@ -186,6 +187,39 @@ def test_model_matches_the_scalar_model_at_every_count():
     assert counts == set(range(15))
     flags = transform_codes(a, n, FLOOR).flags
     assert (flags[h == 0] & Flag.POLE).all() and (flags[-1] & Flag.POLE)
+
+
+def _z_of(s, dd, c):
+    """z of the renormalizing datapath from S = A . N and d = (1 - |N|^2) / 2 (codes with 2F
+    and 2F + 1 fraction bits), vectorized from the scalar model's formula."""
+    def q(v, shift):                                        # round to nearest
+        return (v + (1 << (shift - 1))) >> shift
+    f2, fd, fo = 2 * c.in_format.frac_bits, c.dot_format.frac_bits, c.out_format.frac_bits
+    half = 1 << (c.dot_format.width - 1)
+    sq = np.clip(q(s, f2 - fd), -half, half - 1)
+    z = q((s << 2) + q(sq * dd, fd - 1), f2 + 2 - fo)
+    top = 1 << (c.out_format.width - 1)
+    return np.clip(z, -top, top - 1)
+
+
+def test_one_lsb_of_the_correction_d_is_seen():
+    """d = (1 - |N|^2) / 2 corrects z by about S d: one LSB of d moves z across a rounding
+    boundary only for about S 2^-15 of the vectors, so random vectors see a d one LSB off
+    only by chance (the bound holds either way). Here z is checked, every bit, on 400,000
+    quantized unit normals (their |N|^2 is 1 within the codes' error: d is a few hundred
+    LSBs), among them at least 10 where d one LSB lower or higher would give another z."""
+    a, n = random_unit_pairs(400_000, seed=11)
+    fmt = FLOOR.in_format
+    (a, _), (n, _) = fmt.encode(a), fmt.encode(n)
+    s = (a * n).sum(axis=1)
+    width = FLOOR.in_format.width
+    dd = np.clip((1 << (2 * fmt.frac_bits)) - (n * n).sum(axis=1),
+                 -(1 << (width - 1)), (1 << (width - 1)) - 1)
+    expected = _z_of(s, dd, FLOOR)
+    decisive = (expected != _z_of(s, dd - 1, FLOOR)) | (expected != _z_of(s, dd + 1, FLOOR))
+    assert decisive.sum() >= 10
+    got = transform_codes(a, n, FLOOR)
+    assert np.array_equal(got.codes[:, 2], expected)
 
 
 def _fresh_graph():

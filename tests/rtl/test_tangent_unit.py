@@ -203,6 +203,18 @@ def test_timing_closed_is_bit_exact_under_stalls(name):
 
 
 @pytest.mark.sim
+@pytest.mark.parametrize("config", [preset("paper"), CLOSED["paper"]], ids=["drawn", "closed"])
+def test_the_sheet_gives_the_measured_latency(config):
+    """The exported sheet's ``latency`` is the cycles the unit takes from an input transfer to
+    its output, as measured in simulation (a timing-closed unit's output buffer adds one to
+    its plan's)."""
+    from tangent_unit.rtl.export import JSON_FILE, export_files
+    sheet = json.loads(export_files(config)[JSON_FILE])
+    accepted, delivered = _check(config, 8, seed=3, stall_in=0.0, stall_out=0.0)
+    assert [d - a for a, d in zip(accepted, delivered)] == [sheet["latency"]] * 8
+
+
+@pytest.mark.sim
 @pytest.mark.parametrize("name", CLOSED)
 def test_timing_closed_keeps_the_initiation_interval(name):
     config = CLOSED[name]
