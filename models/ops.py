@@ -1,7 +1,9 @@
 """The graph's operations in one table: each :class:`Operation` says how many inputs it
 takes, its range rule (:meth:`~Operation.infer`: the binary point and exact code range of
 each output, by interval arithmetic), its bit-exact model code (:meth:`~Operation.emit`:
-the NumPy lines :mod:`models.evaluate` compiles), its share of the operation count
+the NumPy lines :mod:`models.evaluate` compiles), its scalar form
+(:meth:`~Operation.emit_scalar`: the lines of one element of the fused loop
+:mod:`models.compiled` compiles), its share of the operation count
 (:meth:`~Operation.count`), whether hardware makes it combinational, the operand columns the
 model may reuse for its result, and the RTL builder's method that makes it
 (``TangentUnit._op_<name>``, :attr:`~Operation.rtl`). A new operation is one entry of
@@ -92,6 +94,20 @@ class Operation:
         inputs (``args``) and outputs (``out``, the first ``r``), the result column ``o``."""
         raise ValueError(f"node {node.name!r}: the evaluator cannot run a {node.op}")
 
+    def emit_scalar(self, graph, node, var, consts):
+        """The compiled model's lines for one element (:mod:`models.compiled`): ``var`` maps
+        value names to the loop's int64 scalars (a one-bit value is 0 or 1), ``consts``
+        collects the arrays the loop reads (by name) and holds ``key_table``, the builder of
+        a key's address table. The same arithmetic as :meth:`emit`, bit for bit."""
+        args = [var[x] for x in node.inputs]
+        out = [var[x] for x in node.outputs]
+        return self.scalar(graph, node, node.params, args, out, consts)
+
+    def scalar(self, graph, node, p, args, out, consts):
+        """:meth:`emit_scalar`'s lines, given the node's parameters ``p`` and the scalars of
+        its inputs (``args``) and outputs (``out``)."""
+        raise ValueError(f"node {node.name!r}: the compiled model cannot run a {node.op}")
+
     def count(self, node, count):
         """Add the node's operations to ``count`` (:meth:`models.graph.Graph.op_count`)."""
 
@@ -126,6 +142,9 @@ class _Mul(Operation):
 
     def code(self, graph, node, p, args, out, r, o, consts):
         return [f"{r} = np.multiply({args[0]}, {args[1]}, out={o})"]
+
+    def scalar(self, graph, node, p, args, out, consts):
+        return [f"{out[0]} = {args[0]} * {args[1]}"]
 
     def count(self, node, count):
         count["multiplications"] += 1
@@ -163,6 +182,13 @@ class _Add(Operation):
             lines.append(f"np.add({o}, {int(p['offset'])}, out={o})")
         return lines + [f"{r} = {o}"]
 
+    def scalar(self, graph, node, p, args, out, consts):
+        terms = [("-" if sign < 0 else "+") + f" {term}" for sign, term in zip(p["signs"], args)]
+        if p.get("offset", 0):
+            terms.append(f"+ {int(p['offset'])}")
+        text = " ".join(terms)
+        return [f"{out[0]} = " + (text[2:] if text.startswith("+ ") else "-" + text[2:])]
+
     def count(self, node, count):
         count["additions"] += len(node.inputs) - 1
         # An offset is a constant added, as a rounding adder's half ulp is.
@@ -196,6 +222,13 @@ class _Shift(Operation):
             return [f"np.add({args[0]}, {1 << (k - 1)}, out={o})",
                     f"{r} = np.right_shift({o}, {k}, out={o})"]
         return [f"{r} = np.right_shift({args[0]}, {k}, out={o})"]
+
+    def scalar(self, graph, node, p, args, out, consts):
+        k, x = p["shift"], args[0]
+        if k <= 0:
+            return [f"{out[0]} = {x}" + (f" << {-k}" if k else "")]
+        half = f" + {1 << (k - 1)}" if p["rounding"] == "nearest" else ""
+        return [f"{out[0]} = ({x}{half}) >> {k}"]
 
     def count(self, node, count):
         count["shifts"] += 1
@@ -238,6 +271,14 @@ class _Saturate(Operation):
     def count(self, node, count):
         count["saturations"] += 1
 
+    def scalar(self, graph, node, p, args, out, consts):
+        fmt, src, x = p["format"], graph.values[node.inputs[0]], args[0]
+        if src.lo >= fmt.min_code and src.hi <= fmt.max_code:
+            return [f"{out[0]} = {x}", f"{out[1]} = 0"]
+        lo, hi = fmt.min_code, fmt.max_code
+        return [f"{out[1]} = int({x} < {lo}) | int({x} > {hi})",
+                f"{out[0]} = min(max({x}, {lo}), {hi})"]
+
 
 class _Negate(Operation):
     """The exact negation."""
@@ -253,6 +294,9 @@ class _Negate(Operation):
     def code(self, graph, node, p, args, out, r, o, consts):
         return [f"{r} = np.negative({args[0]}, out={o})"]
 
+    def scalar(self, graph, node, p, args, out, consts):
+        return [f"{out[0]} = -{args[0]}"]
+
 
 class _IsNegative(Operation):
     """1 where the input is below zero."""
@@ -266,6 +310,9 @@ class _IsNegative(Operation):
 
     def code(self, graph, node, p, args, out, r, o, consts):
         return [f"{r} = np.less({args[0]}, 0)"]
+
+    def scalar(self, graph, node, p, args, out, consts):
+        return [f"{out[0]} = int({args[0]} < 0)"]
 
 
 class _RomIndex(Operation):
@@ -307,6 +354,23 @@ class _RomIndex(Operation):
         # The key's own address (its family's: |Ny| takes the magnitude of the signed Ny).
         return [f"{r}, {out[1]} = rom_address({args[0]}, config_{r}, out={o})"]
 
+    def scalar(self, graph, node, p, args, out, consts):
+        key, r = args[0], out[0]
+        if p["key"] == "window":
+            shift, w, low, top = p["shift"], p["fraction_bits"], p["low"], p["entries"] - 1
+            return [f"{out[2]} = ({key} >> {shift - w}) & {(1 << w) - 1}",
+                    f"{r} = {key} >> {shift}",
+                    f"{out[1]} = int({r} < {low}) | int({r} > {top})",
+                    f"{r} = min(max({r}, {low}), {top})"]
+        # The family's index as a table of (address << 1 | pole) on the key's high bits.
+        shift, base, table = consts["key_table"](graph, node)
+        consts[f"keys_{r}"] = table
+        index = f"{key} >> {shift}" if shift else key
+        index = f"({index}) - {base}" if base > 0 else f"({index}) + {-base}" if base else index
+        return [f"{r} = np.int64(keys_{r}[{index}])",
+                f"{out[1]} = {r} & 1",
+                f"{r} = {r} >> 1"]
+
     def count(self, node, count):
         count["index"] += 1
 
@@ -327,6 +391,12 @@ class _Rom(Operation):
     def code(self, graph, node, p, args, out, r, o, consts):
         consts[f"table_{r}"] = np.asarray(p["table"], dtype=np.int64)
         return [f"{r} = np.take(table_{r}, {args[0]}, out={o})"]
+
+    def scalar(self, graph, node, p, args, out, consts):
+        table = np.asarray(p["table"], dtype=np.int64)
+        narrow = np.int32 if -2 ** 31 <= table.min() and table.max() < 2 ** 31 else np.int64
+        consts[f"table_{out[0]}"] = table.astype(narrow)
+        return [f"{out[0]} = np.int64(table_{out[0]}[{args[0]}])"]
 
     def count(self, node, count):
         count["rom_reads"] += 1
@@ -350,6 +420,9 @@ class _Select(Operation):
         return lines + [f"if {args[0]} is not None:",
                         f"    np.copyto({o}, {args[1]}, where={args[0]})",
                         f"{r} = {o}"]
+
+    def scalar(self, graph, node, p, args, out, consts):
+        return [f"{out[0]} = {args[1]} if {args[0]} else {args[2]}"]
 
     def count(self, node, count):
         count["selects"] += 1
@@ -382,6 +455,11 @@ class _Clear(Operation):
                         f"    np.copyto({o}, 0, where={args[0]})",
                         f"{r} = {o}"]
 
+    def scalar(self, graph, node, p, args, out, consts):
+        if one_bit_clear(graph, node):
+            return [f"{out[0]} = int({args[1]} != 0) & (1 - {args[0]})"]
+        return [f"{out[0]} = 0 if {args[0]} else {args[1]}"]
+
 
 class _Pack(Operation):
     """The flags word: each 1-bit input sets its bit."""
@@ -403,6 +481,11 @@ class _Pack(Operation):
         for bit, arg in zip(p["bits"], args):
             lines += [f"if {arg} is not None:", f"    flags[{arg}] |= {int(bit)}"]
         return lines
+
+    def scalar(self, graph, node, p, args, out, consts):
+        # The word: each bit OR-ed in where its flag is 1 (a flag is 0 or 1).
+        terms = [f"({arg} * {int(bit)})" for bit, arg in zip(p["bits"], args)]
+        return [f"{out[0]} = " + (" | ".join(terms) or "0")]
 
 
 class _Normalize(Operation):
@@ -438,6 +521,14 @@ class _Normalize(Operation):
         return [f"{k} = np.searchsorted(thresholds_{r}, np.negative({x}), side='left')",
                 f"{r} = np.left_shift({x}, {_times(k, step)}, out={o})"]
 
+    def scalar(self, graph, node, p, args, out, consts):
+        # k: the j in 1 .. limit with x << (step j) below 2**bits, i.e. x below the
+        # threshold 2**max(bits - step j, 0).
+        step, x, k = p["step"], args[0], out[1]
+        tests = [f"int({x} < {1 << max(p['bits'] - step * j, 0)})"
+                 for j in range(1, p["limit"] + 1)]
+        return [f"{k} = " + " + ".join(tests), f"{out[0]} = {x} << ({k} * {step})"]
+
 
 class _Scale(Operation):
     """``inputs[0] << (params["step"] * inputs[1])``, exact."""
@@ -459,6 +550,9 @@ class _Scale(Operation):
 
     def code(self, graph, node, p, args, out, r, o, consts):
         return [f"{r} = np.left_shift({args[0]}, {_times(args[1], p['step'])}, out={o})"]
+
+    def scalar(self, graph, node, p, args, out, consts):
+        return [f"{out[0]} = {args[0]} << ({args[1]} * {p['step']})"]
 
 
 class _Output(Operation):

@@ -28,7 +28,7 @@ class RomImage(NamedTuple):
 
 #: The members every family has (the contract test checks each).
 MEMBERS = ("name", "summary", "r_from", "takes_frames", "bounded_formats", "inputs", "terms", "term_help", "schedule_steps", "check",
-           "check_rom", "rom_key_bits", "graph", "rom_address", "rom_image", "rom_header", "index_scheme", "rom_metadata", "bound_terms",
+           "check_rom", "rom_key_bits", "graph", "rom_address", "rom_key_shift", "rom_image", "rom_header", "index_scheme", "rom_metadata", "bound_terms",
            "budget_table", "budget_cells", "cell_vectors", "renormalizes")
 
 
@@ -91,6 +91,13 @@ class DatapathFamily:
     def rom_address(self, key, config, *, out=None):
         """``(address, pole)`` of a ``rom_index`` node's key codes (the graph's evaluator
         asks; a family whose graph has no such node raises)."""
+        raise NotImplementedError
+
+    def rom_key_shift(self, config):
+        """The low bits of a ``rom_index`` node's key that its address and pole do not read:
+        :meth:`rom_address` is a function of ``key >> rom_key_shift(config)``, so that the
+        compiled model (:mod:`models.compiled`) reads both from a table of the key's high
+        bits (a family whose graph has no such node raises)."""
         raise NotImplementedError
 
     def rom_image(self, config):

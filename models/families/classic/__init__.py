@@ -46,6 +46,11 @@ class ClassicFamily(DatapathFamily):
             f"configuration {config.name!r} is the classic baseline: its table's address is the "
             f"window of L2 (a 'window' rom_index node), not a key's")
 
+    def rom_key_shift(self, config):
+        raise NotImplementedError(
+            f"configuration {config.name!r} is the classic baseline: its table's address is the "
+            f"window of L2 (a 'window' rom_index node), not a key's")
+
     def rom_image(self, config):
         return RomImage(*rsqrt_words(config), tables=True)
 

@@ -58,6 +58,9 @@ class Formula9Family(DatapathFamily):
     def rom_address(self, key, config, *, out=None):
         return rom_address(key, config, out=out)
 
+    def rom_key_shift(self, config):
+        return self.key.key_shift(config)
+
     def rom_image(self, config):
         return RomImage(rom_codes(config), config.rom_format.width, str(config.rom_format))
 

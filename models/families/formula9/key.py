@@ -39,6 +39,11 @@ class RomKey:
         addresses are overwritten by the caller."""
         raise NotImplementedError
 
+    def key_shift(self, config):
+        """The low bits of the key :meth:`address` does not read (the address and the pole
+        are functions of ``key >> key_shift(config)``)."""
+        raise NotImplementedError
+
     def cell_keys(self, config):
         """``(keys, codes)``: every key value the index sees, in increasing order, and the
         key codes (as :meth:`key` gives them) that reach each."""

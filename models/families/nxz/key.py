@@ -40,6 +40,10 @@ class NxzKey(RomKey):
         address = segmented_address(u, config.rom_mantissa_bits, out=out)
         return address, (pole if pole.any() else None)
 
+    def key_shift(self, config):
+        # The index reads hk = h >> F only.
+        return config.in_format.frac_bits
+
     def cell_keys(self, config):
         keys = np.arange(1, _largest_hk(config) + 1, dtype=np.int64)    # every hk but 0
         return keys, keys << config.in_format.frac_bits

@@ -51,6 +51,10 @@ class NyKey(RomKey):
         address = segmented_address(u, config.rom_mantissa_bits, out=out)
         return address, (pole if pole.any() else None)
 
+    def key_shift(self, config):
+        # Every bit of |Ny| can move the address (a segmented index reads them all).
+        return 0
+
     def cell_keys(self, config):
         keys = np.arange(0, 1 << config.in_format.frac_bits, dtype=np.int64)
         return keys, keys

@@ -85,6 +85,11 @@ class RsqrtFamily(DatapathFamily):
             f"configuration {config.name!r} renormalizes: its table's address is the window of m "
             f"(a 'window' rom_index node), not a key's")
 
+    def rom_key_shift(self, config):
+        raise NotImplementedError(
+            f"configuration {config.name!r} renormalizes: its table's address is the window of m "
+            f"(a 'window' rom_index node), not a key's")
+
     def rom_image(self, config):
         return RomImage(*rsqrt_words(config), tables=True)
 

@@ -1,0 +1,249 @@
+"""The bit-exact model as one fused loop: a datapath graph compiled to one scalar loop.
+
+The NumPy evaluator (:mod:`models.evaluate`) runs a graph as some 40 to 100 passes over a
+chunk's columns; here the same graph, in the same node order, becomes the source of ONE
+loop ``for i in range(start, stop):`` whose body is every node's scalar form
+(:meth:`models.ops.Operation.emit_scalar`) on int64 scalars, compiled with numba
+(``njit(nogil=True)``: a thread split over blocks of the vectors runs on every core). Each
+vector's inputs are read once and its outputs and flags written once, so the loop runs
+near the memory bound of the unit's own I/O.
+
+The loop is checked bit for bit against the NumPy evaluator (the reference) on every
+preset and family (``tests/models/test_compiled.py``). Where numba cannot be imported (or
+cannot compile the loop) :func:`loop_for` says so in one line on stderr, once, and returns
+None: the callers (:mod:`models.fixed_model`) run the NumPy evaluator instead.
+"""
+
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from .datapaths import datapath
+from .families import family_of
+from .flags import Flag
+from .ops import OPERATIONS
+
+__all__ = ["LoopProgram", "loop_for", "loop_source", "key_table", "numba_version",
+           "FALLBACK_LINE", "THREADS"]
+
+#: The line said (once, on stderr) where numba is missing: what runs instead.
+FALLBACK_LINE = ("tangent-unit: numba is not installed: the compiled model runs as the "
+                 "NumPy evaluator (bit for bit the same, about 10 times slower)")
+
+#: The largest key table :func:`key_table` makes (entries).
+MAX_KEY_TABLE = 1 << 20
+
+#: Worker threads of a run with ``threads=None``: the machine's cores.
+THREADS = None
+
+_said = set()
+
+
+def _say(line):
+    """``line`` on stderr, once a process."""
+    if line not in _said:
+        _said.add(line)
+        print(line, file=sys.stderr)
+
+
+def numba_version():
+    """numba's version, or None where it cannot be imported."""
+    try:
+        import numba
+    except ImportError:
+        return None
+    return numba.__version__
+
+
+def key_table(graph, node):
+    """The table a ``rom_index`` node's scalar form reads: ``(shift, base, table)``, where
+    ``table[(key >> shift) - base]`` is ``address << 1 | pole`` of the key (the family's
+    :meth:`~models.families.DatapathFamily.rom_address`, which reads only ``key >> shift``:
+    its :meth:`~models.families.DatapathFamily.rom_key_shift`), for every key code the
+    graph's range allows; int16 where the words fit, else int32.
+
+    Raises
+    ------
+    ValueError
+        The key's range needs more than :data:`MAX_KEY_TABLE` entries.
+    """
+    config = node.params["config"]
+    family = family_of(config)
+    shift = family.rom_key_shift(config)
+    key = graph.values[node.inputs[0]]
+    base, top = key.lo >> shift, key.hi >> shift
+    if top - base + 1 > MAX_KEY_TABLE:
+        raise ValueError(f"node {node.name!r} of {graph.name}: the key's table would have "
+                         f"{top - base + 1} entries; at most {MAX_KEY_TABLE} are supported")
+    keys = np.arange(base, top + 1, dtype=np.int64) << shift
+    address, pole = family.rom_address(keys.copy(), config)
+    words = (address.astype(np.int64) << 1) | (0 if pole is None else pole.astype(np.int64))
+    narrow = np.int16 if words.max() < 1 << 15 else np.int32
+    return shift, base, words.astype(narrow)
+
+
+def loop_source(graph, *, clip=0, clip_range=(0, 0)):
+    """The Python source of ``graph``'s fused loop and the arrays it reads.
+
+    Parameters
+    ----------
+    graph : Graph
+    clip : int, the leading inputs (A and N, or A, T, B, N) clipped to ``clip_range`` before
+        the datapath, flagged :data:`~models.flags.Flag.CLIP` (what
+        :func:`models.fixed_model.run_vectors` does to codes outside the input format)
+    clip_range : (int, int), the input format's lowest and highest code
+
+    Returns
+    -------
+    source : str, ``def loop(c0, .., o0, o1, o2, flags)``: the inputs in port order, the
+        three outputs and the flags word written for every ``i < len(flags)``
+    tables : dict, name -> array, the tables the loop reads as globals (numba freezes them
+        into the compiled code: constants that no store can alias, so the loop vectorizes)
+    """
+    var = {value: f"v{k}" for k, value in enumerate(graph.values)}
+    consts = {"key_table": key_table}
+    inputs = graph.inputs
+    body = []
+    for k, node in enumerate(inputs):
+        body.append(f"{var[node.outputs[0]]} = np.int64(c{k}[i])")
+    if clip:
+        lo, hi = clip_range
+        names = [var[node.outputs[0]] for node in inputs[:clip]]
+        body.append("clip = " + " | ".join(f"int({v} < {lo}) | int({v} > {hi})"
+                                           for v in names))
+        body += [f"{v} = min(max({v}, {lo}), {hi})" for v in names]
+    for node in graph.nodes:
+        if node.op in ("input", "output"):
+            continue
+        body += OPERATIONS[node.op].emit_scalar(graph, node, var, consts)
+    out = graph.output
+    for j, value in enumerate(out.params["values"]):
+        body.append(f"o{j}[i] = {var[value]}")
+    word = var[out.params["flags"]]
+    body.append(f"flags[i] = {word} | (clip * {int(Flag.CLIP)})" if clip else
+                f"flags[i] = {word}")
+    tables = {name: array for name, array in consts.items() if name != "key_table"}
+    head = ("def loop(" + ", ".join([*(f"c{k}" for k in range(len(inputs))), "o0", "o1", "o2",
+                                     "flags"]) + "):")
+    lines = [head, "    for i in range(len(flags)):", *("        " + b for b in body)]
+    return "\n".join(lines) + "\n", tables
+
+
+class LoopProgram:
+    """A graph's fused loop, compiled with numba on its first run of each argument type.
+
+    Parameters
+    ----------
+    config : Config or ClassicConfig, whose datapath (:func:`models.datapaths.datapath`)
+        is compiled
+    jit : bool, compile with numba (False: the loop runs as plain Python, for checks)
+
+    Attributes
+    ----------
+    source : str, the loop's Python source (:func:`loop_source`)
+    python : function, the loop as plain Python
+    failed : str or None, why numba could not compile the loop (it then runs nothing)
+    """
+
+    def __init__(self, config, *, jit=True):
+        self.config = config
+        graph = datapath(config)
+        self.inputs = len(graph.inputs)
+        fmt = config.in_format
+        self.source, tables = loop_source(graph, clip=len(family_of(config).inputs),
+                                          clip_range=(fmt.min_code, fmt.max_code))
+        scope = {"np": np, **tables}
+        exec(compile(self.source, f"<fused loop {graph.name}>", "exec"), scope)
+        self.python = scope["loop"]
+        self.failed = None
+        if jit:
+            import numba
+            self._kernel = numba.njit(cache=False, nogil=True)(self.python)
+        else:
+            self._kernel = self.python
+
+    def run(self, columns, outs, flags, *, threads=1):
+        """Run the loop on every vector.
+
+        Parameters
+        ----------
+        columns : sequence of (n,) integer arrays, the inputs in port order (any strides)
+        outs : three (n,) integer arrays, written: x, y, z
+        flags : (n,) integer array, written: the flags word (CLIP included)
+        threads : int or None, worker threads, each a contiguous block (None: the cores)
+
+        Returns
+        -------
+        bool
+            False where numba could not compile the loop (said once on stderr; nothing was
+            written): run the NumPy evaluator instead.
+        """
+        if self.failed is not None:
+            return False
+        count = len(flags)
+        threads = _threads(threads, count)
+        args = (*columns, *outs, flags)
+        if threads == 1:
+            return self._call(args)
+        edges = [count * k // threads for k in range(threads + 1)]
+        blocks = [[x[edges[k]:edges[k + 1]] for x in args] for k in range(threads)]
+        # The first block compiles (where this argument type is new): the others run after
+        # it, beside each other, each without the GIL.
+        if not self._call(blocks[0], compile_only=True):
+            return False
+        with ThreadPoolExecutor(threads - 1) as pool:
+            rest = [pool.submit(self._call, block) for block in blocks[1:]]
+            ok = self._call(blocks[0])
+            return all([ok, *(job.result() for job in rest)])
+
+    def _call(self, args, *, compile_only=False):
+        if compile_only:
+            # A run on no vectors compiles the loop for these argument types.
+            args = [x[:0] for x in args]
+        try:
+            self._kernel(*args)
+        except Exception as error:
+            if not _is_compile_error(error):
+                raise
+            self.failed = str(error).strip().splitlines()[0] if str(error).strip() else \
+                type(error).__name__
+            _say(f"tangent-unit: numba cannot compile the fused loop of "
+                 f"{self.config.name!r} ({self.failed}): the NumPy evaluator runs instead")
+            return False
+        return True
+
+
+def _is_compile_error(error):
+    try:
+        from numba.core.errors import NumbaError
+    except ImportError:
+        return False
+    return isinstance(error, NumbaError)
+
+
+def _threads(threads, count):
+    """Worker threads for ``count`` vectors: at least 1, at most one per 4096 vectors."""
+    import os
+    if threads is None:
+        threads = THREADS or os.cpu_count() or 1
+    if not isinstance(threads, int) or isinstance(threads, bool) or threads < 1:
+        raise ValueError(f"`threads` must be a positive integer or None, not {threads!r}")
+    return max(1, min(threads, count // 4096))
+
+
+_programs = {}
+
+
+def loop_for(config):
+    """The :class:`LoopProgram` of ``config`` (cached), or None where numba cannot be
+    imported (:data:`FALLBACK_LINE` said once on stderr)."""
+    program = _programs.get(config)
+    if program is None:
+        try:
+            import numba    # noqa: F401
+        except ImportError:
+            _say(FALLBACK_LINE)
+            return None
+        program = _programs[config] = LoopProgram(config)
+    return program
