@@ -51,7 +51,9 @@ STATUSES = ("killed", "timeout", "survived")
 DOC_BEGIN = "<!-- tangent-unit mutate --json docs/mutants.json -->\n"
 DOC_END = "<!-- end of tangent-unit mutate -->"
 
-_FAILED = re.compile(r"^(?:FAILED|ERROR) (\S+)", re.M)
+#: A failed test's line in pytest's short summary: its node id (whose parameters may hold
+#: spaces), then `` - `` and the reason where pytest gives one.
+_FAILED = re.compile(r"^(?:FAILED|ERROR) (\S+?(?:\[[^\]]*\])?)(?: - |$)", re.M)
 
 
 @dataclass(frozen=True)

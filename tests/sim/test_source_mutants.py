@@ -214,3 +214,15 @@ def test_the_doc_is_the_report_of_this_table():
     assert with_report(text, report) == text, STALE
     assert score(report["mutants"])["survived"] == []
     assert report["unmutated"]["status"] == "passed"
+
+
+def test_a_killer_whose_parameters_hold_spaces_is_named_whole(tmp_path):
+    """pytest's node id of a parametrized test may hold spaces (``[simulate --vectors 0]``);
+    the killer named was cut at the first one."""
+    _tree(tmp_path, "import pytest\n"
+                    "@pytest.mark.parametrize('argv', ['simulate --vectors 0'])\n"
+                    "def test_edge(argv):\n"
+                    "    assert False\n")
+    outcome = run_tests(tmp_path, ("tests/test_one.py",), timeout=60)
+    assert (outcome.status, outcome.killer) == (
+        "killed", "tests/test_one.py::test_edge[simulate --vectors 0]")

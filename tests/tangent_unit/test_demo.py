@@ -225,3 +225,18 @@ def test_the_heat_maps_scale_is_its_ramp(monkeypatch):
     assert "linear-gradient(to right,#000,#f00 33.3%,#ff0 66.7%,#fff)" in page
     from tangent_unit.scenes.report import FILES
     assert "black-red-yellow-white ramp" in FILES["heat.png"] and "dark blue" in FILES["heat.png"]
+
+
+def test_the_report_shows_the_stress_suites_verdict():
+    """The page's stress section is the suite's verdict, its last line (the first is the
+    suite's title, the table's rows sit between), shown whole and escaped."""
+    stress = ("stress: paper, errors against float64, unit length within 0.001, error bound "
+              "at |Ny| <= 0.9: 4.1e-4\ncase  worst\n----  -----\npole  1e-5\n"
+              "verdict: PASS: every unit-input case within the error bound 0.00041 off the "
+              "pole (|Ny| <= 0.9) & more\n")
+    page = demo.render_html({"seconds": {"total": 1.0}, "waveform": {
+        "vectors": 1, "cycles": 2, "mismatches": 0}}, budget="", stress=stress,
+        bench=json.loads((__import__("pathlib").Path(__file__).resolve().parents[2] / "docs"
+                          / "bench.json").read_text(encoding="utf-8")), scenes={})
+    assert ("<h2>6. The stress suite</h2><p>verdict: PASS: every unit-input case within the "
+            "error bound 0.00041 off the pole (|Ny| &lt;= 0.9) &amp; more</p>") in page
