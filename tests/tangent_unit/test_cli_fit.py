@@ -115,9 +115,11 @@ def test_the_size_bounds_are_taken(size, tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize("size", [15, 2049])
-def test_one_past_a_size_bound_is_refused(size, capsys):
+def test_one_past_a_size_bound_is_refused(size, tmp_path, monkeypatch, capsys):
     """The smallest refused on either side, with the one-line message."""
-    err = usage_error(["fit", "--scene", "floor", "--no-synth", "--size", str(size)], capsys)
+    _stop_at_the_fit(monkeypatch)
+    err = usage_error(["fit", "--scene", "floor", "--no-synth", "--size", str(size), "-o",
+                       str(tmp_path / "f.json")], capsys)
     assert err == f"tangent-unit fit: error: --size must be between 16 and 2048, not {size}"
 
 
@@ -134,10 +136,13 @@ def test_the_smallest_and_largest_budgets_are_taken(text, value, tmp_path, monke
 
 
 @pytest.mark.parametrize("text", ["0", "-0", "0.0", "-5e-324", "inf", "nan", "1e309"])
-def test_a_budget_of_zero_or_infinite_is_refused(text, capsys):
-    """Zero levels and the values on either side of the finite ones are refused."""
+def test_a_budget_of_zero_or_infinite_is_refused(text, tmp_path, monkeypatch, capsys):
+    """Zero levels and the values on either side of the finite ones are refused (one taken
+    stops at the fit, failing this test at once)."""
+    _stop_at_the_fit(monkeypatch)
     # --budget=TEXT: argparse would take a lone "-5e-324" for an option.
-    err = usage_error(["fit", "--scene", "floor", "--no-synth", f"--budget={text}"], capsys)
+    err = usage_error(["fit", "--scene", "floor", "--no-synth", f"--budget={text}", "-o",
+                       str(tmp_path / "f.json")], capsys)
     assert err == f"tangent-unit fit: error: argument --budget: invalid budget value: '{text}'"
 
 
@@ -161,7 +166,8 @@ def _fitted(monkeypatch, rom_bits):
 
 
 @pytest.mark.parametrize("rom_bits, words", [
-    (14336, "12% smaller than"), (20480, "25% larger than"), (16384, "the same size as")])
+    (14336, "12% smaller than"), (20480, "25% larger than"), (16384, "the same size as")],
+    ids=["smaller", "larger", "same"])
 def test_the_printed_saving_has_its_sign(rom_bits, words, tmp_path, capsys, monkeypatch):
     """The bug it exists for: the saving against paper's ROM computed the wrong way round, so
     a smaller ROM printed as larger. 14336 bits against 16384 is 1 - 14336/16384 = 12.5%

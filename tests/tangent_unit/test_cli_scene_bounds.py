@@ -14,7 +14,8 @@ class _Reached(Exception):
 
 @pytest.fixture
 def seen(monkeypatch):
-    """What ``write_scene`` was asked for, once the checks let the arguments through."""
+    """What ``write_scene`` was asked for, once the checks let the arguments through (a
+    value the checks should refuse but take then fails its test at once, rendering nothing)."""
     import tangent_unit.commands.scene as command
     asked = {}
 
@@ -39,9 +40,10 @@ def test_the_size_bounds_are_taken(size, seen, tmp_path):
 
 
 @pytest.mark.parametrize("size", [15, 2049])
-def test_one_past_a_size_bound_is_refused(size, capsys):
+def test_one_past_a_size_bound_is_refused(size, seen, tmp_path, capsys):
     """The first refused on either side, with the one-line message."""
-    err = usage_error(["scene", "--scene", "floor", "-o", "out", "--size", str(size)], capsys)
+    err = usage_error(["scene", "--scene", "floor", "-o", str(tmp_path / "out"), "--size",
+                       str(size)], capsys)
     assert err == f"tangent-unit scene: error: --size must be between 16 and 2048, not {size}"
 
 
@@ -53,11 +55,11 @@ def test_a_tile_from_none_to_the_whole_picture_is_taken(tile, seen, tmp_path):
 
 
 @pytest.mark.parametrize("tile", [-1, 33])
-def test_one_past_a_tile_bound_is_refused(tile, capsys):
+def test_one_past_a_tile_bound_is_refused(tile, seen, tmp_path, capsys):
     """The first refused on either side (--rtl-tile=-1: argparse would take a lone -1 for
     an option), with the one-line message."""
-    err = usage_error(["scene", "--scene", "floor", "-o", "out", "--size", "32",
-                       f"--rtl-tile={tile}"], capsys)
+    err = usage_error(["scene", "--scene", "floor", "-o", str(tmp_path / "out"), "--size",
+                       "32", f"--rtl-tile={tile}"], capsys)
     assert err == (f"tangent-unit scene: error: --rtl-tile must be between 0 and --size (32), "
                    f"not {tile}")
 
@@ -71,9 +73,9 @@ def test_skip_pixels_from_none_to_every_pixel_are_taken(pixels, seen, tmp_path):
 
 
 @pytest.mark.parametrize("pixels", [-1, 257])
-def test_one_past_a_skip_pixels_bound_is_refused(pixels, capsys):
+def test_one_past_a_skip_pixels_bound_is_refused(pixels, seen, tmp_path, capsys):
     """The first refused on either side, with the one-line message."""
-    err = usage_error(["scene", "--scene", "floor", "-o", "out", "--size", "16", "--rtl-tile",
-                       "0", f"--skip-pixels={pixels}"], capsys)
+    err = usage_error(["scene", "--scene", "floor", "-o", str(tmp_path / "out"), "--size",
+                       "16", "--rtl-tile", "0", f"--skip-pixels={pixels}"], capsys)
     assert err == (f"tangent-unit scene: error: --skip-pixels must be between 0 and the "
                    f"picture's 256 pixels, not {pixels}")
