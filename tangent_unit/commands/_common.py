@@ -44,29 +44,59 @@ def add_config_argument(parser, *, default="paper", baseline=False, default_help
             "--config", default=default, metavar="NAME", action=_ConfigAction,
             help=f"a baseline configuration ({', '.join(CLASSIC_PRESETS)}) (default: "
                  f"{default_help or default})")
-        parser.set_defaults(_config_given=False, _baseline=True)
+        parser.set_defaults(_config_given=False, _baseline=True, _baseline_only=True)
         return
     names = ", ".join([*PRESETS, *(CLASSIC_PRESETS if baseline else ())])
     parser.add_argument(
         "--config", default=default, metavar="NAME|FILE.json", action=_ConfigAction,
         help=f"a preset ({names}) or a configuration JSON file (default: "
              f"{default_help or default})")
-    parser.set_defaults(_config_given=False, _baseline=baseline)
+    parser.set_defaults(_config_given=False, _baseline=baseline, _baseline_only=False)
 
 
 def config_from_args(args):
     """The Config named by ``--config``: a preset name, or a path to a JSON file."""
-    return resolve_config(args.config, args._parser, baseline=args._baseline)
+    return resolve_config(args.config, args._parser, baseline=args._baseline,
+                          baseline_only=args._baseline_only)
 
 
-def resolve_config(name, parser, *, baseline=False):
+def _kind(text):
+    """The ``kind`` a configuration file's JSON names (``"classic"`` for the baseline's), or
+    None (no kind, or not a JSON object: :meth:`Config.from_json` says what is wrong)."""
+    try:
+        data = json.loads(text)
+    except (ValueError, RecursionError):
+        return None
+    return data.get("kind") if isinstance(data, dict) else None
+
+
+def _wrong_kind(name, text, *, baseline, baseline_only):
+    """The refusal of a configuration file this command cannot take for its kind, or None."""
+    names = ", ".join(CLASSIC_PRESETS)
+    if _kind(text) == "classic":
+        if baseline:
+            return (f"{name}: a configuration of the classic baseline (`kind` 'classic'), "
+                    f"which is taken by its name ({names}), not from a file")
+        return (f"{name}: a configuration of the classic baseline (`kind` 'classic'), which "
+                f"this command does not run (only the unit's own datapaths); `tangent-unit "
+                f"baseline`, `verilog`, `simulate` and `synth` take the baseline's, by name "
+                f"({names})")
+    if baseline_only:
+        return (f"{name}: a configuration of the unit's own datapath; this command takes the "
+                f"classic baseline's only, by name ({names})")
+    return None
+
+
+def resolve_config(name, parser, *, baseline=False, baseline_only=False):
     """A preset name or a JSON file's path to a Config (with ``baseline``, a name of
     :data:`~models.families.classic.config.CLASSIC_PRESETS` to its ClassicConfig).
 
     An unknown preset name is a usage error (exit 2), with a hint where it names an existing
     file without ``.json``; a ``.json`` file that cannot be read or does not hold a valid
-    configuration raises :class:`~models.errors.UserError` naming the file (exit 1). A
-    baseline name where the command runs formula (9) only is a usage error that says so.
+    configuration raises :class:`~models.errors.UserError` naming the file (exit 1), and so
+    does a file of a kind the command does not take (the baseline's, which is taken by name;
+    the unit's, where ``baseline_only``). A baseline name where the command runs formula (9)
+    only is a usage error that says so.
     """
     if name in CLASSIC_PRESETS:
         if baseline:
@@ -84,6 +114,9 @@ def resolve_config(name, parser, *, baseline=False):
         except UnicodeDecodeError as error:
             raise UserError(f"cannot read configuration file {name!r}: not UTF-8 text (byte "
                             f"0x{error.object[error.start]:02x} at offset {error.start})") from None
+        wrong = _wrong_kind(name, text, baseline=baseline, baseline_only=baseline_only)
+        if wrong:
+            raise UserError(wrong)
         try:
             return _buildable(Config.from_json(text))
         except ValueError as error:     # from_json's JSON check, from_dict's UserErrors

@@ -69,8 +69,84 @@ GLTF = [
 ]
 
 
-#: (id, argv with {file} for the case's file, the file's maker, exit code, stderr's last line).
+def _user_files(tmp):
+    """A folder of the user's own files, which ``demo -o`` must not touch."""
+    (tmp / "mine.txt").write_text("the user's\n", encoding="utf-8")
+    return str(tmp)
+
+
+def _classic_file(tmp):
+    from tangent_unit.models.families.classic.config import classic_preset
+    path = tmp / "classic.json"
+    path.write_text(classic_preset("classic").to_json(), encoding="utf-8")
+    return str(path)
+
+
+def _bad_texture(tmp):
+    from tests.scenes.test_gltf import _png
+    return _gltf(tmp, lambda a: a.doc.update(images=[
+        {"bufferView": a.view(_png()[:35]), "mimeType": "image/png"}]))
+
+
+_DEMO_REFUSES = ("which the demo did not make; expected a new folder, an empty one or an "
+                 "earlier demo output (it is replaced)")
+_CLASSIC_NAMES = "(classic, classic-closed, classic-table)"
+
+#: (id, argv with {file} for the case's file, the file's maker, exit code, stderr's last line:
+#: None where the command must succeed and write nothing on stderr).
 CASES = [
+    ("demo-into-the-users-folder", ["demo", "-o", "."], _user_files, 1,
+     f"tangent-unit demo: error: output folder '.' holds 'mine.txt', {_DEMO_REFUSES}"),
+    ("demo-into-an-empty-name", ["demo", "-o", ""], _user_files, 1,
+     f"tangent-unit demo: error: output folder '' holds 'mine.txt', {_DEMO_REFUSES}"),
+    ("demo-into-a-file", ["demo", "-o", "{file}"],
+     lambda tmp: _bytes(tmp, b"mine", "out"), 1,
+     "tangent-unit demo: error: output '{file}' is a file; expected a folder (a new one, or "
+     "an earlier demo output, which is replaced)"),
+    ("config-version-true", ["config", "--config", "{file}"],
+     lambda tmp: _paper(tmp, version=True), 1,
+     "tangent-unit config: error: {file}: configuration `version` must be an integer from 1 "
+     "to 5, not True"),
+    ("config-version-1-with-newer-fields", ["config", "--config", "{file}"],
+     lambda tmp: _paper(tmp, version=1), 1,
+     "tangent-unit config: error: {file}: a configuration of `version` 1 cannot give "
+     "'r_from', added in version 2; a file with it says `version` 5"),
+    ("config-of-the-baseline-kind", ["config", "--config", "{file}"], _classic_file, 1,
+     "tangent-unit config: error: {file}: a configuration of the classic baseline (`kind` "
+     "'classic'), which this command does not run (only the unit's own datapaths); "
+     "`tangent-unit baseline`, `verilog`, `simulate` and `synth` take the baseline's, by "
+     f"name {_CLASSIC_NAMES}"),
+    ("verilog-baseline-from-a-file", ["verilog", "--config", "{file}", "-o", "out"],
+     _classic_file, 1,
+     "tangent-unit verilog: error: {file}: a configuration of the classic baseline (`kind` "
+     f"'classic'), which is taken by its name {_CLASSIC_NAMES}, not from a file"),
+    ("baseline-of-the-units-kind", ["baseline", "--config", "{file}"],
+     lambda tmp: _paper(tmp), 1,
+     "tangent-unit baseline: error: {file}: a configuration of the unit's own datapath; this "
+     f"command takes the classic baseline's only, by name {_CLASSIC_NAMES}"),
+    ("scene-missing-gltf", ["scene", "--scene", "{file}", "-o", "out"],
+     lambda tmp: str(tmp / "none.gltf"), 1,
+     "tangent-unit scene: error: cannot read scene file '{file}': No such file or directory"),
+    ("scene-undecodable-texture", ["scene", "--scene", "{file}", "--size", "32", "-o", "out"],
+     _bad_texture, 1,
+     "tangent-unit scene: error: {file}: normal texture: image 0 cannot be decoded (its PNG "
+     "or JPEG header is broken)"),
+] + [
+    # budget with run-time skip raised a TypeError (models/opcount.py) on every schedule: it
+    # measures Figure 2's, and refuses in one line the ones where skip gains nothing.
+    (f"budget-skip-facing-{name}", ["budget", "--config", "{file}", "--random", "1000",
+                                    "--quiet"],
+     lambda tmp, changes=changes: _paper(tmp, skip="facing", **changes), code,
+     line and f"tangent-unit budget: error: {{file}}: `skip` 'facing' gains nothing on "
+              f"schedule {line}, and the next may enter no sooner than the initiation "
+              f"interval {ii} after it")
+    for name, changes, code, line, ii in (
+        ("figure2", {}, 0, None, 4),
+        ("ii2", {"schedule": "ii2"}, 1,
+         "'ii2' as drawn: a vector decides its short path in cycle 1", 2),
+        ("closed", {"timing": "closed"}, 1,
+         "'figure2' timing-closed: a vector decides its short path in cycle 4", 4))
+] + [
     ("simulate-negative-seed", ["simulate", "--seed", "-5"], None, 2,
      "tangent-unit simulate: error: argument --seed: must be a non-negative integer, not '-5'"),
     ("budget-word-seed", ["budget", "--seed", "x"], None, 2,
@@ -125,6 +201,9 @@ CASES = [
 
 #: Cases refused before any work: the work they must not reach (module, name).
 BEFORE_WORK = {
+    "demo-into-the-users-folder": ("tangent_unit.demo", "_make_parents"),
+    "demo-into-an-empty-name": ("tangent_unit.demo", "_make_parents"),
+    "demo-into-a-file": ("tangent_unit.demo", "_make_parents"),
     "bench-json-in-a-missing-folder": ("tangent_unit.commands.bench", "run_bench"),
     "fit-output-is-a-folder": ("tangent_unit.commands.fit", "fit_scene"),
     "mutate-json-in-a-missing-folder": ("tangent_unit.commands.mutate", "run_mutants"),
@@ -148,7 +227,12 @@ def test_misuse(case, tmp_path, monkeypatch, capsys):
     assert status == code
     err = capsys.readouterr().err
     assert "Traceback" not in err
-    assert err.strip().splitlines()[-1] == line.format(file=file)
+    if line is None:
+        assert err == ""
+    else:
+        assert err.strip().splitlines()[-1] == line.format(file=file)
+    if make is _user_files:
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.txt"]
 
 
 def test_a_bound_that_does_not_hold_fails_the_budget(monkeypatch, capsys):
