@@ -14,6 +14,7 @@ cannot compile the loop) :func:`loop_for` says so in one line on stderr, once, a
 None: the callers (:mod:`models.fixed_model`) run the NumPy evaluator instead.
 """
 
+import os
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
@@ -24,7 +25,7 @@ from .families import family_of
 from .flags import Flag
 from .ops import OPERATIONS
 
-__all__ = ["LoopProgram", "loop_for", "loop_source", "key_table", "numba_version",
+__all__ = ["LoopProgram", "loop_for", "loop_source", "key_table", "numba_version", "io_pass",
            "FALLBACK_LINE", "THREADS"]
 
 #: The line said (once, on stderr) where numba is missing: what runs instead.
@@ -100,34 +101,130 @@ def loop_source(graph, *, clip=0, clip_range=(0, 0)):
         three outputs and the flags word written for every ``i < len(flags)``
     tables : dict, name -> array, the tables the loop reads as globals (numba freezes them
         into the compiled code: constants that no store can alias, so the loop vectorizes)
+
+    Every value is computed in int64 (numba's integer arithmetic) and, where the graph's
+    range of it fits 32 bits, kept as int32 (``np.int32(...)``, exact: the value fits), so
+    that the compiler may run its operations 16 lanes wide.
     """
     var = {value: f"v{k}" for k, value in enumerate(graph.values)}
     consts = {"key_table": key_table}
     inputs = graph.inputs
     body = []
-    for k, node in enumerate(inputs):
-        body.append(f"{var[node.outputs[0]]} = np.int64(c{k}[i])")
+    names = [var[node.outputs[0]] for node in inputs]
+    for k, name in enumerate(names):
+        body.append(f"{name}_in = np.int64(c{k}[i])")
     if clip:
         lo, hi = clip_range
-        names = [var[node.outputs[0]] for node in inputs[:clip]]
-        body.append("clip = " + " | ".join(f"int({v} < {lo}) | int({v} > {hi})"
-                                           for v in names))
-        body += [f"{v} = min(max({v}, {lo}), {hi})" for v in names]
+        body.append("clip = " + " | ".join(f"int({v}_in < {lo}) | int({v}_in > {hi})"
+                                           for v in names[:clip]))
+        body += [f"{v} = {_narrow(f'min(max({v}_in, {lo}), {hi})', lo, hi)}"
+                 for v in names[:clip]]
+    body += [f"{v} = {v}_in" for v in names[clip:]]
     for node in graph.nodes:
         if node.op in ("input", "output"):
             continue
-        body += OPERATIONS[node.op].emit_scalar(graph, node, var, consts)
+        made = {var[value]: graph.values[value] for value in node.outputs}
+        for line in OPERATIONS[node.op].emit_scalar(graph, node, var, consts):
+            target, eq, expr = line.partition(" = ")
+            if eq and target in made:
+                value = made.pop(target)
+                line = f"{target} = {_narrow(expr, value.lo, value.hi)}"
+            body.append(line)
+        if made:
+            raise ValueError(f"node {node.name!r} of {graph.name}: its scalar form does not "
+                             f"make {', '.join(made)} once")
     out = graph.output
     for j, value in enumerate(out.params["values"]):
         body.append(f"o{j}[i] = {var[value]}")
     word = var[out.params["flags"]]
     body.append(f"flags[i] = {word} | (clip * {int(Flag.CLIP)})" if clip else
                 f"flags[i] = {word}")
-    tables = {name: array for name, array in consts.items() if name != "key_table"}
+    tables = {name: array for name, array in consts.items() if isinstance(array, np.ndarray)}
     head = ("def loop(" + ", ".join([*(f"c{k}" for k in range(len(inputs))), "o0", "o1", "o2",
                                      "flags"]) + "):")
     lines = [head, "    for i in range(len(flags)):", *("        " + b for b in body)]
     return "\n".join(lines) + "\n", tables
+
+
+def _io_source(inputs):
+    """The loop of :func:`io_pass` for ``inputs`` columns: each read once, the three
+    outputs and the flags written once (each output reads a third of the inputs)."""
+    terms = [[f"c{k}[i]" for k in range(j, inputs, 3)] for j in range(3)]
+    body = [f"o{j}[i] = " + " ^ ".join(t) for j, t in enumerate(terms)]
+    body.append("flags[i] = c0[i] & 7")
+    head = "def loop(" + ", ".join([*(f"c{k}" for k in range(inputs)), "o0", "o1", "o2",
+                                     "flags"]) + "):"
+    return "\n".join([head, "    for i in range(len(flags)):",
+                      *("        " + b for b in body)]) + "\n"
+
+
+class _Loop:
+    """A loop's source run by numba (or as Python), on one thread or on blocks."""
+
+    def __init__(self, source, name, scope, *, jit=True):
+        scope = {"np": np, **scope}
+        exec(compile(source, name, "exec"), scope)
+        self.python = scope["loop"]
+        if jit:
+            import numba
+            self.kernel = numba.njit(cache=False, nogil=True)(self.python)
+        else:
+            self.kernel = self.python
+
+    def run(self, args, threads, call):
+        """``call(args)`` on each of ``threads`` contiguous blocks of the vectors (the last
+        argument's length)."""
+        count = len(args[-1])
+        threads = _threads(threads, count)
+        if threads == 1:
+            return call(args)
+        edges = [count * k // threads for k in range(threads + 1)]
+        blocks = [[x[edges[k]:edges[k + 1]] for x in args] for k in range(threads)]
+        # A run on no vectors compiles the loop for these argument types first: the blocks
+        # then run beside each other, each without the GIL.
+        if not call([x[:0] for x in args]):
+            return False
+        pool = _pool(threads - 1)
+        rest = [pool.submit(call, block) for block in blocks[1:]]
+        ok = call(blocks[0])
+        return all([ok, *(job.result() for job in rest)])
+
+
+_pools = {}
+
+
+def _pool(workers):
+    """A thread pool of ``workers`` threads, kept for the process."""
+    if workers not in _pools:
+        _pools[workers] = ThreadPoolExecutor(workers, thread_name_prefix="fused-loop")
+    return _pools[workers]
+
+
+def io_pass(columns, outs, flags, *, threads=1):
+    """The memory bound of the unit's I/O: one pass that reads every input column once and
+    writes the three outputs and the flags once, with no arithmetic to speak of (numba;
+    NumPy's exclusive-or passes where numba is missing). The arguments are those of
+    :meth:`LoopProgram.run`."""
+    if numba_version() is None:
+        for j, out in enumerate(outs):
+            np.copyto(out, columns[j], casting="unsafe")
+            for column in columns[j + 3::3]:
+                np.bitwise_xor(out, column, out=out, casting="unsafe")
+        np.bitwise_and(columns[0], 7, out=flags, casting="unsafe")
+        return
+    key = len(columns)
+    if key not in _io_loops:
+        _io_loops[key] = _Loop(_io_source(key), f"<io pass {key}>", {})
+    loop = _io_loops[key]
+    loop.run((*columns, *outs, flags), threads, lambda args: loop.kernel(*args) or True)
+
+
+_io_loops = {}
+
+
+def _narrow(expr, lo, hi):
+    """``expr`` kept as int32 where its range ``lo .. hi`` fits."""
+    return f"np.int32({expr})" if -(1 << 31) <= lo and hi < 1 << 31 else expr
 
 
 class LoopProgram:
@@ -153,15 +250,10 @@ class LoopProgram:
         fmt = config.in_format
         self.source, tables = loop_source(graph, clip=len(family_of(config).inputs),
                                           clip_range=(fmt.min_code, fmt.max_code))
-        scope = {"np": np, **tables}
-        exec(compile(self.source, f"<fused loop {graph.name}>", "exec"), scope)
-        self.python = scope["loop"]
+        self._loop = _Loop(self.source, f"<fused loop {graph.name}>", tables, jit=jit)
+        self.python = self._loop.python
+        self._kernel = self._loop.kernel
         self.failed = None
-        if jit:
-            import numba
-            self._kernel = numba.njit(cache=False, nogil=True)(self.python)
-        else:
-            self._kernel = self.python
 
     def run(self, columns, outs, flags, *, threads=1):
         """Run the loop on every vector.
@@ -181,26 +273,9 @@ class LoopProgram:
         """
         if self.failed is not None:
             return False
-        count = len(flags)
-        threads = _threads(threads, count)
-        args = (*columns, *outs, flags)
-        if threads == 1:
-            return self._call(args)
-        edges = [count * k // threads for k in range(threads + 1)]
-        blocks = [[x[edges[k]:edges[k + 1]] for x in args] for k in range(threads)]
-        # The first block compiles (where this argument type is new): the others run after
-        # it, beside each other, each without the GIL.
-        if not self._call(blocks[0], compile_only=True):
-            return False
-        with ThreadPoolExecutor(threads - 1) as pool:
-            rest = [pool.submit(self._call, block) for block in blocks[1:]]
-            ok = self._call(blocks[0])
-            return all([ok, *(job.result() for job in rest)])
+        return self._loop.run((*columns, *outs, flags), threads, self._call)
 
-    def _call(self, args, *, compile_only=False):
-        if compile_only:
-            # A run on no vectors compiles the loop for these argument types.
-            args = [x[:0] for x in args]
+    def _call(self, args):
         try:
             self._kernel(*args)
         except Exception as error:
@@ -224,7 +299,6 @@ def _is_compile_error(error):
 
 def _threads(threads, count):
     """Worker threads for ``count`` vectors: at least 1, at most one per 4096 vectors."""
-    import os
     if threads is None:
         threads = THREADS or os.cpu_count() or 1
     if not isinstance(threads, int) or isinstance(threads, bool) or threads < 1:

@@ -359,17 +359,31 @@ class _RomIndex(Operation):
         if p["key"] == "window":
             shift, w, low, top = p["shift"], p["fraction_bits"], p["low"], p["entries"] - 1
             return [f"{out[2]} = ({key} >> {shift - w}) & {(1 << w) - 1}",
-                    f"{r} = {key} >> {shift}",
-                    f"{out[1]} = int({r} < {low}) | int({r} > {top})",
-                    f"{r} = min(max({r}, {low}), {top})"]
-        # The family's index as a table of (address << 1 | pole) on the key's high bits.
-        shift, base, table = consts["key_table"](graph, node)
-        consts[f"keys_{r}"] = table
+                    f"{r}_k = {key} >> {shift}",
+                    f"{out[1]} = int({r}_k < {low}) | int({r}_k > {top})",
+                    f"{r} = min(max({r}_k, {low}), {top})"]
+        # The family's index as a table on the key's high bits: each word holds the pole,
+        # the address above it and, above those, the word of each ROM read at the address
+        # (one load for all; the ``rom`` nodes read their field, ``consts["fused_roms"]``).
+        shift, base, words = consts["key_table"](graph, node)
+        words = words.astype(np.int64)
+        address, offset = words >> 1, 1 + int(p["entries"] - 1).bit_length()
+        fused = consts.setdefault("fused_roms", {})
+        for rom in graph.consumers(node.outputs[0]):
+            if rom.op != "rom":
+                continue
+            table = np.asarray(rom.params["table"], dtype=np.int64)
+            low, width = int(table.min()), int(table.max() - table.min()).bit_length()
+            if offset + width <= 63:
+                words |= (table[address] - low) << offset
+                fused[rom.name] = (f"{r}_w", offset, width, low)
+                offset += width
+        consts[f"keys_{r}"] = words.astype(np.int32 if offset <= 31 else np.int64)
         index = f"{key} >> {shift}" if shift else key
         index = f"({index}) - {base}" if base > 0 else f"({index}) + {-base}" if base else index
-        return [f"{r} = np.int64(keys_{r}[{index}])",
-                f"{out[1]} = {r} & 1",
-                f"{r} = {r} >> 1"]
+        return [f"{r}_w = np.int64(keys_{r}[{index}])",
+                f"{out[1]} = {r}_w & 1",
+                f"{r} = ({r}_w >> 1) & {(1 << (int(p['entries'] - 1).bit_length())) - 1}"]
 
     def count(self, node, count):
         count["index"] += 1
@@ -393,6 +407,12 @@ class _Rom(Operation):
         return [f"{r} = np.take(table_{r}, {args[0]}, out={o})"]
 
     def scalar(self, graph, node, p, args, out, consts):
+        fused = consts.get("fused_roms", {}).get(node.name)
+        if fused is not None:
+            # The field of the key's table word (the rom_index's) that holds this ROM's word.
+            word, offset, width, low = fused
+            return [f"{out[0]} = (({word} >> {offset}) & {(1 << width) - 1})"
+                    + (f" + {low}" if low else "")]
         table = np.asarray(p["table"], dtype=np.int64)
         narrow = np.int32 if -2 ** 31 <= table.min() and table.max() < 2 ** 31 else np.int64
         consts[f"table_{out[0]}"] = table.astype(narrow)

@@ -302,6 +302,6 @@ def test_the_loop_is_one_pass_over_the_graph():
     source = compiled.LoopProgram(preset("floor"), jit=False).source
     assert source.count("for i in") == 1
     body = source.split("for i in", 1)[1]
-    assert "np." not in body.replace("np.int64(", "")
+    assert "np." not in body.replace("np.int64(", "").replace("np.int32(", "")
     assert f"flags[i] = " in body and body.count("o0[i] = ") == 1
     assert all(op in OPERATIONS for op in {n.op for n in datapath(preset("floor")).nodes})
