@@ -19,6 +19,17 @@ TICK_S = 0.5
 tqdm.monitor_interval = 0
 
 
+class _Bar(tqdm):
+    """A tqdm bar that Ctrl-C may interrupt while it is being made: tqdm's ``__del__`` reads
+    attributes its ``__init__`` sets only part way through, so a bar interrupted before them
+    printed "Exception ignored in: tqdm.__del__" and a traceback after the command's one
+    "interrupted" line. Such a half-made bar has nothing to close."""
+
+    def __del__(self):
+        if "disable" in vars(self):
+            super().__del__()
+
+
 def add_quiet_argument(parser):
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="no progress bar on stderr (one is shown only where stderr is a "
@@ -32,7 +43,7 @@ def _hidden(args):
 def progress(args, *, total, desc, unit="run"):
     """A bar of ``total`` steps; call ``update(1)`` after each and close it (or use it in a
     ``with`` block)."""
-    return tqdm(total=total, desc=desc, unit=unit, disable=_hidden(args), leave=False,
+    return _Bar(total=total, desc=desc, unit=unit, disable=_hidden(args), leave=False,
                 file=sys.stderr, dynamic_ncols=True)
 
 
@@ -40,7 +51,7 @@ def progress(args, *, total, desc, unit="run"):
 def busy(args, desc):
     """A line for one long call that reports no steps of its own (the simulation, the
     budget's measurement): ``desc`` and the time elapsed, redrawn every :data:`TICK_S`."""
-    bar = tqdm(total=None, desc=desc, bar_format="{desc}: {elapsed} elapsed",
+    bar = _Bar(total=None, desc=desc, bar_format="{desc}: {elapsed} elapsed",
                disable=_hidden(args), leave=False, file=sys.stderr)
     stop = threading.Event()
     ticker = None

@@ -119,3 +119,28 @@ def test_ctrl_c_at_any_moment_is_one_line_and_130(marker, delay):
             if not line.startswith("import time:")]
     assert child.returncode == 130, said
     assert len(said) == 1 and re.fullmatch(r"tangent-unit( simulate)?: interrupted", said[0]), said
+
+
+def test_ctrl_c_while_a_bar_is_made_leaves_no_traceback(monkeypatch):
+    """Ctrl-C that lands inside tqdm's ``__init__``, before it sets ``disable``, made the
+    half-made bar's ``__del__`` print "Exception ignored in: tqdm.__del__" and a traceback
+    after the one "interrupted" line (seen once in 60 SIGINTs at random moments of
+    ``simulate`` on a loaded machine). Planted here: the interrupt at tqdm's first call."""
+    import argparse
+    import gc
+    import tqdm.std
+    from tangent_unit.commands._progress import busy, progress
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(tqdm.std, "DisableOnWriteError", interrupt)
+    unraisable = []
+    monkeypatch.setattr(sys, "unraisablehook", unraisable.append)
+    args = argparse.Namespace(quiet=True)
+    with pytest.raises(KeyboardInterrupt):
+        progress(args, total=3, desc="x")
+    with pytest.raises(KeyboardInterrupt):
+        with busy(args, "y"):
+            pass
+    gc.collect()
+    assert unraisable == []
