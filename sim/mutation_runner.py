@@ -234,8 +234,9 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, own=True,
     root = Path(root or repository_root())
     files = source_files(root)
     plans = [tests_of(m, selection, own=own) for m in mutants]
-    # The unmutated tree must pass every test a mutant's verdict rests on.
-    union = tuple(dict.fromkeys([*selection, *(t for plan in plans for t in plan)]))
+    # The unmutated tree must pass every test a mutant's verdict rests on (with no mutant,
+    # the selection: the run then checks the tree alone).
+    union = tuple(dict.fromkeys(t for plan in plans for t in plan)) or tuple(selection)
     missing = [test for test in union if not (root / test.split("::")[0]).exists()]
     if missing:
         raise ToolError(f"the test selection names {', '.join(missing)}, which {root} does "
