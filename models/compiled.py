@@ -32,6 +32,11 @@ __all__ = ["LoopProgram", "loop_for", "loop_source", "key_table", "numba_version
 FALLBACK_LINE = ("tangent-unit: numba is not installed: the compiled model runs as the "
                  "NumPy evaluator (bit for bit the same, about 10 times slower)")
 
+#: The largest table the loop reads as a constant: numba freezes a global array of up to
+#: 10**6 bytes into the compiled code (a larger one is read through a pointer that a store
+#: may alias, and the loop does not vectorize).
+TABLE_BYTES = 10 ** 6
+
 #: The largest key table :func:`key_table` makes (entries).
 MAX_KEY_TABLE = 1 << 20
 
@@ -58,11 +63,14 @@ def numba_version():
 
 
 def key_table(graph, node):
-    """The table a ``rom_index`` node's scalar form reads: ``(shift, base, table)``, where
-    ``table[(key >> shift) - base]`` is ``address << 1 | pole`` of the key (the family's
+    """The table a ``rom_index`` node's scalar form reads: ``(shift, base, table, magnitude)``,
+    where ``table[(k >> shift) - base]`` is ``address << 1 | pole`` of the key (the family's
     :meth:`~models.families.DatapathFamily.rom_address`, which reads only ``key >> shift``:
-    its :meth:`~models.families.DatapathFamily.rom_key_shift`), for every key code the
-    graph's range allows; int16 where the words fit, else int32.
+    its :meth:`~models.families.DatapathFamily.rom_key_shift`) for every key code the
+    graph's range allows, ``k`` the key or, where ``magnitude`` (the words of every key and
+    of its negation are the same, checked on each: |Ny|'s index), its absolute value (half
+    the table; numba freezes a table of up to 1 MB into the loop, where no store aliases
+    it); int16 where the words fit, else int32.
 
     Raises
     ------
@@ -80,8 +88,18 @@ def key_table(graph, node):
     keys = np.arange(base, top + 1, dtype=np.int64) << shift
     address, pole = family.rom_address(keys.copy(), config)
     words = (address.astype(np.int64) << 1) | (0 if pole is None else pole.astype(np.int64))
+    magnitude = False
+    if shift == 0 and base < 0 < top:
+        # A table on |key| where it is the same: the words of -lo .. -1 equal those of
+        # 1 .. |lo| (found by the family's index on |lo|, which may be past hi).
+        side = np.arange(0, max(-base, top) + 1, dtype=np.int64)
+        s_address, s_pole = family.rom_address(side.copy(), config)
+        s_words = (s_address.astype(np.int64) << 1) | \
+            (0 if s_pole is None else s_pole.astype(np.int64))
+        if np.array_equal(s_words[np.abs(keys)], words):
+            magnitude, base, words = True, 0, s_words
     narrow = np.int16 if words.max() < 1 << 15 else np.int32
-    return shift, base, words.astype(narrow)
+    return shift, base, words.astype(narrow), magnitude
 
 
 def loop_source(graph, *, clip=0, clip_range=(0, 0)):
@@ -107,7 +125,7 @@ def loop_source(graph, *, clip=0, clip_range=(0, 0)):
     that the compiler may run its operations 16 lanes wide.
     """
     var = {value: f"v{k}" for k, value in enumerate(graph.values)}
-    consts = {"key_table": key_table}
+    consts = {"key_table": key_table, "table_bytes": TABLE_BYTES}
     inputs = graph.inputs
     body = []
     names = [var[node.outputs[0]] for node in inputs]
@@ -173,21 +191,38 @@ class _Loop:
 
     def run(self, args, threads, call):
         """``call(args)`` on each of ``threads`` contiguous blocks of the vectors (the last
-        argument's length)."""
+        argument's length), each in calls of at most :data:`BLOCK` vectors."""
         count = len(args[-1])
         threads = _threads(threads, count)
         if threads == 1:
-            return call(args)
+            return _blocks(call, args, 0, count)
         edges = [count * k // threads for k in range(threads + 1)]
-        blocks = [[x[edges[k]:edges[k + 1]] for x in args] for k in range(threads)]
         # A run on no vectors compiles the loop for these argument types first: the blocks
         # then run beside each other, each without the GIL.
         if not call([x[:0] for x in args]):
             return False
         pool = _pool(threads - 1)
-        rest = [pool.submit(call, block) for block in blocks[1:]]
-        ok = call(blocks[0])
+        rest = [pool.submit(_blocks, call, args, edges[k], edges[k + 1])
+                for k in range(1, threads)]
+        ok = _blocks(call, args, edges[0], edges[1])
         return all([ok, *(job.result() for job in rest)])
+
+
+#: The most vectors of one call of a compiled loop: measured, the vectorized loop of
+#: ``floor`` ran at a third of its speed on one call of more than about 2,000,000 (the
+#: others lose nothing in calls of this size).
+BLOCK = 1 << 20
+
+
+def _blocks(call, args, start, stop):
+    """``call`` on ``args[start:stop]`` in blocks of at most :data:`BLOCK` vectors."""
+    if start == 0 and stop - start <= BLOCK and stop == len(args[-1]):
+        return call(args)
+    for low in range(start, stop, BLOCK):
+        high = min(low + BLOCK, stop)
+        if not call([x[low:high] for x in args]):
+            return False
+    return True
 
 
 _pools = {}

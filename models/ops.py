@@ -365,20 +365,26 @@ class _RomIndex(Operation):
         # The family's index as a table on the key's high bits: each word holds the pole,
         # the address above it and, above those, the word of each ROM read at the address
         # (one load for all; the ``rom`` nodes read their field, ``consts["fused_roms"]``).
-        shift, base, words = consts["key_table"](graph, node)
-        words = words.astype(np.int64)
-        address, offset = words >> 1, 1 + int(p["entries"] - 1).bit_length()
-        fused = consts.setdefault("fused_roms", {})
+        shift, base, words, magnitude = consts["key_table"](graph, node)
+        packed = words.astype(np.int64)
+        address, offset = packed >> 1, 1 + int(p["entries"] - 1).bit_length()
+        fused = {}
         for rom in graph.consumers(node.outputs[0]):
             if rom.op != "rom":
                 continue
             table = np.asarray(rom.params["table"], dtype=np.int64)
             low, width = int(table.min()), int(table.max() - table.min()).bit_length()
             if offset + width <= 63:
-                words |= (table[address] - low) << offset
+                packed |= (table[address] - low) << offset
                 fused[rom.name] = (f"{r}_w", offset, width, low)
                 offset += width
-        consts[f"keys_{r}"] = words.astype(np.int32 if offset <= 31 else np.int64)
+        packed = packed.astype(np.int32 if offset <= 31 else np.int64)
+        if packed.nbytes <= consts.get("table_bytes", packed.nbytes):
+            # Small enough for the loop's constants (else the ROMs keep their own tables).
+            words = packed
+            consts.setdefault("fused_roms", {}).update(fused)
+        consts[f"keys_{r}"] = words
+        key = f"abs({key})" if magnitude else key
         index = f"{key} >> {shift}" if shift else key
         index = f"({index}) - {base}" if base > 0 else f"({index}) + {-base}" if base else index
         return [f"{r}_w = np.int64(keys_{r}[{index}])",

@@ -181,10 +181,11 @@ def test_the_key_table_is_the_familys_index():
         graph = datapath(config)
         node = next(n for n in graph.nodes if n.op == "rom_index")
         key = graph.values[node.inputs[0]]
-        shift, base, table = compiled.key_table(graph, node)
+        shift, base, table, magnitude = compiled.key_table(graph, node)
+        assert magnitude == (name != "nxz")        # |Ny|'s index: a table on |Ny|
         keys = np.unique(np.r_[key.lo, key.hi, rng.integers(key.lo, key.hi + 1, 200000)])
         address, pole = family_of(config).rom_address(keys.copy(), config)
-        words = table[(keys >> shift) - base].astype(np.int64)
+        words = table[((np.abs(keys) if magnitude else keys) >> shift) - base].astype(np.int64)
         np.testing.assert_array_equal(words >> 1, address)
         np.testing.assert_array_equal(words & 1, np.zeros_like(keys) if pole is None else pole)
 

@@ -66,11 +66,24 @@ def test_model_bench_json(tmp_path, capsys):
     assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs",
                  f"paper,{path}", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert [r["config"] for r in data["rows"]] == ["paper"] * 4 + ["mine"] * 4 + ["float64"]
+    threads = list(dict.fromkeys((1, data["cores"])))
+    loops = [f"compiled loop, {k} core{'s' * (k > 1)}" for k in threads]
+    assert [(r["config"], r["variant"]) for r in data["rows"]] == [
+        *((name, v) for name in ("paper", "mine") for v in (*loops, "NumPy evaluator")),
+        ("float32", "float32 NumPy, formula (9)"),
+        *(("bound 6xint16", f"memory bound, 19 B a vector, {k} core{'s' * (k > 1)}")
+          for k in threads)]
     assert all(r["vectors_per_s"] > 0 for r in data["rows"]) and data["rows"][0]["ratio"] == 1
+    # One entry a configuration: every rate and the ratios.
+    assert [e["config"] for e in data["configs"]] == ["paper", "mine"]
+    paper = data["configs"][0]
+    assert paper["engine"] == "compiled" and paper["compiled_1"] > paper["numpy"] > 0
+    assert paper["compiled_1_over_bound"] == paper["compiled_1"] / paper["bound_1"]
+    assert {"float32", "float32_over_numpy", f"bound_{threads[-1]}"} <= set(paper)
     assert main(["model-bench", "--vectors", "20000", "--repeat", "1", "--configs",
                  "paper"]) == 0
-    assert "Mvec/s" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "Mvec/s" in out and out.splitlines()[2].startswith("paper ")
 
 
 def test_model_bench_usage_errors(capsys):

@@ -3,6 +3,7 @@
 import importlib.metadata
 import io
 import json
+import os
 from pathlib import Path
 import sys
 import tomllib
@@ -30,7 +31,9 @@ def test_version_is_the_package_version(capsys):
 
 BENCH = ["model-bench", "--vectors", "2000", "--repeat", "1", "--configs", "paper", "--json"]
 RUNS = [
-    (BENCH, "| 0/5 ["),
+    # paper: the compiled loop on 1 core and on every core, the NumPy evaluator; float32;
+    # the memory bound on 1 core and on every core (one each on a machine of one core).
+    (BENCH, f"| 0/{6 if (os.cpu_count() or 1) > 1 else 4} ["),
     (["simulate", "--vectors", "5", "--json"], "simulating 5 vectors"),
     (["budget", "--random", "1000", "--json"], "measuring the error budget"),
 ]
