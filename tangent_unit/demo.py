@@ -236,16 +236,21 @@ def render_html(summary, *, budget, stress, bench, scenes):
         style = f' style="width:{width}"' if width else ""
         return f'<img src="{html.escape(path)}" alt="{html.escape(alt)}"{style}>'
 
-    def figure(folder, name):
+    def figure(folder, name, tile=None):
         """A scene's picture with its caption (what it is: scenes.report.FILES); the heat
-        map's with its scale."""
-        caption = html.escape(FILES[name])
+        map's with its scale, the RTL tile's with where it is in the picture."""
+        # The scene folder numbers its pictures (i) to (iv); the report shows four of its
+        # five (not formula.png), so a number here would skip one.
+        caption = html.escape(re.sub(r"^\([ivx]+\) ", "", FILES[name]))
         if name == "heat.png":
             # The ramp of scenes.images.heat_map: red at a third of HEAT_LIMIT, yellow at two
             # thirds, white at the limit.
             caption += (f"<div class='scale'></div><div class='ticks'><span>0</span>"
                         f"<span>{HEAT_LIMIT / 3:.3g}</span><span>{2 * HEAT_LIMIT / 3:.3g}</span>"
                         f"<span>{HEAT_LIMIT}+ levels</span></div>")
+        if name == "rtl-tile.png" and tile:
+            caption += (f": the {tile['size']} x {tile['size']} pixels from row "
+                        f"{tile['row']}, column {tile['column']}")
         return (f"<figure>{img(f'{folder}/{name}', FILES[name])}"
                 f"<figcaption>{caption}</figcaption></figure>")
 
@@ -257,7 +262,7 @@ def render_html(summary, *, budget, stress, bench, scenes):
             f"{s['psnr_db']:.1f} dB against the classic path, worst {s['worst_levels']} "
             f"levels; RTL tile {rtl.get('vectors', 0)} vectors, {rtl.get('mismatches', 0)} "
             f"mismatches</h3><div class='pictures'>"
-            + "".join(figure(f"scene-{name}", f) for f in
+            + "".join(figure(f"scene-{name}", f, rtl.get("tile")) for f in
                       ("classic.png", "model.png", "heat.png", "rtl-tile.png")) + "</div>")
         skip = s.get("skip") or {}
         if skip.get("available"):
@@ -275,6 +280,9 @@ def render_html(summary, *, budget, stress, bench, scenes):
         "table{border-collapse:collapse;font-size:12px}td,th{border:1px solid #ccc;"
         "padding:2px 5px}img{max-width:100%}pre{font-size:11px;overflow-x:auto}"
         ".pictures{display:flex;gap:8px}figure{flex:1;margin:0}figcaption{font-size:12px}"
+        # Every picture as wide as its column: the RTL tile (a part of the picture, 64
+        # pixels) was a thumbnail beside the others; its pixels stay square.
+        "figure img{width:100%;image-rendering:pixelated}"
         ".scale{height:10px;background:linear-gradient(to right,#000,#f00 33.3%,#ff0 66.7%,"
         "#fff);"
         "border:1px solid #999}.ticks{display:flex;justify-content:space-between}</style>",

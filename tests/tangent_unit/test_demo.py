@@ -190,7 +190,8 @@ def test_every_scene_picture_has_its_caption_and_the_heat_map_its_scale():
     the unit's, what the heat map's shades mean."""
     from tangent_unit.scenes.images import HEAT_LIMIT
     from tangent_unit.scenes.report import FILES
-    scene = {"psnr_db": 40.0, "worst_levels": 3, "rtl": {"vectors": 10, "mismatches": 0}}
+    scene = {"psnr_db": 40.0, "worst_levels": 3, "rtl": {
+        "vectors": 10, "mismatches": 0, "tile": {"column": 239, "row": 240, "size": 32}}}
     summary = {"seconds": {"total": 1.0}, "waveform": {"vectors": 1, "cycles": 2,
                                                        "mismatches": 0}}
     bench = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2] / "docs"
@@ -203,7 +204,14 @@ def test_every_scene_picture_has_its_caption_and_the_heat_map_its_scale():
                                            ("classic.png", "model.png", "heat.png",
                                             "rtl-tile.png")]
     for src, caption in figures:
-        assert caption.startswith(__import__("html").escape(FILES[src.split("/")[1]]))
+        # The scene folder's numbers (i) to (iv) left out: the report shows four of its five.
+        text = re.sub(r"^\([ivx]+\) ", "", FILES[src.split("/")[1]])
+        assert caption.startswith(__import__("html").escape(text))
+        assert not caption.startswith("(")
+    # Every picture as wide as its column (the 64-pixel RTL tile was a thumbnail).
+    assert "figure img{width:100%;image-rendering:pixelated}" in page
+    assert dict(figures)["scene-paper/rtl-tile.png"].endswith(
+        ": the 32 x 32 pixels from row 240, column 239")
     heat = dict(figures)["scene-paper/heat.png"]
     assert "class='scale'" in heat and f"{HEAT_LIMIT}+ levels" in heat
 
