@@ -59,7 +59,8 @@ def board_config(config, *, timing="closed"):
     if timing == config.timing:
         return config
     if timing == "closed":
-        return config.replace(name=f"{config.name}-closed", timing="closed")
+        from tangent_unit.models.config import closed_form
+        return closed_form(config)
     return config.replace(timing=timing)
 
 

@@ -2,7 +2,7 @@
 benchmark's hardware side): each preset as its schedule is drawn, and its timing-closed form.
 """
 
-from tangent_unit.models.config import PRESETS
+from tangent_unit.models.config import PRESETS, closed_form
 
 __all__ = ["doc_configs"]
 
@@ -15,5 +15,5 @@ def doc_configs(presets=tuple(PRESETS)):
         config = PRESETS[name]
         out.append(config)
         if config.timing != "closed":
-            out.append(config.replace(name=f"{name}-closed", timing="closed"))
+            out.append(closed_form(config))
     return out

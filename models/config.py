@@ -30,7 +30,7 @@ from .axes import AXES
 from .families import family_of, r_sources
 from .fixed import FixedFormat, ROUNDINGS
 
-__all__ = ["Config", "PRESETS", "preset", "ROM_INDEXES", "ROM_VALUES",
+__all__ = ["Config", "PRESETS", "preset", "preset_names", "closed_form", "CLOSED_SUFFIX", "ROM_INDEXES", "ROM_VALUES",
            "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "SKIPS", "FRAMES", "CONFIG_VERSION"]
 
 #: ``"uniform"``: index = |Ny| with its low bits dropped (``index_rounding``), entries at
@@ -366,10 +366,44 @@ def _presets():
 PRESETS = Registry("configuration", loader=_presets, each=True)
 
 
+#: A preset's name with this after it is its timing-closed form (:func:`closed_form`).
+CLOSED_SUFFIX = "-closed"
+
+
+def closed_form(config):
+    """``config`` timing-closed (``timing = "closed"``: a register after every step, the DSP
+    blocks' own registers, an output buffer; the same bits), named ``NAME-closed``.
+
+    >>> closed_form(preset("paper")).name
+    'paper-closed'
+    """
+    return config.replace(name=f"{config.name}{CLOSED_SUFFIX}", timing="closed")
+
+
+def preset_names():
+    """Every name :func:`preset` takes: each preset as drawn, then its timing-closed form.
+
+    >>> preset_names()[:4]
+    ['paper', 'paper-closed', 'paper-ii2', 'paper-ii2-closed']
+    """
+    return [n for name in PRESETS for n in (name, name + CLOSED_SUFFIX)]
+
+
 def preset(name):
-    """The preset called ``name``.
+    """The preset called ``name``, or the timing-closed form of one (``NAME-closed``).
 
     >>> preset("paper").schedule
     'figure2'
+    >>> preset("paper-closed").timing
+    'closed'
     """
-    return PRESETS.lookup(name)
+    if isinstance(name, str) and name.endswith(CLOSED_SUFFIX):
+        base = name[:-len(CLOSED_SUFFIX)]
+        if base in PRESETS:
+            return closed_form(PRESETS[base])
+    if isinstance(name, str) and name in PRESETS:
+        return PRESETS[name]
+    from .errors import UnknownName
+    raise UnknownName(f"unknown configuration {name!r}; expected one of {', '.join(PRESETS)}, "
+                      f"each also as NAME{CLOSED_SUFFIX} (its timing-closed form)"
+                      + did_you_mean(name, preset_names()))

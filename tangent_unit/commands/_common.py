@@ -5,7 +5,7 @@ import json
 import os
 
 from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
-from tangent_unit.models.config import Config, PRESETS, preset
+from tangent_unit.models.config import CLOSED_SUFFIX, Config, PRESETS, preset, preset_names
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.files import atomic_write
 
@@ -49,8 +49,9 @@ def add_config_argument(parser, *, default="paper", baseline=False, default_help
     names = ", ".join([*PRESETS, *(CLASSIC_PRESETS if baseline else ())])
     parser.add_argument(
         "--config", default=default, metavar="NAME|FILE.json", action=_ConfigAction,
-        help=f"a preset ({names}) or a configuration JSON file (default: "
-             f"{default_help or default})")
+        help=f"a preset ({names}; each preset's timing-closed form as NAME{CLOSED_SUFFIX}, "
+             f"`tangent-unit config --list` lists them) or a configuration JSON file "
+             f"(default: {default_help or default})")
     parser.set_defaults(_config_given=False, _baseline=baseline, _baseline_only=False)
 
 
@@ -121,9 +122,9 @@ def resolve_config(name, parser, *, baseline=False, baseline_only=False):
             return _buildable(Config.from_json(text))
         except ValueError as error:     # from_json's JSON check, from_dict's UserErrors
             raise UserError(f"{name}: {error}") from None
-    if name not in PRESETS and os.path.isfile(name):
-        parser.error(f"{name!r} is not a preset name ({', '.join(PRESETS)}); configuration "
-                     f"files must end in .json")
+    if name not in preset_names() and os.path.isfile(name):
+        parser.error(f"{name!r} is not a preset name ({', '.join(PRESETS)}, each also as "
+                     f"NAME{CLOSED_SUFFIX}); configuration files must end in .json")
     try:
         return preset(name)
     except ValueError as error:

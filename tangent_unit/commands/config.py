@@ -1,4 +1,5 @@
-"""``tangent-unit config``: show a configuration as JSON, or the presets as a table.
+"""``tangent-unit config``: show a configuration as JSON, the presets as a table, or every
+name ``--config`` takes (``--list``).
 
 ``tangent-unit config --markdown`` writes the table in docs/config.md (a test checks that the
 file is what this command prints).
@@ -6,11 +7,11 @@ file is what this command prints).
 
 from dataclasses import fields
 
-from tangent_unit.models.config import Config, PRESETS
+from tangent_unit.models.config import Config, PRESETS, preset, preset_names
 from tangent_unit.models.families import FAMILIES, r_sources
 from ._common import add_config_argument, config_from_args, print_json, refuse_together
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["add_arguments", "run", "list_lines"]
 
 #: What each field means, for the table (a test checks every field has a line).
 FIELD_HELP = {
@@ -51,6 +52,27 @@ def add_arguments(parser):
     add_config_argument(parser)
     parser.add_argument("--markdown", action="store_true",
                         help="print every preset, field by field, as a Markdown table")
+    parser.add_argument("--list", action="store_true",
+                        help="list every name --config takes: each preset as drawn and its "
+                             "timing-closed form (NAME-closed), a line each")
+
+
+def list_lines():
+    """One line per name :func:`~models.config.preset` takes: the name, its timing, its
+    schedule and multipliers.
+
+    >>> list_lines()[1].split()
+    ['paper-closed', 'timing-closed', 'figure2', 'on', '5', 'multipliers']
+    """
+    names = preset_names()
+    width = max(map(len, names))
+    lines = []
+    for name in names:
+        c = preset(name)
+        timing = "timing-closed" if c.timing == "closed" else "as drawn"
+        lines.append(f"{name.ljust(width)}  {timing.ljust(13)}  {c.schedule} on "
+                     f"{c.multipliers} multipliers")
+    return lines
 
 
 def render_markdown():
@@ -70,7 +92,11 @@ def render_markdown():
 
 def run(args):
     refuse_together(args, "--markdown", args.markdown, [("--config", args._config_given)])
-    if args.markdown:
+    refuse_together(args, "--list", args.list, [("--config", args._config_given),
+                                                ("--markdown", args.markdown)])
+    if args.list:
+        print("\n".join(list_lines()))
+    elif args.markdown:
         print(render_markdown(), end="")
     else:
         print_json(config_from_args(args).to_dict())

@@ -104,7 +104,8 @@ def test_minimax_last_cell_needs_more_integer_bits():
 def test_unknown_preset():
     with pytest.raises(ValueError, match=r"^unknown configuration 'papr'; expected one of "
                                          r"paper, paper-ii2, paper-pipelined, accurate, nxz, "
-                                         r"cheap, wide, floor, paper-asset, floor-asset; "
+                                         r"cheap, wide, floor, paper-asset, floor-asset, each "
+                                         r"also as NAME-closed \(its timing-closed form\); "
                                          r"did you mean 'paper'\?$"):
         preset("papr")
 

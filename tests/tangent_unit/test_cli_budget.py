@@ -40,7 +40,8 @@ def test_budget_table(capsys):
      "tangent-unit budget: error: --bands must be numbers separated by commas, not 'half'"),
     (["budget", "--config", "nope"],
      "tangent-unit budget: error: unknown configuration 'nope'; expected one of paper, "
-     "paper-ii2, paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset"),
+     "paper-ii2, paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset, "
+     "each also as NAME-closed (its timing-closed form)"),
 ])
 def test_budget_usage_errors(argv, message, capsys):
     assert usage_error(argv, capsys).endswith(message)

@@ -68,7 +68,7 @@ def test_a_configuration_file_without_json_is_named_as_such(tmp_path, monkeypatc
     (tmp_path / "mine").write_text("{}")
     assert usage_error(["rom", "--config", "mine"], capsys) == (
         "tangent-unit rom: error: 'mine' is not a preset name (paper, paper-ii2, "
-        "paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset); configuration files must end in .json")
+        "paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset, each also as NAME-closed); configuration files must end in .json")
 
 
 def test_a_refused_rtl_configuration_is_one_line_in_simulate(tmp_path, capsys):

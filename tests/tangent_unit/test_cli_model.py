@@ -37,7 +37,8 @@ def test_model_config_file(tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["model", "--config", "nope", "IN", "OUT.npz"],
      "tangent-unit model: error: unknown configuration 'nope'; expected one of paper, "
-     "paper-ii2, paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset"),
+     "paper-ii2, paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset, "
+     "each also as NAME-closed (its timing-closed form)"),
     (["model", "IN", "OUT.np"], "tangent-unit model: error: OUT must end in .npz, not 'OUT.np'"),
 ])
 def test_usage_errors_exit_2(argv, message, capsys):

@@ -69,7 +69,8 @@ def test_rom_unwritable_output_fails_in_one_line(tmp_path, capsys):
 def test_rom_unknown_config_is_a_usage_error(capsys):
     assert usage_error(["rom", "--config", "papr"], capsys) == (
         f"tangent-unit rom: error: unknown configuration 'papr'; expected one of "
-        f"{', '.join(PRESETS)}; did you mean 'paper'?")
+        f"{', '.join(PRESETS)}, each also as NAME-closed (its timing-closed form); did you "
+        f"mean 'paper'?")
 
 
 def test_doc_table_matches_the_code(capsys):

@@ -51,7 +51,7 @@ def test_a_failing_run_says_why_in_one_line(monkeypatch, capsys):
     (["--vectors", "0"], "--vectors must be at least 1, not 0"),
     (["--stall", "1"], "--stall must be a probability in [0, 1), not 1.0"),
     (["--config", "papr"], "unknown configuration 'papr'; expected one of paper, paper-ii2, "
-                           "paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset; did you mean 'paper'?"),
+                           "paper-pipelined, accurate, nxz, cheap, wide, floor, paper-asset, floor-asset, each also as NAME-closed (its timing-closed form); did you mean 'paper'?"),
 ])
 def test_usage_errors_exit_2(argv, message, capsys):
     assert usage_error(["simulate", *argv], capsys) == (

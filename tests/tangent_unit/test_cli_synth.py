@@ -18,7 +18,7 @@ from tests.tangent_unit._cli import usage_error
     ([], "the following arguments are required: --target"),
     (["--target", "ecp5-25k", "--config", "papr"],
      "unknown configuration 'papr'; expected one of paper, paper-ii2, paper-pipelined, "
-     "accurate, nxz, cheap, wide, floor, paper-asset, floor-asset; did you mean 'paper'?"),
+     "accurate, nxz, cheap, wide, floor, paper-asset, floor-asset, each also as NAME-closed (its timing-closed form); did you mean 'paper'?"),
 ])
 def test_usage_errors(argv, message, capsys, monkeypatch):
     monkeypatch.setattr(flow_module, "run_tool", None)          # nothing may run
