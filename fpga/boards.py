@@ -28,6 +28,14 @@ def _ulx3s_25f():
     return ULX3S_25F_Platform()
 
 
+def _tangnano9k():
+    from amaranth_boards.tang_nano_9k import TangNano9kPlatform
+    # Amaranth 0.5's Gowin script calls nextpnr's old Gowin architecture; the family module
+    # says how nextpnr-himbaechel takes it.
+    from .families.gowin import himbaechel_platform
+    return himbaechel_platform(TangNano9kPlatform)()
+
+
 @dataclass(frozen=True)
 class Board:
     """One board.
@@ -85,6 +93,13 @@ BOARDS = Registry('board', {
         leds={"pass": ("led", 0), "fail": ("led", 1), "heartbeat": ("led", 7)},
         led_words={"pass": "LED D0", "fail": "LED D1", "heartbeat": "LED D7"},
         program="openFPGALoader -b ulx3s {bitstream}"),
+    "tangnano9k": Board(
+        name="tangnano9k", description="Sipeed Tang Nano 9K (Gowin GW1NR-LV9QN88PC6/I5, 27 MHz)",
+        platform=_tangnano9k, target="gowin-gw1nr9",
+        leds={"pass": ("led", 0), "fail": ("led", 1), "heartbeat": ("led", 5)},
+        led_words={"pass": "LED 0 (the first of the six)", "fail": "LED 1",
+                   "heartbeat": "LED 5 (the last)"},
+        program="openFPGALoader -b tangnano9k {bitstream}"),
 })
 
 

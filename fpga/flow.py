@@ -111,6 +111,7 @@ def _place(directory, target, files, dut, seed, *, what, timeout, synth=None):
            "netlist": read_json(os.path.join(directory, "netlist.json")),
            "yosys": stat.get("creator", "").split(" (")[0]}
     out["harness_cells"].pop(dut, None)
+    _write(directory, target.pnr_files)
     args = [*target.nextpnr_args, "--json", "netlist.json", "--seed", str(seed),
             "--timing-allow-fail", "--report", "report.json", "-l", "pnr.log", "-q"]
     status = run_tool(target.nextpnr, args, cwd=directory, log="pnr.log", timeout=timeout)

@@ -31,6 +31,9 @@ class Target:
         Device and package options of nextpnr.
     capacity : dict, resource -> int
         What the device holds; ``carry`` is absent where carries share the LUTs' cells.
+    pnr_files : dict, file name -> str
+        Files that ``nextpnr_args`` name, written beside the netlist of every placed design
+        (the harness's pin constraints, where the device's nextpnr needs them).
     """
 
     name: str
@@ -38,6 +41,7 @@ class Target:
     family: str
     nextpnr_args: tuple
     capacity: dict = field(hash=False)
+    pnr_files: dict = field(default_factory=dict, hash=False)
 
     @property
     def fpga_family(self):

@@ -20,7 +20,7 @@ def paper_runs(synth_cache):
     from tangent_unit.fpga import synthesize
     from tangent_unit.models.config import preset
     runs = {}
-    for name in ("ecp5-25k", "ice40-up5k"):
+    for name in ("ecp5-25k", "ice40-up5k", "gowin-gw1nr9"):
         with counting_tools() as calls:
             result = synthesize(preset("paper"), name, seed=1, cache_dir=synth_cache,
                                 shipped=False)

@@ -10,7 +10,7 @@ nothing else in the flow names it. The modules are imported on first use.
 >>> family("ice50")
 Traceback (most recent call last):
 ...
-tangent_unit.models.errors.UnknownName: unknown FPGA family 'ice50'; expected one of ice40, ecp5; did you mean 'ice40'?
+tangent_unit.models.errors.UnknownName: unknown FPGA family 'ice50'; expected one of ice40, ecp5, gowin; did you mean 'ice40'?
 """
 
 import importlib
@@ -26,7 +26,7 @@ def _load(*names):
 
 
 #: Every family, in the order ``--target`` lists their devices.
-FPGA_FAMILIES = Registry("FPGA family", loader=lambda: _load("ice40", "ecp5"))
+FPGA_FAMILIES = Registry("FPGA family", loader=lambda: _load("ice40", "ecp5", "gowin"))
 
 
 def family(name):

@@ -155,10 +155,12 @@ def test_a_recorded_run(name):
     assert placed == want["placed"]
     assert placed["dsp"] == {"used": 1, "available": spec.capacity["dsp"]}
     assert all(placed[r]["available"] == spec.capacity[r] for r in placed)
-    # nextpnr's log says what its report says.
+    # nextpnr's log (after packing) says what its report says, or less where placement adds
+    # cells of its own (Gowin: a pass-through LUT4 before a flip-flop that no LUT4 feeds).
     logged = log_utilisation(run["log"])
-    assert {r: (u["used"], u["available"]) for r, u in placed.items()} == \
-        {r: logged[spec.placed[r]] for r in placed}
+    assert {r: u["available"] for r, u in placed.items()} == \
+        {r: logged[spec.placed[r]][1] for r in placed}
+    assert all(logged[spec.placed[r]][0] <= u["used"] for r, u in placed.items())
     assert round(placed_fmax(run["report"]), 2) == want["fmax_mhz"]
     assert list(dsp_registration(run["netlist"], spec, prefix="dut.")) == \
         want["dsp_registration"]

@@ -160,3 +160,36 @@ def test_a_carry_takes_the_lut_positions_its_family_says(spec, lut):
     big = {**counts, "lut": 20000, "carry": 3000}
     over = _overflow(_unit_cost(big, ECP5), ECP5, {"report": {}})
     assert over == ["26000 LUT4 of 24288"]
+
+
+def test_gowin_readers_on_a_recorded_run():
+    """nextpnr-himbaechel-gowin's report of one registered 16 x 16 multiplier in the harness
+    (``data/families/gowin.json``): Yosys's Gowin cells, the placed LUT4s with nextpnr's
+    pass-through LUT4s before flip-flops, and a critical path in the harness's fabric (the
+    MULT18X18 is not timed)."""
+    import json
+    import pathlib
+    gowin = target("gowin-gw1nr9")
+    path = pathlib.Path(__file__).with_name("data") / "families" / "gowin.json"
+    run = json.loads(path.read_text(encoding="utf-8"))
+    cells = module_cells(run["stat"], "ceiling_mul")
+    assert count_resources(cells, gowin) == {"dsp": 1, "lut": 0, "carry": 0, "ff": 64,
+                                             "bram": 0}
+    harness = count_resources(module_cells(run["stat"], "harness"), gowin)
+    assert (harness["lut"], harness["ff"]) == (11, 76)            # LUT2 and LUT4 both count
+    logged = log_utilisation(run["log"])
+    assert logged["LUT4"] == (11, 8640) and logged["DFF"] == (140, 6480)
+    assert run["report"]["utilization"]["LUT4"] == {"used": 140, "available": 8640}
+    assert placed_fmax(run["report"]) == pytest.approx(371.33, abs=0.01)
+    assert dsp_registration(run["netlist"], gowin, prefix="dut.") == (0, 1)
+    path = critical_path(run["report"], run["netlist"], gowin)
+    assert path["through"] == [] and path["summary"].startswith("DFF harness.x0_")
+    assert count_resources({"MULT18X18": 4, "MULT9X9": 1, "LUT1": 2, "LUT3": 5,
+                            "MUX2_LUT5": 3, "ALU": 9, "DFFRE": 7, "DFF": 1, "SPX9": 1,
+                            "SDPB": 1}, gowin) == {"dsp": 5, "lut": 7, "carry": 9, "ff": 8,
+                                                   "bram": 2}
+
+
+def test_gowin_pass_through_luts_are_named_by_their_flip_flop():
+    from tangent_unit.fpga.reports import _short
+    assert _short("dut.unit.a_DFF_Q_3_passthrough_lut$") == "unit.a_DFF_Q_3"

@@ -7,15 +7,17 @@ from tests.fpga.runs import TOOLS_INSTALLED
 def test_targets_by_name():
     assert target("ice40-up5k").dsp_cell == "SB_MAC16"
     assert target("ecp5-25k").dsp_cell == "MULT18X18D"
-    assert set(TARGETS) == {"ice40-up5k", "ecp5-25k"}
+    assert target("gowin-gw1nr9").dsp_cell == "MULT18X18"
+    assert set(TARGETS) == {"ice40-up5k", "ecp5-25k", "gowin-gw1nr9"}
 
 
 def test_unknown_target():
     with pytest.raises(ValueError, match=r"^unknown target 'ecp5-85k'; expected one of "
-                                         r"ice40-up5k, ecp5-25k; did you mean 'ecp5-25k'\?$"):
+                                         r"ice40-up5k, ecp5-25k, gowin-gw1nr9; did you mean "
+                                         r"'ecp5-25k'\?$"):
         target("ecp5-85k")
     with pytest.raises(ValueError, match=r"^unknown target 'xc7'; expected one of "
-                                         r"ice40-up5k, ecp5-25k$"):
+                                         r"ice40-up5k, ecp5-25k, gowin-gw1nr9$"):
         target("xc7")
 
 
@@ -24,6 +26,9 @@ def test_capacity_names():
     assert (up5k.capacity["dsp"], up5k.capacity["lut"], up5k.capacity["bram"]) == (8, 5280, 30)
     ecp5 = target("ecp5-25k")
     assert (ecp5.capacity["dsp"], ecp5.capacity["lut"], ecp5.capacity["bram"]) == (28, 24288, 56)
+    gw1nr9 = target("gowin-gw1nr9")
+    assert gw1nr9.capacity == {"dsp": 20, "lut": 8640, "ff": 6480, "bram": 26}
+    assert gw1nr9.pnr_files["harness.cst"].count("IO_LOC") == 3
 
 
 def _coarse_of_the_help():

@@ -13,7 +13,8 @@ from tests.tangent_unit._cli import usage_error
 
 @pytest.mark.parametrize("argv, message", [
     (["--board", "ulx3s", "-o", "x"],
-     "unknown board 'ulx3s'; expected one of icebreaker, ulx3s-25f; did you mean "
+     "unknown board 'ulx3s'; expected one of icebreaker, ulx3s-25f, tangnano9k; did you "
+     "mean "
      "'ulx3s-25f'?"),
     (["--board", "icebreaker", "-o", "x", "--vectors", "0"],
      "argument --vectors: must be between 1 and 4294967295, not 0"),

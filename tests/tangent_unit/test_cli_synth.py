@@ -10,7 +10,8 @@ from tests.tangent_unit._cli import usage_error
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--target", "ecp5"], "unknown target 'ecp5'; expected one of ice40-up5k, ecp5-25k; "
+    (["--target", "ecp5"], "unknown target 'ecp5'; expected one of ice40-up5k, ecp5-25k, "
+                           "gowin-gw1nr9; "
                            "did you mean 'ecp5-25k'?"),
     (["--target", "ecp5-25k", "--seed", "0"],
      "`seed` must be an integer between 1 and 2147483647, not 0"),
