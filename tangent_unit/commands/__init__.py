@@ -29,13 +29,14 @@ HELP = {
                 "DIR/tangent_unit.vlt (Verilator -Wall waivers, each with its reason)"),
     "simulate": ("simulate the RTL on random unit vectors under random stalls and check every "
                  "output against the bit-exact model and the error budget"),
-    "synth": ("place and route the unit on an FPGA (ice40-up5k, ecp5-25k) in an out-of-context "
-              "harness: resources, Fmax against the multiplier and ROM ceilings, units and "
-              "vectors per second per chip (cached)"),
-    "board": ("build a self-test bitstream for a board (icebreaker, ulx3s-25f): an LFSR feeds the "
-              "unit, a CRC-32 of its outputs is checked against the model's, PASS/FAIL LEDs and "
-              "a heartbeat; DIR/selftest.bin or .bit and DIR/selftest-result.json (resources and "
-              "Fmax of the real place and route; cached)"),
+    "synth": ("place and route the unit on an FPGA (ice40-up5k, ecp5-25k, gowin-gw1nr9) in an "
+              "out-of-context harness: resources, Fmax against the multiplier and ROM "
+              "ceilings, units and vectors per second per chip (cached)"),
+    "board": ("build a self-test bitstream for a board (icebreaker, ulx3s-25f, tangnano9k): an "
+              "LFSR feeds the unit, a CRC-32 of its outputs is checked against the model's, "
+              "PASS/FAIL LEDs and a heartbeat; DIR/selftest.bin, .bit or .fs and "
+              "DIR/selftest-result.json (resources and Fmax of the real place and route; "
+              "cached)"),
     "bench": ("run time against error for every preset: error per |Ny| band beside the floor, "
               "hardware from place and route, model and simulator speeds; a table, JSON and "
               "Pareto pictures"),
