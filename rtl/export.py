@@ -133,17 +133,27 @@ def _check_directory(directory):
         raise UserError(str(error)) from None
 
 
-def write_export(config, directory):
+def write_export(config, directory, *, more=None):
     """Write the exported files of ``config`` into ``directory`` (created if missing), all or
-    nothing as far as a file system allows.
+    nothing as far as a file system allows; ``more``, a function of ``config`` that returns
+    further ``{file name: text}`` (:func:`rtl.package.package_files`), adds its files to the
+    same set.
 
     The directory is checked before anything is generated, and created only once the files
     are: a configuration the RTL refuses, or Ctrl-C while the Verilog is generated, leaves
-    no new folder. The four files are each written to a temporary name in ``directory``
+    no new folder. The files are each written to a temporary name in ``directory``
     and only then renamed into place (:func:`models.files.atomic_write_many`): a failure
     before the renames (a full disk, Ctrl-C) leaves the old set of files, or no folder where
     this call made it. The renames are four steps, not one: a crash between them (power
     loss, SIGKILL) can leave a mixed set; the JSON sheet's ``config`` says which it holds.
+
+    Parameters
+    ----------
+    config : Config
+    directory : str
+    more : callable or None
+        ``more(config)`` -> ``{file name: text}``, written after the export's own files; a
+        name of theirs is refused.
 
     Returns
     -------
@@ -158,6 +168,12 @@ def write_export(config, directory):
     """
     _check_directory(directory)
     files = export_files(config)
+    if more is not None:
+        extra = more(config)
+        clash = sorted(set(extra) & set(files))
+        if clash:
+            raise ValueError(f"`more` must not replace the export's own files: {clash[0]}")
+        files.update(extra)
     paths = [os.path.join(directory, name) for name in files]
     with output_directory(directory):
         atomic_write_many(dict(zip(paths, files.values())))

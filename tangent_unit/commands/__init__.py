@@ -25,8 +25,11 @@ HELP = {
     "stress": ("run the stress cases (pole, non-unit, extreme codes...) through the bit-exact "
                "model; the last line is the verdict (exit status 1 on FAIL)"),
     "verilog": ("export the unit as DIR/tangent_unit.v (lint-clean), DIR/tangent_unit_rom.hex, "
-                "DIR/tangent_unit.json (ports, formats, latency, initiation interval) and "
-                "DIR/tangent_unit.vlt (Verilator -Wall waivers, each with its reason)"),
+                "DIR/tangent_unit.json (ports, formats, latency, initiation interval), "
+                "DIR/tangent_unit.vlt (Verilator -Wall waivers, each with its reason) and "
+                "DIR/tangent_unit.core (FuseSoC: lint, sim and synthesis targets) with its "
+                "self-checking Icarus bench, vectors from the bit-exact model and a cocotb "
+                "bench"),
     "simulate": ("simulate the RTL on random unit vectors under random stalls and check every "
                  "output against the bit-exact model and the error budget"),
     "synth": ("place and route the unit on an FPGA (ice40-up5k, ecp5-25k, gowin-gw1nr9) in an "

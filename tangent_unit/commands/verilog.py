@@ -1,6 +1,9 @@
-"""``tangent-unit verilog``: export the unit as Verilog with its ROM file and a JSON sheet."""
+"""``tangent-unit verilog``: export the unit as Verilog with its ROM file and a JSON sheet,
+and the package around it: a FuseSoC core, a self-checking Icarus bench with its vectors and
+a cocotb bench (:mod:`rtl.package`)."""
 
 from tangent_unit.rtl.export import write_export
+from tangent_unit.rtl.package import package_files
 from ._common import add_config_argument, config_from_args
 
 __all__ = ["add_arguments", "run"]
@@ -14,6 +17,6 @@ def add_arguments(parser):
 
 def run(args):
     config = config_from_args(args)
-    paths = write_export(config, args.output)
+    paths = write_export(config, args.output, more=package_files)
     print(f"{config.name} ({config.schedule}) -> {', '.join(paths)}")
     return 0

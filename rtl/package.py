@@ -1,0 +1,133 @@
+"""The export's package around the Verilog: a FuseSoC core, a self-checking Icarus bench with
+its vectors from the bit-exact model, and a cocotb bench.
+
+:func:`package_files` gives, beside :func:`rtl.export.export_files`' four files:
+
+- ``tangent_unit.core``: a CAPI2 core (FuseSoC 2.4) named
+  ``tangent-unit:unit:CONFIG:VERSION``, with filesets for the Verilog and the ROM file, the
+  Verilator waivers and the bench, and the targets ``lint`` (Verilator ``--lint-only -Wall``
+  with the waivers), ``sim`` (Icarus, the bench), ``synth-ice40`` (Yosys ``synth_ice40 -dsp``,
+  the icestorm flow) and ``synth-ecp5`` (Yosys ``synth_ecp5``, the trellis flow); the
+  synthesis targets stop after Yosys (``pnr: none``): the bare unit has more ports than a
+  small FPGA package has pins, so place and route needs a wrapper of the user's;
+- ``tb_tangent_unit.v`` (:mod:`rtl._testbench`) and ``tangent_unit_vectors.hex``
+  (:func:`rtl.bench_vectors.vectors_text`);
+- ``test_tangent_unit_cocotb.py``: :mod:`rtl.cocotb_bench`, word for word.
+"""
+
+import importlib.metadata
+import re
+from pathlib import Path
+
+from .bench_vectors import SEED, VECTORS, VECTORS_FILE, vectors_text
+from .export import ROM_FILE, TOP_NAME, VERILOG_FILE, WAIVER_FILE
+from ._testbench import BENCH_TOP, testbench_verilog
+from ._dataflow import plan
+
+__all__ = ["CORE_FILE", "BENCH_FILE", "COCOTB_FILE", "VECTORS_FILE", "PACKAGE_FILES",
+           "core_name", "core_text", "package_files"]
+
+CORE_FILE = "tangent_unit.core"
+BENCH_FILE = f"{BENCH_TOP}.v"
+COCOTB_FILE = "test_tangent_unit_cocotb.py"
+#: The names :func:`package_files` returns, in its order.
+PACKAGE_FILES = (CORE_FILE, BENCH_FILE, VECTORS_FILE, COCOTB_FILE)
+
+_CORE = """\
+CAPI=2:
+# {core}: the tangent-space unit's Verilog for the configuration {config!r}, written by
+# `tangent-unit verilog`. fusesoc --cores-root DIR run --target lint|sim {name}
+name: {name}
+description: "tangent_unit ({config}): latency {latency} cycles, II {ii}"
+
+filesets:
+  rtl:
+    files:
+      - {verilog}
+      - {rom}: {{file_type: user, copyto: {rom}}}
+    file_type: verilogSource
+  waivers:
+    files:
+      - {waivers}
+    file_type: vlt
+  tb:
+    files:
+      - {bench}
+      - {vectors}: {{file_type: user, copyto: {vectors}}}
+    file_type: verilogSource
+
+targets:
+  default:
+    filesets: [rtl]
+    toplevel: {top}
+  lint:
+    description: "Verilator --lint-only -Wall, with the waivers"
+    filesets: [rtl, waivers]
+    toplevel: {top}
+    flow: lint
+    flow_options:
+      tool: verilator
+      verilator_options: [-Wall]
+  sim:
+    description: "Icarus: the self-checking bench on {count} vectors of the bit-exact model"
+    filesets: [rtl, tb]
+    toplevel: {bench_top}
+    flow: sim
+    flow_options:
+      tool: icarus
+      iverilog_options: [-g2012]
+  synth-ice40:
+    description: "Yosys synth_ice40 -dsp (iCE40 UP5K); synthesis only"
+    filesets: [rtl]
+    toplevel: {top}
+    flow: icestorm
+    flow_options:
+      pnr: none
+      yosys_synth_options: [-dsp]
+  synth-ecp5:
+    description: "Yosys synth_ecp5 (ECP5 25F); synthesis only"
+    filesets: [rtl]
+    toplevel: {top}
+    flow: trellis
+    flow_options:
+      pnr: none
+"""
+
+
+def _part(text):
+    """``text`` as one part of a VLNV name (FuseSoC takes letters, digits, ``_ . -``)."""
+    return re.sub(r"[^A-Za-z0-9_.-]", "_", text) or "_"
+
+
+def _version():
+    try:
+        return importlib.metadata.version("tangent-unit")
+    except importlib.metadata.PackageNotFoundError:
+        return "0"
+
+
+def core_name(config):
+    """The core's VLNV name: ``tangent-unit:unit:CONFIG:VERSION``, the configuration's name
+    made a valid part (``paper-closed`` stays as it is)."""
+    return f"tangent-unit:unit:{_part(config.name)}:{_part(_version())}"
+
+
+def core_text(config, *, count=VECTORS, latency, ii):
+    """The text of ``tangent_unit.core`` for ``config``'s unit."""
+    return _CORE.format(core=CORE_FILE, config=config.name, name=core_name(config),
+                        latency=latency, ii=ii, verilog=VERILOG_FILE, rom=ROM_FILE,
+                        waivers=WAIVER_FILE, bench=BENCH_FILE, vectors=VECTORS_FILE,
+                        top=TOP_NAME, bench_top=BENCH_TOP, count=count)
+
+
+def package_files(config, *, vectors=VECTORS, seed=SEED):
+    """The package files of ``config`` as ``{file name: text}`` (:data:`PACKAGE_FILES`),
+    nothing written; ``vectors`` test vectors drawn with ``seed``."""
+    schedule = plan(config)
+    # A timing-closed unit's output buffer adds its cycle (as rtl.tangent_unit.TangentUnit).
+    latency, ii = schedule.latency + schedule.closed, schedule.ii
+    cocotb = (Path(__file__).parent / "cocotb_bench.py").read_text(encoding="utf-8")
+    return {CORE_FILE: core_text(config, count=vectors, latency=latency, ii=ii),
+            BENCH_FILE: testbench_verilog(config, count=vectors, latency=latency, ii=ii),
+            VECTORS_FILE: vectors_text(config, vectors, seed=seed),
+            COCOTB_FILE: cocotb}
