@@ -9,6 +9,7 @@ from tangent_unit.models.config import preset
 from tangent_unit.models.romfile import rom_contents
 from tangent_unit.rtl.export import (JSON_FILE, WAIVER_FILE, ROM_FILE, VERILOG_FILE, port_table,
                                      write_export)
+from tangent_unit.rtl.package import PACKAGE_FILES
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
 from .yosys import YOSYS, run_yosys
@@ -25,7 +26,9 @@ def exported(tmp_path_factory):
 
 
 def test_files_and_sheet(exported):
-    assert sorted(os.listdir(exported)) == sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE])
+    # The export's four files, and the package's around them (tests/rtl/test_package.py).
+    assert sorted(os.listdir(exported)) == sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE,
+                                                   *PACKAGE_FILES])
     sheet = json.loads((exported / JSON_FILE).read_text())
     config = preset("paper")
     assert sheet["config"] == config.to_dict()

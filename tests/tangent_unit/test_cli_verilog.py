@@ -1,5 +1,5 @@
-"""``tangent-unit verilog`` writes its four files all or nothing, and leaves no folder it made
-when it fails."""
+"""``tangent-unit verilog`` writes its files (the export's four and the package's,
+rtl/package.py) all or nothing, and leaves no folder it made when it fails."""
 
 import errno
 import json
@@ -11,11 +11,12 @@ import tangent_unit.models.files
 from tangent_unit import models
 from tangent_unit.models.config import preset
 from tangent_unit.rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, WAIVER_FILE
+from tangent_unit.rtl.package import PACKAGE_FILES
 import tangent_unit.rtl.export
 from tangent_unit import rtl
 from tangent_unit.cli import main
 
-NAMES = sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE])
+NAMES = sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE, *PACKAGE_FILES])
 
 
 def _fail_on_second_write(monkeypatch, error):
@@ -91,9 +92,11 @@ def test_an_existing_folder_is_kept_on_failure(tmp_path, monkeypatch, capsys):
     assert [p.name for p in tmp_path.iterdir()] == ["out"] and not any((tmp_path / "out").iterdir())
 
 
-def test_a_successful_export_leaves_only_its_four_files(tmp_path, old_set, capsys):
+def test_a_successful_export_leaves_only_its_files(tmp_path, old_set, capsys):
     directory = tmp_path / "out"
     _copy(old_set, directory)
     assert main(["verilog", "--config", "paper-pipelined", "-o", str(directory)]) == 0
     assert sorted(p.name for p in directory.iterdir()) == NAMES
     assert json.loads((directory / JSON_FILE).read_text())["config"]["name"] == "paper-pipelined"
+    # The one-line output names every file written.
+    assert capsys.readouterr().out.count(str(directory)) == len(NAMES)
