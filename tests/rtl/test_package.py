@@ -194,3 +194,11 @@ def test_the_bench_catches_a_dropped_handshake_and_reads_the_vectors(tmp_path):
     root = _broken(tmp_path / "b", config, VECTORS_FILE, wrong)
     sim = _fusesoc(root, "sim", config)
     assert sim.returncode != 0 and "1 mismatches" in sim.stdout
+
+
+def test_more_files_cannot_replace_the_exports(tmp_path):
+    with pytest.raises(ValueError, match=r"^`more` must not replace the export's own files: "
+                                         r"tangent_unit.v$"):
+        write_export(preset("paper"), tmp_path / "out",
+                     more=lambda config: {VERILOG_FILE: "module x; endmodule\n"})
+    assert not (tmp_path / "out").exists()
