@@ -9,7 +9,9 @@ its vectors from the bit-exact model, and a cocotb bench.
   with the waivers), ``sim`` (Icarus, the bench), ``synth-ice40`` (Yosys ``synth_ice40 -dsp``,
   the icestorm flow) and ``synth-ecp5`` (Yosys ``synth_ecp5``, the trellis flow); the
   synthesis targets stop after Yosys (``pnr: none``): the bare unit has more ports than a
-  small FPGA package has pins, so place and route needs a wrapper of the user's;
+  small FPGA package has pins, so place and route needs a wrapper of the user's. Edalize
+  runs them as a Tcl script: they need a Yosys with Tcl on PATH (the YoWASP wheel's has
+  none);
 - ``tb_tangent_unit.v`` (:mod:`rtl._testbench`) and ``tangent_unit_vectors.hex``
   (:func:`rtl.bench_vectors.vectors_text`);
 - ``test_tangent_unit_cocotb.py``: :mod:`rtl.cocotb_bench`, word for word.
