@@ -8,6 +8,7 @@ here.
 """
 
 from tangent_unit.fpga import TARGETS, synthesize
+from tangent_unit.fpga.measured import MEASURED_TARGETS
 from tangent_unit.models.rom import rom_image
 
 __all__ = ["HARDWARE_KEYS", "hardware", "rom_bits"]
@@ -25,7 +26,7 @@ def rom_bits(config):
     return len(image.words) * image.width
 
 
-def hardware(config, *, targets=tuple(TARGETS), seed=1, progress=None):
+def hardware(config, *, targets=MEASURED_TARGETS, seed=1, progress=None):
     """``{target: {key: value for HARDWARE_KEYS}}`` of ``config``.
 
     Raises

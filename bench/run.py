@@ -13,7 +13,7 @@ import platform
 import numpy as np
 
 from tangent_unit.fpga import TARGETS, tool_versions
-from tangent_unit.fpga.measured import doc_configs
+from tangent_unit.fpga.measured import MEASURED_TARGETS, doc_configs
 from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
 from tangent_unit.models.families.classic.model import (classic_codes, classic_model_errors,
                                                         frames_about)
@@ -136,14 +136,14 @@ def _by_target(hw):
     return {key: {t: row[key] for t, row in hw.items()} for key in HARDWARE_KEYS}
 
 
-def run_bench(*, presets=tuple(PRESETS), targets=tuple(TARGETS), quick=False, seed=0,
+def run_bench(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, quick=False, seed=0,
               progress=None):
     """Measure every preset (both timing forms) on ``targets``.
 
     Parameters
     ----------
     presets : names in :data:`models.config.PRESETS`
-    targets : names in :data:`fpga.TARGETS`
+    targets : names in :data:`fpga.TARGETS` (default :data:`fpga.measured.MEASURED_TARGETS`)
     quick : fewer vectors, the simulators on ``paper`` only (:data:`SIZES`)
     progress : callable(str) told each step, or None
 

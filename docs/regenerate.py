@@ -39,6 +39,7 @@ sys.path.insert(0, str(DOCS.parent))
 from tangent_unit.bench.growth import GROWTH_TARGET                                  # noqa: E402
 from tangent_unit.bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
 from tangent_unit.fpga import TARGETS, synthesize                                   # noqa: E402
+from tangent_unit.fpga.measured import MEASURED_TARGETS                             # noqa: E402
 from tangent_unit.models.families.classic.config import CLASSIC_PRESETS                             # noqa: E402
 from tangent_unit.fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
 from tangent_unit.fpga.flow import result_key                                       # noqa: E402
@@ -141,9 +142,14 @@ def main_(argv=None):
             entries.append((result_key(config, GROWTH_TARGET, 1), result))
         # The baseline's runs (docs/baseline.md), which the benchmark reads too.
         for config in CLASSIC_PRESETS.values():
-            for target in TARGETS:
+            for target in MEASURED_TARGETS:
                 result = synthesize(config, target, seed=1)
                 entries.append((result_key(config, target, 1), result))
+        # The shipped runs on targets these docs do not measure yet (MEASURED_TARGETS: the
+        # Gowin family's `synth` runs), kept as they are.
+        with open(SHIPPED_FILE, encoding="utf-8") as file:
+            entries += [(e["key"], e["result"]) for e in json.load(file)
+                        if e["key"]["target"] not in MEASURED_TARGETS]
         atomic_write(SHIPPED_FILE, shipped_text(entries))
         with tempfile.TemporaryDirectory() as folder:
             boards = collect_boards(out_dir=folder, progress=lambda step: print(

@@ -8,6 +8,7 @@ against the results.
 
 from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
 from tangent_unit.fpga.flow import synthesize
+from tangent_unit.fpga.measured import MEASURED_TARGETS
 from tangent_unit.fpga.targets import TARGETS
 from .fpga import HEADER, RANGE_COLUMN, row_cells
 
@@ -22,7 +23,7 @@ def collect_baseline(*, cache_dir=None, progress=None):
     """``{(configuration, target): result}``, seed 1."""
     results = {}
     for name in BASELINE_DOC_CONFIGS:
-        for target in TARGETS:
+        for target in MEASURED_TARGETS:
             if progress:
                 progress(f"{name} on {target}")
             results[(name, target)] = synthesize(CLASSIC_PRESETS[name], target, seed=1,

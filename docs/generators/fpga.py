@@ -15,7 +15,7 @@ import sys
 from tangent_unit.models.config import PRESETS
 from tangent_unit.rtl.export import export_files
 from tangent_unit.fpga.flow import result_key, synthesize
-from tangent_unit.fpga.measured import doc_configs
+from tangent_unit.fpga.measured import MEASURED_TARGETS, doc_configs
 from tangent_unit.fpga.targets import TARGETS
 
 __all__ = ["DOC_SEEDS", "HEADER", "RANGE_COLUMN", "doc_configs", "collect", "row_cells",
@@ -30,7 +30,7 @@ HEADER = ("configuration", "target", "DSP", "LUT4", "carry", "FF", "BRAM", "Fmax
 RANGE_COLUMN = HEADER.index("Fmax seeds 1-5")
 
 
-def collect(*, presets=tuple(PRESETS), targets=tuple(TARGETS), seeds=DOC_SEEDS,
+def collect(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, seeds=DOC_SEEDS,
             cache_dir=None, progress=None):
     """``{(configuration, target): [result of each seed]}`` from :func:`~fpga.synthesize`
     for every configuration of :func:`doc_configs` (cached results are reused; the rest are
@@ -53,7 +53,7 @@ def shipped_entries(results, *, presets=tuple(PRESETS)):
     entries = []
     for config in doc_configs(presets):
         files = export_files(config)
-        for target in TARGETS:
+        for target in MEASURED_TARGETS:
             for run in results.get((config.name, target), ()):
                 entries.append((result_key(config, target, run["seed"], files=files), run))
     return entries

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from tangent_unit.fpga import synthesize
-from tangent_unit.fpga.targets import TARGETS
+from tangent_unit.fpga.measured import MEASURED_TARGETS
 from tangent_unit.models.families.classic.config import classic_preset
 from docs.generators.baseline import BASELINE_DOC_CONFIGS, render_baseline_synth
 from docs.generators.fpga import HEADER, RANGE_COLUMN, row_cells
@@ -27,7 +27,7 @@ def _rows():
 
 def test_every_baseline_configuration_on_every_target():
     rows = _rows()
-    assert set(rows) == {(c, t) for c in BASELINE_DOC_CONFIGS for t in TARGETS}, STALE
+    assert set(rows) == {(c, t) for c in BASELINE_DOC_CONFIGS for t in MEASURED_TARGETS}, STALE
     assert all(len(cells) == len(HEADER) - 1 for cells in rows.values())
 
 

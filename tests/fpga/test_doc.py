@@ -7,6 +7,7 @@ import re
 import pytest
 
 from tangent_unit.fpga import tool_versions
+from tangent_unit.fpga.measured import MEASURED_TARGETS
 from tangent_unit.fpga.targets import TARGETS
 from docs.generators.fpga import HEADER, RANGE_COLUMN, doc_configs, row_cells
 from tests.fpga.runs import requires_tools
@@ -26,7 +27,7 @@ def _rows():
 
 def test_every_preset_and_its_timing_closed_form_on_every_target():
     rows = _rows()
-    assert set(rows) == {(c.name, t) for c in doc_configs() for t in TARGETS}, STALE
+    assert set(rows) == {(c.name, t) for c in doc_configs() for t in MEASURED_TARGETS}, STALE
     for cells in rows.values():
         assert len(cells) == len(HEADER)
         fmax = cells[HEADER.index("Fmax MHz")]
@@ -37,7 +38,7 @@ def test_every_preset_and_its_timing_closed_form_on_every_target():
 
 def test_tool_versions_are_the_installed_ones():
     text = DOC.read_text(encoding="utf-8")
-    for spec in TARGETS.values():
+    for spec in (TARGETS[t] for t in MEASURED_TARGETS):
         for name, version in tool_versions(spec).items():
             assert re.search(rf"[;:] {re.escape(name)} {re.escape(version)}[;.]", text), \
                 (name, version, STALE)
@@ -45,7 +46,7 @@ def test_tool_versions_are_the_installed_ones():
 
 @pytest.mark.slow
 @requires_tools
-@pytest.mark.parametrize("target", list(TARGETS))
+@pytest.mark.parametrize("target", MEASURED_TARGETS)
 def test_paper_rows_match_a_fresh_run(paper_runs, target):
     fresh = row_cells([paper_runs[target][0]])
     doc = _rows()[("paper", target)]
