@@ -8,6 +8,7 @@ here.
 """
 
 from tangent_unit.fpga import TARGETS, synthesize
+from tangent_unit.rtl.export import export_files
 from tangent_unit.fpga.measured import MEASURED_TARGETS
 from tangent_unit.models.rom import rom_image
 
@@ -35,9 +36,10 @@ def hardware(config, *, targets=MEASURED_TARGETS, seed=1, progress=None):
         A tool is missing or failed where a result had to be made.
     """
     out = {}
+    files = export_files(config)        # once for every target: the key is the Verilog's
     for name in targets:
         if progress:
             progress(f"synth {config.name} on {name}")
-        result = synthesize(config, name, seed=seed)
+        result = synthesize(config, name, seed=seed, files=files)
         out[name] = {key: result.get(key) for key in HARDWARE_KEYS}
     return out

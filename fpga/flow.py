@@ -330,7 +330,7 @@ def _result(config, target, seed, meta, shape, runs, tools):
 
 
 def synthesize(config, target, *, seed=1, cache=True, cache_dir=None, shipped=True,
-               timeout=TOOL_TIMEOUT_S, keep=False):
+               timeout=TOOL_TIMEOUT_S, keep=False, files=None):
     """Place and route ``config`` on ``target`` with its ceilings; the result as JSON data.
 
     Parameters
@@ -355,6 +355,10 @@ def synthesize(config, target, *, seed=1, cache=True, cache_dir=None, shipped=Tr
         Seconds one tool run may take.
     keep : bool
         Keep the tools' working folder (its path is the result's ``work_dir``).
+    files : dict, optional
+        :func:`rtl.export.export_files` of ``config`` where the caller has it already (the
+        export elaborates the whole design: a caller that asks for several targets or seeds
+        makes it once).
 
     Returns
     -------
@@ -371,7 +375,7 @@ def synthesize(config, target, *, seed=1, cache=True, cache_dir=None, shipped=Tr
     spec = find_target(target)
     check_seed(seed)
     directory = cache_dir if cache_dir is not None else default_cache_dir()
-    files = export_files(config)
+    files = export_files(config) if files is None else files
     key = _key(config, spec, seed, files)
     if cache:
         hit = load_result(directory, key)
