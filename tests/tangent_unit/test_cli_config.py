@@ -68,6 +68,9 @@ def test_every_command_takes_a_closed_name(monkeypatch, tmp_path):
         seen.append(real(name, parser, **kwargs).name)
         raise Reached
     monkeypatch.setattr(common, "resolve_config", resolve)
+    # model-bench holds its own name for it (imported before this test or not).
+    import tangent_unit.commands.model_bench as model_bench
+    monkeypatch.setattr(model_bench, "resolve_config", resolve)
     monkeypatch.chdir(tmp_path)
     commands = _commands_with_config()
     for name in commands:
