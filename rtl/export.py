@@ -144,7 +144,7 @@ def write_export(config, directory, *, more=None):
     no new folder. The files are each written to a temporary name in ``directory``
     and only then renamed into place (:func:`models.files.atomic_write_many`): a failure
     before the renames (a full disk, Ctrl-C) leaves the old set of files, or no folder where
-    this call made it. The renames are four steps, not one: a crash between them (power
+    this call made it. The renames are a step a file, not one: a crash between them (power
     loss, SIGKILL) can leave a mixed set; the JSON sheet's ``config`` says which it holds.
 
     Parameters
