@@ -4,7 +4,7 @@ import argparse
 import json
 import os
 
-from tangent_unit.models.families.classic.config import CLASSIC_PRESETS
+from tangent_unit.models.families.classic.config import CLASSIC_PRESETS, names_the_baseline
 from tangent_unit.models.config import CLOSED_SUFFIX, Config, PRESETS, preset, preset_names
 from tangent_unit.models.errors import UserError
 from tangent_unit.models.files import atomic_write
@@ -61,20 +61,20 @@ def config_from_args(args):
                           baseline_only=args._baseline_only)
 
 
-def _kind(text):
-    """The ``kind`` a configuration file's JSON names (``"classic"`` for the baseline's), or
-    None (no kind, or not a JSON object: :meth:`Config.from_json` says what is wrong)."""
+def _is_baseline_file(text):
+    """Whether a configuration file's text is a baseline configuration's (not JSON, or not
+    an object: no; :meth:`Config.from_json` then says what is wrong)."""
     try:
         data = json.loads(text)
     except (ValueError, RecursionError):
-        return None
-    return data.get("kind") if isinstance(data, dict) else None
+        return False
+    return names_the_baseline(data)
 
 
 def _wrong_kind(name, text, *, baseline, baseline_only):
     """The refusal of a configuration file this command cannot take for its kind, or None."""
     names = ", ".join(CLASSIC_PRESETS)
-    if _kind(text) == "classic":
+    if _is_baseline_file(text):
         if baseline:
             return (f"{name}: a configuration of the classic baseline (`kind` 'classic'), "
                     f"which is taken by its name ({names}), not from a file")

@@ -35,7 +35,7 @@ from tangent_unit.models.fixed import FixedFormat, ROUNDINGS
 from .datapath import CLASSIC_INPUTS, classic_datapath
 
 __all__ = ["ClassicConfig", "CLASSIC_PRESETS", "classic_preset", "RSQRT_METHODS",
-           "CLASSIC_INPUTS", "CLASSIC_VERSION", "is_classic"]
+           "CLASSIC_INPUTS", "CLASSIC_VERSION", "is_classic", "CLASSIC_KIND", "names_the_baseline"]
 
 #: How the rsqrt unit computes R from L2 (see the module docstring).
 RSQRT_METHODS = ("table", "linear")
@@ -167,7 +167,7 @@ class ClassicConfig:
 
     def to_dict(self):
         """Plain JSON-able dict, formats as strings, with ``kind`` and the version."""
-        out = {"kind": "classic", "version": CLASSIC_VERSION}
+        out = {"kind": CLASSIC_KIND, "version": CLASSIC_VERSION}
         for f in fields(self):
             value = getattr(self, f.name)
             out[f.name] = str(value) if isinstance(value, FixedFormat) else value
@@ -179,6 +179,20 @@ class ClassicConfig:
     def replace(self, **changes):
         """A copy with some fields changed (validated again)."""
         return replace(self, **changes)
+
+
+#: The ``kind`` a baseline configuration's JSON names (:meth:`ClassicConfig.to_dict`).
+CLASSIC_KIND = "classic"
+
+
+def names_the_baseline(data):
+    """Whether ``data``, a configuration file's parsed JSON, is a baseline configuration's
+    (its ``kind`` is :data:`CLASSIC_KIND`); anything else, a JSON object or not, is not.
+
+    >>> names_the_baseline(ClassicConfig().to_dict()), names_the_baseline({"name": "x"})
+    (True, False)
+    """
+    return isinstance(data, dict) and data.get("kind") == CLASSIC_KIND
 
 
 def is_classic(config):
