@@ -58,6 +58,10 @@ class Family:
         ``*PACK``).
     bitstream : str
         The extension of the bitstream file its packer writes.
+    placement_adds_cells : bool
+        nextpnr's placement adds cells its packing log does not count (Gowin: a pass-through
+        LUT4 before a flip-flop that no LUT4 feeds), so its final report may use more than the
+        log says; False: the two agree.
     """
 
     name: str
@@ -80,3 +84,4 @@ class Family:
     board_synth_opts: dict = field(hash=False)
     build_tools: dict = field(hash=False)
     bitstream: str
+    placement_adds_cells: bool = False

@@ -155,12 +155,16 @@ def test_a_recorded_run(name):
     assert placed == want["placed"]
     assert placed["dsp"] == {"used": 1, "available": spec.capacity["dsp"]}
     assert all(placed[r]["available"] == spec.capacity[r] for r in placed)
-    # nextpnr's log (after packing) says what its report says, or less where placement adds
-    # cells of its own (Gowin: a pass-through LUT4 before a flip-flop that no LUT4 feeds).
+    # nextpnr's log (after packing) says what its report says, or less where the family's
+    # placement adds cells of its own (Family.placement_adds_cells).
     logged = log_utilisation(run["log"])
     assert {r: u["available"] for r, u in placed.items()} == \
         {r: logged[spec.placed[r]][1] for r in placed}
-    assert all(logged[spec.placed[r]][0] <= u["used"] for r, u in placed.items())
+    if spec.fpga_family.placement_adds_cells:
+        assert all(logged[spec.placed[r]][0] <= u["used"] for r, u in placed.items())
+    else:
+        assert {r: u["used"] for r, u in placed.items()} == \
+            {r: logged[spec.placed[r]][0] for r in placed}
     assert round(placed_fmax(run["report"]), 2) == want["fmax_mhz"]
     assert list(dsp_registration(run["netlist"], spec, prefix="dut.")) == \
         want["dsp_registration"]
