@@ -4,6 +4,7 @@ picture, run a tile through the RTL, and write the pictures and ``scene.json``."
 import contextlib
 import json
 import os
+import time
 
 import numpy as np
 
@@ -11,6 +12,7 @@ from tangent_unit.models.axes import AXES, axis_index
 from tangent_unit.models.fixed_model import encode_inputs, transform_codes
 from tangent_unit.models.flags import Flag, in_asset_frame
 from tangent_unit.models.files import atomic_write_many, output_directory
+from tangent_unit.sim.rtl_run import simulator_label
 from .images import HEAT_LIMIT, heat_map, png_bytes
 from .mapcache import cached_normal_map
 from .render import image_error, render
@@ -29,7 +31,8 @@ FILES = {
                  "asset's frame the asset's own map",
     "heat.png": f"|model - classic| per pixel on a black-red-yellow-white ramp, white at "
                 f"{HEAT_LIMIT} levels or more; dark blue: no surface",
-    "rtl-tile.png": "(iv) the tile run through the RTL, shaded from its own outputs",
+    "rtl-tile.png": "(iv) the tile (or the whole frame) run through the RTL, shaded from its "
+                    "own outputs",
     "normal-map-unit.png": "the normal map converted to the unit's frame",
     "scene.json": "the measurements",
 }
@@ -52,11 +55,14 @@ def _error(values, reference):
 
 
 def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache=True,
-                  skip_pixels=SKIP_PIXELS):
+                  skip_pixels=SKIP_PIXELS, simulator="amaranth"):
     """Render and measure; returns ``(summary dict, frame, tile result or None)``. The map
     converted for the configuration's axis is read from the map cache where it is there
-    (:mod:`scenes.mapcache`). The run-time skip figures (:func:`scenes.skip.skip_figures`)
-    are measured on ``skip_pixels`` of the frame's pixels (none where 0)."""
+    (:mod:`scenes.mapcache`). The RTL runs a ``tile`` x ``tile`` square (the whole frame
+    where ``tile`` is ``size``; none where 0) under ``simulator`` (``"verilator"`` or
+    ``"amaranth"``: :func:`sim.rtl_run.run_rtl`). The run-time skip figures
+    (:func:`scenes.skip.skip_figures`) are measured on ``skip_pixels`` of the frame's pixels
+    (none where 0), under the same simulator."""
     asset = in_asset_frame(config)
     # The converted map is for the unit frame's pictures (formula.png); a configuration in
     # the asset's frame lights the asset's own map.
@@ -100,15 +106,22 @@ def scene_summary(scene, config, *, size=512, tile=64, cache_dir=None, use_cache
         summary["seconds"]["frames"] = round(frame.seconds["frames"], 3)
     result = None
     if tile:
-        result = rtl_tile(scene, frame, config, size=tile)
+        started = time.perf_counter()
+        result = rtl_tile(scene, frame, config, size=tile, simulator=simulator)
         c, r, s = result.region
-        summary["rtl"] = {"tile": {"column": c, "row": r, "size": s},
+        summary["seconds"]["rtl"] = round(time.perf_counter() - started, 3)
+        summary["rtl"] = {"simulator": simulator_label(simulator),
+                          "whole_frame": s == size,
+                          "builds_cached": list(result.builds),
+                          "tile": {"column": c, "row": r, "size": s},
                           "pixels": int(result.keep.sum()), "vectors": result.vectors,
                           "cycles": result.cycles, "mismatches": result.mismatches,
                           "bit_exact": result.mismatches == 0,
                           "worst_levels_vs_model": result.worst_levels}
     if skip_pixels:
-        summary["skip"] = skip_figures(frame, config, pixels=skip_pixels)
+        started = time.perf_counter()
+        summary["skip"] = skip_figures(frame, config, pixels=skip_pixels, simulator=simulator)
+        summary["seconds"]["skip"] = round(time.perf_counter() - started, 3)
     summary["pole_pixels"], summary["warnings"] = _pole(streams, config, frame.frames)
     return summary, frame, result
 
@@ -141,12 +154,12 @@ def _pole(streams, config, frames):
 
 
 def write_scene(scene, config, output, *, size=512, tile=64, cache_dir=None, use_cache=True,
-                skip_pixels=SKIP_PIXELS):
+                skip_pixels=SKIP_PIXELS, simulator="amaranth"):
     """Write :data:`FILES` into the folder ``output`` (made if missing; every file through a
     temporary name, none written unless all could be made). Returns the summary."""
     summary, frame, result = scene_summary(scene, config, size=size, tile=tile,
                                            cache_dir=cache_dir, use_cache=use_cache,
-                                           skip_pixels=skip_pixels)
+                                           skip_pixels=skip_pixels, simulator=simulator)
     classic, model = frame.image("classic"), frame.image(config.name)
     covered = np.zeros(size * size, dtype=bool)
     covered[frame.streams.pixels] = True

@@ -1,6 +1,7 @@
-"""(iv): a tile of a scene's pixels through the RTL itself, cycle by cycle (Amaranth's
-simulator, :func:`sim.simulate`), checked bit for bit against the bit-exact model, and shaded
-from the RTL's own outputs."""
+"""(iv): a tile of a scene's pixels (or the whole frame) through the RTL itself, cycle by
+cycle (the exported Verilog under Verilator, or the Amaranth design under Amaranth's
+simulator: :func:`sim.rtl_run.run_rtl`), checked bit for bit against the bit-exact model, and
+shaded from the RTL's own outputs."""
 
 from dataclasses import dataclass
 
@@ -8,7 +9,7 @@ import numpy as np
 
 from tangent_unit.models.fixed_model import transform_codes
 from tangent_unit.models.flags import in_asset_frame
-from tangent_unit.sim import simulate
+from tangent_unit.sim.rtl_run import run_rtl
 from .render import shade
 from .shading import asset_codes, cull_bits, to_levels, unit_codes
 from .skip import stream_rate
@@ -26,6 +27,8 @@ class TileResult:
     vectors : int, vectors the RTL transformed (each light's and the view's, per pixel)
     cycles : int, clock cycles the simulation ran (no stalls)
     cycles_per_vector : float, the mean distance of two input transfers (the steady rate)
+    simulator : str, ``"verilator"`` or ``"amaranth"``
+    builds : list of bool, for each Verilator run, whether its build came from the cache
     skipped : int, vectors that took the short path of run-time skip (flag SKIP)
     mismatches : int, outputs that differ from the bit-exact model (or are missing)
     worst_levels : int, the largest difference of the tile's picture from the model's
@@ -40,6 +43,8 @@ class TileResult:
     skipped: int
     mismatches: int
     worst_levels: int
+    simulator: str = "amaranth"
+    builds: tuple = ()
 
 
 def tile_region(streams, size):
@@ -52,10 +57,12 @@ def tile_region(streams, size):
     return c, r, size
 
 
-def rtl_tile(scene, frame, config, *, size=64, cull=True):
-    """Run the tile's (A, N) stream through the RTL of ``config`` and shade it (with
-    run-time skip, the lights culled where ``cull``: :func:`~scenes.shading.cull_bits`;
-    else nothing culled).
+def rtl_tile(scene, frame, config, *, size=64, cull=True, simulator="amaranth", cache_dir=None):
+    """Run the tile's (A, N) stream through the RTL of ``config`` under ``simulator``
+    (:data:`sim.rtl_run.RTL_SIMULATORS`; a ``size`` of the picture's side: the whole frame)
+    and shade it (with run-time skip, the lights culled where ``cull``:
+    :func:`~scenes.shading.cull_bits`; else nothing culled). ``cache_dir``: Verilator's
+    build cache (default :func:`sim.verilator.default_cache_dir`).
 
     Returns
     -------
@@ -78,11 +85,13 @@ def rtl_tile(scene, frame, config, *, size=64, cull=True):
                  None)]
     codes = np.zeros(((m + 1) * len(tile.pixels), 3), dtype=np.int64)
     mismatches = cycles = skipped = 0
-    rates = []
+    rates, builds = [], []
     for run_config, rows, a_codes, n_codes, frame_codes in runs:
         run_bits = None if bits is None else bits[rows]
-        result = simulate(a_codes, n_codes, run_config, check_budget=False, cull=run_bits,
-                          frame=frame_codes)
+        result, run = run_rtl(a_codes, n_codes, run_config, simulator=simulator,
+                              cull=run_bits, frame=frame_codes, cache_dir=cache_dir)
+        if run is not None:
+            builds.append(run.build_cached)
         expected = transform_codes(a_codes, n_codes, run_config, cull=run_bits,
                                    frame=frame_codes).codes
         got = np.zeros_like(expected)
@@ -106,4 +115,5 @@ def rtl_tile(scene, frame, config, *, size=64, cull=True):
     worst = int(np.abs(to_levels(values).astype(np.int64) - to_levels(model)).max()) if k else 0
     return TileResult(region=(c, r, size), keep=keep, values=values, vectors=len(codes),
                       cycles=cycles, cycles_per_vector=rate, skipped=skipped,
-                      mismatches=mismatches, worst_levels=worst)
+                      mismatches=mismatches, worst_levels=worst, simulator=simulator,
+                      builds=tuple(builds))

@@ -8,7 +8,7 @@ import numpy as np
 from tangent_unit.models.flags import Flag
 from tangent_unit.models.fixed_model import transform_codes
 from tangent_unit.rtl._dataflow import plan
-from tangent_unit.sim import simulate
+from tangent_unit.sim.rtl_run import run_rtl
 from .shading import cull_bits, to_levels, unit_codes
 
 __all__ = ["skip_partner", "skip_figures", "stream_rate", "SKIP_PIXELS"]
@@ -43,11 +43,11 @@ def _frame_fraction(frame, short):
             float(unlit.mean()) if len(unlit) else 0.0)
 
 
-def _run(streams, short, cull):
+def _run(streams, short, cull, simulator):
     """Cycles per vector (the mean distance of two input transfers), vectors skipped and
     whether every output matched the model."""
     a, n = unit_codes(streams, short)
-    result = simulate(a, n, short, check_budget=False, cull=cull)
+    result, _ = run_rtl(a, n, short, simulator=simulator, cull=cull)
     return (*stream_rate(result), result.ok and len(result.codes) == len(a))
 
 
@@ -59,7 +59,7 @@ def stream_rate(result):
             int(np.count_nonzero(result.flags & int(Flag.SKIP))))
 
 
-def skip_figures(frame, config, *, pixels=SKIP_PIXELS):
+def skip_figures(frame, config, *, pixels=SKIP_PIXELS, simulator="amaranth"):
     """The ``"skip"`` entry of ``scene.json``: ``frame`` must hold the pictures of both
     configurations of :func:`skip_partner` (``frame.values`` by their names).
 
@@ -73,7 +73,8 @@ def skip_figures(frame, config, *, pixels=SKIP_PIXELS):
     pixels that no light reaches: their view vector need not be sent at all),
     ``background`` (the picture's pixels no triangle covers: nothing is sent),
     ``image_unchanged`` and ``worst_levels_vs_without`` (the picture with skip against the
-    one without). Where the schedule gains nothing from skip, ``available`` is false and
+    one without), ``simulator`` (the RTL's, :data:`sim.rtl_run.RTL_SIMULATORS`). Where the
+    schedule gains nothing from skip, ``available`` is false and
     ``why`` says so.
     """
     without, short = skip_partner(config)
@@ -99,10 +100,12 @@ def skip_figures(frame, config, *, pixels=SKIP_PIXELS):
     keep = np.zeros(k, dtype=bool)
     keep[np.unique(np.linspace(0, k - 1, min(pixels, k)).astype(np.int64))] = True
     sample = streams.select(keep)
-    culled, skipped, exact = _run(sample, short, cull_bits(sample))
-    plain, _, exact_plain = _run(sample, short, np.zeros(len(cull_bits(sample)), np.int64))
+    culled, skipped, exact = _run(sample, short, cull_bits(sample), simulator)
+    plain, _, exact_plain = _run(sample, short, np.zeros(len(cull_bits(sample)), np.int64),
+                                 simulator)
     vectors = len(cull_bits(sample))
-    return {**out, "available": True, "pixels": int(keep.sum()), "vectors": vectors,
+    return {**out, "available": True, "simulator": simulator, "pixels": int(keep.sum()),
+            "vectors": vectors,
             "fraction": round(skipped / vectors, 4) if vectors else 0.0,
             "cycles_per_vector": round(culled, 4),
             "cycles_per_vector_without_skip": round(plain, 4),

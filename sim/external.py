@@ -21,6 +21,7 @@ cycle's ``in_ready`` and ``out_valid`` with the lockstep timing (:mod:`sim.timin
 
 from dataclasses import dataclass
 import json
+from typing import NamedTuple
 import os
 import re
 import time
@@ -36,7 +37,7 @@ from .results import SimResult
 from .stalls import stall_pattern
 from .timing import IN_READY, IN_VALID, OUT_READY, OUT_VALID
 
-__all__ = ["Bench", "ExternalRun", "run_external", "STIM_FILE", "PATTERN_FILE", "OUT_FILE",
+__all__ = ["Bench", "Build", "ExternalRun", "run_external", "STIM_FILE", "PATTERN_FILE", "OUT_FILE",
            "RECORD_FILE", "RESET_CYCLES"]
 
 STIM_FILE, PATTERN_FILE, OUT_FILE, RECORD_FILE = ("stim.hex", "pattern.hex", "out.hex",
@@ -87,6 +88,14 @@ class Bench:
         return -(-self.out_width // 4), -(-self.flag_bits // 4)
 
 
+class Build(NamedTuple):
+    """A simulator's built bench: ``warnings`` (code -> count, of its compile step) and
+    ``cached`` (taken from a build cache, not compiled now)."""
+
+    warnings: dict
+    cached: bool
+
+
 @dataclass(frozen=True)
 class ExternalRun:
     """One run of an external simulator.
@@ -96,21 +105,32 @@ class ExternalRun:
     simulator : str, its name and version
     result : SimResult (no float check: ``max_error`` is nan); ``elapsed_s`` is the bench's
         own time of its cycle loop where it tells it, else the run's wall time
-    build_s : float, seconds to compile the bench and the Verilog
+    build_s : float, seconds to compile the bench and the Verilog (or to take them from the
+        build cache)
     warnings : dict, warning code -> count, from the simulator's compile step
+    build_cached : bool, the build came from the cache
     """
 
     simulator: str
     result: SimResult
     build_s: float
     warnings: dict
+    build_cached: bool = False
+
+
+_DIGITS = np.frombuffer(b"0123456789abcdef", dtype=np.uint8)
 
 
 def _write_hex(path, words, digits):
+    """One word a line, in ``digits`` lower-case hex digits (the words are >= 0 and fit)."""
     words = np.asarray(words, dtype=np.int64).reshape(-1)
-    with open(path, "w") as file:
-        file.write("\n".join(f"{int(w):0{digits}x}" for w in words.tolist()))
-        file.write("\n")
+    if len(words) and (words.min() < 0 or words.max() >> (4 * digits)):
+        raise ValueError(f"a word of {path} does not fit {digits} hex digits")
+    lines = np.empty((len(words), digits + 1), dtype=np.uint8)
+    lines[:, :digits] = _DIGITS[(words[:, None] >> (4 * np.arange(digits - 1, -1, -1))) & 15]
+    lines[:, digits] = ord("\n")
+    with open(path, "wb") as file:
+        file.write(lines.tobytes() if len(words) else b"\n")
 
 
 def write_stream(directory, a, n, config, *, p_in, p_out, mean_stall, seed,
@@ -197,11 +217,13 @@ def check_run(a, n, config, codes, flags, record, bench, elapsed, cull=None, fra
 
 
 def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mean_stall=20,
-                 seed=0, verilog=None, cull=None, frame=None):
+                 seed=0, verilog=None, cull=None, frame=None, cache_dir=None, use_cache=True):
     """Export ``config`` (or take ``verilog``, the text of a ``tangent_unit.v``), simulate the
     stream under ``simulator`` (:mod:`sim.verilator` or :mod:`sim.icarus`) in ``directory``
     and check it (``cull``: the ``cull`` bits of a unit with run-time skip; ``frame``: the
-    fc, fs codes and fw bits of a unit in the asset's frame, the identity where None).
+    fc, fs codes and fw bits of a unit in the asset's frame, the identity where None). A
+    simulator whose builds are cached (``simulator.CACHED``) takes ``cache_dir`` and
+    ``use_cache`` (:func:`sim.verilator.build`).
 
     Returns
     -------
@@ -217,7 +239,8 @@ def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mea
     bench = write_stream(directory, a, n, config, p_in=p_in, p_out=p_out,
                          mean_stall=mean_stall, seed=seed, cull=cull, frame=frame)
     start = time.perf_counter()
-    warnings = simulator.build(directory, bench)
+    built = (simulator.build(directory, bench, cache_dir=cache_dir, use_cache=use_cache)
+             if simulator.CACHED else simulator.build(directory, bench))
     build_s = time.perf_counter() - start
     start = time.perf_counter()
     said = simulator.run(directory, bench)
@@ -231,4 +254,4 @@ def run_external(simulator, a, n, config, directory, *, p_in=0.2, p_out=0.3, mea
     result = check_run(a, n, config, codes, flags, record, bench, elapsed, cull=cull,
                        frame=frame)
     return ExternalRun(simulator=simulator.version(), result=result, build_s=build_s,
-                       warnings=warnings)
+                       warnings=built.warnings, build_cached=built.cached)

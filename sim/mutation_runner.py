@@ -34,7 +34,7 @@ from .source_mutants import MUTANTS, mutant, mutated_text
 
 __all__ = ["SELECTION", "PYTEST_ARGS", "DEFAULT_TIMEOUT_S", "Outcome", "repository_root",
            "source_files", "run_tests", "run_mutants", "tests_of", "score", "render_markdown",
-           "with_report", "DOC_BEGIN", "DOC_END"]
+           "with_report", "stale_mutants", "merge_report", "DOC_BEGIN", "DOC_END"]
 
 #: The tests each mutant runs against: part of the default test run, about 80 s on two
 #: cores when nothing fails (the model's tests, the RTL's and the Amaranth simulations).
@@ -273,6 +273,39 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, own=True,
             "mutants": results}
 
 
+def _row_matches(row, m):
+    return (row.get("path"), row.get("old"), row.get("new")) == (m.path, m.old, m.new)
+
+
+def stale_mutants(report, mutants=MUTANTS):
+    """The mutants of the table that ``report`` holds no run of, or a run of another
+    change (its file, old or new text differ): those an update must run."""
+    rows = {r["id"]: r for r in report.get("mutants", [])}
+    return [m for m in mutants if m.id not in rows or not _row_matches(rows[m.id], m)]
+
+
+def merge_report(old, new, mutants=MUTANTS):
+    """``old``'s report with the rows of ``new`` (a run of some mutants) in their place, each
+    keeping the date and commit of its own run; in the table's order, rows of mutants no
+    longer in the table dropped.
+
+    Raises
+    ------
+    ValueError
+        A mutant of the table has no run of its change in either report, or ``new``'s
+        unmutated tree did not pass.
+    """
+    if new["unmutated"]["status"] != "passed":
+        raise ValueError(f"the run's unmutated tree did not pass ({new['unmutated']['status']})")
+    fresh = {r["id"]: {**r, "date": new["date"], "commit": new["commit"]}
+             for r in new["mutants"]}
+    rows = {r["id"]: r for r in old["mutants"]} | fresh
+    missing = [m.id for m in mutants if m.id not in rows or not _row_matches(rows[m.id], m)]
+    if missing:
+        raise ValueError(f"no run of the mutants {', '.join(missing)} as the table has them")
+    return {**old, "mutants": [rows[m.id] for m in mutants]}
+
+
 def _covering(tests):
     """``tests`` without the node ids and files that a folder or file among them holds
     already (pytest would run such a test twice)."""
@@ -332,6 +365,18 @@ def render_markdown(report):
         + ", ".join(f"`{t}`" for t in report["selection"])
         + f" (the unmutated tree passes all of them in "
           f"{report['unmutated']['seconds']:.0f} s).",
+    ]
+    later = {}
+    for r in report["mutants"]:
+        if "commit" in r and (r["commit"], r["date"]) != (report["commit"], report["date"]):
+            later.setdefault((r["date"], r["commit"]), []).append(r["id"])
+    if later:
+        lines[0] += (" Rows added or changed since, each run the same way at its own commit "
+                     "(`tangent-unit mutate --update`): "
+                     + "; ".join(f"{', '.join(f'`{i}`' for i in ids)} on {date} (commit "
+                                 f"{commit})" for (date, commit), ids in sorted(later.items()))
+                     + ".")
+    lines += [
         "",
         "| mutant | file | kind | fault planted | verdict | killed by (first failing test) | s |",
         "| --- | --- | --- | --- | --- | --- | --- |",

@@ -5,7 +5,9 @@ one output folder with a one-page HTML report.
 2. the error budget and the stress suite's verdict of ``paper`` (``budget.txt``,
    ``stress.txt``);
 3. the barrel through ``paper`` and through the best preset, each beside the classic path,
-   with a tile through the RTL cycle by cycle, bit-exact with the model (``scene-*/``);
+   with the whole frame through the RTL cycle by cycle under Verilator (a tile under
+   Amaranth's simulator where Verilator is not installed), bit-exact with the model
+   (``scene-*/``);
 4. a short benchmark of ``paper`` and the presets that beat it (``bench.*``, the Pareto
    picture);
 5. a waveform of Figure 2's schedule from a VCD of the RTL (``waveform.png``);
@@ -35,7 +37,8 @@ __all__ = ["DEMO_PRESETS", "BEST_PRESET", "DEMO_SCENE", "OUTPUT_NAMES", "check_t
 DEMO_PRESETS = ("paper", "cheap", "accurate", "nxz", "floor")
 BEST_PRESET = "accurate"
 DEMO_SCENE = "barrel"
-#: The picture size and the RTL tile of the demo's scenes (pixels).
+#: The picture size of the demo's scenes, and the RTL tile where Verilator is not installed
+#: (under Verilator the whole frame runs through the RTL), in pixels.
 SCENE_SIZE, RTL_TILE = 512, 32
 #: What a demo folder holds: an existing folder with nothing else is an earlier output, which
 #: a new run may replace.
@@ -109,6 +112,8 @@ def run_demo(output, *, progress=None):
     from tangent_unit.models.config import preset
     from tangent_unit.rtl.export import write_export
     from tangent_unit.scenes import load_scene, write_scene
+    from tangent_unit.scenes.skip import SKIP_PIXELS
+    from tangent_unit.sim.rtl_run import default_simulator
 
     say = progress or (lambda step: None)
     made = _make_parents(os.path.dirname(target))
@@ -140,10 +145,14 @@ def run_demo(output, *, progress=None):
             file.write(stress)
         scene = load_scene(DEMO_SCENE)
         scenes = {}
-        for name, tile in (("paper", RTL_TILE), (BEST_PRESET, RTL_TILE)):
-            scenes[name] = step(f"scene {name}", lambda name=name, tile=tile: write_scene(
+        simulator = default_simulator()
+        whole = simulator == "verilator"
+        tile = SCENE_SIZE if whole else RTL_TILE
+        skip_pixels = SCENE_SIZE * SCENE_SIZE if whole else SKIP_PIXELS
+        for name in ("paper", BEST_PRESET):
+            scenes[name] = step(f"scene {name}", lambda name=name: write_scene(
                 scene, preset(name), os.path.join(work, f"scene-{name}"), size=SCENE_SIZE,
-                tile=tile))
+                tile=tile, skip_pixels=skip_pixels, simulator=simulator))
         bench = step("bench", lambda: run_bench(presets=DEMO_PRESETS, quick=True,
                                                 progress=lambda s: say(f"bench: {s}")))
         with open(os.path.join(work, "bench.txt"), "w", encoding="utf-8") as file:
@@ -248,9 +257,11 @@ def render_html(summary, *, budget, stress, bench, scenes):
             caption += (f"<div class='scale'></div><div class='ticks'><span>0</span>"
                         f"<span>{HEAT_LIMIT / 3:.3g}</span><span>{2 * HEAT_LIMIT / 3:.3g}</span>"
                         f"<span>{HEAT_LIMIT}+ levels</span></div>")
-        if name == "rtl-tile.png" and tile:
+        if name == "rtl-tile.png" and tile and tile["size"] < SCENE_SIZE:
             caption += (f": the {tile['size']} x {tile['size']} pixels from row "
                         f"{tile['row']}, column {tile['column']}")
+        elif name == "rtl-tile.png" and tile:
+            caption += ": the whole frame"
         return (f"<figure>{img(f'{folder}/{name}', FILES[name])}"
                 f"<figcaption>{caption}</figcaption></figure>")
 
@@ -260,8 +271,9 @@ def render_html(summary, *, budget, stress, bench, scenes):
         scene_rows.append(
             f"<h3>{html.escape(DEMO_SCENE)} through <code>{html.escape(name)}</code>: PSNR "
             f"{s['psnr_db']:.1f} dB against the classic path, worst {s['worst_levels']} "
-            f"levels; RTL tile {rtl.get('vectors', 0)} vectors, {rtl.get('mismatches', 0)} "
-            f"mismatches</h3><div class='pictures'>"
+            f"levels; RTL {'whole frame' if rtl.get('whole_frame') else 'tile'} "
+            f"{rtl.get('vectors', 0)} vectors, {rtl.get('mismatches', 0)} mismatches "
+            f"({html.escape(rtl.get('simulator', ''))})</h3><div class='pictures'>"
             + "".join(figure(f"scene-{name}", f, rtl.get("tile")) for f in
                       ("classic.png", "model.png", "heat.png", "rtl-tile.png")) + "</div>")
         skip = s.get("skip") or {}

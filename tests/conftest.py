@@ -39,6 +39,18 @@ def map_cache(tmp_path_factory):
     patch.undo()
 
 
+@pytest.fixture(scope="session", autouse=True)
+def verilator_cache(tmp_path_factory):
+    """Verilator builds go to a scratch folder for the session (shared by its tests, so a
+    Verilog built once is not built again), not ~/.cache."""
+    from tangent_unit.sim.verilator import CACHE_ENV
+    folder = tmp_path_factory.mktemp("verilator-cache")
+    patch = pytest.MonkeyPatch()
+    patch.setenv(CACHE_ENV, str(folder))
+    yield folder
+    patch.undo()
+
+
 @pytest.fixture(scope="session")
 def board_run(synth_cache, tmp_path_factory):
     """``(result, script runs)`` of ``paper``'s timing-closed self-test built for real for the

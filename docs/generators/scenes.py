@@ -8,6 +8,7 @@ machine's (the staleness test compares everything before :data:`TIME_HEADING`).
 import platform
 import sys
 import tempfile
+import time
 
 import numpy as np
 
@@ -21,24 +22,26 @@ from tangent_unit.scenes.render import image_error, render
 from tangent_unit.scenes.report import FILES
 from tangent_unit.scenes.rtl_tile import rtl_tile
 from tangent_unit.scenes.scene import SCENES, load_scene
-from tangent_unit.scenes.skip import skip_figures, skip_partner
+from tangent_unit.scenes.skip import SKIP_PIXELS, skip_figures, skip_partner
 from .assets import asset_table, measure_assets
 
-__all__ = ["DOC_PRESETS", "DOC_SIZE", "DOC_TILE", "FIT_BUDGETS", "SKIP_SCENES", "SKIP_DOC_PIXELS",
+__all__ = ["DOC_PRESETS", "DOC_SIZE", "DOC_SIMULATOR", "DOC_TILE", "FIT_BUDGETS", "SKIP_SCENES", "SKIP_DOC_PIXELS",
            "AXIS_SCENES", "AXIS_PRESETS", "about_axes", "measure", "render_doc", "TIME_HEADING"]
 
 #: The presets measured (paper-ii2 and paper-pipelined compute paper's outputs bit for bit).
 DOC_PRESETS = ("paper", "accurate", "nxz")
 DOC_SIZE = 512
-#: The side of the RTL tile in the doc (the command's default is 64).
-DOC_TILE = 16
+#: The RTL runs the barrel's whole frame in the doc, under this simulator (the command's
+#: default where Verilator is installed); the Time section also times a tile of this side
+#: under Amaranth's simulator (the command's default without Verilator).
+DOC_SIMULATOR = "verilator"
+DOC_TILE = 64
 #: The budgets each scene is fitted with in the doc (the barrel also with a looser and with
 #: paper's own image error).
 FIT_BUDGETS = {"barrel": (DEFAULT_BUDGET, 1.0, "paper")}
-#: The scenes whose run-time skip the doc measures, and on how many of their pixels (the
-#: command's default is scenes.skip.SKIP_PIXELS).
+#: The scenes whose run-time skip the doc measures, on every covered pixel.
 SKIP_SCENES = ("barrel", "sphere", "floor")
-SKIP_DOC_PIXELS = 512
+SKIP_DOC_PIXELS = DOC_SIZE * DOC_SIZE
 #: The scenes measured about every reference axis, and the presets' datapaths measured so
 #: (each with its ``axis`` pole policy, about each axis in turn).
 AXIS_SCENES = ("barrel",)
@@ -62,6 +65,28 @@ def about_axes(scene, classic, frame_y):
     return out
 
 
+def _timed(function):
+    started = time.perf_counter()
+    value = function()
+    return value, time.perf_counter() - started
+
+
+def _rtl_runs(scene, frame, config):
+    """The whole frame through the RTL under :data:`DOC_SIMULATOR`, its build cold (a fresh
+    cache) and then cached, and a :data:`DOC_TILE` tile under Amaranth's simulator: the
+    whole-frame result, with the seconds of the three in ``seconds``."""
+    whole = DOC_SIZE
+    with tempfile.TemporaryDirectory() as cache:
+        _, cold = _timed(lambda: rtl_tile(scene, frame, config, size=whole,
+                                          simulator=DOC_SIMULATOR, cache_dir=cache))
+        result, cached = _timed(lambda: rtl_tile(scene, frame, config, size=whole,
+                                                 simulator=DOC_SIMULATOR, cache_dir=cache))
+    tile, amaranth = _timed(lambda: rtl_tile(scene, frame, config, size=DOC_TILE,
+                                             simulator="amaranth"))
+    return {"result": result, "tile": tile,
+            "seconds": {"cold": cold, "cached": cached, "amaranth": amaranth}}
+
+
 def measure():
     """Render every built-in scene through :data:`DOC_PRESETS`; one dict per scene."""
     rows = []
@@ -80,7 +105,7 @@ def measure():
         classic = frame.values["classic"]
         ny = np.abs(frame.streams.normal[:, 1])
         vertex_ny = np.abs(scene.mesh.normals[:, 1])
-        tile = rtl_tile(scene, frame, configs[0], size=DOC_TILE) if name == "barrel" else None
+        tile = _rtl_runs(scene, frame, configs[0]) if name == "barrel" else None
         rows.append({
             "scene": name, "what": SCENES[name][0],
             "triangles": len(scene.mesh.triangles), "pixels": len(frame.streams.pixels),
@@ -90,7 +115,8 @@ def measure():
             "errors": {way: image_error(frame.values[way], classic)
                        for way in ("formula", *DOC_PRESETS)},
             "seconds": frame.seconds, "tile": tile, "fits": fits,
-            "skip": (skip_figures(frame, configs[0], pixels=SKIP_DOC_PIXELS)
+            "skip": (skip_figures(frame, configs[0], pixels=SKIP_DOC_PIXELS,
+                                  simulator=DOC_SIMULATOR)
                      if name in SKIP_SCENES else None),
             "axes": about_axes(scene, classic, frame) if name in AXIS_SCENES else None,
         })
@@ -204,10 +230,10 @@ def _skip_section(rows):
         "refuses skip there with that reason.",
         "",
         f"Measured on `{short}` (`paper`'s arithmetic and schedule with skip): the frame's "
-        f"vectors through the bit-exact model, and {SKIP_DOC_PIXELS} of its pixels, evenly "
-        "spread over the covered ones, through the RTL cycle by cycle (every light's vector "
-        "and the view's), once with the lights culled and once with nothing culled; cycles "
-        "per vector is the mean distance of two input transfers, no stalls.",
+        "vectors through the bit-exact model, and every covered pixel through the RTL cycle "
+        f"by cycle under Verilator (every light's vector and the view's), once with the "
+        "lights culled and once with nothing culled; cycles per vector is the mean distance "
+        "of two input transfers, no stalls.",
         "",
         "| scene | vectors skipped (frame) | unlit pixels | background | skipped in the RTL run "
         "| cycles / vector with skip | without | throughput gained | picture changed (levels) "
@@ -287,7 +313,7 @@ def render_doc(rows, assets=None):
         "and V brought into tangent space (i) the classic way, float64 T, B, N rows and a "
         "normalization, with the asset's map; (ii) float64 formula (9) and (iii) the "
         "bit-exact model of a configuration, with the map converted to the unit's frame; (iv) "
-        "the RTL, cycle by cycle, on a tile. A self-shadowing factor clip(4 N.L, 0, 1) of the "
+        "the RTL, cycle by cycle, on the whole frame (or a tile). A self-shadowing factor clip(4 N.L, 0, 1) of the "
         "geometric normal keeps the map from lighting a surface that faces away.",
         "- **The map in the unit's frame** (`scenes/convert.py`): the unit's implicit frame "
         "T = (Nz, 0, -Nx) R is not the MikkTSpace frame the map was baked in, so the map is "
@@ -324,7 +350,8 @@ def render_doc(rows, assets=None):
         cells = [f"{_db(p)} / {w}" for p, w in r["errors"].values()]
         out.append(f"| `{r['scene']}` | {r['pixels']} | " + " | ".join(cells) + " |")
     barrel = next(r for r in rows if r["scene"] == "barrel")
-    tile = barrel["tile"]
+    runs = barrel["tile"]
+    tile = runs["result"]
     out += [
         "",
         "Where the pictures part:",
@@ -378,14 +405,20 @@ def render_doc(rows, assets=None):
         "",
         *_skip_section(rows),
         "",
-        "## The RTL on a tile",
+        "## The RTL on the whole frame",
         "",
-        f"`barrel`, `paper`, a {tile.region[2]}x{tile.region[2]} tile at column "
-        f"{tile.region[0]}, row {tile.region[1]}: {int(tile.keep.sum())} pixels, "
+        f"`barrel`, `paper`, the whole {DOC_SIZE}x{DOC_SIZE} frame through the exported "
+        f"Verilog under Verilator (`sim/rtl_run.py`): {int(tile.keep.sum())} pixels, "
         f"{tile.vectors} vectors (two lights and the view per pixel) in {tile.cycles} cycles, "
-        f"{tile.mismatches} outputs different from the bit-exact model, the tile's picture "
-        f"{tile.worst_levels} levels from the model's. `tangent-unit scene` runs a 64x64 tile "
-        f"by default (`--rtl-tile`).",
+        f"{tile.mismatches} outputs different from the bit-exact model, the RTL's picture "
+        f"{tile.worst_levels} levels from the model's. `tangent-unit scene` runs the whole "
+        f"frame by default where Verilator is installed, its build cached under the digest of "
+        f"the Verilog, the bench and the tools (`$TANGENT_UNIT_VERILATOR_CACHE`, else "
+        f"`~/.cache/tangent-unit/verilator`; a second frame of the same hardware builds "
+        f"nothing). Without Verilator, or with `--rtl-sim amaranth`, the Amaranth design runs "
+        f"under Amaranth's simulator, about a thousand times slower a cycle: a "
+        f"{DOC_TILE}x{DOC_TILE} tile (`--rtl-tile`) and {SKIP_PIXELS} pixels for the skip "
+        f"figures (`--skip-pixels`).",
         "",
         TIME_HEADING,
         "",
@@ -408,7 +441,12 @@ def render_doc(rows, assets=None):
     s = barrel["seconds"]
     out += ["", f"The barrel at {DOC_SIZE}x{DOC_SIZE} through `paper`'s bit-exact model, end "
             f"to end (the bar is 5 s): {s['paper'] + s['cached']:.2f} s with the map read from "
-            f"the cache, {s['paper'] + s['convert']:.2f} s with a fresh conversion."]
+            f"the cache, {s['paper'] + s['convert']:.2f} s with a fresh conversion.", "",
+            f"Its whole frame through the RTL ({tile.vectors} vectors, {tile.cycles} cycles) "
+            f"under Verilator: {runs['seconds']['cold']:.2f} s with the build made (cold), "
+            f"{runs['seconds']['cached']:.2f} s with it cached; a {DOC_TILE}x{DOC_TILE} tile "
+            f"({runs['tile'].vectors} vectors) under Amaranth's simulator: "
+            f"{runs['seconds']['amaranth']:.2f} s."]
     return "\n".join(out) + "\n"
 
 

@@ -8,7 +8,8 @@ from .._mutant import planted
 __all__ = ["MUTANTS", "KINDS"]
 
 #: What this room's mutants plant, one word each for the table.
-KINDS = ("texture lookup", "tie-breaking", "derived number", "argument bound")
+KINDS = ("texture lookup", "tie-breaking", "derived number", "argument bound", "default",
+         "build cache")
 
 _TEXTURE, _RASTER = "scenes/texture.py", "scenes/raster.py"
 _SKIP, _COMMAND = "scenes/skip.py", "tangent_unit/commands/scene.py"
@@ -79,4 +80,16 @@ MUTANTS = (
             "args.skip_pixels < args.size * args.size",
             "argument bound", "--skip-pixels of every pixel of the picture refused",
             tests=(f"{_T_BOUNDS}::test_skip_pixels_from_none_to_every_pixel_are_taken",)),
+    planted("scene-verilator-default-tile", _COMMAND,
+            "args.rtl_tile = args.size if whole else min(64, args.size)",
+            "args.rtl_tile = min(64, args.size)",
+            "default", "under Verilator the scene runs a 64-pixel tile, not the whole frame",
+            tests=(f"{_T_BOUNDS}::test_the_defaults_under_each_simulator",)),
+    planted("verilator-cache-trusts-a-damaged-binary", "sim/verilator.py",
+            '                or meta.get("sha256") != _file_digest(os.path.join(entry, "obj", '
+            '_BINARY))):',
+            "                ):",
+            "build cache", "a cached Verilator build whose binary was damaged is run, not "
+            "built again",
+            tests=("tests/sim/test_verilator_cache.py::test_a_damaged_build_is_built_again",)),
 )

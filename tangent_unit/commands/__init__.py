@@ -44,8 +44,9 @@ HELP = {
               "hardware from place and route, model and simulator speeds; a table, JSON and "
               "Pareto pictures"),
     "scene": (f"render a scene (built-in or a {suffixes_text()} file) the classic way and through "
-              "a configuration (a tile through the RTL too): pictures, an error heat map and "
-              "DIR/scene.json"),
+              "a configuration (the whole frame through the RTL too, under Verilator, its build "
+              "cached; `--rtl-sim amaranth`: a tile under Amaranth's simulator): pictures, an "
+              "error heat map and DIR/scene.json"),
     "fit": (f"fit the unit to a scene (built-in or a {suffixes_text()} file): the cure its UVs "
             "need (the converted map or the asset's frame), the reference axis, the cheapest ROM "
             "and widths within an image-error budget against the classic picture, saved as a "
@@ -55,7 +56,8 @@ HELP = {
     "mutate": ("plant each single-point bug of the datapath's source table in a copy of the "
                "tree, run the tests on it and report which test killed it, with the score"),
     "demo": ("the main job on a built-in default: Verilog and ROM of paper, the error budget and "
-             "stress verdict, the barrel through paper and the best preset (an RTL tile too), a "
+             "stress verdict, the barrel through paper and the best preset (the whole frame through "
+             "the RTL too), a "
              "short benchmark with its Pareto picture, a waveform of Figure 2's schedule, and a "
              "one-page HTML report, in DIR (default out/demo)"),
 }

@@ -4,8 +4,9 @@ run (:mod:`sim.source_mutants`, :mod:`sim.mutation_runner`)."""
 import json
 import sys
 
-from tangent_unit.sim.mutation_runner import (DEFAULT_TIMEOUT_S, SELECTION, render_markdown,
-                                              run_mutants, score)
+from tangent_unit.sim.mutation_runner import (DEFAULT_TIMEOUT_S, SELECTION, merge_report,
+                                              render_markdown, run_mutants, score,
+                                              stale_mutants)
 from tangent_unit.sim.source_mutants import MUTANTS
 from ..cli import CommandError
 from tangent_unit.models.files import check_writable
@@ -26,6 +27,11 @@ def add_arguments(parser):
                         help=f"seconds one mutant's tests may take (default: "
                              f"{DEFAULT_TIMEOUT_S}); past it the mutant counts as killed")
     parser.add_argument("--json", metavar="FILE", help="write the report as JSON to FILE")
+    parser.add_argument("--update", metavar="FILE",
+                        help="run only the mutants that FILE (an earlier --json report) holds "
+                             "no run of as the table has them, and those of --only, and write "
+                             "FILE back with their rows in place, each with its own date and "
+                             "commit (the table's 67 datapath mutants take about an hour)")
     parser.add_argument("--list", action="store_true",
                         help="list the mutants (id, file, kind, fault) and run nothing (with "
                              "--json, also as JSON to FILE)")
@@ -55,6 +61,8 @@ def run(args):
                 [{"id": m.id, "path": m.path, "kind": m.kind, "fault": m.fault}
                  for m in MUTANTS], indent=2) + "\n")
         return 0
+    if args.update:
+        return _update(args, known)
     mutants = [known[name] for name in dict.fromkeys(args.only)] if args.only else MUTANTS
     report = run_mutants(mutants, selection=tuple(args.tests) or SELECTION, own=not args.tests,
                          timeout=args.timeout,
@@ -62,8 +70,40 @@ def run(args):
     if args.json:
         atomic_write(args.json, json.dumps(report, indent=2) + "\n")
     print(render_markdown(report), end="")
+    return _verdict(report)
+
+
+def _verdict(report):
     survived = score(report["mutants"])["survived"]
     if survived:
         raise CommandError(f"{len(survived)} mutant{'s' if len(survived) > 1 else ''} "
                            f"survived: {', '.join(survived)}")
     return 0
+
+
+def _update(args, known):
+    if args.json or args.tests:
+        args._parser.error("--update writes its own FILE with the table's own tests: it takes "
+                           "neither --json nor --tests")
+    try:
+        with open(args.update, encoding="utf-8") as file:
+            old = json.load(file)
+        if not isinstance(old, dict) or not isinstance(old.get("mutants"), list):
+            raise ValueError("not a report")
+    except (OSError, ValueError) as error:
+        detail = error.strerror if isinstance(error, OSError) else "not a report of `tangent-" \
+            "unit mutate --json`"
+        raise CommandError(f"--update {args.update}: {detail}") from None
+    check_writable(args.update)
+    wanted = {m.id for m in stale_mutants(old)} | set(args.only)
+    mutants = [m for m in MUTANTS if m.id in wanted]
+    if not mutants:
+        print(f"{args.update} holds a run of every mutant of the table: nothing to run",
+              file=sys.stderr)
+        return _verdict(old)
+    report = run_mutants(mutants, timeout=args.timeout,
+                         progress=lambda m, o: print(_line(m, o), file=sys.stderr, flush=True))
+    merged = merge_report(old, report)
+    atomic_write(args.update, json.dumps(merged, indent=2) + "\n")
+    print(render_markdown(merged), end="")
+    return _verdict(merged)

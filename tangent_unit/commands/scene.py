@@ -10,6 +10,7 @@ from tangent_unit.scenes import SCENES, SceneWarning, load_scene, write_scene
 from tangent_unit.scenes.formats import files_text, path_metavar
 from tangent_unit.scenes.recommend import RECOMMENDED, recommended_config
 from tangent_unit.scenes.skip import SKIP_PIXELS
+from tangent_unit.sim.rtl_run import RTL_SIMULATORS, default_simulator
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
 from ._progress import add_quiet_argument, busy
@@ -31,14 +32,20 @@ def add_arguments(parser):
     parser.add_argument("--size", type=int, default=512, metavar="PIXELS",
                         help=f"the picture's width and height (default: 512, at most "
                              f"{MAX_SIZE})")
+    parser.add_argument("--rtl-sim", choices=RTL_SIMULATORS, default=None,
+                        help="what runs the RTL, cycle by cycle: the exported Verilog under "
+                             "Verilator (its build cached by the Verilog's digest) or the "
+                             "Amaranth design under Amaranth's simulator, about a thousand "
+                             "times slower (default: verilator where it is installed)")
     parser.add_argument("--rtl-tile", type=int, default=None, metavar="PIXELS",
-                        help="the side of the square tile run through the RTL, cycle by cycle "
-                             "(default: 64, about 7 s on the barrel, or --size where that is "
-                             "smaller; 0: none)")
-    parser.add_argument("--skip-pixels", type=int, default=SKIP_PIXELS, metavar="PIXELS",
+                        help="the side of the square tile run through the RTL (default: under "
+                             "Verilator the whole frame, --size; under Amaranth 64, about 7 s "
+                             "on the barrel, or --size where that is smaller; 0: none)")
+    parser.add_argument("--skip-pixels", type=int, default=None, metavar="PIXELS",
                         help=f"pixels of the frame, evenly spread, whose vectors run through "
                              f"the RTL with and without run-time skip for scene.json's skip "
-                             f"figures (default: {SKIP_PIXELS}, about 4 s; 0: none)")
+                             f"figures (default: under Verilator every pixel; under Amaranth "
+                             f"{SKIP_PIXELS}, about 4 s; 0: none)")
     add_quiet_argument(parser)
 
 
@@ -58,11 +65,32 @@ def load_scene_telling(name, command):
     return scene
 
 
+def _simulator(args):
+    """The RTL's simulator: the one asked for, else Verilator where it is installed, else
+    Amaranth's (told in one line when a tile or skip figures are to be run)."""
+    if args.rtl_sim is not None:
+        if args.rtl_sim == "verilator" and default_simulator() != "verilator":
+            raise CommandError("--rtl-sim verilator: no `verilator` program on the PATH; "
+                               "install it, or take --rtl-sim amaranth")
+        return args.rtl_sim
+    simulator = default_simulator()
+    if simulator != "verilator" and (args.rtl_tile != 0 or args.skip_pixels != 0):
+        print("tangent-unit scene: note: Verilator is not installed; the RTL runs under "
+              "Amaranth's simulator, a tile and a sample of the frame, not the whole frame",
+              file=sys.stderr)
+    return simulator
+
+
 def run(args):
     if not 16 <= args.size <= MAX_SIZE:
         args._parser.error(f"--size must be between 16 and {MAX_SIZE}, not {args.size}")
+    simulator = _simulator(args)
+    whole = simulator == "verilator"
     if args.rtl_tile is None:           # not given: the default, within the picture
-        args.rtl_tile = min(64, args.size)
+        args.rtl_tile = args.size if whole else min(64, args.size)
+    if args.skip_pixels is None:
+        args.skip_pixels = args.size * args.size if whole else min(SKIP_PIXELS,
+                                                                   args.size * args.size)
     if not 0 <= args.rtl_tile <= args.size:
         args._parser.error(f"--rtl-tile must be between 0 and --size ({args.size}), "
                            f"not {args.rtl_tile}")
@@ -74,7 +102,7 @@ def run(args):
     config = recommended_config(scene) if args.config is None else config_from_args(args)
     with busy(args, f"rendering {scene.name}"):
         summary = write_scene(scene, config, args.output, size=args.size, tile=args.rtl_tile,
-                              skip_pixels=args.skip_pixels)
+                              skip_pixels=args.skip_pixels, simulator=simulator)
     for warning in summary["warnings"]:
         print(f"tangent-unit scene: warning: {warning}", file=sys.stderr)
     psnr = summary["psnr_db"]
@@ -84,8 +112,11 @@ def run(args):
           f"{summary['seconds']['frame']:.2f} s -> {args.output}")
     rtl = summary.get("rtl")
     if rtl is not None:
-        print(f"RTL tile {rtl['tile']['size']}x{rtl['tile']['size']}: {rtl['vectors']} vectors, "
-              f"{rtl['cycles']} cycles, {rtl['mismatches']} mismatches against the model")
+        side = rtl["tile"]["size"]
+        where = "RTL, whole frame" if rtl["whole_frame"] else f"RTL tile {side}x{side}"
+        print(f"{where} ({rtl['simulator']}): {rtl['vectors']} vectors, {rtl['cycles']} "
+              f"cycles, {rtl['mismatches']} mismatches against the model "
+              f"({summary['seconds']['rtl']:.2f} s)")
         if rtl["mismatches"]:
             raise CommandError(f"the RTL differs from the bit-exact model on "
                                f"{rtl['mismatches']} of {rtl['vectors']} vectors of the tile")

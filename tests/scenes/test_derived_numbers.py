@@ -82,7 +82,7 @@ def _figures(monkeypatch, runs):
     each (cycles per vector, vectors skipped)."""
     calls = []
 
-    def run(streams, short, cull):
+    def run(streams, short, cull, simulator):
         calls.append(int(np.sum(cull)))
         cycles, skipped = runs[0] if np.any(cull) else runs[1]
         return cycles, skipped, True

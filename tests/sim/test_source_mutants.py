@@ -13,8 +13,10 @@ import pytest
 import tangent_unit
 
 from tangent_unit.models.errors import ToolError
-from tangent_unit.sim.mutation_runner import (SELECTION, _ordered, render_markdown, run_mutants,
-                                              run_tests, score, source_files, with_report)
+from tangent_unit.sim.mutation_runner import (SELECTION, _ordered, merge_report,
+                                              render_markdown, run_mutants, run_tests, score,
+                                              source_files, stale_mutants, tests_of,
+                                              with_report)
 from tangent_unit._layout import SUBPACKAGES
 from tangent_unit.sim.source_mutants import (KINDS, MUTANTS, NotApplicable, SourceMutant, mutant,
                                              mutated_text)
@@ -226,3 +228,69 @@ def test_a_killer_whose_parameters_hold_spaces_is_named_whole(tmp_path):
     outcome = run_tests(tmp_path, ("tests/test_one.py",), timeout=60)
     assert (outcome.status, outcome.killer) == (
         "killed", "tests/test_one.py::test_edge[simulate --vectors 0]")
+
+
+def _report(rows, *, commit="aaaaaaa", date="2026-01-01", unmutated="passed"):
+    return {"command": "tangent-unit mutate", "date": date, "commit": commit,
+            "versions": {"python": "3", "pytest": "9", "hypothesis": "6", "numpy": "2",
+                         "amaranth": "0.5"}, "selection": list(SELECTION),
+            "pytest_args": ["-x"], "timeout_s": 1, "unmutated": {"status": unmutated,
+                                                                 "seconds": 1.0},
+            "mutants": rows}
+
+
+def _row(m, status="killed"):
+    return {"id": m.id, "path": m.path, "kind": m.kind, "fault": m.fault, "old": m.old,
+            "new": m.new, "tests": list(tests_of(m)), "status": status, "killer": "t",
+            "seconds": 1.0}
+
+
+def test_an_update_runs_the_mutants_the_report_lacks_and_keeps_the_others(monkeypatch, tmp_path,
+                                                                          capsys):
+    """``mutate --update``: a mutant added to the table (here: the last one left out of the
+    report) or whose change differs (the first, its new text edited) is run; the others keep
+    their rows; each row run now carries its own date and commit, and the page says which."""
+    import tangent_unit.commands.mutate as command
+    first, last = MUTANTS[0], MUTANTS[-1]
+    old_rows = [_row(m) for m in MUTANTS[:-1]]
+    old_rows[0] = {**old_rows[0], "new": old_rows[0]["new"] + " "}
+    path = tmp_path / "mutants.json"
+    path.write_text(json.dumps(_report(old_rows)))
+    assert [m.id for m in stale_mutants(json.loads(path.read_text()))] == [first.id, last.id]
+    ran = []
+
+    def run_mutants(mutants, **kwargs):
+        ran.extend(m.id for m in mutants)
+        return _report([_row(m) for m in mutants], commit="bbbbbbb", date="2026-02-02")
+    monkeypatch.setattr(command, "run_mutants", run_mutants)
+    assert main(["mutate", "--update", str(path)]) == 0
+    assert ran == [first.id, last.id]
+    merged = json.loads(path.read_text())
+    assert [r["id"] for r in merged["mutants"]] == [m.id for m in MUTANTS]
+    assert merged["commit"] == "aaaaaaa" and stale_mutants(merged) == []
+    assert merged["mutants"][0]["commit"] == merged["mutants"][-1]["commit"] == "bbbbbbb"
+    assert "commit" not in merged["mutants"][1]
+    page = capsys.readouterr().out
+    assert (f"`{first.id}`, `{last.id}` on 2026-02-02 (commit bbbbbbb)") in page
+    # Nothing stale: nothing runs.
+    ran.clear()
+    assert main(["mutate", "--update", str(path)]) == 0 and ran == []
+
+
+def test_an_update_whose_tree_failed_or_lacks_rows_is_refused():
+    rows = [_row(m) for m in MUTANTS]
+    with pytest.raises(ValueError, match="did not pass"):
+        merge_report(_report(rows), _report(rows[:1], unmutated="failed"))
+    with pytest.raises(ValueError, match=f"no run of the mutants {MUTANTS[-1].id} as"):
+        merge_report(_report(rows[:-1]), _report(rows[:1]))
+
+
+def test_an_update_of_a_file_that_is_not_a_report_is_one_line(tmp_path, capsys):
+    bad = tmp_path / "x.json"
+    bad.write_text("[1, 2]")
+    assert main(["mutate", "--update", str(bad)]) == 1
+    assert capsys.readouterr().err == (f"tangent-unit mutate: error: --update {bad}: not a "
+                                       f"report of `tangent-unit mutate --json`\n")
+    assert main(["mutate", "--update", str(tmp_path / "none.json")]) == 1
+    assert capsys.readouterr().err == (f"tangent-unit mutate: error: --update "
+                                       f"{tmp_path / 'none.json'}: No such file or directory\n")

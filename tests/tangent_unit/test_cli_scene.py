@@ -7,6 +7,8 @@ from tangent_unit.scenes.recommend import RECOMMENDED
 from tangent_unit.scenes.report import FILES
 from tangent_unit.cli import main
 from tests.tolerances import SCENE_WORST_LEVELS
+from tangent_unit.scenes.skip import SKIP_PIXELS
+from tangent_unit.sim import verilator
 from tests.tangent_unit._cli import usage_error
 
 pytestmark = pytest.mark.sim        # a tile through the RTL
@@ -24,8 +26,10 @@ def test_scene_writes_pictures_and_json(tmp_path, capsys):
     assert data["rtl"]["bit_exact"] is True and data["rtl"]["vectors"] == 3 * 16
     line = capsys.readouterr().out.splitlines()
     assert line[0].startswith("sphere through accurate: ")
-    assert line[1] == (f"RTL tile 4x4: 48 vectors, {data['rtl']['cycles']} cycles, "
-                       f"0 mismatches against the model")
+    assert data["rtl"]["simulator"].startswith("Verilator ")
+    assert line[1] == (f"RTL tile 4x4 ({data['rtl']['simulator']}): 48 vectors, "
+                       f"{data['rtl']['cycles']} cycles, 0 mismatches against the model "
+                       f"({data['seconds']['rtl']:.2f} s)")
     # accurate's schedule (ii2) gains nothing from run-time skip: said, not measured.
     skip = data["skip"]
     assert skip["available"] is False and skip["image_unchanged"] is True
@@ -47,6 +51,53 @@ def test_scene_measures_run_time_skip(tmp_path, capsys):
         f"run-time skip (paper-skip): {skip['fraction']:.1%} of 600 vectors took the short "
         f"path, {skip['cycles_per_vector']:.3f} cycles a vector against 4.000 without "
         f"({skip['speedup']:.3f}x), the picture unchanged")
+
+
+def test_scene_runs_the_whole_frame_through_verilator_by_default(tmp_path, capsys):
+    out = tmp_path / "sphere"
+    assert main(["scene", "--scene", "sphere", "--config", "paper", "-o", str(out),
+                 "--size", "32"]) == 0
+    data = json.loads((out / "scene.json").read_text())
+    rtl, skip = data["rtl"], data["skip"]
+    assert rtl["whole_frame"] and rtl["tile"] == {"column": 0, "row": 0, "size": 32}
+    assert rtl["pixels"] == data["pixels"] and rtl["vectors"] == 3 * data["pixels"]
+    assert rtl["bit_exact"] and rtl["worst_levels_vs_model"] == 0
+    # Every covered pixel's vectors in the skip figures too, under the same simulator.
+    assert skip["simulator"] == "verilator" and skip["pixels"] == data["pixels"]
+    assert skip["bit_exact"]
+    # The whole frame's RTL picture is the model's, pixel for pixel.
+    assert (out / "rtl-tile.png").read_bytes() == (out / "model.png").read_bytes()
+    assert capsys.readouterr().out.splitlines()[1].startswith(
+        f"RTL, whole frame ({rtl['simulator']}): {rtl['vectors']} vectors, ")
+
+
+def test_scene_under_amaranth_runs_a_tile_and_a_sample(tmp_path):
+    out = tmp_path / "sphere"
+    assert main(["scene", "--scene", "sphere", "--config", "paper", "-o", str(out),
+                 "--size", "80", "--rtl-sim", "amaranth", "-q"]) == 0
+    data = json.loads((out / "scene.json").read_text())
+    assert data["rtl"]["simulator"].startswith("Amaranth ") and not data["rtl"]["whole_frame"]
+    assert data["rtl"]["tile"]["size"] == 64 and data["rtl"]["bit_exact"]
+    assert data["skip"]["simulator"] == "amaranth"
+    assert data["skip"]["pixels"] == min(SKIP_PIXELS, data["pixels"])
+
+
+def test_without_verilator_the_scene_says_so_and_runs_amaranth(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(verilator, "available", lambda: None)
+    out = tmp_path / "sphere"
+    assert main(["scene", "--scene", "sphere", "--config", "paper", "-o", str(out),
+                 "--size", "16", "--skip-pixels", "0"]) == 0
+    assert capsys.readouterr().err == (
+        "tangent-unit scene: note: Verilator is not installed; the RTL runs under Amaranth's "
+        "simulator, a tile and a sample of the frame, not the whole frame\n")
+    assert json.loads((out / "scene.json").read_text())["rtl"]["simulator"].startswith(
+        "Amaranth ")
+    assert main(["scene", "--scene", "sphere", "-o", str(tmp_path / "o"), "--size", "16",
+                 "--rtl-sim", "verilator"]) == 1
+    assert capsys.readouterr().err == (
+        "tangent-unit scene: error: --rtl-sim verilator: no `verilator` program on the PATH; "
+        "install it, or take --rtl-sim amaranth\n")
+    assert not (tmp_path / "o").exists()
 
 
 def test_scene_without_a_tile(tmp_path):

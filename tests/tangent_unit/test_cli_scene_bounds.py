@@ -19,8 +19,8 @@ def seen(monkeypatch):
     import tangent_unit.commands.scene as command
     asked = {}
 
-    def write_scene(scene, config, output, *, size, tile, skip_pixels):
-        asked.update(size=size, tile=tile, skip_pixels=skip_pixels)
+    def write_scene(scene, config, output, *, size, tile, skip_pixels, simulator):
+        asked.update(size=size, tile=tile, skip_pixels=skip_pixels, simulator=simulator)
         raise _Reached
     monkeypatch.setattr(command, "write_scene", write_scene)
     return asked
@@ -79,3 +79,19 @@ def test_one_past_a_skip_pixels_bound_is_refused(pixels, seen, tmp_path, capsys)
                        "16", "--rtl-tile", "0", f"--skip-pixels={pixels}"], capsys)
     assert err == (f"tangent-unit scene: error: --skip-pixels must be between 0 and the "
                    f"picture's 256 pixels, not {pixels}")
+
+
+@pytest.mark.parametrize("size", [16, 200])
+def test_the_defaults_under_each_simulator(size, seen, tmp_path, monkeypatch):
+    """Under Verilator the whole frame and every pixel; under Amaranth a 64-pixel tile and
+    SKIP_PIXELS (or the picture, where it is smaller). The bug it exists for: a default
+    that leaves the picture, or Amaranth given the whole frame."""
+    from tangent_unit.scenes.skip import SKIP_PIXELS
+    from tangent_unit.sim import verilator
+    monkeypatch.setattr(verilator, "available", lambda: "/usr/bin/verilator")
+    _taken(["--size", str(size)], tmp_path)
+    assert seen == {"size": size, "tile": size, "skip_pixels": size * size,
+                    "simulator": "verilator"}
+    _taken(["--size", str(size), "--rtl-sim", "amaranth"], tmp_path)
+    assert seen == {"size": size, "tile": min(64, size),
+                    "skip_pixels": min(SKIP_PIXELS, size * size), "simulator": "amaranth"}
