@@ -15,9 +15,10 @@ import tangent_unit
 from tangent_unit.models.errors import ToolError
 from tangent_unit.sim.mutation_runner import (SELECTION, _ordered, merge_report,
                                               render_markdown, run_mutants, run_tests, score,
-                                              source_files, stale_mutants, tests_of,
+                                              source_files, stale_mutants,
                                               with_report)
 from tangent_unit._layout import SUBPACKAGES
+from tangent_unit.sim import mutation_runner as runner
 from tangent_unit.sim.source_mutants import (KINDS, MUTANTS, NotApplicable, SourceMutant, mutant,
                                              mutated_text)
 from tangent_unit.cli import main
@@ -241,7 +242,7 @@ def _report(rows, *, commit="aaaaaaa", date="2026-01-01", unmutated="passed"):
 
 def _row(m, status="killed"):
     return {"id": m.id, "path": m.path, "kind": m.kind, "fault": m.fault, "old": m.old,
-            "new": m.new, "tests": list(tests_of(m)), "status": status, "killer": "t",
+            "new": m.new, "tests": list(runner.tests_of(m)), "status": status, "killer": "t",
             "seconds": 1.0}
 
 
