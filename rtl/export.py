@@ -25,7 +25,7 @@ from ._lint import WAIVERS, clean_verilog
 from .tangent_unit import OUTPUTS, TangentUnit, input_layout, input_names, output_layout
 
 __all__ = ["TOP_NAME", "VERILOG_FILE", "ROM_FILE", "JSON_FILE", "WAIVER_FILE", "TangentUnitTop",
-           "port_table", "export_files", "write_export"]
+           "port_table", "export_files", "clear_export_memo", "write_export", "MEMO_SIZE"]
 
 TOP_NAME = "tangent_unit"
 VERILOG_FILE = "tangent_unit.v"
@@ -87,8 +87,39 @@ class TangentUnitTop(wiring.Component):
         return m
 
 
+#: The exports made in this process, by configuration (a frozen Config: equal ones export
+#: the same bytes), oldest first; at most :data:`MEMO_SIZE`.
+_memo = {}
+MEMO_SIZE = 64
+
+
 def export_files(config):
-    """The exported files of ``config`` as ``{file name: text}``, nothing written."""
+    """The exported files of ``config`` as ``{file name: text}``, nothing written.
+
+    Memoized per configuration in the process: the design is elaborated and converted once,
+    and a second export of the same configuration (a cache key of ``synth``, the bench's
+    hardware rows, the Verilator run of a scene) costs a dictionary copy.
+    :func:`clear_export_memo` forgets them (the tests do, between tests, so that a test
+    that patches the generators sees its own design).
+    """
+    try:
+        files = _memo.get(config)
+    except TypeError:                   # a configuration that cannot be hashed: not kept
+        return _export_files(config)
+    if files is None:
+        files = _export_files(config)
+        while len(_memo) >= MEMO_SIZE:
+            _memo.pop(next(iter(_memo)))
+        _memo[config] = files
+    return dict(files)
+
+
+def clear_export_memo():
+    """Forget the exports :func:`export_files` kept."""
+    _memo.clear()
+
+
+def _export_files(config):
     top = TangentUnitTop(config)
     text = clean_verilog(rtlil.convert(top, name=TOP_NAME, emit_src=False))
     rom, contents = _rom_sheet(config)

@@ -39,6 +39,17 @@ def map_cache(tmp_path_factory):
     patch.undo()
 
 
+@pytest.fixture(autouse=True)
+def fresh_exports():
+    """Each test elaborates its own designs: the exports a test before it kept
+    (``rtl.export.export_files``'s memo) are forgotten, so that a test that patches a
+    generator sees the design it made."""
+    from tangent_unit.rtl.export import clear_export_memo
+    clear_export_memo()
+    yield
+    clear_export_memo()
+
+
 @pytest.fixture(scope="session", autouse=True)
 def verilator_cache(tmp_path_factory):
     """Verilator builds go to a scratch folder for the session (shared by its tests, so a

@@ -101,3 +101,22 @@ def test_usage_errors(tmp_path, capsys):
     usage_error(["verilog", "--config", "paper"], capsys)
     assert "did you mean 'paper'?" in usage_error(["verilog", "--config", "papr", "-o",
                                                    str(tmp_path)], capsys)
+
+
+def test_an_export_is_made_once_per_configuration(monkeypatch):
+    """The bug it exists for: a cache key (synth's, the bench's, a scene's Verilator run)
+    elaborating the design again; and a memo that hands out its own dictionary, or that
+    takes one configuration for another."""
+    from tangent_unit.rtl import export
+    made = []
+    real = export._export_files
+    monkeypatch.setattr(export, "_export_files", lambda c: made.append(c.name) or real(c))
+    first = export.export_files(preset("paper"))
+    first["tangent_unit.v"] = "changed by the caller"
+    again = export.export_files(preset("paper"))
+    assert made == ["paper"] and again["tangent_unit.v"].startswith("/*")
+    other = export.export_files(preset("paper").replace(name="paper-renamed"))
+    assert made == ["paper", "paper-renamed"] and other != again
+    export.clear_export_memo()
+    export.export_files(preset("paper"))
+    assert made == ["paper", "paper-renamed", "paper"]
