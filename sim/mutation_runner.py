@@ -29,6 +29,7 @@ import sys
 import tempfile
 import time
 
+from tangent_unit.jobs import Job, SweepError, run_jobs
 from tangent_unit.models.errors import ToolError
 from .source_mutants import MUTANTS, mutant, mutated_text
 
@@ -209,7 +210,7 @@ def tests_of(m, selection=SELECTION, *, own=True):
 
 
 def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, own=True,
-                timeout=DEFAULT_TIMEOUT_S, progress=None):
+                timeout=DEFAULT_TIMEOUT_S, progress=None, workers=1, scheduler=None):
     """Run every mutant of ``mutants`` against its tests (:func:`tests_of`).
 
     Parameters
@@ -218,6 +219,9 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, own=True,
     selection : the tests of a mutant that names none (and of every mutant where ``own`` is
         false: ``tangent-unit mutate --tests``)
     progress : called with ``(mutant or None for the unmutated tree, Outcome)`` after each run
+    workers, scheduler : the mutants as independent jobs (:func:`tangent_unit.jobs.run_jobs`):
+        local worker processes, or a Dask cluster whose workers see ``root`` at the same path
+        (a shared file system); the report is the serial run's, in the table's order
 
     Returns
     -------
@@ -253,15 +257,20 @@ def run_mutants(mutants=MUTANTS, *, root=None, selection=SELECTION, own=True,
         baseline = Outcome("passed", baseline.killer, baseline.seconds)
         if progress:
             progress(None, baseline)
+        jobs = [Job(m.id, _run_mutant, (str(root), files, m.id, plan, timeout, work))
+                for m, plan in zip(mutants, plans)]
+        by_id = {m.id: m for m in mutants}
+
+        def told(done, total, job, outcome):
+            if progress and outcome is not None:
+                progress(by_id[job.label], outcome)
+        try:
+            ran = run_jobs(jobs, workers=workers, scheduler=scheduler, progress=told)
+        except SweepError as error:
+            raise ToolError(f"{len(error.failures)} mutants could not be run: "
+                            f"{error.failures[0].label}: {error.failures[0].error}") from None
         results = []
-        for k, (m, plan) in enumerate(zip(mutants, plans)):
-            tree = Path(work) / f"mutant-{k}"
-            _copy(root, files, tree)
-            (tree / m.path).write_text(mutated_text(m, root), encoding="utf-8")
-            outcome = run_tests(tree, plan, timeout=timeout)
-            shutil.rmtree(tree)
-            if progress:
-                progress(m, outcome)
+        for m, plan, outcome in zip(mutants, plans, ran):
             results.append({"id": m.id, "path": m.path, "kind": m.kind, "fault": m.fault,
                             "old": m.old, "new": m.new, "tests": list(plan),
                             "status": outcome.status,
@@ -304,6 +313,21 @@ def merge_report(old, new, mutants=MUTANTS):
     if missing:
         raise ValueError(f"no run of the mutants {', '.join(missing)} as the table has them")
     return {**old, "mutants": [rows[m.id] for m in mutants]}
+
+
+def _run_mutant(root, files, mutant_id, plan, timeout, work):
+    """One mutant's job: a fresh copy of ``root``'s ``files`` under ``work``, the mutant
+    applied, its tests run; the :class:`Outcome` (a worker process or a Dask worker runs it:
+    module-level, its arguments plain data)."""
+    root = Path(root)
+    m = mutant(mutant_id)
+    tree = Path(tempfile.mkdtemp(prefix=f"mutant-{mutant_id}-", dir=work))
+    try:
+        _copy(root, files, tree)
+        (tree / m.path).write_text(mutated_text(m, root), encoding="utf-8")
+        return run_tests(tree, plan, timeout=timeout)
+    finally:
+        shutil.rmtree(tree, ignore_errors=True)
 
 
 def _covering(tests):

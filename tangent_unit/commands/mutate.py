@@ -8,6 +8,7 @@ from tangent_unit.sim.mutation_runner import (DEFAULT_TIMEOUT_S, SELECTION, merg
                                               render_markdown, run_mutants, score,
                                               stale_mutants)
 from tangent_unit.sim.source_mutants import MUTANTS
+from tangent_unit.jobs import add_jobs_arguments, executor_of
 from ..cli import CommandError
 from tangent_unit.models.files import check_writable
 from ._common import atomic_write
@@ -32,6 +33,7 @@ def add_arguments(parser):
                              "no run of as the table has them, and those of --only, and write "
                              "FILE back with their rows in place, each with its own date and "
                              "commit (the table's 67 datapath mutants take about an hour)")
+    add_jobs_arguments(parser)
     parser.add_argument("--list", action="store_true",
                         help="list the mutants (id, file, kind, fault) and run nothing (with "
                              "--json, also as JSON to FILE)")
@@ -51,6 +53,10 @@ def run(args):
                                f"mutate --list` lists them")
     if args.timeout < 1:
         args._parser.error(f"--timeout must be at least 1 second, not {args.timeout}")
+    try:
+        args.workers, args.scheduler = executor_of(args)
+    except ValueError as error:
+        args._parser.error(str(error))
     if args.json:
         check_writable(args.json)           # before the run, not after it
     if args.list:
@@ -65,7 +71,7 @@ def run(args):
         return _update(args, known)
     mutants = [known[name] for name in dict.fromkeys(args.only)] if args.only else MUTANTS
     report = run_mutants(mutants, selection=tuple(args.tests) or SELECTION, own=not args.tests,
-                         timeout=args.timeout,
+                         timeout=args.timeout, workers=args.workers, scheduler=args.scheduler,
                          progress=lambda m, o: print(_line(m, o), file=sys.stderr, flush=True))
     if args.json:
         atomic_write(args.json, json.dumps(report, indent=2) + "\n")
@@ -101,7 +107,8 @@ def _update(args, known):
         print(f"{args.update} holds a run of every mutant of the table: nothing to run",
               file=sys.stderr)
         return _verdict(old)
-    report = run_mutants(mutants, timeout=args.timeout,
+    report = run_mutants(mutants, timeout=args.timeout, workers=args.workers,
+                         scheduler=args.scheduler,
                          progress=lambda m, o: print(_line(m, o), file=sys.stderr, flush=True))
     merged = merge_report(old, report)
     atomic_write(args.update, json.dumps(merged, indent=2) + "\n")

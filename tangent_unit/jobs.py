@@ -1,0 +1,260 @@
+"""Independent jobs (a place and route, a mutant's tests) run one after another, on local
+worker processes, or on a Dask cluster, with the same results in the same order.
+
+A sweep is a list of :class:`Job`: a module-level function (importable by name, so that a
+worker process or a Dask worker can run it), its arguments and a label. :func:`run_jobs`
+hands them to an executor:
+
+- ``jobs=1`` and no scheduler: in this process, in order (what every command did before);
+- ``jobs=N``: ``N`` local worker processes (``concurrent.futures``, started by
+  ``forkserver``: no thread of this process is copied into them);
+- ``scheduler="tcp://HOST:PORT"`` (or ``$TANGENT_UNIT_SCHEDULER``): a Dask cluster
+  (``dask.distributed``, the kept engine: ``dask scheduler`` on one machine, ``dask worker
+  tcp://HOST:PORT`` on each of the others, every one with this package installed).
+
+Results come back in the jobs' order whatever order they finish in, so a sweep's output is
+the serial run's. A worker that dies (killed, out of memory) costs the jobs it held a retry
+(:data:`RETRIES`), not the sweep; a job that raises is reported with its label and the
+error's last lines (:class:`SweepError`) after the others have finished. Ctrl-C cancels the
+jobs not yet done; each job writes its results atomically (the caches do), so none is
+half-written.
+"""
+
+import concurrent.futures
+import multiprocessing
+import os
+import traceback
+from typing import Callable, NamedTuple
+
+__all__ = ["Job", "JobFailure", "SweepError", "SCHEDULER_ENV", "RETRIES", "run_jobs",
+           "add_jobs_arguments", "executor_of", "default_jobs"]
+
+#: The environment variable that names a Dask scheduler (as ``--scheduler`` does).
+SCHEDULER_ENV = "TANGENT_UNIT_SCHEDULER"
+#: How many times a job whose worker died is run again before it counts as failed.
+RETRIES = 2
+
+
+class Job(NamedTuple):
+    """One job: ``function(*args, **kwargs)``; ``label`` names it in progress and errors
+    (a configuration, a target, a seed)."""
+
+    label: str
+    function: Callable
+    args: tuple = ()
+    kwargs: dict = {}
+
+
+class JobFailure(NamedTuple):
+    """A job that raised (or whose worker died more than :data:`RETRIES` times)."""
+
+    label: str
+    error: str
+    log: str
+
+
+class SweepError(Exception):
+    """Some jobs failed; the others finished. ``failures`` holds each failed job's
+    :class:`JobFailure`, ``results`` every job's result in order (None for a failed one)."""
+
+    def __init__(self, failures, results):
+        self.failures, self.results = failures, results
+        names = ", ".join(f.label for f in failures)
+        super().__init__(f"{len(failures)} of {len(results)} jobs failed ({names}): "
+                         f"{failures[0].error}")
+
+
+def default_jobs():
+    """The machine's cores."""
+    return os.cpu_count() or 1
+
+
+def add_jobs_arguments(parser):
+    """``--jobs N`` and ``--scheduler ADDRESS`` for a command that runs a sweep."""
+    parser.add_argument("--jobs", type=int, default=None, metavar="N",
+                        help=f"independent jobs at once, on local worker processes (default: "
+                             f"the machine's cores, {default_jobs()}; 1: one after another in "
+                             f"this process)")
+    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                        help=f"run the jobs on this Dask cluster instead (`dask scheduler`, "
+                             f"`dask worker`); default ${SCHEDULER_ENV} where it is set")
+
+
+def executor_of(args):
+    """``(jobs, scheduler)`` from :func:`add_jobs_arguments`'s arguments, checked.
+
+    Raises
+    ------
+    ValueError
+        ``--jobs`` below 1, or a scheduler address that is not ``tcp://HOST:PORT``.
+    """
+    jobs = default_jobs() if args.jobs is None else args.jobs
+    if not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"--jobs must be at least 1, not {jobs}")
+    scheduler = args.scheduler or os.environ.get(SCHEDULER_ENV) or None
+    if scheduler is not None:
+        _check_address(scheduler)
+    return jobs, scheduler
+
+
+def _check_address(address):
+    host, _, port = address.removeprefix("tcp://").rpartition(":")
+    if not address.startswith("tcp://") or not host or not port.isdigit():
+        raise ValueError(f"the scheduler address must be tcp://HOST:PORT, not {address!r}")
+
+
+def _log(error):
+    return "".join(traceback.format_exception(error))[-4000:]
+
+
+def _failure(job, error):
+    text = str(error).strip().splitlines()
+    return JobFailure(job.label, f"{type(error).__name__}: {text[-1] if text else ''}",
+                      _log(error))
+
+
+def run_jobs(jobs, *, workers=1, scheduler=None, progress=None, retries=RETRIES):
+    """Run every job; returns their results in the jobs' order.
+
+    Parameters
+    ----------
+    jobs : sequence of Job
+    workers : int, local worker processes (1: in this process, in order)
+    scheduler : str, a Dask scheduler's address (``tcp://HOST:PORT``): the cluster runs the
+        jobs (``workers`` is then not used)
+    progress : called with ``(done, total, job, result)`` after each job (``result`` None
+        where it failed)
+    retries : int, runs again of a job whose worker died
+
+    Raises
+    ------
+    SweepError
+        One or more jobs failed (the others ran to the end).
+    KeyboardInterrupt
+        The jobs not yet done were cancelled.
+    """
+    jobs = list(jobs)
+    results = [None] * len(jobs)
+    failures = {}
+    tell = progress or (lambda done, total, job, result: None)
+    if scheduler is not None:
+        _on_dask(jobs, scheduler, results, failures, tell, retries)
+    elif workers <= 1 or len(jobs) <= 1:
+        for k, job in enumerate(jobs):
+            try:
+                results[k] = job.function(*job.args, **job.kwargs)
+            except Exception as error:          # noqa: BLE001 (reported with the others)
+                failures[k] = _failure(job, error)
+            tell(k + 1, len(jobs), job, results[k])
+    else:
+        _on_processes(jobs, workers, results, failures, tell, retries)
+    if failures:
+        raise SweepError([failures[k] for k in sorted(failures)], results)
+    return results
+
+
+def _call(function, args, kwargs):
+    return function(*args, **kwargs)
+
+
+def _on_processes(jobs, workers, results, failures, tell, retries):
+    """A process pool. Where a worker dies the pool breaks and every job it had not finished
+    is charged a try (which of them killed it cannot be told) and run again on a fresh
+    pool; a job charged ``retries`` times runs alone in a pool of its own, where a break is
+    its own doing: then it fails, and the others go on."""
+    pending = dict(enumerate(jobs))
+    tries = dict.fromkeys(pending, 0)
+    done = [0]
+    context = multiprocessing.get_context("forkserver")
+
+    def finish(k, result=None, failure=None):
+        results[k] = result
+        if failure is not None:
+            failures[k] = failure
+        del pending[k]
+        done[0] += 1
+        tell(done[0], len(jobs), jobs[k], result)
+
+    while pending:
+        suspects = [k for k in pending if tries[k] >= retries]
+        if suspects:
+            for k in suspects:
+                _one_round({k: pending[k]}, 1, context, tries, finish, alone=True)
+            continue
+        _one_round(dict(pending), workers, context, tries, finish, alone=False)
+
+
+def _one_round(round_jobs, workers, context, tries, finish, *, alone):
+    """One pool over ``round_jobs``; a job whose pool broke is charged a try and left
+    pending, unless it ran ``alone``: then it fails."""
+    pool = concurrent.futures.ProcessPoolExecutor(min(workers, len(round_jobs)),
+                                                  mp_context=context)
+    broken = False
+    try:
+        futures = {pool.submit(_call, job.function, job.args, job.kwargs): k
+                   for k, job in round_jobs.items()}
+        for future in concurrent.futures.as_completed(futures):
+            k = futures[future]
+            try:
+                result = future.result()
+            except concurrent.futures.process.BrokenProcessPool as error:
+                broken = True
+                tries[k] += 1
+                if alone:
+                    finish(k, failure=JobFailure(round_jobs[k].label, f"its worker died "
+                                                 f"{tries[k]} times", _log(error)))
+                continue
+            except Exception as error:      # noqa: BLE001 (reported with the others)
+                finish(k, failure=_failure(round_jobs[k], error))
+                continue
+            finish(k, result)
+    except BaseException:
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        _stop(processes)
+        raise
+    pool.shutdown(wait=not broken, cancel_futures=True)
+
+
+def _stop(processes):
+    """Stop a pool's worker processes at once (Ctrl-C: what they run is cancelled)."""
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(5)
+
+
+def _on_dask(jobs, scheduler, results, failures, tell, retries):
+    """The jobs on a Dask cluster: each a task (``pure=False``: run, not deduplicated). The
+    scheduler itself runs again the tasks of a worker that died (up to its
+    ``distributed.scheduler.allowed-failures``, 3 by default; then the job fails with
+    ``KilledWorker``); ``retries`` is the local pool's count. A job that raises is not run
+    again: it would raise again."""
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise RuntimeError("--scheduler needs dask.distributed: pip install "
+                           "'dask[distributed]'") from None
+    with Client(scheduler, timeout="30s") as client:
+        futures = {client.submit(_call, job.function, job.args, job.kwargs, pure=False,
+                                 key=f"tangent-unit-{os.getpid()}-{k}-{_slug(job.label)}"): k
+                   for k, job in enumerate(jobs)}
+        done = 0
+        try:
+            for future in as_completed(futures):
+                k = futures[future]
+                try:
+                    results[k] = future.result()
+                except Exception as error:      # noqa: BLE001 (reported with the others)
+                    failures[k] = _failure(jobs[k], error)
+                done += 1
+                tell(done, len(jobs), jobs[k], results[k])
+        except BaseException:
+            client.cancel(list(futures))
+            raise
+
+
+def _slug(label):
+    return "".join(c if c.isalnum() or c in "-_." else "-" for c in label)[:60]
+

@@ -1,0 +1,39 @@
+"""Jobs for the engine's tests: module-level, so that a worker process or a Dask worker can
+import them."""
+
+import os
+import signal
+import time
+
+__all__ = ["square", "fails_on", "dies_once", "always_dies", "slow_pid"]
+
+
+def square(x, *, delay=0.0):
+    time.sleep(delay)
+    return x * x
+
+
+def fails_on(x, bad):
+    if x == bad:
+        raise ValueError(f"job {x} is the bad one")
+    return x * x
+
+
+def dies_once(x, marker):
+    """Kills its own worker the first time it runs (``marker`` does not exist yet)."""
+    if x == 3 and not os.path.exists(marker):
+        open(marker, "w").close()
+        os.kill(os.getpid(), signal.SIGKILL)
+    return x * x
+
+
+def always_dies(x):
+    if x == 1:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return x
+
+
+def slow_pid(x, delay):
+    """Its square and the worker's process id, after ``delay`` seconds."""
+    time.sleep(delay)
+    return x * x, os.getpid()

@@ -1,0 +1,145 @@
+"""The sweep engine (tangent_unit/jobs.py): serial, local worker processes and a real Dask
+cluster on the loopback address give the same results in the same order; a worker killed
+mid-sweep costs a retry; a failed job is reported with its label and the others finish."""
+
+import argparse
+import os
+import signal
+import time
+
+import pytest
+
+from tangent_unit.jobs import (RETRIES, SCHEDULER_ENV, Job, SweepError, add_jobs_arguments,
+                               executor_of, run_jobs)
+from . import _work
+
+JOBS = [Job(f"job {x}", _work.square, (x,)) for x in range(8)]
+EXPECTED = [x * x for x in range(8)]
+
+
+def test_serial_and_processes_give_the_same_results_in_order():
+    assert run_jobs(JOBS) == EXPECTED
+    told = []
+    # The later jobs finish first: the order is the jobs', not the finishing one.
+    slow_first = [Job(f"job {x}", _work.square, (x,), {"delay": 0.3 if x < 2 else 0.0})
+                  for x in range(8)]
+    assert run_jobs(slow_first, workers=2,
+                    progress=lambda done, total, job, result: told.append((done, total))) \
+        == EXPECTED
+    assert told == [(k, 8) for k in range(1, 9)]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_failed_job_is_reported_and_the_others_finish(workers):
+    jobs = [Job(f"config-{x}", _work.fails_on, (x, 5)) for x in range(8)]
+    with pytest.raises(SweepError) as caught:
+        run_jobs(jobs, workers=workers)
+    error = caught.value
+    assert [f.label for f in error.failures] == ["config-5"]
+    assert error.failures[0].error == "ValueError: job 5 is the bad one"
+    assert "job 5 is the bad one" in error.failures[0].log
+    assert error.results == [x * x if x != 5 else None for x in range(8)]
+    assert str(error) == "1 of 8 jobs failed (config-5): ValueError: job 5 is the bad one"
+
+
+def test_a_worker_that_dies_costs_its_jobs_a_retry(tmp_path):
+    marker = str(tmp_path / "died")
+    jobs = [Job(f"job {x}", _work.dies_once, (x, marker)) for x in range(8)]
+    assert run_jobs(jobs, workers=2) == EXPECTED
+    assert os.path.exists(marker)           # it did die once
+
+
+def test_a_job_that_kills_every_worker_fails_after_its_retries():
+    """Which job killed a worker cannot be told; the jobs pending beside it are charged a
+    try too, and the one charged its last runs alone, so that only it fails (seen: with
+    every pending job failed at the first break, 4 of 8 failed)."""
+    jobs = [Job(f"job {x}", _work.always_dies, (x,)) for x in range(8)]
+    with pytest.raises(SweepError) as caught:
+        run_jobs(jobs, workers=2)
+    failures = caught.value.failures
+    assert [f.label for f in failures] == ["job 1"]
+    assert failures[0].error == f"its worker died {RETRIES + 1} times"
+    assert caught.value.results == [0, None, 2, 3, 4, 5, 6, 7]
+
+
+def test_ctrl_c_cancels_the_sweep_and_stops_its_workers():
+    import multiprocessing
+    jobs = [Job(f"job {x}", _work.square, (x,), {"delay": 0.2}) for x in range(40)]
+    seen = []
+
+    def interrupt(done, total, job, result):
+        seen.append(done)
+        raise KeyboardInterrupt
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        run_jobs(jobs, workers=2, progress=interrupt)
+    assert seen == [1] and time.monotonic() - started < 5     # not the 4 s of all 40
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and [p for p in multiprocessing.active_children()
+                                           if "forkserver" not in p.name]:
+        time.sleep(0.1)
+    assert not [p for p in multiprocessing.active_children() if "forkserver" not in p.name]
+
+
+def _args(argv):
+    parser = argparse.ArgumentParser()
+    add_jobs_arguments(parser)
+    return parser.parse_args(argv)
+
+
+def test_the_executor_arguments(monkeypatch):
+    monkeypatch.delenv(SCHEDULER_ENV, raising=False)
+    assert executor_of(_args([])) == (os.cpu_count() or 1, None)
+    assert executor_of(_args(["--jobs", "1"])) == (1, None)
+    assert executor_of(_args(["--scheduler", "tcp://10.0.0.1:8786"]))[1] == "tcp://10.0.0.1:8786"
+    monkeypatch.setenv(SCHEDULER_ENV, "tcp://127.0.0.1:9000")
+    assert executor_of(_args([]))[1] == "tcp://127.0.0.1:9000"
+    with pytest.raises(ValueError, match=r"^--jobs must be at least 1, not 0$"):
+        executor_of(_args(["--jobs", "0"]))
+    for bad in ("localhost:8786", "tcp://:8786", "tcp://host:port"):
+        with pytest.raises(ValueError, match=r"^the scheduler address must be tcp://HOST:PORT, "
+                                             rf"not '{bad}'$"):
+            executor_of(_args(["--scheduler", bad]))
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A real Dask scheduler and two worker processes on the loopback address, stopped at
+    the end."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None,
+                                  silence_logs=40) as local:
+        yield local
+
+
+def test_a_dask_cluster_gives_the_serial_results(cluster):
+    assert run_jobs(JOBS, scheduler=cluster.scheduler_address) == run_jobs(JOBS)
+
+
+def test_a_dask_worker_killed_mid_sweep_costs_the_sweep_nothing(cluster):
+    distributed = pytest.importorskip("distributed")
+    jobs = [Job(f"job {x}", _work.slow_pid, (x, 0.4)) for x in range(12)]
+    with distributed.Client(cluster.scheduler_address) as client:
+        pids = sorted(client.run(os.getpid).values())
+    assert len(pids) == 2
+    killed = []
+
+    def kill_one(done, total, job, result):
+        if done == 2 and not killed:
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
+    started = time.monotonic()
+    results = run_jobs(jobs, scheduler=cluster.scheduler_address, progress=kill_one)
+    assert killed and time.monotonic() - started < 120
+    assert [r[0] for r in results] == [x * x for x in range(12)]
+    # Some jobs ran on the worker that replaced the killed one, or on the other.
+    assert {r[1] for r in results} - {pids[0]}
+
+
+def test_a_failed_job_on_dask_is_reported_and_the_others_finish(cluster):
+    jobs = [Job(f"config-{x}", _work.fails_on, (x, 2)) for x in range(5)]
+    with pytest.raises(SweepError) as caught:
+        run_jobs(jobs, scheduler=cluster.scheduler_address)
+    assert [f.label for f in caught.value.failures] == ["config-2"]
+    assert caught.value.results == [0, 1, None, 9, 16]
