@@ -20,7 +20,7 @@ from tangent_unit.models.families.classic.model import (classic_codes, classic_m
 from tangent_unit.models.config import PRESETS
 from tangent_unit.models.fixed import FixedFormat
 from . import accuracy, growth, speed
-from .hardware import HARDWARE_KEYS, hardware, rom_bits
+from .hardware import HARDWARE_KEYS, hardware, place_all, rom_bits
 
 __all__ = ["SIZES", "BASELINES", "BASELINE_CONFIGS", "run_bench", "machine", "error_side",
            "baseline_error_side", "accuracy_side", "growth_errors"]
@@ -137,7 +137,7 @@ def _by_target(hw):
 
 
 def run_bench(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, quick=False, seed=0,
-              progress=None):
+              progress=None, workers=1, scheduler=None):
     """Measure every preset (both timing forms) on ``targets``.
 
     Parameters
@@ -146,6 +146,9 @@ def run_bench(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, quick=False, 
     targets : names in :data:`fpga.TARGETS` (default :data:`fpga.measured.MEASURED_TARGETS`)
     quick : fewer vectors, the simulators on ``paper`` only (:data:`SIZES`)
     progress : callable(str) told each step, or None
+    workers, scheduler : the place-and-route runs (or cache reads) as independent jobs,
+        first, on local worker processes or a Dask cluster (:func:`bench.hardware.place_all`);
+        the timings after them, in this process alone
 
     Returns
     -------
@@ -158,6 +161,11 @@ def run_bench(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, quick=False, 
     """
     say = progress or (lambda step: None)
     size = SIZES["quick" if quick else "full"]
+    runs = [(config, targets) for config in doc_configs(presets)]
+    runs += [(CLASSIC_PRESETS[name], targets) for name in BASELINE_CONFIGS]
+    if not quick:
+        runs += [(config, (growth.GROWTH_TARGET,)) for config in growth.hardware_configs()]
+    placed = place_all(runs, workers=workers, scheduler=scheduler, progress=say)
     side = accuracy_side(presets=presets, quick=quick, seed=seed, with_growth=not quick,
                          progress=say)
     errors = side["errors"]
@@ -179,7 +187,8 @@ def run_bench(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, quick=False, 
             "in_format": str(config.in_format), "rom_words": config.rom_entries,
             "rom_bits": rom_bits(config), "error": errors[base],
         }
-        entry.update(_by_target(hardware(config, targets=targets, progress=say)))
+        entry.update(_by_target(hardware(config, targets=targets, progress=say,
+                                         placed=placed)))
         entry["model_vectors_per_s"] = model_speeds[base]
         if size["simulate_all"] or config.name == "paper":
             k = size["amaranth"]
@@ -198,7 +207,8 @@ def run_bench(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, quick=False, 
             "rom_words": config.rsqrt_entries, "rom_bits": rom_bits(config),
             "error": errors[base],
         }
-        entry.update(_by_target(hardware(config, targets=targets, progress=say)))
+        entry.update(_by_target(hardware(config, targets=targets, progress=say,
+                                         placed=placed)))
         if base not in model_speeds:
             say(f"model speed of {base}")
             frames = frames_about(sa, sn)
@@ -212,7 +222,8 @@ def run_bench(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, quick=False, 
         grown = side["growth"]
         measured = {}
         for config in growth.hardware_configs():
-            hw = hardware(config, targets=(growth.GROWTH_TARGET,), progress=say)
+            hw = hardware(config, targets=(growth.GROWTH_TARGET,), progress=say,
+                          placed=placed)
             measured[config.name.removesuffix("-closed")] = hw[growth.GROWTH_TARGET]
         for row in grown["rows"]:
             row["hardware"] = measured.get(row["name"])

@@ -25,6 +25,7 @@ where a run's key matches.
 each). ``--skip-fpga`` leaves these files alone.
 """
 
+import argparse
 import contextlib
 import io
 import json
@@ -39,6 +40,7 @@ sys.path.insert(0, str(DOCS.parent))
 from tangent_unit.bench.growth import GROWTH_TARGET                                  # noqa: E402
 from tangent_unit.bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
 from tangent_unit.fpga import TARGETS, synthesize                                   # noqa: E402
+from tangent_unit.jobs import Job, add_jobs_arguments, executor_of, run_jobs        # noqa: E402
 from tangent_unit.fpga.measured import MEASURED_TARGETS                             # noqa: E402
 from tangent_unit.models.families.classic.config import CLASSIC_PRESETS                             # noqa: E402
 from tangent_unit.fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
@@ -117,8 +119,23 @@ def _mutants(text):
     return with_report(text, report)
 
 
+def _arguments(argv):
+    parser = argparse.ArgumentParser(prog="python docs/regenerate.py",
+                                     description="regenerate the measured docs")
+    parser.add_argument("--skip-fpga", action="store_true",
+                        help="leave docs/fpga.md, board.md and the shipped results as they are")
+    add_jobs_arguments(parser)
+    args = parser.parse_args(argv)
+    try:
+        args.workers, args.scheduler = executor_of(args)
+    except ValueError as error:
+        parser.error(str(error))
+    return args
+
+
 def main_(argv=None):
-    skip_fpga = "--skip-fpga" in (sys.argv[1:] if argv is None else argv)
+    args = _arguments(sys.argv[1:] if argv is None else argv)
+    skip_fpga = args.skip_fpga
     parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress,
              "baseline.md": lambda text: _baseline(text, fpga=not skip_fpga),
              "verification.md": _mutants}
@@ -131,20 +148,24 @@ def main_(argv=None):
     atomic_write(DOCS / "scenes.md", render_scenes_doc(measure_scenes(), assets))
     atomic_write(DOCS / "assets.md", render_assets_doc(assets))
     if not skip_fpga:
-        results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr))
+        results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr),
+                          workers=args.workers, scheduler=args.scheduler)
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))
         entries = shipped_entries(results)
         # The benchmark's growth configurations (seed 1, one target), so that a full
-        # `tangent-unit bench` on a fresh checkout reuses them too.
-        for config in growth_hardware_configs():
-            print(f"fpga/results.json: {config.name} on {GROWTH_TARGET}", file=sys.stderr)
-            result = synthesize(config, GROWTH_TARGET, seed=1)
-            entries.append((result_key(config, GROWTH_TARGET, 1), result))
-        # The baseline's runs (docs/baseline.md), which the benchmark reads too.
-        for config in CLASSIC_PRESETS.values():
-            for target in MEASURED_TARGETS:
-                result = synthesize(config, target, seed=1)
-                entries.append((result_key(config, target, 1), result))
+        # `tangent-unit bench` on a fresh checkout reuses them too, and the baseline's runs
+        # (docs/baseline.md), which the benchmark reads too: one more sweep.
+        extra = [(config, GROWTH_TARGET) for config in growth_hardware_configs()]
+        extra += [(config, target) for config in CLASSIC_PRESETS.values()
+                  for target in MEASURED_TARGETS]
+        made = run_jobs([Job(f"{config.name} on {target}", synthesize, (config, target),
+                             {"seed": 1}) for config, target in extra],
+                        workers=args.workers, scheduler=args.scheduler,
+                        progress=lambda done, total, job, result: print(
+                            f"fpga/results.json: {job.label} ({done} of {total})",
+                            file=sys.stderr))
+        entries += [(result_key(config, target, 1), result)
+                    for (config, target), result in zip(extra, made)]
         # The shipped runs on targets these docs do not measure yet (MEASURED_TARGETS: the
         # Gowin family's `synth` runs), kept as they are.
         with open(SHIPPED_FILE, encoding="utf-8") as file:

@@ -27,7 +27,7 @@ import traceback
 from typing import Callable, NamedTuple
 
 __all__ = ["Job", "JobFailure", "SweepError", "SCHEDULER_ENV", "RETRIES", "run_jobs",
-           "add_jobs_arguments", "executor_of", "default_jobs"]
+           "add_jobs_arguments", "executor_of", "default_jobs", "sweep_failed"]
 
 #: The environment variable that names a Dask scheduler (as ``--scheduler`` does).
 SCHEDULER_ENV = "TANGENT_UNIT_SCHEDULER"
@@ -62,6 +62,15 @@ class SweepError(Exception):
         names = ", ".join(f.label for f in failures)
         super().__init__(f"{len(failures)} of {len(results)} jobs failed ({names}): "
                          f"{failures[0].error}")
+
+
+def sweep_failed(error):
+    """A command's message for a :class:`SweepError`: one line a failed job (its label and
+    error), the first's log last."""
+    lines = [str(error)] + [f"  {f.label}: {f.error}" for f in error.failures]
+    return "\n".join(lines + ["  the first failure's log:",
+                               *("    " + line for line in
+                                 error.failures[0].log.rstrip().splitlines()[-12:])])
 
 
 def default_jobs():
@@ -153,7 +162,21 @@ def run_jobs(jobs, *, workers=1, scheduler=None, progress=None, retries=RETRIES)
     return results
 
 
-def _call(function, args, kwargs):
+#: The environment variables a job sees as they are in the process that made the sweep (the
+#: caches' folders, the scheduler): a forkserver's workers would otherwise see them as they
+#: were when the server started.
+_ENV_PREFIX = "TANGENT_UNIT_"
+
+
+def _environment():
+    return {k: v for k, v in os.environ.items() if k.startswith(_ENV_PREFIX)}
+
+
+def _call(function, args, kwargs, env=None):
+    if env is not None:
+        for name in [k for k in os.environ if k.startswith(_ENV_PREFIX) and k not in env]:
+            del os.environ[name]
+        os.environ.update(env)
     return function(*args, **kwargs)
 
 
@@ -191,7 +214,8 @@ def _one_round(round_jobs, workers, context, tries, finish, *, alone):
                                                   mp_context=context)
     broken = False
     try:
-        futures = {pool.submit(_call, job.function, job.args, job.kwargs): k
+        env = _environment()
+        futures = {pool.submit(_call, job.function, job.args, job.kwargs, env): k
                    for k, job in round_jobs.items()}
         for future in concurrent.futures.as_completed(futures):
             k = futures[future]

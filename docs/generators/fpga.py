@@ -17,6 +17,7 @@ from tangent_unit.rtl.export import export_files
 from tangent_unit.fpga.flow import result_key, synthesize
 from tangent_unit.fpga.measured import MEASURED_TARGETS, doc_configs
 from tangent_unit.fpga.targets import TARGETS
+from tangent_unit.jobs import Job, run_jobs
 
 __all__ = ["DOC_SEEDS", "HEADER", "RANGE_COLUMN", "doc_configs", "collect", "row_cells",
            "render_fpga_doc", "shipped_entries"]
@@ -31,19 +32,35 @@ RANGE_COLUMN = HEADER.index("Fmax seeds 1-5")
 
 
 def collect(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, seeds=DOC_SEEDS,
-            cache_dir=None, progress=None):
+            cache_dir=None, progress=None, workers=1, scheduler=None, shipped=True):
     """``{(configuration, target): [result of each seed]}`` from :func:`~fpga.synthesize`
-    for every configuration of :func:`doc_configs` (cached results are reused; the rest are
-    placed and routed, about 10-45 s each)."""
-    results = {}
+    for every configuration of :func:`doc_configs` (cached results are reused, and shipped
+    ones where ``shipped``; the rest are placed and routed, about 10-45 s each). Each run is
+    an independent job (:func:`tangent_unit.jobs.run_jobs`: ``workers`` local processes, or
+    the Dask cluster at ``scheduler``); the results are the serial run's.
+
+    Raises
+    ------
+    tangent_unit.jobs.SweepError
+        Some runs failed (each named with its configuration, target and seed); the others
+        finished and are cached.
+    """
+    jobs, places = [], []
     for config in doc_configs(presets):
+        files = export_files(config)
         for target in targets:
-            runs = []
             for seed in seeds:
-                if progress:
-                    progress(f"{config.name} on {target}, seed {seed}")
-                runs.append(synthesize(config, target, seed=seed, cache_dir=cache_dir))
-            results[(config.name, target)] = runs
+                jobs.append(Job(f"{config.name} on {target}, seed {seed}", synthesize,
+                                (config, target),
+                                {"seed": seed, "cache_dir": cache_dir, "files": files,
+                                 "shipped": shipped}))
+                places.append((config.name, target))
+    told = (lambda done, total, job, result: progress(f"{job.label} ({done} of {total})")) \
+        if progress else None
+    results = {}
+    for place, result in zip(places, run_jobs(jobs, workers=workers, scheduler=scheduler,
+                                              progress=told)):
+        results.setdefault(place, []).append(result)
     return results
 
 

@@ -14,6 +14,7 @@ from tangent_unit.bench.report import format_report, render_doc
 from tangent_unit.bench.run import run_bench
 from tangent_unit.models.config import PRESETS
 from tangent_unit.models.files import check_writable
+from tangent_unit.jobs import SweepError, add_jobs_arguments, executor_of, sweep_failed
 from ..cli import CommandError
 from ._common import atomic_write, refuse_together
 from ._progress import add_quiet_argument, busy
@@ -36,6 +37,7 @@ def add_arguments(parser):
     parser.add_argument("--markdown", metavar="FILE.md",
                         help="write the report as a Markdown document (docs/bench.md), linking "
                              "the --plot picture")
+    add_jobs_arguments(parser)
     add_quiet_argument(parser)
 
 
@@ -49,6 +51,10 @@ def run(args):
                                f"{', '.join(PRESETS)}")
     if "paper" not in names:
         args._parser.error("--presets must include paper (the benchmark measures against it)")
+    try:
+        workers, scheduler = executor_of(args)
+    except ValueError as error:
+        args._parser.error(str(error))
     for option, path, ext in (("--json", args.json, ".json"), ("--plot", args.plot, ".png"),
                               ("--markdown", args.markdown, ".md"),
                               ("--growth-plot", args.growth_plot, ".png")):
@@ -62,7 +68,11 @@ def run(args):
         def step(text):
             bar.set_description_str(f"bench: {text}")
             bar.refresh()
-        result = run_bench(presets=tuple(names), quick=args.quick, progress=step)
+        try:
+            result = run_bench(presets=tuple(names), quick=args.quick, progress=step,
+                               workers=workers, scheduler=scheduler)
+        except SweepError as error:
+            raise CommandError(sweep_failed(error)) from None
     failed = [f"{sim} of {e['name']}" for e in result["configs"]
               for sim in ("amaranth", "verilator") if e.get(sim) and not e[sim]["ok"]]
     print(format_report(result), end="")

@@ -2,11 +2,11 @@
 nextpnr) in an out-of-context harness, beside its multiplier and ROM ceilings."""
 
 import statistics
-import sys
 
 from tangent_unit.fpga import TARGETS, ToolError, check_seed, synthesize, target
 from tangent_unit.fpga.flow import RESULT_KEYS
-from tangent_unit.jobs import Job, SweepError, add_jobs_arguments, executor_of, run_jobs
+from tangent_unit.jobs import (Job, SweepError, add_jobs_arguments, executor_of, run_jobs,
+                               sweep_failed)
 from tangent_unit.rtl.export import export_files
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args, print_json
@@ -184,10 +184,7 @@ def _sweep(args, config, seeds, workers, scheduler):
             results = run_jobs(jobs, workers=workers, scheduler=scheduler,
                                progress=lambda done, total, job, result: bar.update(1))
         except SweepError as error:
-            for failure in error.failures:
-                print(f"tangent-unit synth: {failure.label}: {failure.error}",
-                      file=sys.stderr)
-            raise CommandError(str(error)) from None
+            raise CommandError(sweep_failed(error)) from None
     sweep = sweep_summary(results)
     if args.json:
         print_json(sweep)

@@ -5,7 +5,7 @@ import os
 import signal
 import time
 
-__all__ = ["square", "fails_on", "dies_once", "always_dies", "slow_pid"]
+__all__ = ["square", "fails_on", "dies_once", "always_dies", "slow_pid", "environment"]
 
 
 def square(x, *, delay=0.0):
@@ -37,3 +37,7 @@ def slow_pid(x, delay):
     """Its square and the worker's process id, after ``delay`` seconds."""
     time.sleep(delay)
     return x * x, os.getpid()
+
+
+def environment(name):
+    return os.environ.get(name)

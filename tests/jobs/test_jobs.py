@@ -143,3 +143,15 @@ def test_a_failed_job_on_dask_is_reported_and_the_others_finish(cluster):
         run_jobs(jobs, scheduler=cluster.scheduler_address)
     assert [f.label for f in caught.value.failures] == ["config-2"]
     assert caught.value.results == [0, 1, None, 9, 16]
+
+
+def test_a_worker_sees_the_environment_of_the_sweep_not_of_its_server(monkeypatch):
+    """The forkserver starts once; a cache folder set after it (a test's, a user's) must
+    still reach the jobs. Seen to fail: the second sweep's jobs saw the first value."""
+    monkeypatch.setenv("TANGENT_UNIT_CACHE", "/first")
+    jobs = [Job(f"job {x}", _work.environment, ("TANGENT_UNIT_CACHE",)) for x in range(4)]
+    assert run_jobs(jobs, workers=2) == ["/first"] * 4
+    monkeypatch.setenv("TANGENT_UNIT_CACHE", "/second")
+    assert run_jobs(jobs, workers=2) == ["/second"] * 4
+    monkeypatch.delenv("TANGENT_UNIT_CACHE")
+    assert run_jobs(jobs, workers=2) == [None] * 4

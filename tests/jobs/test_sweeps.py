@@ -128,3 +128,26 @@ def test_two_synth_runs_of_the_same_configuration_at_once(tmp_path):
     assert len(list(tmp_path.glob("*.json"))) == 1
     assert synthesize(config, "ice40-up5k", cache_dir=str(tmp_path), shipped=False)["fmax_mhz"] \
         == first["fmax_mhz"]
+
+
+def test_a_seed_that_fails_is_named_and_the_others_still_run(monkeypatch, capsys):
+    import tangent_unit.commands.synth as command
+    ran = []
+
+    def synthesize(config, target, *, seed, **kwargs):
+        ran.append(seed)
+        if seed == 2:
+            raise RuntimeError("nextpnr-ice40 failed (exit 1): see /tmp/x/pnr.log")
+        return {"seed": seed}
+    monkeypatch.setattr(command, "synthesize", synthesize)
+    assert main(["synth", "--config", "paper", "--target", "ice40-up5k", "--seeds", "1-3",
+                 "--jobs", "1"]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert ran == [1, 2, 3]
+    assert err[:2] == [
+        "tangent-unit synth: error: 1 of 3 jobs failed (paper ice40-up5k seed 2): "
+        "RuntimeError: nextpnr-ice40 failed (exit 1): see /tmp/x/pnr.log",
+        "  paper ice40-up5k seed 2: RuntimeError: nextpnr-ice40 failed (exit 1): see "
+        "/tmp/x/pnr.log"]
+    assert err[2] == "  the first failure's log:"
+    assert err[-1] == "    RuntimeError: nextpnr-ice40 failed (exit 1): see /tmp/x/pnr.log"
