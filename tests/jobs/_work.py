@@ -5,7 +5,8 @@ import os
 import signal
 import time
 
-__all__ = ["square", "fails_on", "dies_once", "always_dies", "slow_pid", "environment"]
+__all__ = ["square", "fails_on", "dies_once", "always_dies", "slow_pid", "environment",
+           "slow_synth"]
 
 
 def square(x, *, delay=0.0):
@@ -41,3 +42,11 @@ def slow_pid(x, delay):
 
 def environment(name):
     return os.environ.get(name)
+
+
+def slow_synth(config, target, seed, delay):
+    """:func:`fpga.synthesize` of a shipped run, after ``delay`` seconds (so that a worker
+    can be killed while it holds one)."""
+    from tangent_unit.fpga import synthesize
+    time.sleep(delay)
+    return synthesize(config, target, seed=seed)

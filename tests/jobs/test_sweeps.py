@@ -151,3 +151,28 @@ def test_a_seed_that_fails_is_named_and_the_others_still_run(monkeypatch, capsys
         "/tmp/x/pnr.log"]
     assert err[2] == "  the first failure's log:"
     assert err[-1] == "    RuntimeError: nextpnr-ice40 failed (exit 1): see /tmp/x/pnr.log"
+
+
+def test_a_synth_sweep_survives_a_dask_worker_killed_mid_sweep(cluster, tmp_path, monkeypatch):
+    """paper's shipped seeds 1-5 on both measured targets (ten jobs, each held a moment)
+    on the loopback cluster; one worker killed after the second result: every result comes
+    back, bit for bit the serial run's."""
+    import os
+    import signal
+    import distributed
+    from . import _work
+    monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path))
+    config = preset("paper")
+    places = [(t, s) for t in ("ice40-up5k", "ecp5-25k") for s in range(1, 6)]
+    serial = [synthesize(config, t, seed=s) for t, s in places]
+    jobs = [Job(f"paper {t} seed {s}", _work.slow_synth, (config, t, s, 0.5)) for t, s in places]
+    with distributed.Client(cluster.scheduler_address) as client:
+        victim = sorted(client.run(os.getpid).values())[0]
+    killed = []
+
+    def kill(done, total, job, result):
+        if done == 2 and not killed:
+            os.kill(victim, signal.SIGKILL)
+            killed.append(victim)
+    assert run_jobs(jobs, scheduler=cluster.scheduler_address, progress=kill) == serial
+    assert killed
