@@ -1,13 +1,14 @@
 """Verilator's build cache: one build per Verilog (by digest), whole or built again, safe
 for two builders at once, and a cache that cannot be written only not used."""
 
+import json
 import os
 import threading
 
 import numpy as np
 import pytest
 
-from tangent_unit.models.config import closed_form, preset
+from tangent_unit.models.config import preset
 from tangent_unit.rtl.export import VERILOG_FILE, write_export
 from tangent_unit.sim import random_vectors, verilator
 from tangent_unit.sim.external import run_external, write_stream
@@ -47,7 +48,7 @@ def test_a_second_run_of_the_same_verilog_takes_the_cached_build(tmp_path, vecto
 def test_other_verilog_is_another_build(tmp_path, vectors):
     cache = tmp_path / "cache"
     _run(tmp_path, vectors, cache, "one")
-    closed = run_external(verilator, *vectors, closed_form(PAPER), str(tmp_path / "two"),
+    closed = run_external(verilator, *vectors, preset("paper-ii2"), str(tmp_path / "two"),
                           cache_dir=str(cache))
     assert not closed.build_cached and closed.result.ok
     assert len(os.listdir(cache)) == 2
@@ -67,15 +68,20 @@ def test_a_damaged_build_is_built_again(tmp_path, vectors):
 
 
 def test_a_record_of_another_key_is_a_miss(tmp_path, vectors):
+    """A build whose record names another key, or that is not JSON, is not taken (seen:
+    each is read as a miss by the check alone, with no second build to wait for)."""
     cache = tmp_path / "cache"
     _run(tmp_path, vectors, cache, "one")
     (entry,) = os.listdir(cache)
     meta = cache / entry / "build.json"
+    key = json.loads(meta.read_text())["key"]
+    assert verilator._cached(str(cache / entry), key) == {}
     meta.write_text(meta.read_text().replace('"key": "', '"key": "0'))
-    assert not _run(tmp_path, vectors, cache, "two").build_cached
+    assert verilator._cached(str(cache / entry), key) is None
     meta.write_text("{not json")
-    assert not _run(tmp_path, vectors, cache, "three").build_cached
-    assert _run(tmp_path, vectors, cache, "four").build_cached
+    assert verilator._cached(str(cache / entry), key) is None
+    assert not _run(tmp_path, vectors, cache, "two").build_cached     # built again
+    assert _run(tmp_path, vectors, cache, "three").build_cached
 
 
 def test_two_builders_of_the_same_verilog_at_once(tmp_path, vectors):

@@ -7,7 +7,6 @@ from tangent_unit.scenes.recommend import RECOMMENDED
 from tangent_unit.scenes.report import FILES
 from tangent_unit.cli import main
 from tests.tolerances import SCENE_WORST_LEVELS
-from tangent_unit.scenes.skip import SKIP_PIXELS
 from tangent_unit.sim import verilator
 from tests.tangent_unit._cli import usage_error
 
@@ -17,7 +16,7 @@ pytestmark = pytest.mark.sim        # a tile through the RTL
 def test_scene_writes_pictures_and_json(tmp_path, capsys):
     out = tmp_path / "sphere"
     assert main(["scene", "--scene", "sphere", "--config", "accurate", "-o", str(out),
-                 "--size", "64", "--rtl-tile", "4"]) == 0
+                 "--size", "64", "--rtl-tile", "4", "--rtl-sim", "amaranth"]) == 0
     assert sorted(p.name for p in out.iterdir()) == sorted(FILES)
     data = json.loads((out / "scene.json").read_text())
     assert data["scene"] == "sphere" and data["config"] == "accurate" and data["size"] == 64
@@ -26,7 +25,7 @@ def test_scene_writes_pictures_and_json(tmp_path, capsys):
     assert data["rtl"]["bit_exact"] is True and data["rtl"]["vectors"] == 3 * 16
     line = capsys.readouterr().out.splitlines()
     assert line[0].startswith("sphere through accurate: ")
-    assert data["rtl"]["simulator"].startswith("Verilator ")
+    assert data["rtl"]["simulator"].startswith("Amaranth ")
     assert line[1] == (f"RTL tile 4x4 ({data['rtl']['simulator']}): 48 vectors, "
                        f"{data['rtl']['cycles']} cycles, 0 mismatches against the model "
                        f"({data['seconds']['rtl']:.2f} s)")
@@ -40,7 +39,7 @@ def test_scene_writes_pictures_and_json(tmp_path, capsys):
 def test_scene_measures_run_time_skip(tmp_path, capsys):
     out = tmp_path / "sphere"
     assert main(["scene", "--scene", "sphere", "--config", "paper", "-o", str(out), "--size",
-                 "64", "--rtl-tile", "0", "--skip-pixels", "200"]) == 0
+                 "64", "--rtl-tile", "0", "--skip-pixels", "200", "--rtl-sim", "amaranth"]) == 0
     skip = json.loads((out / "scene.json").read_text())["skip"]
     assert skip["config"] == "paper-skip" and skip["available"] and skip["bit_exact"]
     assert skip["pixels"] == 200 and skip["vectors"] == 600
@@ -74,12 +73,11 @@ def test_scene_runs_the_whole_frame_through_verilator_by_default(tmp_path, capsy
 def test_scene_under_amaranth_runs_a_tile_and_a_sample(tmp_path):
     out = tmp_path / "sphere"
     assert main(["scene", "--scene", "sphere", "--config", "paper", "-o", str(out),
-                 "--size", "80", "--rtl-sim", "amaranth", "-q"]) == 0
+                 "--size", "80", "--rtl-sim", "amaranth", "--skip-pixels", "20", "-q"]) == 0
     data = json.loads((out / "scene.json").read_text())
     assert data["rtl"]["simulator"].startswith("Amaranth ") and not data["rtl"]["whole_frame"]
     assert data["rtl"]["tile"]["size"] == 64 and data["rtl"]["bit_exact"]
-    assert data["skip"]["simulator"] == "amaranth"
-    assert data["skip"]["pixels"] == min(SKIP_PIXELS, data["pixels"])
+    assert data["skip"]["simulator"] == "amaranth" and data["skip"]["pixels"] == 20
 
 
 def test_without_verilator_the_scene_says_so_and_runs_amaranth(tmp_path, capsys, monkeypatch):
@@ -103,7 +101,7 @@ def test_without_verilator_the_scene_says_so_and_runs_amaranth(tmp_path, capsys,
 def test_scene_without_a_tile(tmp_path):
     out = tmp_path / "floor"
     assert main(["scene", "--scene", "floor", "-o", str(out), "--size", "32",
-                 "--rtl-tile", "0", "-q"]) == 0
+                 "--rtl-tile", "0", "--rtl-sim", "amaranth", "-q"]) == 0
     assert "rtl-tile.png" not in {p.name for p in out.iterdir()}
     assert "rtl" not in json.loads((out / "scene.json").read_text())
 
@@ -130,7 +128,7 @@ def test_invalid_glb_is_one_line(tmp_path, capsys):
 
 def test_missing_tangents_warn_on_stderr(tmp_path, capsys, barrel_without_tangents):
     assert main(["scene", "--scene", barrel_without_tangents, "-o", str(tmp_path / "o"),
-                 "--size", "32", "--rtl-tile", "0"]) == 0
+                 "--size", "32", "--rtl-tile", "0", "--skip-pixels", "0"]) == 0
     assert capsys.readouterr().err == (
         f"tangent-unit scene: warning: {barrel_without_tangents}: mesh 'Cylinder.015' "
         f"primitive 0 has no TANGENT attribute; using MikkTSpace tangents\n")
@@ -161,7 +159,8 @@ def test_bad_sizes_are_usage_errors(argv, message, capsys, tmp_path):
 def test_scene_without_config_renders_the_recommended_one(tmp_path, capsys):
     out = tmp_path / "mirror"
     assert main(["scene", "--scene", str(KHRONOS["NormalTangentMirrorTest"]), "-o", str(out),
-                 "--size", "128", "--rtl-tile", "16", "--skip-pixels", "0"]) == 0
+                 "--size", "128", "--rtl-tile", "16", "--skip-pixels", "0", "--rtl-sim",
+                 "amaranth"]) == 0
     summary = json.loads((out / "scene.json").read_text())
     assert summary["config"] == RECOMMENDED == "paper-asset"
     assert summary["configuration"]["frame"] == "asset"
@@ -174,7 +173,7 @@ def test_scene_through_floor_runs_and_says_skip_is_not_available(tmp_path, capsy
     # floor's datapath has no short path: the skip figures say so instead of failing.
     out = tmp_path / "floor"
     assert main(["scene", "--scene", "floor", "--config", "floor", "-o", str(out), "--size",
-                 "32", "--rtl-tile", "0"]) == 0
+                 "32", "--rtl-tile", "0", "--rtl-sim", "amaranth"]) == 0
     skip = json.loads((out / "scene.json").read_text())["skip"]
     assert skip["config"] is None and not skip["available"]
     assert skip["why"] == ("`skip` must be 'none' when `r_from` is 'rsqrt' (its datapath has "
@@ -207,7 +206,7 @@ def test_a_run_into_an_earlier_runs_folder_leaves_no_stale_picture(tmp_path):
     rtl-tile.png beside the new pictures, as if it were theirs; a file of the user's stays."""
     out = tmp_path / "s"
     assert main(["scene", "--scene", "sphere", "--size", "32", "--rtl-tile", "8",
-                 "--skip-pixels", "0", "-o", str(out), "-q"]) == 0
+                 "--skip-pixels", "0", "--rtl-sim", "amaranth", "-o", str(out), "-q"]) == 0
     assert (out / "rtl-tile.png").exists()
     (out / "notes.txt").write_text("mine")
     assert main(["scene", "--scene", "sphere", "--size", "32", "--rtl-tile", "0",
