@@ -67,7 +67,8 @@ def amaranth_speed(config, a, n):
 
 
 def verilator_speed(config, a, n):
-    """The same for Verilator on the exported Verilog, with its build time (``build_s``);
+    """The same for Verilator on the exported Verilog, with its build time (``build_s``: a
+    build made now, not taken from the build cache, so that the figure is a build's);
     None where Verilator is not installed."""
     from tangent_unit.sim import external, verilator
 
@@ -75,7 +76,8 @@ def verilator_speed(config, a, n):
         return None
     ca, cn = _codes(config, a, n)
     with tempfile.TemporaryDirectory(prefix="tangent-unit-bench-") as directory:
-        run = external.run_external(verilator, ca, cn, config, directory, seed=1)
+        run = external.run_external(verilator, ca, cn, config, directory, seed=1,
+                                    use_cache=False)
     return {"cycles_per_s": run.result.cycles_per_s, "cycles": run.result.cycles,
             "vectors": len(a), "ok": not run.result.mismatches, "build_s": run.build_s,
             "simulator": run.simulator}

@@ -33,9 +33,9 @@ DOC_PRESETS = ("paper", "accurate", "nxz")
 DOC_SIZE = 512
 #: The RTL runs the barrel's whole frame in the doc, under this simulator (the command's
 #: default where Verilator is installed); the Time section also times a tile of this side
-#: under Amaranth's simulator (the command's default without Verilator).
+#: under Amaranth's simulator (the command's default without Verilator is 64).
 DOC_SIMULATOR = "verilator"
-DOC_TILE = 64
+DOC_TILE = 16
 #: The budgets each scene is fitted with in the doc (the barrel also with a looser and with
 #: paper's own image error).
 FIT_BUDGETS = {"barrel": (DEFAULT_BUDGET, 1.0, "paper")}
@@ -416,9 +416,8 @@ def render_doc(rows, assets=None):
         f"the Verilog, the bench and the tools (`$TANGENT_UNIT_VERILATOR_CACHE`, else "
         f"`~/.cache/tangent-unit/verilator`; a second frame of the same hardware builds "
         f"nothing). Without Verilator, or with `--rtl-sim amaranth`, the Amaranth design runs "
-        f"under Amaranth's simulator, about a thousand times slower a cycle: a "
-        f"{DOC_TILE}x{DOC_TILE} tile (`--rtl-tile`) and {SKIP_PIXELS} pixels for the skip "
-        f"figures (`--skip-pixels`).",
+        f"under Amaranth's simulator, about a thousand times slower a cycle: a 64x64 tile "
+        f"(`--rtl-tile`) and {SKIP_PIXELS} pixels for the skip figures (`--skip-pixels`).",
         "",
         TIME_HEADING,
         "",

@@ -3,6 +3,7 @@ for two builders at once, and a cache that cannot be written only not used."""
 
 import json
 import os
+import shutil
 import threading
 
 import numpy as np
@@ -30,9 +31,25 @@ def _run(tmp_path, vectors, cache, name, **kwargs):
                         p_in=0.1, p_out=0.1, **kwargs)
 
 
-def test_a_second_run_of_the_same_verilog_takes_the_cached_build(tmp_path, vectors):
-    cache = tmp_path / "cache"
-    first = _run(tmp_path, vectors, cache, "one")
+@pytest.fixture(scope="module")
+def built(tmp_path_factory, vectors):
+    """A cache holding paper's build, made once for the module (the first run: a miss);
+    each test takes a copy of it."""
+    folder = tmp_path_factory.mktemp("verilator-built")
+    first = _run(folder, vectors, folder / "cache", "one")
+    return folder / "cache", first
+
+
+@pytest.fixture
+def cache(built, tmp_path):
+    copy = tmp_path / "cache"
+    shutil.copytree(built[0], copy, symlinks=True)
+    return copy
+
+
+def test_a_second_run_of_the_same_verilog_takes_the_cached_build(tmp_path, vectors, built,
+                                                                  cache):
+    first = built[1]
     again = _run(tmp_path, vectors, cache, "two")
     assert not first.build_cached and again.build_cached
     assert first.result.ok and again.result.ok
@@ -45,20 +62,16 @@ def test_a_second_run_of_the_same_verilog_takes_the_cached_build(tmp_path, vecto
     assert third.build_cached and third.result.ok and len(third.result.codes) == 700
 
 
-def test_other_verilog_is_another_build(tmp_path, vectors):
-    cache = tmp_path / "cache"
-    _run(tmp_path, vectors, cache, "one")
-    closed = run_external(verilator, *vectors, preset("paper-ii2"), str(tmp_path / "two"),
-                          cache_dir=str(cache))
-    assert not closed.build_cached and closed.result.ok
+def test_other_verilog_is_another_build(tmp_path, vectors, cache):
+    other = run_external(verilator, *vectors, preset("paper-ii2"), str(tmp_path / "two"),
+                         cache_dir=str(cache))
+    assert not other.build_cached and other.result.ok
     assert len(os.listdir(cache)) == 2
 
 
-def test_a_damaged_build_is_built_again(tmp_path, vectors):
+def test_a_damaged_build_is_built_again(tmp_path, vectors, cache):
     """Seen to fail: without the binary's digest check, the truncated binary runs (and
     fails)."""
-    cache = tmp_path / "cache"
-    _run(tmp_path, vectors, cache, "one")
     (entry,) = os.listdir(cache)
     binary = cache / entry / "obj" / "Vbench"
     binary.write_bytes(binary.read_bytes()[:1000])
@@ -67,11 +80,9 @@ def test_a_damaged_build_is_built_again(tmp_path, vectors):
     assert _run(tmp_path, vectors, cache, "three").build_cached
 
 
-def test_a_record_of_another_key_is_a_miss(tmp_path, vectors):
-    """A build whose record names another key, or that is not JSON, is not taken (seen:
-    each is read as a miss by the check alone, with no second build to wait for)."""
-    cache = tmp_path / "cache"
-    _run(tmp_path, vectors, cache, "one")
+def test_a_record_of_another_key_is_a_miss(cache):
+    """A build whose record names another key, or that is not JSON, is not taken (the
+    damaged build's test shows a miss is built again)."""
     (entry,) = os.listdir(cache)
     meta = cache / entry / "build.json"
     key = json.loads(meta.read_text())["key"]
@@ -80,8 +91,6 @@ def test_a_record_of_another_key_is_a_miss(tmp_path, vectors):
     assert verilator._cached(str(cache / entry), key) is None
     meta.write_text("{not json")
     assert verilator._cached(str(cache / entry), key) is None
-    assert not _run(tmp_path, vectors, cache, "two").build_cached     # built again
-    assert _run(tmp_path, vectors, cache, "three").build_cached
 
 
 def test_two_builders_of_the_same_verilog_at_once(tmp_path, vectors):
