@@ -12,9 +12,22 @@ from tangent_unit.models.flags import in_asset_frame
 from tangent_unit.sim.rtl_run import run_rtl
 from .render import shade
 from .shading import asset_codes, cull_bits, to_levels, unit_codes
-from .skip import stream_rate
+from .skip import SKIP_PIXELS, stream_rate
 
-__all__ = ["TileResult", "tile_region", "rtl_tile"]
+__all__ = ["TileResult", "tile_region", "rtl_tile", "rtl_defaults", "AMARANTH_TILE"]
+
+#: The tile's side under Amaranth's simulator (about 7 s on the barrel).
+AMARANTH_TILE = 64
+
+
+def rtl_defaults(simulator, size):
+    """The RTL tile and the skip figures' pixels a scene of ``size`` x ``size`` runs by
+    default under ``simulator``: under Verilator the whole frame and every pixel, under
+    Amaranth's simulator (a thousand times slower a cycle) :data:`AMARANTH_TILE` and
+    :data:`~scenes.skip.SKIP_PIXELS`, each at most the picture. Returns ``(tile, pixels)``."""
+    if simulator == "verilator":
+        return size, size * size
+    return min(AMARANTH_TILE, size), min(SKIP_PIXELS, size * size)
 
 
 @dataclass(frozen=True)

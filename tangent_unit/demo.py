@@ -37,9 +37,9 @@ __all__ = ["DEMO_PRESETS", "BEST_PRESET", "DEMO_SCENE", "OUTPUT_NAMES", "check_t
 DEMO_PRESETS = ("paper", "cheap", "accurate", "nxz", "floor")
 BEST_PRESET = "accurate"
 DEMO_SCENE = "barrel"
-#: The picture size of the demo's scenes, and the RTL tile where Verilator is not installed
-#: (under Verilator the whole frame runs through the RTL), in pixels.
-SCENE_SIZE, RTL_TILE = 512, 32
+#: The picture size of the demo's scenes, in pixels (the RTL runs the whole frame under
+#: Verilator, a tile under Amaranth's simulator: scenes.rtl_tile.rtl_defaults).
+SCENE_SIZE = 512
 #: What a demo folder holds: an existing folder with nothing else is an earlier output, which
 #: a new run may replace.
 OUTPUT_NAMES = frozenset({"verilog", "budget.txt", "stress.txt", "bench.txt", "bench.json",
@@ -112,7 +112,7 @@ def run_demo(output, *, progress=None):
     from tangent_unit.models.config import preset
     from tangent_unit.rtl.export import write_export
     from tangent_unit.scenes import load_scene, write_scene
-    from tangent_unit.scenes.skip import SKIP_PIXELS
+    from tangent_unit.scenes.rtl_tile import rtl_defaults
     from tangent_unit.sim.rtl_run import default_simulator
 
     say = progress or (lambda step: None)
@@ -146,9 +146,7 @@ def run_demo(output, *, progress=None):
         scene = load_scene(DEMO_SCENE)
         scenes = {}
         simulator = default_simulator()
-        whole = simulator == "verilator"
-        tile = SCENE_SIZE if whole else RTL_TILE
-        skip_pixels = SCENE_SIZE * SCENE_SIZE if whole else SKIP_PIXELS
+        tile, skip_pixels = rtl_defaults(simulator, SCENE_SIZE)
         for name in ("paper", BEST_PRESET):
             scenes[name] = step(f"scene {name}", lambda name=name: write_scene(
                 scene, preset(name), os.path.join(work, f"scene-{name}"), size=SCENE_SIZE,

@@ -9,6 +9,7 @@ from tangent_unit.models.files import check_output_folder
 from tangent_unit.scenes import SCENES, SceneWarning, load_scene, write_scene
 from tangent_unit.scenes.formats import files_text, path_metavar
 from tangent_unit.scenes.recommend import RECOMMENDED, recommended_config
+from tangent_unit.scenes.rtl_tile import rtl_defaults
 from tangent_unit.scenes.skip import SKIP_PIXELS
 from tangent_unit.sim.rtl_run import RTL_SIMULATORS, default_simulator
 from ..cli import CommandError
@@ -85,12 +86,11 @@ def run(args):
     if not 16 <= args.size <= MAX_SIZE:
         args._parser.error(f"--size must be between 16 and {MAX_SIZE}, not {args.size}")
     simulator = _simulator(args)
-    whole = simulator == "verilator"
+    tile, pixels = rtl_defaults(simulator, args.size)
     if args.rtl_tile is None:           # not given: the default, within the picture
-        args.rtl_tile = args.size if whole else min(64, args.size)
+        args.rtl_tile = tile
     if args.skip_pixels is None:
-        args.skip_pixels = args.size * args.size if whole else min(SKIP_PIXELS,
-                                                                   args.size * args.size)
+        args.skip_pixels = pixels
     if not 0 <= args.rtl_tile <= args.size:
         args._parser.error(f"--rtl-tile must be between 0 and --size ({args.size}), "
                            f"not {args.rtl_tile}")
