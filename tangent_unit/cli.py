@@ -59,6 +59,9 @@ class _Interrupts:
     in_main = False
     prog = "tangent-unit"
     told = False
+    #: A KeyboardInterrupt raised and not yet taken by ``main`` (one raised inside a weakref
+    #: callback or a ``__del__`` is swallowed by the interpreter: see :func:`_unraisable`).
+    pending = False
 
 
 def _on_interrupt(signum, frame):
@@ -71,6 +74,7 @@ def _on_interrupt(signum, frame):
     code where an exception would print a traceback)."""
     if _Interrupts.armed:
         _Interrupts.armed = False
+        _Interrupts.pending = True
         raise KeyboardInterrupt
     if not _Interrupts.told:
         _Interrupts.told = True
@@ -88,6 +92,25 @@ def _on_interrupt(signum, frame):
     os._exit(EXIT_INTERRUPTED)
 
 
+def _unraisable(hook):
+    """``sys.unraisablehook`` while a command runs: Ctrl-C's KeyboardInterrupt, raised where
+    the interpreter cannot pass it on (a weakref callback, such as an import lock's, or a
+    ``__del__``), printed "Exception ignored in ..." and a traceback, and the command ran to
+    its end with exit status 0. Such an interrupt is sent again, at once, to be raised where
+    the command's code runs; anything else goes to ``hook``."""
+    def unraisable(info):
+        if issubclass(info.exc_type, KeyboardInterrupt) and _Interrupts.pending:
+            _Interrupts.armed = True
+            # From another thread, a moment later: sent from here, it would be raised in
+            # this hook, where it is swallowed again.
+            timer = threading.Timer(RESEND_S, os.kill, (os.getpid(), signal.SIGINT))
+            timer.daemon = True
+            timer.start()
+            return
+        hook(info)
+    return unraisable
+
+
 def _is_the_program():
     """Whether this process is the command line itself (the ``tangent-unit`` script or
     ``python -m tangent_unit``), not a program or a test that imports this module."""
@@ -96,6 +119,9 @@ def _is_the_program():
         return spec.name == "tangent_unit.__main__"
     return os.path.basename(sys.argv[0]).removesuffix(".exe") == "tangent-unit"
 
+
+#: Seconds after which a swallowed Ctrl-C is sent again (:func:`_unraisable`).
+RESEND_S = 0.01
 
 #: Exit status after Ctrl-C (SIGINT) and SIGTERM: 128 + the signal number, as shells report.
 EXIT_INTERRUPTED = 128 + signal.SIGINT
@@ -212,16 +238,21 @@ def main(argv=None):
         if previous_int is signal.default_int_handler:
             signal.signal(signal.SIGINT, _on_interrupt)
     prog = _Interrupts.prog = "tangent-unit"
-    _Interrupts.told = False
+    _Interrupts.told = _Interrupts.pending = False
     _Interrupts.in_main = True
+    previous_hook = sys.unraisablehook
+    sys.unraisablehook = _unraisable(previous_hook)
     try:
         _Interrupts.armed = True
         parser = build_parser()
         args = parser.parse_args(argv)
         prog = _Interrupts.prog = f"tangent-unit {args.command}"
-        return _run(args, prog)
+        status = _run(args, prog)
+        if _Interrupts.pending:         # swallowed, and not raised again before the end
+            raise KeyboardInterrupt
+        return status
     except KeyboardInterrupt:
-        _Interrupts.armed = False
+        _Interrupts.armed = _Interrupts.pending = False
         if not _Interrupts.told:
             _Interrupts.told = True
             print(f"{prog}: interrupted", file=sys.stderr)
@@ -232,6 +263,7 @@ def main(argv=None):
         return EXIT_TERMINATED
     finally:
         _Interrupts.armed = False
+        sys.unraisablehook = previous_hook
         if in_main_thread:
             signal.signal(signal.SIGTERM,
                           previous_term if previous_term is not None else signal.SIG_DFL)

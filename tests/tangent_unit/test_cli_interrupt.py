@@ -144,3 +144,31 @@ def test_ctrl_c_while_a_bar_is_made_leaves_no_traceback(monkeypatch):
             pass
     gc.collect()
     assert unraisable == []
+
+
+def test_ctrl_c_that_the_interpreter_swallowed_is_still_130_and_one_line(monkeypatch, capsys):
+    """Ctrl-C landing in a weakref callback (an import lock's: seen once in the default run,
+    "Exception ignored in: <function _get_module_lock.<locals>.cb>", exit 0) is sent again
+    and taken where the command runs: exit 130, one line, no traceback."""
+    import gc
+    import weakref
+    from tangent_unit import cli
+
+    class Thing:
+        pass
+
+    def run(args):
+        # The callback raises as the handler would there; the interpreter swallows it.
+        thing = Thing()
+        ref = weakref.ref(thing, lambda ref: cli._on_interrupt(signal.SIGINT, None))
+        del thing
+        gc.collect()
+        time.sleep(0.5)                 # the interrupt sent again lands here
+        return 0 if ref() is None else 2
+    sent = []
+    monkeypatch.setattr(cli.os, "kill", lambda pid, sig: sent.append(sig))
+    monkeypatch.setattr(cli, "_run", lambda args, prog: run(args))
+    assert cli.main(["config", "--list"]) == 130
+    assert sent == [signal.SIGINT]
+    err = capsys.readouterr().err
+    assert err == "tangent-unit config: interrupted\n"
