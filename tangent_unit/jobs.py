@@ -147,7 +147,7 @@ def run_jobs(jobs, *, workers=1, scheduler=None, progress=None, retries=RETRIES)
     failures = {}
     tell = progress or (lambda done, total, job, result: None)
     if scheduler is not None:
-        _on_dask(jobs, scheduler, results, failures, tell, retries)
+        _on_dask(jobs, scheduler, results, failures, tell)
     elif workers <= 1 or len(jobs) <= 1:
         for k, job in enumerate(jobs):
             try:
@@ -249,20 +249,20 @@ def _stop(processes):
         process.join(5)
 
 
-def _on_dask(jobs, scheduler, results, failures, tell, retries):
+def _on_dask(jobs, scheduler, results, failures, tell):
     """The jobs on a Dask cluster: each a task (``pure=False``: run, not deduplicated). The
     scheduler itself runs again the tasks of a worker that died (up to its
     ``distributed.scheduler.allowed-failures``, 3 by default; then the job fails with
-    ``KilledWorker``); ``retries`` is the local pool's count. A job that raises is not run
-    again: it would raise again."""
+    ``KilledWorker``); :data:`RETRIES` is the local pool's count. A job that raises is not run
+    again: it would raise again. Each task gets Dask's own unique key (``pure=False``), so
+    two sweeps of the same jobs never share a result."""
     try:
         from distributed import Client, as_completed
     except ImportError:
         raise RuntimeError("--scheduler needs dask.distributed: pip install "
                            "'dask[distributed]'") from None
     with Client(scheduler, timeout="30s") as client:
-        futures = {client.submit(_call, job.function, job.args, job.kwargs, pure=False,
-                                 key=f"tangent-unit-{os.getpid()}-{k}-{_slug(job.label)}"): k
+        futures = {client.submit(_call, job.function, job.args, job.kwargs, pure=False): k
                    for k, job in enumerate(jobs)}
         done = 0
         try:
@@ -277,8 +277,4 @@ def _on_dask(jobs, scheduler, results, failures, tell, retries):
         except BaseException:
             client.cancel(list(futures))
             raise
-
-
-def _slug(label):
-    return "".join(c if c.isalnum() or c in "-_." else "-" for c in label)[:60]
 
