@@ -253,12 +253,14 @@ def main(argv=None):
         return status
     except KeyboardInterrupt:
         _Interrupts.armed = _Interrupts.pending = False
+        _silence_unused_designs()
         if not _Interrupts.told:
             _Interrupts.told = True
             print(f"{prog}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except Terminated:
         _Interrupts.armed = False
+        _silence_unused_designs()
         print(f"{prog}: terminated", file=sys.stderr)
         return EXIT_TERMINATED
     finally:
@@ -270,6 +272,16 @@ def main(argv=None):
             if previous_int is signal.default_int_handler:
                 signal.signal(signal.SIGINT, previous_int)
         _Interrupts.in_main = False
+
+
+def _silence_unused_designs():
+    """An interrupted elaboration leaves Amaranth modules made and never used; collected
+    later, each would warn "created but never used" after the one line. Amaranth's own
+    excepthook silences them for a crash; an interrupted command silences them the same way
+    (where Amaranth is loaded at all)."""
+    unused = sys.modules.get("amaranth._unused")
+    if unused is not None:
+        unused.MustUse._MustUse__silence = True
 
 
 def _run(args, prog):

@@ -33,6 +33,40 @@ def test_ctrl_c_in_any_command_is_one_line_and_130(name, monkeypatch, capsys):
     assert captured.err == f"tangent-unit {name}: interrupted\n" and captured.out == ""
 
 
+@pytest.fixture
+def amaranth_warns_again():
+    """Amaranth's "created but never used" warnings on again after the test (main silences
+    them for the rest of an interrupted process)."""
+    from amaranth._unused import MustUse
+    yield
+    MustUse._MustUse__silence = False
+
+
+def test_an_interrupted_elaboration_leaves_no_unused_design_warning(monkeypatch, capsys,
+                                                                   amaranth_warns_again):
+    """Ctrl-C in the middle of an elaboration: the module made and never used, collected
+    after main's one line, printed Amaranth's "created but never used" warning (seen once
+    in the default run, under ``simulate``)."""
+    import gc
+    import warnings
+    from amaranth.hdl import Fragment, Module
+
+    Fragment.get(Module(), None)        # an elaboration has begun: Amaranth's warning is on
+    gc.collect()
+
+    def interrupted(args):
+        made = Module()                 # noqa: F841 (made, never used)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(_module("simulate"), "run", interrupted)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        assert main(["simulate"]) == 130
+        gc.collect()
+    assert [str(w.message) for w in seen] == []
+    assert capsys.readouterr().err == "tangent-unit simulate: interrupted\n"
+
+
 def _start_and_signal(tmp_path, argv, signum):
     """Start ``tangent-unit ARGV`` in a child, wait until it has made its temporary VCD, send
     ``signum``, and return (exit status, stderr)."""
