@@ -13,6 +13,7 @@ adders) and the synthesis script's changes: the RTL's own tests never see them.
 
 import json
 import os
+import shutil
 
 from tangent_unit.rtl.export import TOP_NAME, VERILOG_FILE, export_files
 from tangent_unit.sim import icarus
@@ -32,10 +33,14 @@ MODELLED_FAMILIES = tuple(name for name, f in FPGA_FAMILIES.items()
                           if f.cell_models is not None)
 
 
-def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIMEOUT_S):
+def netlist_verilog(config, target, directory, *, mutate=None, netlist=None,
+                    timeout=TOOL_TIMEOUT_S):
     """The Verilog of the unit of ``config`` as the flow synthesizes it for ``target``, its
-    primitives replaced by their simulation models; made in ``directory``. ``mutate``, a
-    function of the netlist's JSON data, may change the netlist first (a planted fault).
+    primitives replaced by their simulation models; made in ``directory`` (the synthesized
+    netlist stays there as :data:`NETLIST_FILE`). ``mutate``, a function of the netlist's
+    JSON data, may change the netlist first (a planted fault); ``netlist``, the path of a
+    netlist this function made before for the same ``config`` and ``target``, is used
+    instead of synthesizing again.
 
     Raises
     ------
@@ -51,16 +56,10 @@ def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIME
                          + ", ".join(t.name for t in TARGETS.values()
                                      if t.fpga_family.cell_models is not None))
     os.makedirs(directory, exist_ok=True)
-    files = export_files(config)
-    shapes = os.path.join(directory, "shapes")
-    os.makedirs(shapes, exist_ok=True)
-    synth = unit_script(config, spec, _shapes(shapes, files[VERILOG_FILE], timeout=timeout))
-    with open(os.path.join(directory, VERILOG_FILE), "w", encoding="utf-8") as file:
-        file.write(files[VERILOG_FILE])
-    _yosys(directory, "\n".join([f"read_verilog {VERILOG_FILE}", f"hierarchy -top {TOP_NAME}",
-                                 *(line.format(top=TOP_NAME) for line in synth),
-                                 f"write_json {NETLIST_FILE}"]) + "\n",
-           what="unit's netlist", timeout=timeout)
+    if netlist is not None:
+        shutil.copyfile(netlist, os.path.join(directory, NETLIST_FILE))
+    else:
+        _synthesize(config, spec, directory, timeout)
     if mutate is not None:
         path = os.path.join(directory, NETLIST_FILE)
         netlist = read_json(path)
@@ -80,10 +79,23 @@ def netlist_verilog(config, target, directory, *, mutate=None, timeout=TOOL_TIME
         return file.read()
 
 
-def run_netlist(config, target, a, n, directory, *, mutate=None, **stream):
-    """Simulate the synthesized unit (:func:`netlist_verilog`) on the stream of ``a``, ``n``
-    under Icarus in ``directory`` and check it against the model; ``stream``: the stall
-    options of :func:`sim.external.run_external`.
+def _synthesize(config, spec, directory, timeout):
+    files = export_files(config)
+    shapes = os.path.join(directory, "shapes")
+    os.makedirs(shapes, exist_ok=True)
+    synth = unit_script(config, spec, _shapes(shapes, files[VERILOG_FILE], timeout=timeout))
+    with open(os.path.join(directory, VERILOG_FILE), "w", encoding="utf-8") as file:
+        file.write(files[VERILOG_FILE])
+    _yosys(directory, "\n".join([f"read_verilog {VERILOG_FILE}", f"hierarchy -top {TOP_NAME}",
+                                 *(line.format(top=TOP_NAME) for line in synth),
+                                 f"write_json {NETLIST_FILE}"]) + "\n",
+           what="unit's netlist", timeout=timeout)
+
+
+def run_netlist(config, target, a, n, directory, *, mutate=None, netlist=None, **stream):
+    """Simulate the synthesized unit (:func:`netlist_verilog`, with its ``mutate`` and
+    ``netlist``) on the stream of ``a``, ``n`` under Icarus in ``directory`` and check it
+    against the model; ``stream``: the stall options of :func:`sim.external.run_external`.
 
     Returns
     -------
@@ -98,6 +110,6 @@ def run_netlist(config, target, a, n, directory, *, mutate=None, **stream):
         raise ToolError("Icarus Verilog (iverilog) is not installed: the gate-level check "
                         "needs it")
     verilog = netlist_verilog(config, target, os.path.join(directory, "synth"),
-                              mutate=mutate)
+                              mutate=mutate, netlist=netlist)
     return run_external(icarus, a, n, config, os.path.join(directory, "run"),
                         verilog=verilog, **stream)

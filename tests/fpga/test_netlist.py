@@ -3,7 +3,7 @@ DSP packing and the synthesis scripts' changes are checked on the netlist itself
 
 import pytest
 
-from tangent_unit.fpga.netlist import run_netlist
+from tangent_unit.fpga.netlist import NETLIST_FILE, run_netlist
 from tangent_unit.models.config import preset
 from tangent_unit.sim import icarus, random_vectors
 from tests.fpga.runs import needs_tools
@@ -19,17 +19,33 @@ def _closed(name):
     return preset(name).replace(name=f"{name}-closed", timing="closed")
 
 
-@pytest.mark.parametrize("name, target", [
-    ("paper", "ice40-up5k"),         # the R x D multiplier: an s17 operand split
-    ("accurate", "ice40-up5k"),      # s18 and u17 operands split (the u17 an unsigned
-                                     # operand of a signed product), a segmented ROM in BRAM
-])
-def test_the_synthesized_timing_closed_unit_is_bit_exact(name, target, tmp_path):
-    config = _closed(name)
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    """``paper-closed`` synthesized for the UP5K and simulated gate by gate: ``(run, the
+    netlist's path)``, the netlist kept for the planted fault below."""
+    config = _closed("paper")
+    folder = tmp_path_factory.mktemp("paper-netlist")
     a, n, _ = random_vectors(VECTORS, config, seed=11)
-    run = run_netlist(config, target, a, n, tmp_path, **STALLS)
+    run = run_netlist(config, "ice40-up5k", a, n, folder, **STALLS)
+    return run, folder / "synth" / NETLIST_FILE
+
+
+def _bit_exact(run):
     assert run.result.mismatches == ()
     assert len(run.result.codes) == VECTORS
+
+
+def test_the_synthesized_timing_closed_paper_unit_is_bit_exact(paper_run):
+    # The R x D multiplier: an s17 operand split.
+    _bit_exact(paper_run[0])
+
+
+def test_the_synthesized_timing_closed_accurate_unit_is_bit_exact(tmp_path):
+    # s18 and u17 operands split (the u17 an unsigned operand of a signed product), a
+    # segmented ROM in BRAM.
+    config = _closed("accurate")
+    a, n, _ = random_vectors(VECTORS, config, seed=11)
+    _bit_exact(run_netlist(config, "ice40-up5k", a, n, tmp_path, **STALLS))
 
 
 def _product_register_dropped(netlist):
@@ -46,11 +62,11 @@ def _product_register_dropped(netlist):
     raise AssertionError("no SB_MAC16 holds its product in its registers")
 
 
-def test_a_dsp_block_without_its_product_register_is_caught(tmp_path):
+def test_a_dsp_block_without_its_product_register_is_caught(paper_run, tmp_path):
     config = _closed("paper")
     a, n, _ = random_vectors(300, config, seed=12)
     run = run_netlist(config, "ice40-up5k", a, n, tmp_path, mutate=_product_register_dropped,
-                      **STALLS)
+                      netlist=paper_run[1], **STALLS)
     assert run.result.mismatches
 
 
