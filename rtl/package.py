@@ -6,8 +6,10 @@ its vectors from the bit-exact model, and a cocotb bench.
 - ``tangent_unit.core``: a CAPI2 core (FuseSoC 2.4) named
   ``tangent-unit:unit:CONFIG:VERSION``, with filesets for the Verilog and the ROM file, the
   Verilator waivers and the bench, and the targets ``lint`` (Verilator ``--lint-only -Wall``
-  with the waivers), ``sim`` (Icarus, the bench), ``synth-ice40`` (Yosys ``synth_ice40 -dsp``,
-  the icestorm flow) and ``synth-ecp5`` (Yosys ``synth_ecp5``, the trellis flow); the
+  with the waivers), ``sim`` (Icarus, the bench), and the synthesis targets the FPGA flow
+  gives (:func:`fpga.core.core_synthesis`: ``synth-ice40`` on the icestorm flow and
+  ``synth-ecp5`` on the trellis flow, each running the project's own Yosys script for the
+  unit, with its files); the
   synthesis targets stop after Yosys (``pnr: none``): the bare unit has more ports than a
   small FPGA package has pins, so place and route needs a wrapper of the user's. Edalize
   runs them as a Tcl script: they need a Yosys with Tcl on PATH (the YoWASP wheel's has
@@ -57,7 +59,7 @@ filesets:
       - {bench}
       - {vectors}: {{file_type: user, copyto: {vectors}}}
     file_type: verilogSource
-
+{synthesis_filesets}
 targets:
   default:
     filesets: [rtl]
@@ -78,22 +80,7 @@ targets:
     flow_options:
       tool: icarus
       iverilog_options: [-g2012]
-  synth-ice40:
-    description: "Yosys synth_ice40 -dsp (iCE40 UP5K); synthesis only"
-    filesets: [rtl]
-    toplevel: {top}
-    flow: icestorm
-    flow_options:
-      pnr: none
-      yosys_synth_options: [-dsp]
-  synth-ecp5:
-    description: "Yosys synth_ecp5 (ECP5 25F); synthesis only"
-    filesets: [rtl]
-    toplevel: {top}
-    flow: trellis
-    flow_options:
-      pnr: none
-"""
+{synthesis}"""
 
 
 def _part(text):
@@ -114,22 +101,54 @@ def core_name(config):
     return f"tangent-unit:unit:{_part(config.name)}:{_part(_version())}"
 
 
-def core_text(config, *, count=VECTORS, latency, ii):
-    """The text of ``tangent_unit.core`` for ``config``'s unit."""
+def _option(value):
+    return f"[{', '.join(value)}]" if isinstance(value, (list, tuple)) else str(value)
+
+
+def _synthesis_text(synthesis):
+    """The filesets and targets of the synthesis targets (``fpga.core.CoreSynthesis``)."""
+    filesets, targets = [], []
+    for s in synthesis:
+        fileset = s.target.replace("-", "_")
+        filesets.append(f"  {fileset}:\n    files:\n" + "".join(
+            f"      - {name}: {{file_type: user, copyto: {name}}}\n" for name in s.files))
+        targets.append(f"  {s.target}:\n    description: \"{s.description}\"\n"
+                       f"    filesets: [rtl, {fileset}]\n    toplevel: {TOP_NAME}\n"
+                       f"    flow: {s.flow}\n    flow_options:\n" + "".join(
+                           f"      {key}: {_option(value)}\n"
+                           for key, value in s.options.items()))
+    return "".join(filesets), "".join(targets)
+
+
+def core_text(config, *, count=VECTORS, latency, ii, synthesis=()):
+    """The text of ``tangent_unit.core`` for ``config``'s unit, with the synthesis targets
+    ``synthesis`` (``fpga.core.CoreSynthesis``)."""
+    filesets, targets = _synthesis_text(synthesis)
     return _CORE.format(core=CORE_FILE, config=config.name, name=core_name(config),
                         latency=latency, ii=ii, verilog=VERILOG_FILE, rom=ROM_FILE,
                         waivers=WAIVER_FILE, bench=BENCH_FILE, vectors=VECTORS_FILE,
-                        top=TOP_NAME, bench_top=BENCH_TOP, count=count)
+                        top=TOP_NAME, bench_top=BENCH_TOP, count=count,
+                        synthesis_filesets=filesets, synthesis=targets)
 
 
-def package_files(config, *, vectors=VECTORS, seed=SEED):
-    """The package files of ``config`` as ``{file name: text}`` (:data:`PACKAGE_FILES`),
-    nothing written; ``vectors`` test vectors drawn with ``seed``."""
+def package_files(config, *, vectors=VECTORS, seed=SEED, synthesis=()):
+    """The package files of ``config`` as ``{file name: text}`` (:data:`PACKAGE_FILES`, then
+    the files of the synthesis targets ``synthesis``, ``fpga.core.CoreSynthesis``: the
+    FPGA flow makes them, :func:`fpga.core.core_synthesis`), nothing written; ``vectors``
+    test vectors drawn with ``seed``."""
     schedule = plan(config)
     # A timing-closed unit's output buffer adds its cycle (as rtl.tangent_unit.TangentUnit).
     latency, ii = schedule.latency + schedule.closed, schedule.ii
     cocotb = (Path(__file__).parent / "cocotb_bench.py").read_text(encoding="utf-8")
-    return {CORE_FILE: core_text(config, count=vectors, latency=latency, ii=ii),
-            BENCH_FILE: testbench_verilog(config, count=vectors, latency=latency, ii=ii),
-            VECTORS_FILE: vectors_text(config, vectors, seed=seed),
-            COCOTB_FILE: cocotb}
+    files = {CORE_FILE: core_text(config, count=vectors, latency=latency, ii=ii,
+                                  synthesis=synthesis),
+             BENCH_FILE: testbench_verilog(config, count=vectors, latency=latency, ii=ii),
+             VECTORS_FILE: vectors_text(config, vectors, seed=seed),
+             COCOTB_FILE: cocotb}
+    for s in synthesis:
+        clash = sorted(set(s.files) & set(files))
+        if clash:
+            raise ValueError(f"synthesis target {s.target!r} must not replace the "
+                             f"package's files: {', '.join(clash)}")
+        files.update(s.files)
+    return files

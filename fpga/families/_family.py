@@ -62,6 +62,10 @@ class Family:
         nextpnr's placement adds cells its packing log does not count (Gowin: a pass-through
         LUT4 before a flip-flop that no LUT4 feeds), so its final report may use more than the
         log says; False: the two agree.
+    core_flow : str or None
+        The Edalize flow of the exported FuseSoC core's synthesis target for this family's
+        first device (``icestorm``, ``trellis``), which runs the flow's own synthesis script
+        (:mod:`fpga.core`); None: the core has no synthesis target for the family.
     """
 
     name: str
@@ -85,3 +89,4 @@ class Family:
     build_tools: dict = field(hash=False)
     bitstream: str
     placement_adds_cells: bool = False
+    core_flow: str = None

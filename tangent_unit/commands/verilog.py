@@ -1,9 +1,10 @@
 """``tangent-unit verilog``: export the unit as Verilog with its ROM file and a JSON sheet,
 and the package around it: a FuseSoC core, a self-checking Icarus bench with its vectors and
-a cocotb bench (:mod:`rtl.package`)."""
+a cocotb bench (:mod:`rtl.package`), and the core's synthesis targets with the project's
+Yosys scripts (:mod:`fpga.core`)."""
 
+from tangent_unit.fpga.core import core_package
 from tangent_unit.rtl.export import write_export
-from tangent_unit.rtl.package import package_files
 from ._common import add_config_argument, config_from_args
 
 __all__ = ["add_arguments", "run"]
@@ -17,6 +18,6 @@ def add_arguments(parser):
 
 def run(args):
     config = config_from_args(args)
-    paths = write_export(config, args.output, more=package_files)
+    paths = write_export(config, args.output, more=core_package)
     print(f"{config.name} ({config.schedule}) -> {', '.join(paths)}")
     return 0

@@ -9,6 +9,7 @@ from tangent_unit.models.config import preset
 from tangent_unit.models.romfile import rom_contents
 from tangent_unit.rtl.export import (JSON_FILE, WAIVER_FILE, ROM_FILE, VERILOG_FILE, port_table,
                                      write_export)
+from tangent_unit.fpga.core import synthesis_file_names
 from tangent_unit.rtl.package import PACKAGE_FILES
 from tangent_unit.cli import main
 from tests.tangent_unit._cli import usage_error
@@ -26,9 +27,10 @@ def exported(tmp_path_factory):
 
 
 def test_files_and_sheet(exported):
-    # The export's four files, and the package's around them (tests/rtl/test_package.py).
+    # The export's four files, and the package's around them (tests/rtl/test_package.py,
+    # tests/fpga/test_core.py).
     assert sorted(os.listdir(exported)) == sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE,
-                                                   *PACKAGE_FILES])
+                                                   *PACKAGE_FILES, *synthesis_file_names()])
     sheet = json.loads((exported / JSON_FILE).read_text())
     config = preset("paper")
     assert sheet["config"] == config.to_dict()

@@ -18,6 +18,7 @@ from tangent_unit.rtl.bench_vectors import (VECTORS, VECTORS_FILE, expected, she
 from tangent_unit.rtl.export import VERILOG_FILE, export_files, write_export
 from tangent_unit.rtl.package import (BENCH_FILE, COCOTB_FILE, CORE_FILE, PACKAGE_FILES,
                                       core_name, package_files)
+from tangent_unit.fpga.core import core_package
 from tests.sim._tools import require
 from .planted import plant
 
@@ -35,7 +36,7 @@ def _fusesoc(root, target, config, *args):
 
 
 def _export(root, config):
-    write_export(config, root / "core", more=package_files)
+    write_export(config, root / "core", more=core_package)
     return root
 
 
@@ -52,9 +53,10 @@ def test_the_package_files_and_the_core():
     core = files[CORE_FILE]
     assert core.startswith("CAPI=2:\n")
     assert "name: tangent-unit:unit:paper-closed:" in core
-    for target in ("lint", "sim", "synth-ice40", "synth-ecp5"):
+    for target in ("lint", "sim"):
         assert f"\n  {target}:\n" in core
-    assert "yosys_synth_options: [-dsp]" in core and "flow: trellis" in core
+    # The synthesis targets come from the FPGA flow (tests/fpga/test_core.py).
+    assert "synth-" not in core
     # The export's own four files are untouched by the package (the golden check hashes them).
     assert not set(files) & set(export_files(config))
     # The cocotb bench is the package's module, word for word.

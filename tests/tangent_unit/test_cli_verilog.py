@@ -11,12 +11,14 @@ import tangent_unit.models.files
 from tangent_unit import models
 from tangent_unit.models.config import preset
 from tangent_unit.rtl.export import JSON_FILE, ROM_FILE, VERILOG_FILE, WAIVER_FILE
+from tangent_unit.fpga.core import synthesis_file_names
 from tangent_unit.rtl.package import PACKAGE_FILES
 import tangent_unit.rtl.export
 from tangent_unit import rtl
 from tangent_unit.cli import main
 
-NAMES = sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE, *PACKAGE_FILES])
+NAMES = sorted([VERILOG_FILE, ROM_FILE, JSON_FILE, WAIVER_FILE, *PACKAGE_FILES,
+                *synthesis_file_names()])
 
 
 def _fail_on_second_write(monkeypatch, error):
