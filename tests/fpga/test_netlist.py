@@ -75,3 +75,28 @@ def test_a_target_without_models_is_refused(tmp_path):
                                          r"gate: Yosys has no simulation model of its "
                                          r"MULT18X18D; expected one of ice40-up5k$"):
         run_netlist(_closed("paper"), "ecp5-25k", [], [], tmp_path)
+
+
+def _constant_defaults_dropped(netlist):
+    """Every primitive input the netlist ties to the very constant its model defaults to is
+    left unconnected (as a netlist of another tool may leave it)."""
+    from tangent_unit.fpga.netlist import _read_models
+    _, defaults = _read_models("+/ice40/cells_sim.v")
+    dropped = 0
+    for module in netlist["modules"].values():
+        for cell in module.get("cells", {}).values():
+            for port, bits in defaults.get(cell["type"], {}).items():
+                if cell["connections"].get(port) == bits:
+                    del cell["connections"][port]
+                    dropped += 1
+    assert dropped > 0
+
+
+def test_an_unconnected_primitive_input_reads_its_models_default(paper_run, tmp_path):
+    """Icarus cannot read the models' port defaults: the gate-level netlist ties them
+    itself, so a unit whose constant inputs are left unconnected is still bit-exact."""
+    config = _closed("paper")
+    a, n, _ = random_vectors(300, config, seed=13)
+    run = run_netlist(config, "ice40-up5k", a, n, tmp_path, mutate=_constant_defaults_dropped,
+                      netlist=paper_run[1], **STALLS)
+    assert run.result.mismatches == ()
