@@ -59,10 +59,12 @@ def paper_runs(synth_cache, tmp_path_factory, worker_id):
 
 
 @pytest.fixture(scope="session", autouse=True)
-def map_cache(tmp_path_factory):
-    """Converted normal maps go to a scratch folder for the session, not ~/.cache."""
+def map_cache(tmp_path_factory, worker_id):
+    """Converted normal maps go to a scratch folder for the run (shared by its workers: the
+    cache writes atomically), not ~/.cache."""
     from tangent_unit.scenes.mapcache import MAP_CACHE_ENV
-    folder = tmp_path_factory.mktemp("map-cache")
+    folder = _session_root(tmp_path_factory, worker_id) / "map-cache"
+    folder.mkdir(exist_ok=True)
     patch = pytest.MonkeyPatch()
     patch.setenv(MAP_CACHE_ENV, str(folder))
     yield folder
@@ -81,11 +83,13 @@ def fresh_exports():
 
 
 @pytest.fixture(scope="session", autouse=True)
-def verilator_cache(tmp_path_factory):
-    """Verilator builds go to a scratch folder for the session (shared by its tests, so a
-    Verilog built once is not built again), not ~/.cache."""
+def verilator_cache(tmp_path_factory, worker_id):
+    """Verilator builds go to a scratch folder for the run (shared by its tests and its
+    workers, so a Verilog built once is not built again; a build is renamed into place
+    whole), not ~/.cache."""
     from tangent_unit.sim.verilator import CACHE_ENV
-    folder = tmp_path_factory.mktemp("verilator-cache")
+    folder = _session_root(tmp_path_factory, worker_id) / "verilator-cache"
+    folder.mkdir(exist_ok=True)
     patch = pytest.MonkeyPatch()
     patch.setenv(CACHE_ENV, str(folder))
     yield folder

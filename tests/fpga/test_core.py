@@ -14,8 +14,8 @@ import sys
 import pytest
 
 from tangent_unit.fpga import target
-from tangent_unit.fpga.core import (core_package, core_synthesis, registration,
-                                    script_name, script_text, stock_script, template_name)
+from tangent_unit.fpga.core import (core_package, core_synthesis, script_name, script_text,
+                                    stock_script, template_name)
 from tangent_unit.fpga.flow import unit_script
 from tangent_unit.fpga.reports import dsp_registration
 from tangent_unit.models.config import preset
@@ -109,14 +109,6 @@ def test_the_cores_ice40_target_registers_every_block(stock, tmp_path):
         assert registered < total          # the fault the check exists for: caught
     else:
         assert registered == total
-
-
-@pytest.mark.parametrize("name", ["accurate-closed"])
-@needs_tools[0]
-@needs_tools[1]
-def test_the_script_registers_every_block_of_more_closed_forms(name, tmp_path):
-    registered, total = registration(preset(name), "ice40-up5k", directory=tmp_path)
-    assert registered == total > 0
 
 
 def test_the_docs_table_has_every_preset_and_every_block_registered_by_the_core():
