@@ -2,8 +2,8 @@
 Verilog synthesized alone for the iCE40 UP5K by a stock ``synth_ice40 -dsp`` (what an Edalize
 icestorm flow runs) and by the script the exported core's ``synth-ice40`` target carries
 (:mod:`fpga.core`), and how many SB_MAC16 blocks each leaves with their own input and output
-registers. ``python -m docs.generators.core --write [--jobs N]`` rewrites it (about two
-minutes on two cores); the tests check that it names every preset and that the core's column
+registers. ``python -m docs.generators.core --write [--jobs N]`` rewrites it (20 Yosys
+runs, 10 to 12 s each here); the tests check that it names every preset and that the core's column
 is whole."""
 
 import argparse
