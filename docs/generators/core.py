@@ -13,6 +13,8 @@ from pathlib import Path
 from tangent_unit.fpga.core import registration
 from tangent_unit.jobs import Job, add_jobs_arguments, executor_of, run_jobs
 from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.files import atomic_write
+from . import replace_table
 
 __all__ = ["DOC", "HEADER", "TARGET", "table", "doc_rows", "main"]
 
@@ -56,10 +58,7 @@ def main(argv):
     results = run_jobs(jobs, workers=workers, scheduler=scheduler)
     body = "\n".join(table({f"{n}-closed": r for n, r in zip(PRESETS, results)}))
     if args.write:
-        text = DOC.read_text(encoding="utf-8")
-        start = text.index(HEADER)
-        end = text.index("\n\n", start)
-        DOC.write_text(text[:start] + body + text[end:], encoding="utf-8")
+        atomic_write(str(DOC), replace_table(DOC.read_text(encoding="utf-8"), HEADER, body))
     else:
         print(body)
 

@@ -9,11 +9,13 @@ import tempfile
 from pathlib import Path
 
 from tangent_unit.models.config import PRESETS, preset
+from tangent_unit.models.files import atomic_write
 from tangent_unit.models.fixed_model import encode_frame
 from tangent_unit.models.flags import in_asset_frame
 from tangent_unit.models.reference import random_frames
 from tangent_unit.sim import icarus, verilator
 from tangent_unit.sim.external import run_external
+from . import replace_table
 
 DOC = Path(__file__).resolve().parents[1] / "verification.md"
 HEADER = ("| preset | Verilator vectors | cycles | cycles/s | Icarus vectors | cycles | "
@@ -74,10 +76,7 @@ def main(argv):
         print(f"{name}: done", file=sys.stderr)
     body = "\n".join(table(rows))
     if "--write" in argv:
-        text = DOC.read_text(encoding="utf-8")
-        start = text.index(HEADER)
-        end = text.index("\n\n", start)
-        DOC.write_text(text[:start] + body + text[end:], encoding="utf-8")
+        atomic_write(str(DOC), replace_table(DOC.read_text(encoding="utf-8"), HEADER, body))
     else:
         print(body)
 
