@@ -31,7 +31,8 @@ from .families import family_of, r_sources
 from .fixed import FixedFormat, ROUNDINGS
 
 __all__ = ["Config", "PRESETS", "preset", "preset_names", "closed_form", "CLOSED_SUFFIX", "ROM_INDEXES", "ROM_VALUES",
-           "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "SKIPS", "FRAMES", "CONFIG_VERSION"]
+           "POLE_POLICIES", "AXES", "SCHEDULES", "TIMINGS", "SKIPS", "FRAMES", "DELAYS",
+           "CONFIG_VERSION"]
 
 #: ``"uniform"``: index = |Ny| with its low bits dropped (``index_rounding``), entries at
 #: Ny = k / rom_entries. ``"segmented"``: index on u = 1 - |Ny| in floating-point style,
@@ -77,17 +78,26 @@ SKIPS = ("none", "facing")
 #: which the unit rotates its x, y: x' = fc x + fs y, y' = +-(fc y - fs x) (four more
 #: products; :mod:`models.ports`).
 FRAMES = ("unit", "asset")
+#: How the timing-closed form carries a value over the cycles between its uses:
+#: ``"registers"``, a chain of pipeline registers, one a cycle; ``"memory"``, the long
+#: delays in memories that a counter addresses, one write and one read a cycle (block RAM
+#: on the FPGAs), each read into a register, where that costs less than the chain
+#: (:mod:`rtl._delays`): how the deepest pipelines fit the UP5K's 5280 logic cells. The
+#: drawn form (the paper's figure, stalling) always uses registers; the outputs are the
+#: same bit for bit, and so is the timing at the ports.
+DELAYS = ("registers", "memory")
 #: Bumped whenever a field changes meaning or is added; JSON of another version is refused,
 #: except the older versions, each of which meant the defaults of the fields added since:
 #: version 1 (before ``r_from``, ``timing``, ``axis``, ``skip`` and ``frame``) ``r_from =
 #: "ny"``, ``timing = "drawn"``, ``axis = "y"``, ``skip = "none"``, ``frame = "unit"``;
 #: version 2 (before ``axis``) ``axis = "y"`` and the later ones; version 3 (before
 #: ``skip``) ``skip = "none"``, ``frame = "unit"``; version 4 (before ``frame`` and
-#: ``frame_format``) ``frame = "unit"``, ``frame_format = "s1.9"``.
-CONFIG_VERSION = 5
+#: ``frame_format``) ``frame = "unit"``, ``frame_format = "s1.9"``; version 5 (before
+#: ``delays``) ``delays = "registers"``.
+CONFIG_VERSION = 6
 #: The fields each version added, with what a file of an older version meant by them.
 _ADDED = {2: {"r_from": "ny", "timing": "drawn"}, 3: {"axis": "y"}, 4: {"skip": "none"},
-          5: {"frame": "unit", "frame_format": "s1.9"}}
+          5: {"frame": "unit", "frame_format": "s1.9"}, 6: {"delays": "registers"}}
 #: The ROM generator and the error budget visit every |Ny| code below 1.0.
 MAX_IN_FRAC_BITS = 22
 
@@ -99,7 +109,7 @@ _CHOICE_FIELDS = {
     "rom_index": ROM_INDEXES,
     "rom_value": ROM_VALUES,
     "pole_policy": POLE_POLICIES, "axis": AXES, "schedule": SCHEDULES, "timing": TIMINGS,
-    "skip": SKIPS, "frame": FRAMES,
+    "skip": SKIPS, "frame": FRAMES, "delays": DELAYS,
 }
 
 
@@ -140,6 +150,7 @@ class Config:
     skip: str = "none"
     frame: str = "unit"
     frame_format: FixedFormat = _fmt("s1.9")
+    delays: str = "registers"
 
     def __post_init__(self):
         check_name(self)
@@ -317,12 +328,13 @@ def _presets():
             pole_policy="axis", schedule="ii2-4", multipliers=4),
         # R from a ROM on h = Nx^2 + Nz^2 of the rounded normal (two more products), segmented
         # in floating-point style: the datapath that only the graph describes (no code of its
-        # own in the model or the RTL), one multiplier per product.
+        # own in the model or the RTL), one multiplier per product; its timing-closed form
+        # carries its long delays in block RAM (it fits the UP5K so).
         "nxz": partial(Config, 
             name="nxz", dot_format="s1.16", num_format="s1.16", dot_rounding="nearest",
             num_rounding="nearest", out_rounding="nearest", r_from="nxz", rom_index="segmented",
             rom_entries=1024, rom_format="u7.10", rom_value="minimax", pole_policy="axis",
-            schedule="pipelined", multipliers=10),
+            schedule="pipelined", multipliers=10, delays="memory"),
         # The paper's datapath, multipliers, schedule, 1024 ROM words and truncations, with only
         # the ROM changed: segmented on 1 - |Ny|, minimax values in u7.9 (16 bits, one iCE40
         # SB_MAC16 per product), and the axis frame at the pole (a unit vector there). Over
@@ -343,11 +355,12 @@ def _presets():
         # (models.families.rsqrt.datapath),
         # the numerators scaled by the same shift, N renormalized to first order, every
         # intermediate rounded to nearest in 16 bits, one rounding at the end: 15 products, all
-        # 16 x 16, on 8 multipliers at II = 2 (a modulo schedule made from the graph).
+        # 16 x 16, on 8 multipliers at II = 2 (a modulo schedule made from the graph); the
+        # timing-closed form's long delays in block RAM, as nxz's.
         "floor": partial(Config, 
             name="floor", dot_rounding="nearest", num_rounding="nearest", out_rounding="nearest",
             r_from="rsqrt", rom_entries=1024, rom_format="u-1.17", rom_value="minimax",
-            pole_policy="axis", schedule="ii2", multipliers=8),
+            pole_policy="axis", schedule="ii2", multipliers=8, delays="memory"),
         # paper's arithmetic in the asset's frame: the unit rotates its x, y into the frame the
         # asset's own normal map was baked in (inputs fc, fs, fw: the angle of the asset's tangent
         # per vertex, interpolated), four more products in Figure 2's idle slots, the same five

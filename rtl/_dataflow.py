@@ -49,6 +49,7 @@ from tangent_unit.models.families.formula9.key import key_of
 from tangent_unit.models.flags import has_skip
 from tangent_unit.models.graph import COMBINATIONAL
 from tangent_unit.models.schedules import operand_shape
+from ._delays import delay_memories
 from .schedule import schedule_for
 
 __all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH", "operand_split"]
@@ -125,6 +126,9 @@ class Plan:
     wide : dict, multiplier -> the low bits of its left and right operands, ``(left, right)``,
         that a timing-closed unit multiplies beside its DSP block (its products exist three
         cycles after their slots)
+    memories : tuple of rtl._delays.DelayMemory, the delay lines in memory
+        (``Config.delays = "memory"``): a chain's cycles that a memory carries have no
+        register of their own
     """
 
     graph: object
@@ -140,6 +144,7 @@ class Plan:
     skip: object = None
     split: frozenset = frozenset()
     wide: dict = field(default_factory=dict)
+    memories: tuple = ()
 
     @property
     def ii(self):
@@ -153,7 +158,13 @@ class Plan:
 
     def register_count(self):
         """Data registers besides the multipliers' output registers and the ROM port."""
-        return sum(r.count for r in self.registers)
+        return sum(r.count for r in self.registers) - len(self.memory_cycles())
+
+    def memory_cycles(self):
+        """The (value, cycle) pairs that a memory carries (:attr:`memories`): no register of
+        the value's chain holds it in that cycle."""
+        return {(s.value, k) for d in self.memories for s in d.segments
+                for k in range(s.start + s.pad + 1, s.end)}
 
     def steps(self):
         """The combinational steps: (step name, cycle), in graph order."""
@@ -258,8 +269,34 @@ def plan(config):
         first = ready[name] + 1
         if last >= first and not (name in roms and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
+    memories = ()
+    # (The baseline's configurations have no `delays`: registers.)
+    if closed and getattr(config, "delays", "registers") == "memory":
+        memories = _memories(graph, nodes, cycle, latency, registers, skip)
     return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
-                closed, skip, split, wide)
+                closed, skip, split, wide, memories)
+
+
+def _memories(graph, nodes, cycle, latency, registers, skip):
+    """:attr:`Plan.memories`: the segments of the register chains (a value between two
+    cycles that read it) that :func:`rtl._delays.delay_memories` puts in memory. The value
+    of run-time skip stays in registers (the soft distances' checks read it in any cycle)."""
+    reads = {}
+    for node in nodes:
+        for name in node.inputs:
+            reads.setdefault(name, set()).add(cycle[node.name])
+    for name in graph.output.inputs:
+        reads.setdefault(name, set()).add(latency)
+    segments = []
+    for r in registers:
+        if r.shared or (skip is not None and r.value == skip.value):
+            continue
+        start = r.first - 1
+        for end in sorted(c for c in reads[r.value] if r.first <= c <= r.last):
+            segments.append((r.value, start, end))
+            start = end
+    widths = {name: graph.values[name].width for name, _, _ in segments}
+    return delay_memories(segments, widths)
 
 
 def operand_split(is_signed, width, signed_product):

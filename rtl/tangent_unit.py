@@ -185,12 +185,15 @@ class _Builder:
             m.d.sync += [self.valid[k + 1].eq(self.valid[k]) for k in range(latency)]
         self.values = {}
         self.registers = {r.value: r for r in self.plan.registers}
+        self.segments = {(s.value, s.start): s for d in self.plan.memories for s in d.segments}
+        self.delay_writes = []
         self._make_multipliers()
         for node in graph.inputs:
             self._define(node.name, unit.i.payload[node.params.get("port", node.name)])
         for node in self.plan.nodes:
             getattr(self, OPERATIONS[node.op].rtl)(node)
         self._drive_multipliers()
+        self._delay_memories()
         if self.plan.skip is not None:
             m.d.comb += blocked.eq(self._blocked())
         out = graph.output
@@ -270,11 +273,58 @@ class _Builder:
                 self.values[name, k] = held
             return
         previous = value
-        for k in range(reg.first, reg.last + 1):
+        k = reg.first
+        while k <= reg.last:
+            segment = self.segments.get((name, k - 1))
+            if segment is not None and k == segment.start + segment.pad + 1:
+                # A delay line in memory (rtl._delays): written now, its read register
+                # loaded into the end's own register.
+                end = Signal(shape, name=f"{label}_{segment.end}", reset_less=True)
+                self.delay_writes.append((segment, previous, end))
+                self.values[name, segment.end] = previous = end
+                k = segment.end + 1
+                continue
+            if segment is not None:
+                self.segments[name, k] = segment       # a pad register before the memory
             stage = Signal(shape, name=f"{label}_{k}", reset_less=True)
             with self.m.If(self.advance):
                 self.m.d.sync += stage.eq(previous)
             self.values[name, k] = previous = stage
+            k += 1
+
+    def _delay_memories(self):
+        """The memories of :attr:`~rtl._dataflow.Plan.memories`, addressed by one counter:
+        each written at the count and read at the count less its delay less one (into its
+        read register), so a word written in one cycle is in the read register ``delay``
+        cycles later."""
+        if not self.plan.memories:
+            return
+        m = self.m
+        counter = Signal(range(max(d.depth for d in self.plan.memories)), name="delay_count")
+        with m.If(self.advance):
+            m.d.sync += counter.eq(counter + 1)
+        for d in self.plan.memories:
+            writes = [(s, source, end) for s, source, end in self.delay_writes
+                      if (s.value, s.start) in {(t.value, t.start) for t in d.segments}]
+            writes.sort(key=lambda w: w[0].offset)
+            bits = (d.depth - 1).bit_length()
+            # Block RAM even where Yosys would take a shallow memory for flip-flops (the
+            # registers it replaces, and a multiplexer more).
+            store = memory.Memory(shape=unsigned(d.width), depth=d.depth, init=[],
+                                  attrs={"ram_style": "block"})
+            m.submodules[f"delay{d.delay}"] = store
+            write = store.write_port()
+            read = store.read_port(domain="sync")
+            m.d.comb += [
+                write.addr.eq(counter[:bits]),
+                write.data.eq(Cat(source[:s.width] for s, source, _ in writes)),
+                write.en.eq(self.advance),
+                read.addr.eq((counter - (d.delay - 1))[:bits]),
+                read.en.eq(self.advance),
+            ]
+            for s, _, end in writes:
+                with m.If(self.advance):
+                    m.d.sync += end.eq(read.data[s.offset:s.offset + s.width])
 
     def _stage(self, value, *, name):
         """A register that holds ``value`` one cycle later, loaded as every step register."""

@@ -19,6 +19,7 @@ from typing import NamedTuple
 import re
 
 from tangent_unit.models.flags import RTL_FLAG_BITS
+from tangent_unit.rtl._dataflow import plan
 from tangent_unit.rtl.tangent_unit import carriers, output_layout
 from ._formal_tag import tag_cone, tag_functions
 
@@ -88,6 +89,46 @@ def _tag_lemmas(config, stages, names, closed):
                      f"assert({value} == {_expected(*f, c.width + 1)});")
     if not closed:
         lines.append(f"    if (tracking && pos == {stages}) assert(out_z == tag);")
+    memory_probes, memory_lines = _memory_lemmas(config, stages, names, functions, cone)
+    return probes + memory_probes, lines + memory_lines
+
+
+def _memory_lemmas(config, stages, names, functions, cone):
+    """The tracked vector's words in the delay memories (``Config.delays = "memory"``,
+    :mod:`rtl._delays`): from the cycle after its write until its read register has it, the
+    word at the delay counter less the cycles since the write holds each of its values of the
+    cone as a function of the tag. (sim.formal maps these memories to registers.)"""
+    timing = plan(config)
+    memories = timing.memories
+    if not memories:
+        return [], []
+    probes = [Probe("p_delay_count", "dut.unit.delay_count", _declared(names, "delay_count"))]
+    lines = []
+    for d in memories:
+        name = f"delay{d.delay}"
+        if _declared(names, name) != d.width:
+            raise ValueError(f"unit.{name} is {names[name]} bits in the Verilog, {d.width} in "
+                             f"the plan")
+        bits = (d.depth - 1).bit_length()
+        words = [Probe(f"p_{name}_{k}", f"dut.unit.{name}[{k}]", d.width)
+                 for k in range(d.depth)]
+        used = set()
+        for s in d.segments:
+            f = functions.get(s.value)
+            if s.value not in cone or f is None:
+                continue
+            signed = timing.graph.values[s.value].signed
+            written = s.start + s.pad
+            for cycle in range(max(written + 1, 1), min(s.end, stages + 1)):
+                for k, word in enumerate(words):
+                    address = (k + cycle - written) % d.depth
+                    bits_of = f"{word.wire}[{s.offset + s.width - 1}:{s.offset}]"
+                    value = f"$signed({bits_of})" if signed else f"$signed({{1'b0, {bits_of}}})"
+                    lines.append(f"    if (tracking && pos == {cycle} && p_delay_count"
+                                 f"[{bits - 1}:0] == {bits}'d{address}) "
+                                 f"assert({value} == {_expected(*f, s.width + 1)});")
+                    used.add(k)
+        probes += [w for k, w in enumerate(words) if k in used]
     return probes, lines
 
 

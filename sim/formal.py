@@ -153,6 +153,9 @@ def sby_script(mode, depth, props, verilog, probes, *, closed):
     if closed:
         # The output buffer's words as registers, so that probes can read each of them.
         prepare.append("memory_map t:$mem_v2 n:*output_buffer* %i")
+        # And the delay memories' (Config.delays = "memory"), which the scoreboard's lemmas
+        # read.
+        prepare.append("memory_map t:$mem_v2 n:*delay* %i")
     prepare.append("cd formal_top")
     for probe in probes:
         target = "\\" + probe.target

@@ -44,6 +44,18 @@ def _frozen(pointer, name):
                              r"\1\\unit.output_buffer." + pointer + " ;", text, name, count=1)
 
 
+def _read_late(text):
+    """Every delay memory (``Config.delays = "memory"``) reads one word further back: its
+    words come out a cycle late."""
+    def older(match):
+        return f"{match.group(1)}{match.group(2)}'h{int(match.group(3), 16) + 1:x};"
+    new, found = re.subn(r"(= \{ 1'h0, \\unit\.delay_count  \} - (?:\(\* [^*]*\*\) )?)(\d+)"
+                         r"'h([0-9a-f]+);", older, text)
+    if not found:
+        raise NotApplicable("mutation 'delay-read-late': no delay memory's read address")
+    return new
+
+
 MUTATIONS = {
     # The pipeline advances only when the consumer is ready (a throughput loss).
     "advance-on-ready": lambda t: _sub(r"assign \\unit\.advance  = " + _TEMP + r"  \| out_ready;",
@@ -83,6 +95,7 @@ MUTATIONS = {
     "ignore-credit": lambda t: _sub(r"= \\unit\.in_flight  < \d+'h\w+;", "= 1'h1;", t,
                                     "ignore-credit", count=1),
     # Timing-closed: the FIFO's write pointer is stuck (a write overwrites an unread entry).
+    "delay-read-late": _read_late,
     "fifo-overwrite": _frozen("produce", "fifo-overwrite"),
     # Timing-closed: the FIFO's read pointer is stuck (an entry is read again).
     "fifo-reread": _frozen("consume", "fifo-reread"),

@@ -101,7 +101,13 @@ def _section(name, timing="drawn"):
               f"the output FIFO in cycle {p.latency}, out_valid in cycle {p.latency + 1})",
               f"- multipliers: {s.multipliers}; forbidden distances: {forbidden}",
               f"- data registers: {p.register_count()} (besides the {s.multipliers} "
-              f"multiplier output registers and the ROM read port)", ""]
+              f"multiplier output registers and the ROM read port)"]
+    if p.memories:
+        words = ", ".join(f"{d.depth} x {d.width} (delay {d.delay})" for d in p.memories)
+        lines.append(f"- delay memories (`delays = \"memory\"`, `rtl/_delays.py`): "
+                     f"{len(p.memories)}, words x bits {words}; they carry "
+                     f"{len(p.memory_cycles())} value-cycles that would be registers")
+    lines.append("")
     lines += [_REASONING.get(name, _REASONING.get(s.name)) if timing == "drawn" else _CLOSED,
               ""]
     # What each combinational step computes: the datapath family's own formulas.
@@ -154,8 +160,12 @@ def _section(name, timing="drawn"):
         lines.append("")
     # Registers.
     lines += ["| value | cycles held | registers |", "| --- | --- | --- |"]
+    in_memory = p.memory_cycles()
     for r in p.registers:
         kind = "1 (loaded once per vector)" if r.shared else f"{r.count} (pipeline)"
+        stored = sum((r.value, k) in in_memory for k in range(r.first, r.last + 1))
+        if stored:
+            kind = f"{r.count - stored} (pipeline), {stored} cycles in a delay memory"
         lines.append(f"| {r.value.replace('*', chr(92) + '*')} | {r.first}..{r.last} | {kind} |")
     lines.append("")
     return lines

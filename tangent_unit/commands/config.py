@@ -45,6 +45,9 @@ FIELD_HELP = {
              "the asset's map was baked in, four more products)",
     "frame_format": "fc and fs, the cosine and sine of the asset's tangent about N in the "
                     "unit's frame",
+    "delays": "how the timing-closed form carries a value between its uses: registers (a "
+              "chain, one a cycle), or memory (the long delays in block RAM that a counter "
+              "addresses, where that costs less; the drawn form always uses registers)",
 }
 
 

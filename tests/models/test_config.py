@@ -116,11 +116,11 @@ def test_from_dict_errors():
                                          r"did you mean 'rom_entries'\?$"):
         Config.from_dict({**data, "rom_entires": 1024})
     with pytest.raises(ValueError, match=r"^configuration `version` must be an integer from 1 "
-                                         r"to 5, not 99$"):
+                                         r"to 6, not 99$"):
         Config.from_dict({**data, "version": 99})
     # True == 1 in Python: it used to read as version 1.
     with pytest.raises(ValueError, match=r"^configuration `version` must be an integer from 1 "
-                                         r"to 5, not True$"):
+                                         r"to 6, not True$"):
         Config.from_dict({**data, "version": True})
     with pytest.raises(ValueError, match=r"^a configuration must be valid JSON: "):
         Config.from_json("{nope")
@@ -131,48 +131,67 @@ def test_from_dict_errors():
 def test_version_1_files_meant_the_paper_key():
     data = preset("accurate").to_dict()
     del data["r_from"], data["timing"], data["axis"], data["skip"], data["frame"], \
-        data["frame_format"]
+        data["frame_format"], data["delays"]
     assert Config.from_dict({**data, "version": 1}) == preset("accurate")
     with pytest.raises(UserError, match=r"^configuration lacks fields 'r_from', 'axis', "
-                                        r"'timing', 'skip', 'frame', 'frame_format'$"):
+                                        r"'timing', 'skip', 'frame', 'frame_format', 'delays'$"):
         Config.from_dict(data)
 
 
 def test_version_2_files_meant_the_paper_axis():
     data = preset("accurate").replace(axis="z").to_dict()
-    del data["axis"], data["skip"], data["frame"], data["frame_format"]
+    del data["axis"], data["skip"], data["frame"], data["frame_format"], data["delays"]
     assert Config.from_dict({**data, "version": 2}) == preset("accurate")
     # A version 2 file that names an axis is not a version 2 file.
     with pytest.raises(UserError, match=r"^a configuration of `version` 2 cannot give 'axis', "
-                                        r"added in version 3; a file with it says `version` 5$"):
+                                        r"added in version 3; a file with it says `version` 6$"):
         Config.from_dict({**data, "version": 2, "axis": "z"})
     with pytest.raises(UserError, match=r"^configuration lacks fields 'axis', 'skip', "
-                                        r"'frame', 'frame_format'$"):
+                                        r"'frame', 'frame_format', 'delays'$"):
         Config.from_dict(data)
 
 
 def test_version_3_files_meant_no_skip():
     data = preset("paper").replace(skip="facing").to_dict()
-    del data["skip"], data["frame"], data["frame_format"]
+    del data["skip"], data["frame"], data["frame_format"], data["delays"]
     assert Config.from_dict({**data, "version": 3}) == preset("paper")
     with pytest.raises(UserError, match=r"^a configuration of `version` 3 cannot give 'skip', "
-                                        r"added in version 4; a file with it says `version` 5$"):
+                                        r"added in version 4; a file with it says `version` 6$"):
         Config.from_dict({**data, "version": 3, "skip": "facing"})
     with pytest.raises(UserError, match=r"^configuration lacks fields 'skip', 'frame', "
-                                        r"'frame_format'$"):
+                                        r"'frame_format', 'delays'$"):
         Config.from_dict(data)
 
 
 def test_version_4_files_meant_the_unit_frame():
     data = preset("paper").replace(frame="asset", frame_format="s1.7").to_dict()
-    del data["frame"], data["frame_format"]
+    del data["frame"], data["frame_format"], data["delays"]
     assert Config.from_dict({**data, "version": 4}) == preset("paper")
     with pytest.raises(UserError, match=r"^a configuration of `version` 4 cannot give 'frame', "
-                                        r"added in version 5; a file with it says `version` 5$"):
+                                        r"added in version 5; a file with it says `version` 6$"):
         Config.from_dict({**data, "version": 4, "frame": "asset"})
     with pytest.raises(UserError, match=r"^configuration lacks fields 'frame', "
-                                        r"'frame_format'$"):
+                                        r"'frame_format', 'delays'$"):
         Config.from_dict(data)
+
+
+def test_version_5_files_meant_registers():
+    data = preset("floor").to_dict()
+    del data["delays"]
+    assert Config.from_dict({**data, "version": 5}) == preset("floor").replace(
+        delays="registers")
+    with pytest.raises(UserError, match=r"^a configuration of `version` 5 cannot give "
+                                        r"'delays', added in version 6; a file with it says "
+                                        r"`version` 6$"):
+        Config.from_dict({**data, "version": 5, "delays": "memory"})
+    with pytest.raises(UserError, match=r"^configuration lacks field 'delays'$"):
+        Config.from_dict(data)
+
+
+def test_delays_is_checked():
+    with pytest.raises(ValueError, match=r"^`delays` must be one of 'registers', 'memory', "
+                                         r"not 'ram'$"):
+        Config(delays="ram")
 
 
 def test_frame_is_checked():

@@ -265,9 +265,16 @@ def test_carriers_name_every_register_of_the_plan(name, timing):
     config = dataclasses.replace(preset(name), timing=timing)
     timing_plan = plan(config)
     found = {(c.value, c.cycle, c.signal): c for c in carriers(config)}
+    in_memory = timing_plan.memory_cycles()
+    assert bool(in_memory) == (timing == "closed" and config.delays == "memory")
+    # (An operand register may hold the value then: it is the multiplier's, not the chain's.)
+    assert not {(c.value, c.cycle) for c in found.values()
+                if c.signal == f"{_label(c.value)}_{c.cycle}"} & in_memory
     for reg in timing_plan.registers:
         label = _label(reg.value)
         for k in range(reg.first, reg.last + 1):
+            if (reg.value, k) in in_memory:
+                continue
             signal = f"{label}_held" if reg.shared else f"{label}_{k}"
             carrier = found[reg.value, k, signal]
             value = timing_plan.graph.values[reg.value]

@@ -79,6 +79,8 @@ PLANTED = [
     ("paper", "closed", "fifo-read-while-stalled", ["hold"]),
     ("paper", "closed", "fifo-overwrite", ["scoreboard"]),
     ("paper-pipelined", "closed", "fifo-reread", ["scoreboard"]),
+    # nxz's timing-closed form carries its long delays in memory (Config.delays).
+    ("nxz", "closed", "delay-read-late", ["scoreboard"]),
 ]
 
 

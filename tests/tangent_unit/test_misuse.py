@@ -106,11 +106,11 @@ CASES = [
     ("config-version-true", ["config", "--config", "{file}"],
      lambda tmp: _paper(tmp, version=True), 1,
      "tangent-unit config: error: {file}: configuration `version` must be an integer from 1 "
-     "to 5, not True"),
+     "to 6, not True"),
     ("config-version-1-with-newer-fields", ["config", "--config", "{file}"],
      lambda tmp: _paper(tmp, version=1), 1,
      "tangent-unit config: error: {file}: a configuration of `version` 1 cannot give "
-     "'r_from', added in version 2; a file with it says `version` 5"),
+     "'r_from', added in version 2; a file with it says `version` 6"),
     ("config-of-the-baseline-kind", ["config", "--config", "{file}"], _classic_file, 1,
      "tangent-unit config: error: {file}: a configuration of the classic baseline (`kind` "
      "'classic'), which this command does not run (only the unit's own datapaths); "
