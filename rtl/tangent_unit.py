@@ -279,7 +279,9 @@ class _Builder:
             if segment is not None and k == segment.start + segment.pad + 1:
                 # A delay line in memory (rtl._delays): written now, its read register
                 # loaded into the end's own register.
-                end = Signal(shape, name=f"{label}_{segment.end}", reset_less=True)
+                # (In the value's own shape: a product register may be wider.)
+                end = Signal(value_shape(self.graph.values[name]),
+                             name=f"{label}_{segment.end}", reset_less=True)
                 self.delay_writes.append((segment, previous, end))
                 self.values[name, segment.end] = previous = end
                 k = segment.end + 1
@@ -323,8 +325,9 @@ class _Builder:
                 read.en.eq(self.advance),
             ]
             for s, _, end in writes:
+                bits_of = read.data[s.offset:s.offset + s.width]
                 with m.If(self.advance):
-                    m.d.sync += end.eq(read.data[s.offset:s.offset + s.width])
+                    m.d.sync += end.eq(bits_of.as_signed() if end.shape().signed else bits_of)
 
     def _stage(self, value, *, name):
         """A register that holds ``value`` one cycle later, loaded as every step register."""

@@ -129,11 +129,13 @@ class _Refused:
 
 
 def test_design_that_does_not_fit(tmp_path):
-    """``nxz``'s timing-closed form (ten multipliers at II = 1, two of them in logic beside
-    the UP5K's 8 SB_MAC16, and the registers of its stages) needs more logic cells than the
+    """``nxz``'s timing-closed form with its delays in registers (ten multipliers at II = 1,
+    two of them in logic beside the UP5K's 8 SB_MAC16, and the register chains of its
+    stages; the preset carries the long ones in block RAM) needs more logic cells than the
     UP5K has: nextpnr fails to place it, and the result still comes back, saying what
     overflowed."""
-    config = preset("nxz").replace(name="nxz-closed", timing="closed")
+    config = preset("nxz").replace(name="nxz-closed-registers", timing="closed",
+                                   delays="registers")
     with counting_tools() as calls:
         result = synthesize(config, "ice40-up5k", cache_dir=tmp_path, shipped=False)
     assert len(calls) == RUNS_PER_RESULT

@@ -203,6 +203,17 @@ def test_timing_closed_is_bit_exact_under_stalls(name):
 
 
 @pytest.mark.sim
+@pytest.mark.parametrize("name", CLOSED)
+def test_delays_in_memory_are_bit_exact_under_stalls(name):
+    """Every preset's timing-closed form with its long delays in memory (``delays =
+    "memory"``, which only some presets ask for): the same bits. (floor-asset's products
+    carried in memory came out zero-extended into a wider register until this test.)"""
+    config = CLOSED[name].replace(delays="memory")
+    assert plan(config).memories
+    _check(config, 150, seed=7, stall_in=0.2, stall_out=0.6)
+
+
+@pytest.mark.sim
 @pytest.mark.parametrize("config", [preset("paper"), CLOSED["paper"]], ids=["drawn", "closed"])
 def test_the_sheet_gives_the_measured_latency(config):
     """The exported sheet's ``latency`` is the cycles the unit takes from an input transfer to
