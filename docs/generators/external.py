@@ -24,13 +24,13 @@ HEADER = ("| preset | Verilator vectors | cycles | cycles/s | Icarus vectors | c
 
 def run_stream(simulator, name, directory):
     """The default run's stream of ``name`` under ``simulator`` (its seeds and stalls)."""
-    from tests.sim import test_external as t
+    from tests.sim import _external as t
     config = preset(name)
     if simulator is verilator:
-        a, n = t._stream(config, t.VERILATOR_VECTORS, sweep=True)
+        a, n = t.stream(config, t.VERILATOR_VECTORS, sweep=True)
         seed = 25
     else:
-        a, n = t._stream(config, t.ICARUS_VECTORS, sweep=False)
+        a, n = t.stream(config, t.ICARUS_VECTORS, sweep=False)
         seed = 26
     return run_external(simulator, a, n, config, directory, p_in=t.P_IN, p_out=t.P_OUT,
                         mean_stall=t.MEAN_STALL, seed=seed, frame=stream_frames(config, len(a)))

@@ -62,7 +62,8 @@ def test_yosys_accepts_ports(exported, tmp_path):
         assert bool(port.get("signed", 0)) == want[name]["signed"], name
 
 
-# The exported Verilog under Icarus and Verilator, every preset: tests/sim/test_external.py.
+# The exported Verilog under Icarus and Verilator, every preset: tests/sim/test_external.py
+# and tests/sim/test_external_faults.py.
 
 
 def test_output_is_a_file(tmp_path, capsys):
