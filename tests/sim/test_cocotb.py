@@ -57,8 +57,9 @@ def _run(folder, simulator, fault=None, config=None):
     return done.returncode, done.stdout + done.stderr
 
 
+# floor-closed: delay memories in the Verilog (Config.delays), under Icarus.
 @pytest.mark.parametrize("simulator, name", [("icarus", "paper"), ("icarus", "paper-asset"),
-                                             ("verilator", "paper")])
+                                             ("icarus", "floor-closed"), ("verilator", "paper")])
 def test_the_bench_passes_on_the_export(simulator, name, exports):
     _tools(simulator)
     status, out = _run(exports(name), simulator)
