@@ -130,11 +130,20 @@ def core_package(config):
 
 
 def stock_script(target):
-    """The one Yosys command a stock flow runs for ``target``'s family (Edalize's icestorm
-    flow with ``yosys_synth_options: [-dsp]``, its trellis flow as it is): the family's
-    script's first command, stopped nowhere."""
-    first = target.fpga_family.synth[0].split(" -run ")[0]
-    return first.format(top=TOP_NAME) + "\n"
+    """The one Yosys command a stock flow runs for ``target``'s family (``Family.stock_synth``:
+    Edalize's icestorm flow with ``yosys_synth_options: [-dsp]``, its trellis flow as it is).
+
+    Raises
+    ------
+    ValueError
+        The family has no Edalize flow of its own (``Family.core_flow`` is None).
+    """
+    family = target.fpga_family
+    if family.stock_synth is None:
+        raise ValueError(f"FPGA family {family.name!r} has no stock synthesis flow of Edalize's "
+                         f"to measure against; expected one of "
+                         f"{', '.join(f.name for f in FPGA_FAMILIES.values() if f.stock_synth)}")
+    return family.stock_synth.format(top=TOP_NAME) + "\n"
 
 
 def registration(config, target, *, stock=False, directory=None, timeout=TOOL_TIMEOUT_S):

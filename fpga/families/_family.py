@@ -66,6 +66,10 @@ class Family:
         The Edalize flow of the exported FuseSoC core's synthesis target for this family's
         first device (``icestorm``, ``trellis``), which runs the flow's own synthesis script
         (:mod:`fpga.core`); None: the core has no synthesis target for the family.
+    stock_synth : str or None
+        The one Yosys command that flow runs as it comes (``{top}``: the top module), what
+        :func:`fpga.core.stock_script` measures the core's own script against; None with no
+        ``core_flow``.
     """
 
     name: str
@@ -90,3 +94,4 @@ class Family:
     bitstream: str
     placement_adds_cells: bool = False
     core_flow: str = None
+    stock_synth: str = None

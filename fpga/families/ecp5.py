@@ -54,4 +54,6 @@ FAMILY = Family(
                  "ECPPACK": "yowasp-ecppack"},
     bitstream="bit",
     core_flow="trellis",
+    # Edalize's trellis flow as it is.
+    stock_synth="synth_ecp5 -top {top}",
 )

@@ -108,4 +108,6 @@ FAMILY = Family(
                  "ICEPACK": "yowasp-icepack"},
     bitstream="bin",
     core_flow="icestorm",
+    # Edalize's icestorm flow with ``yosys_synth_options: [-dsp]``.
+    stock_synth="synth_ice40 -dsp -top {top}",
 )

@@ -74,6 +74,10 @@ def test_a_synthesis_file_cannot_replace_a_package_file():
 def test_the_stock_command():
     assert stock_script(target("ice40-up5k")) == "synth_ice40 -dsp -top tangent_unit\n"
     assert stock_script(target("ecp5-25k")) == "synth_ecp5 -top tangent_unit\n"
+    with pytest.raises(ValueError, match=r"^FPGA family 'gowin' has no stock synthesis flow of "
+                                         r"Edalize's to measure against; expected one of "
+                                         r"ice40, ecp5$"):
+        stock_script(target("gowin-gw1nr9"))
 
 
 def _synth_through_fusesoc(root, config, edit=None):

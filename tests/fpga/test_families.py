@@ -78,10 +78,13 @@ def test_the_doctests():
 def test_every_interface_member(name):
     fam = FPGA_FAMILIES[name]
     assert isinstance(fam, Family)
-    optional = {"closed_synth", "soft_after", "cell_models", "core_flow"}
+    optional = {"closed_synth", "soft_after", "cell_models", "core_flow", "stock_synth"}
     for member in dataclasses.fields(Family):
         value = getattr(fam, member.name)
         assert value is not None or member.name in optional, member.name
+    # A family with an Edalize flow says the command that flow runs as it comes.
+    assert (fam.core_flow is None) == (fam.stock_synth is None)
+    assert fam.stock_synth is None or fam.stock_synth.startswith(f"synth_{name} ")
     assert fam.title and fam.synth and fam.targets
     assert callable(fam.dsp_registered)
     assert isinstance(fam.synth_version, int) and fam.synth_version >= 1
