@@ -63,7 +63,7 @@ def netlist_verilog(config, target, directory, *, mutate=None, netlist=None,
         shutil.copyfile(netlist, os.path.join(directory, NETLIST_FILE))
     else:
         _synthesize(config, spec, directory, timeout)
-    models, defaults = _read_models(spec.fpga_family.cell_models)
+    models, defaults = _read_models(spec.fpga_family)
     path = os.path.join(directory, NETLIST_FILE)
     netlist = read_json(path)
     if mutate is not None:
@@ -84,10 +84,11 @@ def netlist_verilog(config, target, directory, *, mutate=None, netlist=None,
     return gates + "\n" + models
 
 
-#: An input port with a default value in Yosys's models (``input [W] NAME `DEFAULT``), which
-#: Icarus 11 cannot read.
-_DEFAULTED_INPUT = re.compile(
-    r"\binput(?:\s+\[(\d+):(\d+)\])?\s+(\w+)\s*`ICE40_DEFAULT_ASSIGNMENT_(1|0|V\(([^)]*)\))")
+def _defaulted_input(prefix):
+    """An input port with a default value in Yosys's models (``input [W] NAME `PREFIXKIND``),
+    which Icarus 11 cannot read."""
+    return re.compile(r"\binput(?:\s+\[(\d+):(\d+)\])?\s+(\w+)\s*`" + re.escape(prefix)
+                      + r"(1|0|V\(([^)]*)\))")
 
 
 def _models_path(path):
@@ -98,16 +99,21 @@ def _models_path(path):
     return path
 
 
-def _read_models(path):
-    """``(text, defaults)``: a Yosys library of simulation models as Icarus reads it (its
-    port defaults off: ``NO_ICE40_DEFAULT_ASSIGNMENTS``), and ``{module: {port: bits}}`` of
-    the defaults, each bit ``"0"`` or ``"1"``, least significant first (as Yosys's JSON)."""
-    with open(_models_path(path), encoding="utf-8") as file:
+def _read_models(family):
+    """``(text, defaults)``: the Yosys library of ``family``'s simulation models as Icarus
+    reads it (its port defaults off: ``Family.model_defaults``), and ``{module: {port:
+    bits}}`` of the defaults, each bit ``"0"`` or ``"1"``, least significant first (as Yosys's
+    JSON)."""
+    with open(_models_path(family.cell_models), encoding="utf-8") as file:
         text = file.read()
+    if family.model_defaults is None:
+        return text, {}
+    prefix, off = family.model_defaults
+    defaulted = _defaulted_input(prefix)
     defaults = {}
     for module in re.finditer(r"^module\s+(\w+)(.*?)^endmodule", text, re.S | re.M):
         ports = {}
-        for port in _DEFAULTED_INPUT.finditer(module.group(2)):
+        for port in defaulted.finditer(module.group(2)):
             msb, lsb, name, kind, literal = port.groups()
             width = abs(int(msb) - int(lsb)) + 1 if msb is not None else 1
             if kind.startswith("V"):
@@ -117,7 +123,7 @@ def _read_models(path):
             ports[name] = [str((value >> k) & 1) for k in range(width)]
         if ports:
             defaults[module.group(1)] = ports
-    return "`define NO_ICE40_DEFAULT_ASSIGNMENTS\n" + text, defaults
+    return f"`define {off}\n" + text, defaults
 
 
 def _connect_defaults(netlist, defaults):

@@ -51,6 +51,11 @@ class Family:
     cell_models : str or None
         Yosys's simulation models of every primitive the flow uses (a ``read_verilog``
         path); None where some primitive has none (no gate-level check on this family).
+    model_defaults : tuple of str, or None
+        How those models give an input port its default, a Verilog macro that Icarus 11
+        cannot read: ``(prefix, off)``, the macro's name up to its kind (``1``, ``0`` or
+        ``V(...)``) and the define that turns the defaults off (:mod:`fpga.netlist` ties the
+        unconnected inputs itself); None where the models have none.
     board_synth_opts : dict, bool -> str
         Amaranth's ``synth_opts`` for a board build with DSP inference on (True) or off.
     build_tools : dict, environment variable -> YoWASP launcher
@@ -89,6 +94,7 @@ class Family:
     packed_suffixes: tuple
     packed_names: tuple
     cell_models: str
+    model_defaults: tuple
     board_synth_opts: dict = field(hash=False)
     build_tools: dict = field(hash=False)
     bitstream: str

@@ -100,6 +100,7 @@ FAMILY = Family(
     packed_suffixes=(r"_SB_.*", r"\$CARRY.*", r"_LC", r"_DSP", r"_RAM"),
     packed_names=(r"_LC", r"_DSP", r"_RAM", r"_DFFLC"),
     cell_models="+/ice40/cells_sim.v",
+    model_defaults=("ICE40_DEFAULT_ASSIGNMENT_", "NO_ICE40_DEFAULT_ASSIGNMENTS"),
     # Amaranth's script runs ``synth_ice40`` without ``-dsp``, and then Yosys maps every
     # multiplier to logic (the ``paper`` unit took 0 SB_MAC16 and 89 % of the UP5K's logic
     # cells that way).

@@ -78,7 +78,8 @@ def test_the_doctests():
 def test_every_interface_member(name):
     fam = FPGA_FAMILIES[name]
     assert isinstance(fam, Family)
-    optional = {"closed_synth", "soft_after", "cell_models", "core_flow", "stock_synth"}
+    optional = {"closed_synth", "soft_after", "cell_models", "model_defaults", "core_flow",
+                "stock_synth"}
     for member in dataclasses.fields(Family):
         value = getattr(fam, member.name)
         assert value is not None or member.name in optional, member.name

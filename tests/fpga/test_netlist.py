@@ -80,8 +80,9 @@ def test_a_target_without_models_is_refused(tmp_path):
 def _constant_defaults_dropped(netlist):
     """Every primitive input the netlist ties to the very constant its model defaults to is
     left unconnected (as a netlist of another tool may leave it)."""
+    from tangent_unit.fpga.families import FPGA_FAMILIES
     from tangent_unit.fpga.netlist import _read_models
-    _, defaults = _read_models("+/ice40/cells_sim.v")
+    _, defaults = _read_models(FPGA_FAMILIES["ice40"])
     dropped = 0
     for module in netlist["modules"].values():
         for cell in module.get("cells", {}).values():
