@@ -309,6 +309,8 @@ class _Builder:
             writes = [(s, source, end) for s, source, end in self.delay_writes
                       if (s.value, s.start) in {(t.value, t.start) for t in d.segments}]
             writes.sort(key=lambda w: w[0].offset)
+            # Every segment of the plan's memory met its chain (else its bits would be 0).
+            assert [w[0] for w in writes] == list(d.segments), d
             bits = (d.depth - 1).bit_length()
             # Block RAM even where Yosys would take a shallow memory for flip-flops (the
             # registers it replaces, and a multiplexer more).
