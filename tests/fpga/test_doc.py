@@ -9,6 +9,7 @@ import pytest
 from tangent_unit.fpga import tool_versions
 from tangent_unit.fpga.measured import MEASURED_TARGETS
 from tangent_unit.fpga.targets import TARGETS
+from tangent_unit.models.config import CLOSED_SUFFIX, preset, preset_names
 from docs.generators.fpga import HEADER, RANGE_COLUMN, doc_configs, row_cells
 from tests.fpga.runs import requires_tools
 
@@ -53,3 +54,25 @@ def test_paper_rows_match_a_fresh_run(paper_runs, target):
     for column, (want, got) in enumerate(zip(fresh, doc)):
         if column != RANGE_COLUMN:
             assert got == want, (HEADER[column], STALE)
+
+
+#: The timing-closed forms that do not fit the UP5K, and why (README, docs/design.md).
+UP5K_MISFITS = {"floor-asset-closed": "6650 flip-flops of 5280 in register chains; in memory "
+                                      "its delays would need 32 block RAMs of 30"}
+
+
+@pytest.mark.parametrize("name", [n for n in preset_names() if n.endswith(CLOSED_SUFFIX)])
+def test_every_timing_closed_form_fits_the_up5k_with_its_dsp_blocks_registered(name):
+    """Issue 21's bar, read from the shipped place-and-route result of this very Verilog
+    (the key holds its digest: a change to the RTL that the results do not follow fails here
+    as stale): every preset's timing-closed form fits the UP5K but those UP5K_MISFITS names,
+    and every SB_MAC16 of it uses its own input and output registers."""
+    from tangent_unit.fpga.cache import load_shipped
+    from tangent_unit.fpga.flow import result_key
+    config = preset(name)
+    result = load_shipped(result_key(config, "ice40-up5k", 1))
+    assert result is not None, STALE
+    assert result["fits"] == (name not in UP5K_MISFITS), result["overflow"]
+    if result["fits"]:
+        registered, total = result["dsp_registered_count"]
+        assert registered == total == result["dsp"]
