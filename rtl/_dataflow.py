@@ -270,8 +270,7 @@ def plan(config):
         if last >= first and not (name in roms and rom_hold):
             registers.append(Register(name, first, last, last > first and alone(first, last)))
     memories = ()
-    # (The baseline's configurations have no `delays`: registers.)
-    if closed and getattr(config, "delays", "registers") == "memory":
+    if closed and config.delays == "memory":
         memories = _memories(graph, nodes, cycle, latency, registers, skip)
     return Plan(graph, schedule, nodes, cycle, ready, uses, tuple(registers), latency, rom_hold,
                 closed, skip, split, wide, memories)

@@ -185,7 +185,10 @@ class _Builder:
             m.d.sync += [self.valid[k + 1].eq(self.valid[k]) for k in range(latency)]
         self.values = {}
         self.registers = {r.value: r for r in self.plan.registers}
-        self.segments = {(s.value, s.start): s for d in self.plan.memories for s in d.segments}
+        # Each delay-memory segment by its value and the first cycle the memory carries it
+        # (after its pad registers).
+        self.segments = {(s.value, s.start + s.pad + 1): s
+                         for d in self.plan.memories for s in d.segments}
         self.delay_writes = []
         self._make_multipliers()
         for node in graph.inputs:
@@ -275,8 +278,8 @@ class _Builder:
         previous = value
         k = reg.first
         while k <= reg.last:
-            segment = self.segments.get((name, k - 1))
-            if segment is not None and k == segment.start + segment.pad + 1:
+            segment = self.segments.get((name, k))
+            if segment is not None:
                 # A delay line in memory (rtl._delays): written now, its read register
                 # loaded into the end's own register.
                 # (In the value's own shape: a product register may be wider.)
@@ -286,8 +289,6 @@ class _Builder:
                 self.values[name, segment.end] = previous = end
                 k = segment.end + 1
                 continue
-            if segment is not None:
-                self.segments[name, k] = segment       # a pad register before the memory
             stage = Signal(shape, name=f"{label}_{k}", reset_less=True)
             with self.m.If(self.advance):
                 self.m.d.sync += stage.eq(previous)

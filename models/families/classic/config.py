@@ -134,6 +134,12 @@ class ClassicConfig:
     # -- derived quantities --------------------------------------------------------------
 
     @property
+    def delays(self):
+        """As :attr:`models.config.Config.delays`: the baseline's timing-closed form carries
+        its values in register chains."""
+        return "registers"
+
+    @property
     def cell_bits(self):
         """Fraction bits of L2 that the address keeps (cells 2**-cell_bits wide)."""
         return self.rsqrt_entries.bit_length() - 1 - 1
