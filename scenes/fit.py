@@ -35,6 +35,7 @@ import time
 
 import numpy as np
 
+from tangent_unit.jobs import Job, Sweep
 from tangent_unit.models.axes import AXES, axis_index
 from tangent_unit.models.config import preset
 from tangent_unit.models.fixed import FixedFormat
@@ -153,30 +154,55 @@ def _rom_config(base, index, entries, frac):
     return None
 
 
-def _cheapest_rom(judge, base):
-    """The candidate ROM of least bits that the judge passes, or None."""
-    best = None
+def _pair_search(judge, base, index, entries):
+    """The ROM of this index and depth with the fewest fraction bits that ``judge`` passes
+    (by bisection), or None where even :data:`ROM_FRACTION_BITS`' most does not; and how
+    many candidates it ran. A job of :func:`_cheapest_rom`'s sweep (``judge`` is the
+    sweep's shared object: a worker's copy, sent once)."""
     low, high = ROM_FRACTION_BITS
-    for entries in ROM_ENTRIES:
-        for index in ("uniform", "segmented"):
+    tried = judge.tried
+    top = _rom_config(base, index, entries, high)
+    if not judge.meets(top):
+        return None, judge.tried - tried
+    lo, hi, passing = low, high, top
+    while lo < hi:
+        mid = (lo + hi) // 2
+        candidate = _rom_config(base, index, entries, mid)
+        if candidate is not None and judge.meets(candidate):
+            hi, passing = mid, candidate
+        else:
+            lo = mid + 1
+    return passing, judge.tried - tried
+
+
+def _cheapest_rom(judge, base, sweep):
+    """The candidate ROM of least bits that the judge passes, or None.
+
+    The (depth, index) pairs are searched in cost order, ``sweep.width`` at once (a
+    :class:`tangent_unit.jobs.Sweep`'s batch; one at a time in this process where it has
+    one worker); a pair whose least possible bits cannot beat the best found before its
+    batch is not searched. The choice is the one-at-a-time search's: a pair searched in a
+    batch that the one-at-a-time search would have skipped costs at least the best's bits,
+    so it never replaces it (only ``judge.tried``, the candidates run, can differ)."""
+    low, high = ROM_FRACTION_BITS
+    pairs = [(entries, index) for entries in ROM_ENTRIES for index in ("uniform", "segmented")]
+    best = None
+    while pairs:
+        batch = []
+        while pairs and len(batch) < sweep.width:
+            entries, index = pairs.pop(0)
             top = _rom_config(base, index, entries, high)
             if top is None:
                 continue
             floor_bits = entries * (top.rom_format.int_bits + low)
             if best is not None and floor_bits >= rom_bits(best):
                 continue
-            if not judge.meets(top):
-                continue
-            # The fewest fraction bits that still meet the budget, by bisection.
-            lo, hi, passing = low, high, top
-            while lo < hi:
-                mid = (lo + hi) // 2
-                candidate = _rom_config(base, index, entries, mid)
-                if candidate is not None and judge.meets(candidate):
-                    hi, passing = mid, candidate
-                else:
-                    lo = mid + 1
-            if best is None or rom_bits(passing) < rom_bits(best):
+            batch.append(Job(f"{index} ROM of {entries}", _pair_search, (base, index, entries)))
+        tried = judge.tried
+        found = sweep.run(batch)
+        judge.tried = tried + sum(count for _, count in found)
+        for passing, _ in found:
+            if passing is not None and (best is None or rom_bits(passing) < rom_bits(best)):
                 best = passing
     return best
 
@@ -233,7 +259,7 @@ def _check_budget(budget):
 
 
 def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=None,
-              use_cache=True):
+              use_cache=True, workers=1, scheduler=None):
     """Fit a configuration to ``scene`` (see the module docstring).
 
     Parameters
@@ -243,6 +269,9 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
         root-mean-square, than ``paper``'s picture (the paper's image error)
     base : Config, the datapath, multipliers and schedule kept (default ``paper``'s; in the
         asset's frame where the UVs need it)
+    workers, scheduler : the candidate ROMs' search on local worker processes or a Dask
+        cluster (:class:`tangent_unit.jobs.Sweep`; each worker gets the picture's judge once);
+        the same choice as one at a time (1, the default: in this process)
 
     Returns
     -------
@@ -293,14 +322,15 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
     fitted = base.replace(name=f"fit-{scene.name}", axis="y" if asset else axis,
                           pole_policy="axis")
     chosen = None
-    for frac in range(fitted.in_format.frac_bits, MAX_INPUT_FRAC + 1):
-        fmt = FixedFormat(True, 1, frac)
-        wider = fitted.replace(**{name: max(getattr(fitted, name), fmt,
-                                            key=lambda f: f.frac_bits)
-                                  for name in _WIDTH_FIELDS})
-        chosen = _cheapest_rom(judge, wider)
-        if chosen is not None:
-            break
+    with Sweep(workers=workers, scheduler=scheduler, shared=judge) as sweep:
+        for frac in range(fitted.in_format.frac_bits, MAX_INPUT_FRAC + 1):
+            fmt = FixedFormat(True, 1, frac)
+            wider = fitted.replace(**{name: max(getattr(fitted, name), fmt,
+                                                key=lambda f: f.frac_bits)
+                                      for name in _WIDTH_FIELDS})
+            chosen = _cheapest_rom(judge, wider, sweep)
+            if chosen is not None:
+                break
     if chosen is None:
         best = _rom_config(wider, "segmented", ROM_ENTRIES[-1], ROM_FRACTION_BITS[1])
         raise ValueError(f"no configuration the fit tries keeps {scene.name!r} within "

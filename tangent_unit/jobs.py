@@ -27,12 +27,15 @@ import traceback
 from typing import Callable, NamedTuple
 
 __all__ = ["Job", "JobFailure", "SweepError", "SCHEDULER_ENV", "RETRIES", "run_jobs",
-           "add_jobs_arguments", "executor_of", "default_jobs", "sweep_failed"]
+           "add_jobs_arguments", "executor_of", "default_jobs", "sweep_failed", "Sweep"]
 
 #: The environment variable that names a Dask scheduler (as ``--scheduler`` does).
 SCHEDULER_ENV = "TANGENT_UNIT_SCHEDULER"
 #: How many times a job whose worker died is run again before it counts as failed.
 RETRIES = 2
+
+#: No shared object (a :class:`Sweep`'s ``shared`` left out).
+_NOTHING = object()
 
 
 class Job(NamedTuple):
@@ -78,12 +81,15 @@ def default_jobs():
     return os.cpu_count() or 1
 
 
-def add_jobs_arguments(parser):
-    """``--jobs N`` and ``--scheduler ADDRESS`` for a command that runs a sweep."""
-    parser.add_argument("--jobs", type=int, default=None, metavar="N",
+def add_jobs_arguments(parser, *, default=None, why=""):
+    """``--jobs N`` and ``--scheduler ADDRESS`` for a command that runs a sweep; ``default``
+    the jobs at once where ``--jobs`` is not given (None: the machine's cores), ``why`` a
+    few words on it for the help."""
+    told = (f"the machine's cores, {default_jobs()}" if default is None
+            else f"{default}{why}")
+    parser.add_argument("--jobs", type=int, default=default, metavar="N",
                         help=f"independent jobs at once, on local worker processes (default: "
-                             f"the machine's cores, {default_jobs()}; 1: one after another in "
-                             f"this process)")
+                             f"{told}; 1: one after another in this process)")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                         help=f"run the jobs on this Dask cluster instead (`dask scheduler`, "
                              f"`dask worker`); default ${SCHEDULER_ENV} where it is set")
@@ -123,7 +129,8 @@ def _failure(job, error):
 
 
 def run_jobs(jobs, *, workers=1, scheduler=None, progress=None, retries=RETRIES):
-    """Run every job; returns their results in the jobs' order.
+    """Run every job; returns their results in the jobs' order (one batch of a
+    :class:`Sweep` opened for it and closed after).
 
     Parameters
     ----------
@@ -143,23 +150,162 @@ def run_jobs(jobs, *, workers=1, scheduler=None, progress=None, retries=RETRIES)
         The jobs not yet done were cancelled.
     """
     jobs = list(jobs)
-    results = [None] * len(jobs)
-    failures = {}
-    tell = progress or (lambda done, total, job, result: None)
-    if scheduler is not None:
-        _on_dask(jobs, scheduler, results, failures, tell)
-    elif workers <= 1 or len(jobs) <= 1:
-        for k, job in enumerate(jobs):
+    with Sweep(workers=1 if len(jobs) <= 1 else workers, scheduler=scheduler,
+               retries=retries) as sweep:
+        return sweep.run(jobs, progress=progress)
+
+
+class Sweep:
+    """Workers kept open over several batches of jobs, for a search whose next batch
+    depends on the last one's results (``fit``'s candidate ROMs): a batch's jobs run at once,
+    each worker keeps what it built (a judge of pictures), and the workers start once.
+
+    Parameters
+    ----------
+    workers, scheduler, retries : as :func:`run_jobs`'s
+    shared : an object every job receives as its first argument, sent to each worker once
+        (a local worker's start; a Dask worker's copy, scattered to all of them) rather
+        than with every job
+
+    Use it as a context manager (``with Sweep(...) as sweep: sweep.run(jobs)``); leaving
+    it stops the workers.
+    """
+
+    def __init__(self, *, workers=1, scheduler=None, retries=RETRIES, shared=_NOTHING):
+        self.workers, self.scheduler, self.retries = workers, scheduler, retries
+        self._shared = shared
+        self._pool = None
+        self._client = None
+        self._shared_future = None
+
+    def __enter__(self):
+        if self.scheduler is not None:
             try:
-                results[k] = job.function(*job.args, **job.kwargs)
-            except Exception as error:          # noqa: BLE001 (reported with the others)
-                failures[k] = _failure(job, error)
-            tell(k + 1, len(jobs), job, results[k])
-    else:
-        _on_processes(jobs, workers, results, failures, tell, retries)
-    if failures:
-        raise SweepError([failures[k] for k in sorted(failures)], results)
-    return results
+                from distributed import Client
+            except ImportError:
+                raise RuntimeError("--scheduler needs dask.distributed: pip install "
+                                   "'dask[distributed]'") from None
+            self._client = Client(self.scheduler, timeout="30s")
+            if self._shared is not _NOTHING:
+                self._shared_future = self._client.scatter(self._shared, broadcast=True)
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    @property
+    def width(self):
+        """How many jobs run at once: the local workers, or the cluster's worker threads
+        (at least 1)."""
+        if self._client is not None:
+            return max(1, sum(self._client.nthreads().values()))
+        return max(1, self.workers)
+
+    def run(self, jobs, *, progress=None):
+        """Every job of this batch; their results in the jobs' order (see
+        :func:`run_jobs`)."""
+        jobs = list(jobs)
+        results = [None] * len(jobs)
+        failures = {}
+        tell = progress or (lambda done, total, job, result: None)
+        if self._client is not None:
+            _on_dask(self._client, jobs, results, failures, tell, self._shared_future)
+        elif self.workers <= 1:
+            for k, job in enumerate(jobs):
+                try:
+                    results[k] = job.function(*self._lead(), *job.args, **job.kwargs)
+                except Exception as error:      # noqa: BLE001 (reported with the others)
+                    failures[k] = _failure(job, error)
+                tell(k + 1, len(jobs), job, results[k])
+        else:
+            self._on_processes(jobs, results, failures, tell)
+        if failures:
+            raise SweepError([failures[k] for k in sorted(failures)], results)
+        return results
+
+    def close(self):
+        """Stop the workers (a sweep's last batch done, or cancelled)."""
+        pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+        client, self._client = self._client, None
+        if client is not None:
+            client.close()
+
+    def _lead(self):
+        return () if self._shared is _NOTHING else (self._shared,)
+
+    def _new_pool(self, workers):
+        initializer, initargs = ((None, ()) if self._shared is _NOTHING
+                                 else (_set_shared, (self._shared,)))
+        return concurrent.futures.ProcessPoolExecutor(
+            workers, mp_context=multiprocessing.get_context("forkserver"),
+            initializer=initializer, initargs=initargs)
+
+    def _on_processes(self, jobs, results, failures, tell):
+        """The pool. Where a worker dies the pool breaks and every job it had not finished
+        is charged a try (which of them killed it cannot be told) and run again on a fresh
+        pool; a job charged ``retries`` times runs alone in a pool of its own, where a break
+        is its own doing: then it fails, and the others go on."""
+        pending = dict(enumerate(jobs))
+        tries = dict.fromkeys(pending, 0)
+        done = [0]
+
+        def finish(k, result=None, failure=None):
+            results[k] = result
+            if failure is not None:
+                failures[k] = failure
+            del pending[k]
+            done[0] += 1
+            tell(done[0], len(jobs), jobs[k], result)
+
+        while pending:
+            suspects = [k for k in pending if tries[k] >= self.retries]
+            if suspects:
+                for k in suspects:
+                    alone = self._new_pool(1)
+                    self._one_round(alone, {k: pending[k]}, tries, finish, alone=True)
+                continue
+            if self._pool is None:
+                self._pool = self._new_pool(self.workers)
+            if self._one_round(self._pool, dict(pending), tries, finish, alone=False):
+                self._pool = None           # broken: the next round starts a fresh one
+
+    def _one_round(self, pool, round_jobs, tries, finish, *, alone):
+        """``round_jobs`` on ``pool``; a job whose pool broke is charged a try and left
+        pending, unless it ran ``alone``: then it fails. Returns whether the pool broke (it
+        is then shut down); a pool that ran ``alone`` is shut down too."""
+        broken = False
+        try:
+            env = _environment()
+            futures = {pool.submit(_call, job.function, job.args, job.kwargs, env,
+                                   self._shared is not _NOTHING): k
+                       for k, job in round_jobs.items()}
+            for future in concurrent.futures.as_completed(futures):
+                k = futures[future]
+                try:
+                    result = future.result()
+                except concurrent.futures.process.BrokenProcessPool as error:
+                    broken = True
+                    tries[k] += 1
+                    if alone:
+                        finish(k, failure=JobFailure(round_jobs[k].label, f"its worker died "
+                                                     f"{tries[k]} times", _log(error)))
+                    continue
+                except Exception as error:      # noqa: BLE001 (reported with the others)
+                    finish(k, failure=_failure(round_jobs[k], error))
+                    continue
+                finish(k, result)
+        except BaseException:
+            processes = list((getattr(pool, "_processes", None) or {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            _stop(processes)
+            if pool is self._pool:
+                self._pool = None
+            raise
+        if broken or alone:
+            pool.shutdown(wait=not broken, cancel_futures=True)
+        return broken
 
 
 #: The environment variables a job sees as they are in the process that made the sweep (the
@@ -172,72 +318,27 @@ def _environment():
     return {k: v for k, v in os.environ.items() if k.startswith(_ENV_PREFIX)}
 
 
-def _call(function, args, kwargs, env=None):
+#: A local worker's copy of its sweep's shared object (:func:`_set_shared`).
+_SHARED = [_NOTHING]
+
+
+def _set_shared(shared):
+    _SHARED[0] = shared
+
+
+def _call(function, args, kwargs, env=None, shared=False):
     if env is not None:
         for name in [k for k in os.environ if k.startswith(_ENV_PREFIX) and k not in env]:
             del os.environ[name]
         os.environ.update(env)
+    if shared:
+        return function(_SHARED[0], *args, **kwargs)
     return function(*args, **kwargs)
 
 
-def _on_processes(jobs, workers, results, failures, tell, retries):
-    """A process pool. Where a worker dies the pool breaks and every job it had not finished
-    is charged a try (which of them killed it cannot be told) and run again on a fresh
-    pool; a job charged ``retries`` times runs alone in a pool of its own, where a break is
-    its own doing: then it fails, and the others go on."""
-    pending = dict(enumerate(jobs))
-    tries = dict.fromkeys(pending, 0)
-    done = [0]
-    context = multiprocessing.get_context("forkserver")
-
-    def finish(k, result=None, failure=None):
-        results[k] = result
-        if failure is not None:
-            failures[k] = failure
-        del pending[k]
-        done[0] += 1
-        tell(done[0], len(jobs), jobs[k], result)
-
-    while pending:
-        suspects = [k for k in pending if tries[k] >= retries]
-        if suspects:
-            for k in suspects:
-                _one_round({k: pending[k]}, 1, context, tries, finish, alone=True)
-            continue
-        _one_round(dict(pending), workers, context, tries, finish, alone=False)
-
-
-def _one_round(round_jobs, workers, context, tries, finish, *, alone):
-    """One pool over ``round_jobs``; a job whose pool broke is charged a try and left
-    pending, unless it ran ``alone``: then it fails."""
-    pool = concurrent.futures.ProcessPoolExecutor(min(workers, len(round_jobs)),
-                                                  mp_context=context)
-    broken = False
-    try:
-        env = _environment()
-        futures = {pool.submit(_call, job.function, job.args, job.kwargs, env): k
-                   for k, job in round_jobs.items()}
-        for future in concurrent.futures.as_completed(futures):
-            k = futures[future]
-            try:
-                result = future.result()
-            except concurrent.futures.process.BrokenProcessPool as error:
-                broken = True
-                tries[k] += 1
-                if alone:
-                    finish(k, failure=JobFailure(round_jobs[k].label, f"its worker died "
-                                                 f"{tries[k]} times", _log(error)))
-                continue
-            except Exception as error:      # noqa: BLE001 (reported with the others)
-                finish(k, failure=_failure(round_jobs[k], error))
-                continue
-            finish(k, result)
-    except BaseException:
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        _stop(processes)
-        raise
-    pool.shutdown(wait=not broken, cancel_futures=True)
+def _call_with(shared, function, args, kwargs):
+    """A Dask task of a sweep with a shared object (the worker's copy of it, ``shared``)."""
+    return function(shared, *args, **kwargs)
 
 
 def _stop(processes):
@@ -249,32 +350,32 @@ def _stop(processes):
         process.join(5)
 
 
-def _on_dask(jobs, scheduler, results, failures, tell):
+def _on_dask(client, jobs, results, failures, tell, shared=None):
     """The jobs on a Dask cluster: each a task (``pure=False``: run, not deduplicated). The
     scheduler itself runs again the tasks of a worker that died (up to its
     ``distributed.scheduler.allowed-failures``, 3 by default; then the job fails with
     ``KilledWorker``); :data:`RETRIES` is the local pool's count. A job that raises is not run
     again: it would raise again. Each task gets Dask's own unique key (``pure=False``), so
-    two sweeps of the same jobs never share a result."""
-    try:
-        from distributed import Client, as_completed
-    except ImportError:
-        raise RuntimeError("--scheduler needs dask.distributed: pip install "
-                           "'dask[distributed]'") from None
-    with Client(scheduler, timeout="30s") as client:
+    two sweeps of the same jobs never share a result. ``shared``: the scattered future of
+    the sweep's shared object, or None."""
+    from distributed import as_completed
+    if shared is None:
         futures = {client.submit(_call, job.function, job.args, job.kwargs, pure=False): k
                    for k, job in enumerate(jobs)}
-        done = 0
-        try:
-            for future in as_completed(futures):
-                k = futures[future]
-                try:
-                    results[k] = future.result()
-                except Exception as error:      # noqa: BLE001 (reported with the others)
-                    failures[k] = _failure(jobs[k], error)
-                done += 1
-                tell(done, len(jobs), jobs[k], results[k])
-        except BaseException:
-            client.cancel(list(futures))
-            raise
-
+    else:
+        futures = {client.submit(_call_with, shared, job.function, job.args, job.kwargs,
+                                 pure=False): k
+                   for k, job in enumerate(jobs)}
+    done = 0
+    try:
+        for future in as_completed(futures):
+            k = futures[future]
+            try:
+                results[k] = future.result()
+            except Exception as error:      # noqa: BLE001 (reported with the others)
+                failures[k] = _failure(jobs[k], error)
+            done += 1
+            tell(done, len(jobs), jobs[k], results[k])
+    except BaseException:
+        client.cancel(list(futures))
+        raise

@@ -8,6 +8,7 @@ configuration saved as JSON."""
 import math
 
 from tangent_unit.fpga import TARGETS, ToolError, synthesize, target
+from tangent_unit.jobs import SweepError, add_jobs_arguments, executor_of, sweep_failed
 from tangent_unit.models.files import atomic_write, check_writable
 from tangent_unit.scenes import SCENES
 from tangent_unit.scenes.fit import DEFAULT_BUDGET, fit_scene
@@ -58,6 +59,8 @@ def add_arguments(parser):
     parser.add_argument("--no-synth", action="store_true",
                         help="do not synthesize: dsp and lut are null")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_jobs_arguments(parser, default=1, why=": a candidate takes about 0.1 s at 512 "
+                                              "pixels, less than a worker's start")
     add_quiet_argument(parser)
 
 
@@ -73,11 +76,18 @@ def run(args):
     if not output.endswith(".json"):
         args._parser.error(f"--output must end in .json, not {output!r}")
     check_writable(output)                  # before the work, not after it
+    try:
+        workers, scheduler = executor_of(args)
+    except ValueError as error:
+        args._parser.error(str(error))
     with busy(args, f"fitting {scene.name}"):
         try:
-            result = fit_scene(scene, budget=args.budget, size=args.size)
+            result = fit_scene(scene, budget=args.budget, size=args.size, workers=workers,
+                               scheduler=scheduler)
         except ValueError as error:
             raise CommandError(str(error)) from None
+        except SweepError as error:
+            raise CommandError(sweep_failed(error)) from None
         summary = dict(result.summary)
         if not args.no_synth:
             try:

@@ -6,7 +6,7 @@ import signal
 import time
 
 __all__ = ["square", "fails_on", "dies_once", "always_dies", "slow_pid", "environment",
-           "slow_synth"]
+           "slow_synth", "Counted", "scaled_pid"]
 
 
 def square(x, *, delay=0.0):
@@ -50,3 +50,25 @@ def slow_synth(config, target, seed, delay):
     from tangent_unit.fpga import synthesize
     time.sleep(delay)
     return synthesize(config, target, seed=seed)
+
+
+class Counted:
+    """A sweep's shared object that writes a line to ``path`` each time a copy of it is made
+    (unpickled in a worker)."""
+
+    def __init__(self, path, value):
+        self.path, self.value = path, value
+
+    def __reduce__(self):
+        return _copied, (self.path, self.value)
+
+
+def _copied(path, value):
+    with open(path, "a", encoding="utf-8") as file:
+        file.write(f"{os.getpid()}\n")
+    return Counted(path, value)
+
+
+def scaled_pid(shared, x):
+    """``x`` times the shared object's value, and the worker's process id."""
+    return shared.value * x, os.getpid()

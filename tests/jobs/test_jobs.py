@@ -9,8 +9,8 @@ import time
 
 import pytest
 
-from tangent_unit.jobs import (RETRIES, SCHEDULER_ENV, Job, SweepError, add_jobs_arguments,
-                               executor_of, run_jobs)
+from tangent_unit.jobs import (RETRIES, SCHEDULER_ENV, Job, Sweep, SweepError,
+                               add_jobs_arguments, executor_of, run_jobs)
 from . import _work
 
 JOBS = [Job(f"job {x}", _work.square, (x,)) for x in range(8)]
@@ -81,6 +81,36 @@ def test_ctrl_c_cancels_the_sweep_and_stops_its_workers():
     assert not [p for p in multiprocessing.active_children() if "forkserver" not in p.name]
 
 
+def _copies(path):
+    return len(path.read_text().splitlines()) if path.exists() else 0
+
+
+def test_a_sweep_keeps_its_workers_and_sends_the_shared_object_once(tmp_path):
+    """Two batches on one sweep: the same workers (their pids), and the shared object copied
+    once into each of them, not once a job (seen to fail with it sent in every job's
+    arguments: 24 copies)."""
+    path = tmp_path / "copies"
+    batch = [Job(f"job {x}", _work.scaled_pid, (x,)) for x in range(12)]
+    with Sweep(workers=2, shared=_work.Counted(str(path), 3)) as sweep:
+        assert sweep.width == 2
+        first = sweep.run(batch)
+        second = sweep.run(batch)
+    assert [r[0] for r in first] == [r[0] for r in second] == [3 * x for x in range(12)]
+    pids = {r[1] for r in first + second}
+    # A copy for each worker started (one may have started and run nothing).
+    assert len(pids) <= 2 and len(pids) <= _copies(path) <= 2
+    assert os.getpid() not in pids
+
+
+def test_a_sweep_of_one_worker_runs_here_on_the_object_itself(tmp_path):
+    path = tmp_path / "copies"
+    shared = _work.Counted(str(path), 5)
+    with Sweep(shared=shared) as sweep:
+        assert sweep.width == 1
+        assert sweep.run([Job("a", _work.scaled_pid, (2,))]) == [(10, os.getpid())]
+    assert _copies(path) == 0
+
+
 def _args(argv):
     parser = argparse.ArgumentParser()
     add_jobs_arguments(parser)
@@ -135,6 +165,18 @@ def test_a_dask_worker_killed_mid_sweep_costs_the_sweep_nothing(cluster):
     assert [r[0] for r in results] == [x * x for x in range(12)]
     # Some jobs ran on the worker that replaced the killed one, or on the other.
     assert {r[1] for r in results} - {pids[0]}
+
+
+def test_a_sweep_on_dask_scatters_the_shared_object_to_its_workers(cluster, tmp_path):
+    path = tmp_path / "copies"
+    batch = [Job(f"job {x}", _work.scaled_pid, (x,)) for x in range(6)]
+    with Sweep(scheduler=cluster.scheduler_address,
+               shared=_work.Counted(str(path), 7)) as sweep:
+        assert sweep.width == 2
+        first, second = sweep.run(batch), sweep.run(batch)
+    assert [r[0] for r in first] == [r[0] for r in second] == [7 * x for x in range(6)]
+    # Scattered: copies on the workers (and one made in passing), not one a job.
+    assert _copies(path) <= 4
 
 
 def test_a_failed_job_on_dask_is_reported_and_the_others_finish(cluster):

@@ -176,3 +176,17 @@ def test_a_synth_sweep_survives_a_dask_worker_killed_mid_sweep(cluster, tmp_path
             killed.append(victim)
     assert run_jobs(jobs, scheduler=cluster.scheduler_address, progress=kill) == serial
     assert killed
+
+
+def test_a_fit_on_the_cluster_chooses_as_one_at_a_time(cluster):
+    """``fit``'s candidate ROMs on the loopback cluster (the picture's judge scattered to
+    both workers): the same choice and figures as the search in one process."""
+    from tangent_unit.scenes.fit import fit_scene
+    from tangent_unit.scenes.scene import load_scene
+
+    def chosen(result):
+        return result.config, {k: v for k, v in result.summary.items()
+                               if k not in ("seconds", "candidates")}
+    scene = load_scene("sphere")
+    assert chosen(fit_scene(scene, size=64, scheduler=cluster.scheduler_address)) == \
+        chosen(fit_scene(scene, size=64))

@@ -121,3 +121,20 @@ def test_a_bad_budget_is_refused():
     with pytest.raises(ValueError, match=r"^`budget` must be a positive number of levels or "
                                          r"'paper', not -1$"):
         fit_scene(load_scene("floor"), budget=-1)
+
+
+def _chosen(result):
+    """A fit's choice and its summary, less what measures the search (its time, the
+    candidates it ran)."""
+    return result.config, {k: v for k, v in result.summary.items()
+                           if k not in ("seconds", "candidates")}
+
+
+def test_the_search_on_workers_chooses_as_one_at_a_time():
+    """Two workers search two (depth, index) pairs at once; the choice, every figure of it,
+    is the one-at-a-time search's. The barrel's winner (a uniform ROM of 512) is the second
+    pair of its batch: seen to fail with only the first of each batch's results taken."""
+    scene = load_scene("barrel")
+    one, two = fit_scene(scene, size=64), fit_scene(scene, size=64, workers=2)
+    assert _chosen(two) == _chosen(one)
+    assert two.summary["candidates"] >= one.summary["candidates"]

@@ -61,6 +61,9 @@ def test_fit_reports_the_synthesized_resources(tmp_path, capsys, monkeypatch):
     (["--size", "8"], "--size must be between 16 and 2048, not 8"),
     (["--target", "ice41"], "unknown target 'ice41'"),
     (["-o", "x.txt"], "--output must end in .json, not 'x.txt'"),
+    (["--jobs", "0"], "--jobs must be at least 1, not 0"),
+    (["--scheduler", "localhost:1"], "the scheduler address must be tcp://HOST:PORT, not "
+                                     "'localhost:1'"),
 ])
 def test_bad_arguments_are_usage_errors(argv, message, capsys):
     err = usage_error(["fit", "--scene", "floor", "--no-synth", *argv], capsys)
@@ -97,11 +100,26 @@ def _stop_at_the_fit(monkeypatch):
     import tangent_unit.commands.fit as command
     seen = {}
 
-    def fit_scene(scene, *, budget, size):
-        seen.update(budget=budget, size=size)
+    def fit_scene(scene, *, budget, size, workers, scheduler):
+        seen.update(budget=budget, size=size, workers=workers, scheduler=scheduler)
         raise _Reached
     monkeypatch.setattr(command, "fit_scene", fit_scene)
     return seen
+
+
+def test_the_fit_runs_in_this_process_unless_told(tmp_path, monkeypatch):
+    """A candidate takes about 0.1 s at the default size, less than a worker's start: one
+    job at a time by default; --jobs and --scheduler reach the search."""
+    seen = _stop_at_the_fit(monkeypatch)
+    monkeypatch.delenv("TANGENT_UNIT_SCHEDULER", raising=False)
+    out = str(tmp_path / "f.json")
+    with pytest.raises(_Reached):
+        main(["fit", "--scene", "floor", "--no-synth", "-o", out])
+    assert (seen["workers"], seen["scheduler"]) == (1, None)
+    with pytest.raises(_Reached):
+        main(["fit", "--scene", "floor", "--no-synth", "-o", out, "--jobs", "3",
+              "--scheduler", "tcp://127.0.0.1:8786"])
+    assert (seen["workers"], seen["scheduler"]) == (3, "tcp://127.0.0.1:8786")
 
 
 @pytest.mark.parametrize("size", [16, 2048])
