@@ -9,7 +9,7 @@ import numpy as np
 
 from tangent_unit.models.fixed_model import transform_codes
 from tangent_unit.models.flags import in_asset_frame
-from tangent_unit.sim.rtl_run import run_rtl
+from tangent_unit.sim.rtl_run import rtl_simulator, run_rtl
 from .render import shade
 from .shading import asset_codes, cull_bits, to_levels, unit_codes
 from .skip import SKIP_PIXELS, stream_rate
@@ -25,7 +25,7 @@ def rtl_defaults(simulator, size):
     default under ``simulator``: under Verilator the whole frame and every pixel, under
     Amaranth's simulator (a thousand times slower a cycle) :data:`AMARANTH_TILE` and
     :data:`~scenes.skip.SKIP_PIXELS`, each at most the picture. Returns ``(tile, pixels)``."""
-    if simulator == "verilator":
+    if rtl_simulator(simulator).whole_frame:
         return size, size * size
     return min(AMARANTH_TILE, size), min(SKIP_PIXELS, size * size)
 

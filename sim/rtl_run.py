@@ -7,38 +7,98 @@ against the lockstep timing; the scenes (:mod:`scenes.rtl_tile`, :mod:`scenes.sk
 their pixels through here."""
 
 import tempfile
+from dataclasses import dataclass
+from typing import Callable
 
 from . import verilator
 from .external import run_external
 from .harness import simulate
 
-__all__ = ["RTL_SIMULATORS", "default_simulator", "simulator_label", "run_rtl"]
+__all__ = ["RtlSimulator", "RTL_SIMULATORS", "rtl_simulator", "default_simulator",
+           "simulator_label", "run_rtl"]
 
-#: The simulators a scene's RTL runs under.
-RTL_SIMULATORS = ("verilator", "amaranth")
+
+def _amaranth_label():
+    import amaranth
+    return f"Amaranth {amaranth.__version__} simulator"
+
+
+def _on_amaranth(a, n, config, *, cull, frame, cache_dir):
+    return simulate(a, n, config, check_budget=False, cull=cull, frame=frame), None
+
+
+def _on_verilator(a, n, config, *, cull, frame, cache_dir):
+    with tempfile.TemporaryDirectory(prefix="tangent-unit-rtl-") as directory:
+        run = run_external(verilator, a, n, config, directory, p_in=0.0, p_out=0.0,
+                           cull=cull, frame=frame, cache_dir=cache_dir)
+    return run.result, run
+
+
+@dataclass(frozen=True)
+class RtlSimulator:
+    """A simulator a scene's RTL runs under.
+
+    Attributes
+    ----------
+    name : str
+    runs : str, what it simulates (for messages)
+    whole_frame : bool, fast enough that a scene runs every pixel through it by default
+        (else a tile and a sample: :func:`scenes.rtl_tile.rtl_defaults`)
+    available : function, whether it can run here
+    label : function, its name and version, as the scene's summary gives it
+    run : function, :func:`run_rtl` on it
+    """
+
+    name: str
+    runs: str
+    whole_frame: bool
+    available: Callable[[], bool]
+    label: Callable[[], str]
+    run: Callable
+
+
+#: The simulators a scene's RTL runs under, by name, the preferred first.
+RTL_SIMULATORS = {
+    # Looked up when asked (``verilator.available`` may be replaced: a test, a user's stub).
+    "verilator": RtlSimulator("verilator", "the exported Verilog", True,
+                              lambda: verilator.available(), lambda: verilator.version(),
+                              _on_verilator),
+    "amaranth": RtlSimulator("amaranth", "the Amaranth design", False, lambda: True,
+                             _amaranth_label, _on_amaranth),
+}
+
+
+def rtl_simulator(name):
+    """The :class:`RtlSimulator` called ``name``.
+
+    Raises
+    ------
+    ValueError
+        No simulator of that name.
+    """
+    if name not in RTL_SIMULATORS:
+        raise ValueError(f"unknown RTL simulator {name!r}; expected one of "
+                         f"{', '.join(RTL_SIMULATORS)}")
+    return RTL_SIMULATORS[name]
 
 
 def default_simulator():
-    """``"verilator"`` where the program is found, else ``"amaranth"``."""
-    return "verilator" if verilator.available() else "amaranth"
+    """The first of :data:`RTL_SIMULATORS` that can run here (Verilator where the program
+    is found, else Amaranth's)."""
+    return next(s.name for s in RTL_SIMULATORS.values() if s.available())
 
 
 def _check(simulator):
-    if simulator not in RTL_SIMULATORS:
-        raise ValueError(f"unknown RTL simulator {simulator!r}; expected one of "
-                         f"{', '.join(RTL_SIMULATORS)}")
-    if simulator == "verilator" and not verilator.available():
-        raise ValueError("the RTL simulator 'verilator' is not installed (no `verilator` "
-                         "program on the PATH); install it or take 'amaranth'")
+    found = rtl_simulator(simulator)
+    if not found.available():
+        raise ValueError(f"the RTL simulator {simulator!r} is not installed (no `{simulator}` "
+                         f"program on the PATH); install it or take '{default_simulator()}'")
+    return found
 
 
 def simulator_label(simulator):
     """The simulator's name and version, as the scene's summary gives it."""
-    _check(simulator)
-    if simulator == "verilator":
-        return verilator.version()
-    import amaranth
-    return f"Amaranth {amaranth.__version__} simulator"
+    return _check(simulator).label()
 
 
 def run_rtl(a, n, config, *, simulator, cull=None, frame=None, cache_dir=None):
@@ -58,10 +118,4 @@ def run_rtl(a, n, config, *, simulator, cull=None, frame=None, cache_dir=None):
     ValueError
         An unknown simulator, or Verilator asked for and not installed.
     """
-    _check(simulator)
-    if simulator == "amaranth":
-        return simulate(a, n, config, check_budget=False, cull=cull, frame=frame), None
-    with tempfile.TemporaryDirectory(prefix="tangent-unit-rtl-") as directory:
-        run = run_external(verilator, a, n, config, directory, p_in=0.0, p_out=0.0,
-                           cull=cull, frame=frame, cache_dir=cache_dir)
-    return run.result, run
+    return _check(simulator).run(a, n, config, cull=cull, frame=frame, cache_dir=cache_dir)

@@ -11,7 +11,7 @@ from tangent_unit.scenes.formats import files_text, path_metavar
 from tangent_unit.scenes.recommend import RECOMMENDED, recommended_config
 from tangent_unit.scenes.rtl_tile import rtl_defaults
 from tangent_unit.scenes.skip import SKIP_PIXELS
-from tangent_unit.sim.rtl_run import RTL_SIMULATORS, default_simulator
+from tangent_unit.sim.rtl_run import RTL_SIMULATORS, default_simulator, rtl_simulator
 from ..cli import CommandError
 from ._common import add_config_argument, config_from_args
 from ._progress import add_quiet_argument, busy
@@ -33,7 +33,7 @@ def add_arguments(parser):
     parser.add_argument("--size", type=int, default=512, metavar="PIXELS",
                         help=f"the picture's width and height (default: 512, at most "
                              f"{MAX_SIZE})")
-    parser.add_argument("--rtl-sim", choices=RTL_SIMULATORS, default=None,
+    parser.add_argument("--rtl-sim", choices=tuple(RTL_SIMULATORS), default=None,
                         help="what runs the RTL, cycle by cycle: the exported Verilog under "
                              "Verilator (its build cached by the Verilog's digest) or the "
                              "Amaranth design under Amaranth's simulator, about a thousand "
@@ -70,12 +70,13 @@ def _simulator(args):
     """The RTL's simulator: the one asked for, else Verilator where it is installed, else
     Amaranth's (told in one line when a tile or skip figures are to be run)."""
     if args.rtl_sim is not None:
-        if args.rtl_sim == "verilator" and default_simulator() != "verilator":
-            raise CommandError("--rtl-sim verilator: no `verilator` program on the PATH; "
-                               "install it, or take --rtl-sim amaranth")
+        if not rtl_simulator(args.rtl_sim).available():
+            raise CommandError(f"--rtl-sim {args.rtl_sim}: no `{args.rtl_sim}` program on the "
+                               f"PATH; install it, or take --rtl-sim {default_simulator()}")
         return args.rtl_sim
     simulator = default_simulator()
-    if simulator != "verilator" and (args.rtl_tile != 0 or args.skip_pixels != 0):
+    if not rtl_simulator(simulator).whole_frame and (args.rtl_tile != 0
+                                                     or args.skip_pixels != 0):
         print("tangent-unit scene: note: Verilator is not installed; the RTL runs under "
               "Amaranth's simulator, a tile and a sample of the frame, not the whole frame",
               file=sys.stderr)
