@@ -175,8 +175,10 @@ def _pair_search(judge, base, index, entries):
     return passing, judge.tried - tried
 
 
-def _cheapest_rom(judge, base, sweep):
-    """The candidate ROM of least bits that the judge passes, or None.
+def _cheapest_rom(judge, base, sweep=None):
+    """The candidate ROM of least bits that the judge passes, or None (``sweep``: a
+    :class:`tangent_unit.jobs.Sweep` whose shared object is ``judge``; None: one pair at a
+    time in this process).
 
     The (depth, index) pairs are searched in cost order, ``sweep.width`` at once (a
     :class:`tangent_unit.jobs.Sweep`'s batch; one at a time in this process where it has
@@ -184,6 +186,9 @@ def _cheapest_rom(judge, base, sweep):
     batch is not searched. The choice is the one-at-a-time search's: a pair searched in a
     batch that the one-at-a-time search would have skipped costs at least the best's bits,
     so it never replaces it (only ``judge.tried``, the candidates run, can differ)."""
+    if sweep is None:
+        with Sweep(shared=judge) as sweep:
+            return _cheapest_rom(judge, base, sweep)
     low, high = ROM_FRACTION_BITS
     pairs = [(entries, index) for entries in ROM_ENTRIES for index in ("uniform", "segmented")]
     best = None

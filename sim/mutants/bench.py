@@ -46,10 +46,16 @@ MUTANTS = (
                    "test_formula9_beside_the_floor_is_formula_9_on_the_rounded_n_as_it_is",)),
     # -- tangent-unit fit: its choice, its numbers, its arguments ----------------------------
     planted("fit-rom-tie-goes-later", _FIT,
-            "if best is None or rom_bits(passing) < rom_bits(best):",
-            "if best is None or rom_bits(passing) <= rom_bits(best):",
+            "(best is None or rom_bits(passing) < rom_bits(best)):",
+            "(best is None or rom_bits(passing) <= rom_bits(best)):",
             "tie-breaking", "of two ROMs of equal bits the later tried wins",
             tests=(f"{_T_FIT}::test_equal_bits_keep_the_first_found",)),
+    planted("fit-batch-last-first", _FIT,
+            "for passing, _ in found:",
+            "for passing, _ in found[::-1]:",
+            "tie-breaking", "a batch of pairs searched at once taken last first: of two ROMs "
+                            "of equal bits in one batch the later wins",
+            tests=(f"{_T_FIT}::test_equal_bits_in_one_batch_keep_the_first_found",)),
     planted("fit-rom-cost-bound-too-high", _FIT,
             "floor_bits = entries * (top.rom_format.int_bits + low)",
             "floor_bits = entries * (top.rom_format.int_bits + high)",

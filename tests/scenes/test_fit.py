@@ -131,10 +131,10 @@ def _chosen(result):
 
 
 def test_the_search_on_workers_chooses_as_one_at_a_time():
-    """Two workers search two (depth, index) pairs at once; the choice, every figure of it,
-    is the one-at-a-time search's. The barrel's winner (a uniform ROM of 512) is the second
-    pair of its batch: seen to fail with only the first of each batch's results taken."""
-    scene = load_scene("barrel")
+    """Two workers search two (depth, index) pairs at once, each on its own copy of the
+    picture's judge; the choice, every figure of it, is the one-at-a-time search's (the
+    batch's rules on made-up judges: tests/scenes/test_fit_choice.py)."""
+    scene = load_scene("sphere")
     one, two = fit_scene(scene, size=64), fit_scene(scene, size=64, workers=2)
     assert _chosen(two) == _chosen(one)
     assert two.summary["candidates"] >= one.summary["candidates"]

@@ -9,6 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from tangent_unit.jobs import Sweep
 from tangent_unit.models.config import preset
 from tangent_unit.scenes import fit as fit_module
 from tangent_unit.scenes.fit import _cells_used, _check_budget, _cheapest_rom, rom_bits
@@ -23,8 +24,10 @@ class _Rule:
 
     def __init__(self, *rules):
         self.rules = rules
+        self.tried = 0
 
     def meets(self, config):
+        self.tried += 1
         return any(config.rom_index == index and config.rom_entries >= entries
                    and config.rom_format.frac_bits >= frac for index, entries, frac in self.rules)
 
@@ -59,6 +62,28 @@ def test_equal_bits_keep_the_first_found():
     # One fraction bit fewer for the segmented one breaks the tie its way (704 bits).
     assert _rom(_cheapest_rom(_Rule(("uniform", 64, 8), ("segmented", 64, 4)), BASE)) == (
         "segmented", 64, "u7.4")
+
+
+def test_equal_bits_in_one_batch_keep_the_first_found():
+    """Three workers search three (depth, index) pairs at once: the uniform and segmented
+    ROMs of 64 words, tied at 768 bits, share a batch (the uniform 16 and 32 and the
+    segmented 32 fill the first; there is no segmented 16), and the uniform one, the first
+    in cost order, stays, as one pair at a time. Seen to fail with a batch's results taken
+    last first."""
+    judge = _Rule(("uniform", 64, 8), ("segmented", 64, 5))
+    with Sweep(workers=3, shared=judge) as sweep:
+        chosen = _cheapest_rom(judge, BASE, sweep)
+    assert _rom(chosen) == ("uniform", 64, "u4.8")
+    # It ran more candidates than one at a time (the later pairs of a batch that one at a
+    # time would have skipped), counted from the workers' copies of the judge.
+    assert judge.tried > _searched(_Rule(("uniform", 64, 8), ("segmented", 64, 5)), 1)
+
+
+def _searched(judge, workers):
+    """The candidates a search with ``workers`` ran."""
+    with Sweep(workers=workers, shared=judge) as sweep:
+        _cheapest_rom(judge, BASE, sweep)
+    return judge.tried
 
 
 def test_nothing_that_passes_is_none():
