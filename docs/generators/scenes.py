@@ -391,7 +391,10 @@ def render_doc(rows, assets=None):
         "Figure 2's schedule, with a uniform or segmented minimax ROM of 16 to 4096 words, "
         "and the `axis` pole policy. It saves the configuration; `tangent-unit scene "
         "--config FILE.json` renders it, with its RTL tile. `--json` adds `dsp` and `lut` "
-        "from `tangent-unit synth`'s flow.",
+        "from `tangent-unit synth`'s flow. `--jobs N` (or `--scheduler tcp://HOST:PORT`) "
+        "searches the candidates' (depth, index) pairs N at a time on worker processes (or "
+        "a Dask cluster's workers), each with its own copy of the picture's judge; the choice "
+        "is the one-at-a-time search's (the README's sweeps section says when that pays).",
         "",
         "| scene | budget | axis (\\|N\\| at the quantile: x / y / z) | ROM | ROM bits (paper "
         "16384) | Axyz, numerators | worst / rms excess over (9)'s, levels (paper's) | "
