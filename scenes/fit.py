@@ -160,19 +160,24 @@ def _pair_search(judge, base, index, entries):
     many candidates it ran. A job of :func:`_cheapest_rom`'s sweep (``judge`` is the
     sweep's shared object: a worker's copy, sent once)."""
     low, high = ROM_FRACTION_BITS
-    tried = judge.tried
+    tried = [0]
+
+    def meets(config):
+        # Counted here: on a Dask worker of several threads the judge is one object.
+        tried[0] += 1
+        return judge.meets(config)
     top = _rom_config(base, index, entries, high)
-    if not judge.meets(top):
-        return None, judge.tried - tried
+    if not meets(top):
+        return None, tried[0]
     lo, hi, passing = low, high, top
     while lo < hi:
         mid = (lo + hi) // 2
         candidate = _rom_config(base, index, entries, mid)
-        if candidate is not None and judge.meets(candidate):
+        if candidate is not None and meets(candidate):
             hi, passing = mid, candidate
         else:
             lo = mid + 1
-    return passing, judge.tried - tried
+    return passing, tried[0]
 
 
 def _cheapest_rom(judge, base, sweep=None):
@@ -199,6 +204,8 @@ def _cheapest_rom(judge, base, sweep=None):
             top = _rom_config(base, index, entries, high)
             if top is None:
                 continue
+            # A lower bound on the pair's bits: its words never need more integer bits
+            # with fewer fraction bits (checked on paper's base, every pair and width).
             floor_bits = entries * (top.rom_format.int_bits + low)
             if best is not None and floor_bits >= rom_bits(best):
                 continue
@@ -297,6 +304,8 @@ def fit_scene(scene, *, budget=DEFAULT_BUDGET, size=512, base=None, cache_dir=No
     ------
     ValueError
         ``budget`` is not a positive number or ``"paper"``, or no candidate meets it.
+    tangent_unit.jobs.SweepError
+        A candidate's search raised (on a worker or here): its pair and error.
     """
     budget = _check_budget(budget)
     paper = preset("paper")

@@ -41,7 +41,6 @@ class RtlSimulator:
     Attributes
     ----------
     name : str
-    runs : str, what it simulates (for messages)
     whole_frame : bool, fast enough that a scene runs every pixel through it by default
         (else a tile and a sample: :func:`scenes.rtl_tile.rtl_defaults`)
     available : function, whether it can run here
@@ -50,7 +49,6 @@ class RtlSimulator:
     """
 
     name: str
-    runs: str
     whole_frame: bool
     available: Callable[[], bool]
     label: Callable[[], str]
@@ -60,10 +58,10 @@ class RtlSimulator:
 #: The simulators a scene's RTL runs under, by name, the preferred first.
 RTL_SIMULATORS = {
     # Looked up when asked (``verilator.available`` may be replaced: a test, a user's stub).
-    "verilator": RtlSimulator("verilator", "the exported Verilog", True,
+    "verilator": RtlSimulator("verilator", True,
                               lambda: verilator.available(), lambda: verilator.version(),
                               _on_verilator),
-    "amaranth": RtlSimulator("amaranth", "the Amaranth design", False, lambda: True,
+    "amaranth": RtlSimulator("amaranth", False, lambda: True,
                              _amaranth_label, _on_amaranth),
 }
 

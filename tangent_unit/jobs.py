@@ -34,6 +34,9 @@ SCHEDULER_ENV = "TANGENT_UNIT_SCHEDULER"
 #: How many times a job whose worker died is run again before it counts as failed.
 RETRIES = 2
 
+#: Seconds a Dask cluster may take to copy a sweep's shared object to its workers.
+SCATTER_TIMEOUT_S = 30
+
 #: No shared object (a :class:`Sweep`'s ``shared`` left out).
 _NOTHING = object()
 
@@ -187,7 +190,17 @@ class Sweep:
                                    "'dask[distributed]'") from None
             self._client = Client(self.scheduler, timeout="30s")
             if self._shared is not _NOTHING:
-                self._shared_future = self._client.scatter(self._shared, broadcast=True)
+                try:
+                    # In a list: a list or dict of its own would be scattered item by item.
+                    [self._shared_future] = self._client.scatter(
+                        [self._shared], broadcast=True, timeout=SCATTER_TIMEOUT_S)
+                except BaseException as error:
+                    self.close()
+                    if isinstance(error, Exception):
+                        raise RuntimeError(f"the Dask cluster at {self.scheduler} took no copy "
+                                           f"of the sweep's shared data (has it a worker?): "
+                                           f"{type(error).__name__}: {error}") from None
+                    raise
         return self
 
     def __exit__(self, *exc):
@@ -208,6 +221,9 @@ class Sweep:
         results = [None] * len(jobs)
         failures = {}
         tell = progress or (lambda done, total, job, result: None)
+        if self.scheduler is not None and self._client is None:
+            raise RuntimeError("a Sweep on a Dask scheduler runs its batches inside `with "
+                               "Sweep(...) as sweep:`")
         if self._client is not None:
             _on_dask(self._client, jobs, results, failures, tell, self._shared_future)
         elif self.workers <= 1:
@@ -266,6 +282,11 @@ class Sweep:
                     alone = self._new_pool(1)
                     self._one_round(alone, {k: pending[k]}, tries, finish, alone=True)
                 continue
+            if self._pool is not None and getattr(self._pool, "_broken", False):
+                # A worker died between batches, holding no job: a fresh pool, no try
+                # charged.
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = None
             if self._pool is None:
                 self._pool = self._new_pool(self.workers)
             if self._one_round(self._pool, dict(pending), tries, finish, alone=False):
@@ -278,9 +299,16 @@ class Sweep:
         broken = False
         try:
             env = _environment()
-            futures = {pool.submit(_call, job.function, job.args, job.kwargs, env,
-                                   self._shared is not _NOTHING): k
-                       for k, job in round_jobs.items()}
+            futures = {}
+            for k, job in round_jobs.items():
+                try:
+                    futures[pool.submit(_call, job.function, job.args, job.kwargs, env,
+                                        self._shared is not _NOTHING)] = k
+                except concurrent.futures.process.BrokenProcessPool:
+                    # The pool broke before this job was in it: the jobs already in it
+                    # are charged below, this one runs in the next round uncharged.
+                    broken = True
+                    break
             for future in concurrent.futures.as_completed(futures):
                 k = futures[future]
                 try:

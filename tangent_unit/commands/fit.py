@@ -59,7 +59,7 @@ def add_arguments(parser):
     parser.add_argument("--no-synth", action="store_true",
                         help="do not synthesize: dsp and lut are null")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
-    add_jobs_arguments(parser, default=1, why=": a candidate takes about 0.1 s at 512 "
+    add_jobs_arguments(parser, default=1, why=", since a candidate takes about 0.1 s at 512 "
                                               "pixels, less than a worker's start")
     add_quiet_argument(parser)
 

@@ -102,6 +102,27 @@ def test_a_sweep_keeps_its_workers_and_sends_the_shared_object_once(tmp_path):
     assert os.getpid() not in pids
 
 
+def test_a_worker_that_dies_between_batches_costs_nothing(tmp_path):
+    """A kept worker killed while it holds no job (out of memory, say): the next batch gets a
+    fresh pool and every result. Seen to fail without the check: BrokenProcessPool from the
+    next batch's first submit."""
+    batch = [Job(f"job {x}", _work.scaled_pid, (x,)) for x in range(6)]
+    with Sweep(workers=2, shared=_work.Counted(str(tmp_path / "copies"), 2)) as sweep:
+        first = sweep.run(batch)
+        for pid in {r[1] for r in first}:
+            os.kill(pid, signal.SIGKILL)
+        time.sleep(1.0)
+        second = sweep.run(batch)
+    assert [r[0] for r in first] == [r[0] for r in second] == [2 * x for x in range(6)]
+    assert not {r[1] for r in first} & {r[1] for r in second}
+
+
+def test_a_sweep_on_a_scheduler_runs_only_inside_with():
+    with pytest.raises(RuntimeError, match=r"^a Sweep on a Dask scheduler runs its batches "
+                                           r"inside `with Sweep\(\.\.\.\) as sweep:`$"):
+        Sweep(scheduler="tcp://127.0.0.1:1").run([Job("a", _work.square, (1,))])
+
+
 def test_a_sweep_of_one_worker_runs_here_on_the_object_itself(tmp_path):
     path = tmp_path / "copies"
     shared = _work.Counted(str(path), 5)
@@ -177,6 +198,29 @@ def test_a_sweep_on_dask_scatters_the_shared_object_to_its_workers(cluster, tmp_
     assert [r[0] for r in first] == [r[0] for r in second] == [7 * x for x in range(6)]
     # Scattered: copies on the workers (and one made in passing), not one a job.
     assert _copies(path) <= 4
+
+
+def test_a_shared_object_the_cluster_cannot_take_is_one_line_and_no_open_client(
+        cluster, monkeypatch):
+    """Where the cluster takes no copy of the shared object (no worker joined in time: Dask
+    raises ``TimeoutError: No valid workers found``), a one-line error naming the scheduler,
+    and the client closed. Seen to fail: the TimeoutError itself, the client left open."""
+    distributed = pytest.importorskip("distributed")
+    closed = []
+    real_close = distributed.Client.close
+
+    def no_workers(self, *args, **kwargs):
+        raise TimeoutError("No valid workers found")
+    monkeypatch.setattr(distributed.Client, "scatter", no_workers)
+    monkeypatch.setattr(distributed.Client, "close",
+                        lambda self, *a, **k: closed.append(1) or real_close(self, *a, **k))
+    with pytest.raises(RuntimeError, match=rf"^the Dask cluster at "
+                                           rf"{cluster.scheduler_address} took no copy of "
+                                           rf"the sweep's shared data \(has it a worker\?\): "
+                                           rf"TimeoutError: No valid workers found$"):
+        with Sweep(scheduler=cluster.scheduler_address, shared=[1, 2]):
+            pass
+    assert closed
 
 
 def test_a_failed_job_on_dask_is_reported_and_the_others_finish(cluster):
