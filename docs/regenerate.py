@@ -53,6 +53,7 @@ from tangent_unit.sim.mutation_runner import with_report                        
 from tangent_unit.cli import main                                      # noqa: E402
 from tangent_unit.commands.config import render_markdown               # noqa: E402
 from tangent_unit.commands.rom import render_table                     # noqa: E402
+from tangent_unit.commands._progress import add_quiet_argument, busy   # noqa: E402
 from docs.generators.assets import measure_assets, render_assets_doc               # noqa: E402
 from docs.generators.baseline import collect_baseline, render_baseline_synth        # noqa: E402
 from docs.generators.board import collect as collect_boards, render_board_doc       # noqa: E402
@@ -99,7 +100,11 @@ def _between(text, start, end, body):
     return head + start + "\n" + body + end + rest.split(end, 1)[1]
 
 
-def _baseline(text, *, fpga=True):
+def _line(step):
+    print(step, file=sys.stderr, flush=True)
+
+
+def _baseline(text, *, fpga=True, say=_line):
     text = _between(text, "<!-- baseline choices -->", "<!-- end baseline choices -->",
                     choice_table())
     text = _between(text, "<!-- tangent-unit baseline -->\n```", "```",
@@ -107,8 +112,7 @@ def _baseline(text, *, fpga=True):
     if fpga:
         text = _between(text, "<!-- baseline synth -->", "<!-- end baseline synth -->",
                         render_baseline_synth(collect_baseline(
-                            progress=lambda step: print(f"baseline.md: {step}",
-                                                        file=sys.stderr))))
+                            progress=lambda step: say(f"baseline.md: {step}"))))
     return text
 
 
@@ -125,6 +129,7 @@ def _arguments(argv):
     parser.add_argument("--skip-fpga", action="store_true",
                         help="leave docs/fpga.md, board.md and the shipped results as they are")
     add_jobs_arguments(parser)
+    add_quiet_argument(parser)
     args = parser.parse_args(argv)
     try:
         args.workers, args.scheduler = executor_of(args)
@@ -134,10 +139,20 @@ def _arguments(argv):
 
 
 def main_(argv=None):
+    """Each step on stderr: one bar's text, with the time elapsed, where stderr is a terminal
+    (not with ``--quiet``), else a line each."""
     args = _arguments(sys.argv[1:] if argv is None else argv)
+    with busy(args, "regenerate") as bar:
+        def step(text):
+            bar.set_description_str(f"regenerate: {text}")
+            bar.refresh()
+        _regenerate(args, _line if bar.disable else step)
+
+
+def _regenerate(args, say):
     skip_fpga = args.skip_fpga
     parts = {"budget.md": _budget, "rom.md": _rom, "stress.md": _stress,
-             "baseline.md": lambda text: _baseline(text, fpga=not skip_fpga),
+             "baseline.md": lambda text: _baseline(text, fpga=not skip_fpga, say=say),
              "verification.md": _mutants}
     for name, rewrite in parts.items():
         path = DOCS / name
@@ -148,7 +163,7 @@ def main_(argv=None):
     atomic_write(DOCS / "scenes.md", render_scenes_doc(measure_scenes(), assets))
     atomic_write(DOCS / "assets.md", render_assets_doc(assets))
     if not skip_fpga:
-        results = collect(progress=lambda step: print(f"fpga.md: {step}", file=sys.stderr),
+        results = collect(progress=lambda step: say(f"fpga.md: {step}"),
                           workers=args.workers, scheduler=args.scheduler)
         atomic_write(DOCS / "fpga.md", render_fpga_doc(results))
         entries = shipped_entries(results)
@@ -161,9 +176,8 @@ def main_(argv=None):
         made = run_jobs([Job(f"{config.name} on {target}", synthesize, (config, target),
                              {"seed": 1}) for config, target in extra],
                         workers=args.workers, scheduler=args.scheduler,
-                        progress=lambda done, total, job, result: print(
-                            f"fpga/results.json: {job.label} ({done} of {total})",
-                            file=sys.stderr))
+                        progress=lambda done, total, job, result: say(
+                            f"fpga/results.json: {job.label} ({done} of {total})"))
         entries += [(result_key(config, target, 1), result)
                     for (config, target), result in zip(extra, made)]
         # The shipped runs on targets these docs do not measure yet (MEASURED_TARGETS: the
@@ -173,8 +187,8 @@ def main_(argv=None):
                         if e["key"]["target"] not in MEASURED_TARGETS]
         atomic_write(SHIPPED_FILE, shipped_text(entries))
         with tempfile.TemporaryDirectory() as folder:
-            boards = collect_boards(out_dir=folder, progress=lambda step: print(
-                f"board.md: {step}", file=sys.stderr))
+            boards = collect_boards(out_dir=folder,
+                                    progress=lambda step: say(f"board.md: {step}"))
         atomic_write(DOCS / "board.md", render_board_doc(boards))
 
 

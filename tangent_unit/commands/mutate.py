@@ -12,6 +12,7 @@ from tangent_unit.jobs import add_jobs_arguments, executor_of
 from ..cli import CommandError
 from tangent_unit.models.files import check_writable
 from ._common import atomic_write
+from ._progress import add_quiet_argument, progress
 
 __all__ = ["add_arguments", "run"]
 
@@ -37,12 +38,29 @@ def add_arguments(parser):
     parser.add_argument("--list", action="store_true",
                         help="list the mutants (id, file, kind, fault) and run nothing (with "
                              "--json, also as JSON to FILE)")
+    add_quiet_argument(parser)
 
 
 def _line(m, outcome):
     name = m.id if m is not None else "(unmutated tree)"
     where = f" by {outcome.killer}" if outcome.killer else ""
     return f"{name}: {outcome.status}{where} ({outcome.seconds:.0f} s)"
+
+
+def _run(args, mutants, **options):
+    """``run_mutants`` with one bar on stderr for the sweep (runs done of runs: the unmutated
+    tree, then each mutant) where it is a terminal, and each run's line kept above it; where
+    stderr is not a terminal (a log), the lines alone."""
+    total = len(mutants) + 1
+    with progress(args, total=total, desc=f"mutate, {len(mutants)} mutants") as bar:
+        def tell(m, outcome):
+            if bar.disable:
+                print(_line(m, outcome), file=sys.stderr, flush=True)
+            else:
+                bar.write(_line(m, outcome), file=sys.stderr)
+            bar.update(1)
+        return run_mutants(mutants, timeout=args.timeout, workers=args.workers,
+                           scheduler=args.scheduler, progress=tell, **options)
 
 
 def run(args):
@@ -70,9 +88,7 @@ def run(args):
     if args.update:
         return _update(args, known)
     mutants = [known[name] for name in dict.fromkeys(args.only)] if args.only else MUTANTS
-    report = run_mutants(mutants, selection=tuple(args.tests) or SELECTION, own=not args.tests,
-                         timeout=args.timeout, workers=args.workers, scheduler=args.scheduler,
-                         progress=lambda m, o: print(_line(m, o), file=sys.stderr, flush=True))
+    report = _run(args, mutants, selection=tuple(args.tests) or SELECTION, own=not args.tests)
     if args.json:
         atomic_write(args.json, json.dumps(report, indent=2) + "\n")
     print(render_markdown(report), end="")
@@ -107,9 +123,7 @@ def _update(args, known):
         print(f"{args.update} holds a run of every mutant of the table: nothing to run",
               file=sys.stderr)
         return _verdict(old)
-    report = run_mutants(mutants, timeout=args.timeout, workers=args.workers,
-                         scheduler=args.scheduler,
-                         progress=lambda m, o: print(_line(m, o), file=sys.stderr, flush=True))
+    report = _run(args, mutants)
     merged = merge_report(old, report)
     atomic_write(args.update, json.dumps(merged, indent=2) + "\n")
     print(render_markdown(merged), end="")
