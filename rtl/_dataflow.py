@@ -49,7 +49,7 @@ from tangent_unit.models.families.formula9.key import key_of
 from tangent_unit.models.flags import has_skip
 from tangent_unit.models.graph import COMBINATIONAL
 from tangent_unit.models.schedules import operand_shape
-from ._delays import delay_memories
+from ._delays import BLOCK_RAMS, delay_memories, rom_blocks
 from .schedule import schedule_for
 
 __all__ = ["Register", "SkipPlan", "Plan", "plan", "DSP_WIDTH", "operand_split"]
@@ -295,7 +295,9 @@ def _memories(graph, nodes, cycle, latency, registers, skip):
             segments.append((r.value, start, end))
             start = end
     widths = {name: graph.values[name].width for name, _, _ in segments}
-    return delay_memories(segments, widths)
+    roms = sum(rom_blocks(len(node.params["table"]), graph.values[node.outputs[0]].width)
+               for node in nodes if node.op == "rom")
+    return delay_memories(segments, widths, columns=max(BLOCK_RAMS - roms, 0))
 
 
 def operand_split(is_signed, width, signed_product):

@@ -57,8 +57,8 @@ def test_paper_rows_match_a_fresh_run(paper_runs, target):
 
 
 #: The timing-closed forms that do not fit the UP5K, and why (README, docs/design.md).
-UP5K_MISFITS = {"floor-asset-closed": "6650 flip-flops of 5280 in register chains; in memory "
-                                      "its delays would need 32 block RAMs of 30"}
+UP5K_MISFITS = {"floor-asset-closed": "6650 flip-flops of 5280 in register chains (its delays "
+                                      "are not in memory)"}
 
 
 @pytest.mark.parametrize("name", [n for n in preset_names() if n.endswith(CLOSED_SUFFIX)])
