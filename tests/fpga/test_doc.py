@@ -57,8 +57,8 @@ def test_paper_rows_match_a_fresh_run(paper_runs, target):
 
 
 #: The timing-closed forms that do not fit the UP5K, and why (README, docs/design.md).
-UP5K_MISFITS = {"floor-asset-closed": "6650 flip-flops of 5280 in register chains (its delays "
-                                      "are not in memory)"}
+UP5K_MISFITS = {"floor-asset-closed": "6650 flip-flops of 5280 in register chains; with its "
+                                      "delays in memory 7127 logic cells of 5280"}
 
 
 @pytest.mark.parametrize("name", [n for n in preset_names() if n.endswith(CLOSED_SUFFIX)])
