@@ -188,7 +188,8 @@ def _regenerate(args, say):
         atomic_write(SHIPPED_FILE, shipped_text(entries))
         with tempfile.TemporaryDirectory() as folder:
             boards = collect_boards(out_dir=folder,
-                                    progress=lambda step: say(f"board.md: {step}"))
+                                    progress=lambda step: say(f"board.md: {step}"),
+                                    workers=args.workers, scheduler=args.scheduler)
         atomic_write(DOCS / "board.md", render_board_doc(boards))
 
 

@@ -38,7 +38,8 @@ from .selftest import SelfTest
 from .stimulus import DEFAULT_SEED
 from .targets import target as find_target
 
-__all__ = ["build_board", "board_plan", "board_config", "check_clock", "DoesNotFit",
+__all__ = ["build_board", "board_result", "board_plan", "board_config", "check_clock",
+           "DoesNotFit",
            "BOARD_FLOW_VERSION",
            "DEFAULT_VECTORS", "DESIGN", "RESULT_FILE", "board_tool_versions"]
 
@@ -285,6 +286,16 @@ def build_board(config, board, *, out_dir, vectors=DEFAULT_VECTORS, seed=1, dsp=
         return {**delivered, "work_dir": work}
     shutil.rmtree(work, ignore_errors=True)
     return delivered
+
+
+def board_result(config, board, **options):
+    """:func:`build_board`'s result, or where the design does not fit the board, what
+    :class:`DoesNotFit` measured: one job of a sweep (:mod:`tangent_unit.jobs`), where a
+    design that does not fit is a row of the table, not a failure."""
+    try:
+        return build_board(config, board, **options)
+    except DoesNotFit as error:
+        return error.result
 
 
 def _bytes(path):

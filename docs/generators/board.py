@@ -10,7 +10,8 @@ its ``paper-closed`` iCEBreaker row equals the build the default test run makes 
 import sys
 
 from tangent_unit.models.config import preset
-from tangent_unit.fpga.bitstream import DEFAULT_VECTORS, DoesNotFit, board_config, build_board
+from tangent_unit.fpga.bitstream import DEFAULT_VECTORS, board_config, board_result
+from tangent_unit.jobs import Job, run_jobs
 from tangent_unit.fpga.boards import BOARDS, led_pins
 from tangent_unit.fpga.stimulus import DEFAULT_SEED
 from tangent_unit.fpga.targets import target
@@ -41,23 +42,31 @@ BOARD_HEADER = ("configuration", "board", "synthesis", "DSP", "LUT4", "carry", "
                 "expected CRC-32")
 
 
-def collect(*, rows=BOARD_ROWS, out_dir, cache_dir=None, progress=None):
+def collect(*, rows=BOARD_ROWS, out_dir, cache_dir=None, progress=None, workers=1,
+            scheduler=None):
     """``[result]`` of :func:`~fpga.build_board` for every row (cached results are reused,
     the rest are built: about a minute each), bitstreams into ``out_dir/BOARD-CONFIG``; a
     design that does not fit gives the result of :class:`~fpga.bitstream.DoesNotFit`
-    (built again every time)."""
-    results = []
+    (built again every time). Each row is an independent job
+    (:func:`tangent_unit.jobs.run_jobs`: ``workers`` local processes, or the Dask cluster at
+    ``scheduler``, whose workers must see ``out_dir``); the results are the serial run's.
+
+    Raises
+    ------
+    tangent_unit.jobs.SweepError
+        Some builds failed (each named with its configuration and board); the others
+        finished and are cached.
+    """
+    jobs = []
     for name, timing, board, dsp in rows:
         config = board_config(preset(name), timing=timing)
-        if progress:
-            progress(f"{config.name} on {board}" + ("" if dsp else " without DSPs"))
         folder = f"{out_dir}/{board}-{config.name}" + ("" if dsp else "-nodsp")
-        try:
-            results.append(build_board(config, board, out_dir=folder, cache_dir=cache_dir,
-                                       dsp=dsp))
-        except DoesNotFit as error:
-            results.append(error.result)
-    return results
+        jobs.append(Job(f"{config.name} on {board}" + ("" if dsp else " without DSPs"),
+                        board_result, (config, board),
+                        {"out_dir": folder, "cache_dir": cache_dir, "dsp": dsp}))
+    told = (lambda done, total, job, result: progress(f"{job.label} ({done} of {total})")) \
+        if progress else None
+    return run_jobs(jobs, workers=workers, scheduler=scheduler, progress=told)
 
 
 def _synthesis(result):

@@ -256,6 +256,10 @@ def test_a_design_that_does_not_fit_reports_what_was_measured(monkeypatch, tmp_p
     assert result["fmax_mhz"] is None and result["overflow"] == "5379 ICESTORM_LC of 5280"
     assert result["dsp_inference"] is False and result["tools"]["yosys"] == "Yosys 0.70"
     assert not (tmp_path / "out").exists()
+    # As one job of the docs' sweep: the measured result is the row, not a failure.
+    from tangent_unit.fpga.bitstream import board_result
+    assert board_result(preset("paper"), "icebreaker", **kwargs) == result
+    assert len(calls) == 3
 
 
 @pytest.mark.slow       # a real Gowin build: about a minute, two on a loaded machine
