@@ -119,8 +119,8 @@ def test_the_choice_is_the_least_cost_within_the_columns(seed):
 
 
 def test_a_budget_that_does_not_bind_keeps_the_least_cost_choice():
-    """The unit's own segments: with as many columns as the least cost takes, or more, the
-    memories are those with no budget (floor-closed's 21 columns, nxz-closed's 12)."""
+    """The segments that floor-closed's and nxz-closed's memories carry: with a budget of
+    the columns their least cost takes (21 and 12), the memories are those with no budget."""
     for name in ("floor-closed", "nxz-closed"):
         memories = plan(preset(name)).memories
         taken = sum(-(-m.width // COLUMN_BITS) for m in memories)
@@ -141,9 +141,5 @@ def test_the_rom_blocks_bound_the_placed_designs(name):
                   for n in graph.nodes if n.op == "rom")
     placed = _shipped(config)["bram"]
     assert placed <= counted <= placed + 1
-    assert _columns(closed_form_of(name)) + counted <= BLOCK_RAMS \
-        or closed_form_of(name).delays == "registers"
-
-
-def closed_form_of(name):
-    return preset(f"{name}-closed")
+    closed = preset(f"{name}-closed")
+    assert closed.delays == "registers" or _columns(closed) + counted <= BLOCK_RAMS
