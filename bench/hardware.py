@@ -10,7 +10,7 @@ here.
 from tangent_unit.fpga import TARGETS, synthesize
 from tangent_unit.rtl.export import export_files
 from tangent_unit.fpga.measured import MEASURED_TARGETS
-from tangent_unit.jobs import Job, run_jobs
+from tangent_unit.jobs import Job, counted, run_jobs
 from tangent_unit.models.rom import rom_image
 
 __all__ = ["HARDWARE_KEYS", "hardware", "place_all", "rom_bits"]
@@ -69,7 +69,6 @@ def place_all(runs, *, seed=1, workers=1, scheduler=None, progress=None):
             jobs.append(Job(f"synth {config.name} on {name}", synthesize, (config, name),
                             {"seed": seed, "files": files}))
             places.append((config.name, name, seed))
-    told = (lambda done, total, job, result: progress(f"{job.label} ({done} of {total})")) \
-        if progress else None
+    told = counted(progress)
     return dict(zip(places, run_jobs(jobs, workers=workers, scheduler=scheduler,
                                      progress=told)))

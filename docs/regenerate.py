@@ -39,8 +39,8 @@ sys.path.insert(0, str(DOCS.parent))
 
 from tangent_unit.bench.growth import GROWTH_TARGET                                  # noqa: E402
 from tangent_unit.bench.growth import hardware_configs as growth_hardware_configs   # noqa: E402
-from tangent_unit.fpga import TARGETS, synthesize                                   # noqa: E402
-from tangent_unit.jobs import Job, add_jobs_arguments, executor_of, run_jobs        # noqa: E402
+from tangent_unit.fpga import synthesize                                           # noqa: E402
+from tangent_unit.jobs import Job, add_jobs_arguments, counted, executor_of, run_jobs  # noqa: E402
 from tangent_unit.fpga.measured import MEASURED_TARGETS                             # noqa: E402
 from tangent_unit.models.families.classic.config import CLASSIC_PRESETS                             # noqa: E402
 from tangent_unit.fpga.cache import SHIPPED_FILE, shipped_text                      # noqa: E402
@@ -176,8 +176,7 @@ def _regenerate(args, say):
         made = run_jobs([Job(f"{config.name} on {target}", synthesize, (config, target),
                              {"seed": 1}) for config, target in extra],
                         workers=args.workers, scheduler=args.scheduler,
-                        progress=lambda done, total, job, result: say(
-                            f"fpga/results.json: {job.label} ({done} of {total})"))
+                        progress=counted(lambda step: say(f"fpga/results.json: {step}")))
         entries += [(result_key(config, target, 1), result)
                     for (config, target), result in zip(extra, made)]
         # The shipped runs on targets these docs do not measure yet (MEASURED_TARGETS: the

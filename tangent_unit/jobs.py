@@ -27,7 +27,8 @@ import traceback
 from typing import Callable, NamedTuple
 
 __all__ = ["Job", "JobFailure", "SweepError", "SCHEDULER_ENV", "RETRIES", "run_jobs",
-           "add_jobs_arguments", "executor_of", "default_jobs", "sweep_failed", "Sweep"]
+           "add_jobs_arguments", "executor_of", "default_jobs", "sweep_failed", "Sweep",
+           "counted"]
 
 #: The environment variable that names a Dask scheduler (as ``--scheduler`` does).
 SCHEDULER_ENV = "TANGENT_UNIT_SCHEDULER"
@@ -129,6 +130,18 @@ def _failure(job, error):
     text = str(error).strip().splitlines()
     return JobFailure(job.label, f"{type(error).__name__}: {text[-1] if text else ''}",
                       _log(error))
+
+
+def counted(say):
+    """A sweep's ``progress`` that tells ``say`` each finished job as ``"LABEL (k of n)"``,
+    or None where ``say`` is None.
+
+    >>> counted(print)(2, 5, Job("paper on ecp5-25k", len), None)
+    paper on ecp5-25k (2 of 5)
+    """
+    if say is None:
+        return None
+    return lambda done, total, job, result: say(f"{job.label} ({done} of {total})")
 
 
 def run_jobs(jobs, *, workers=1, scheduler=None, progress=None, retries=RETRIES):

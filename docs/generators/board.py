@@ -11,7 +11,7 @@ import sys
 
 from tangent_unit.models.config import preset
 from tangent_unit.fpga.bitstream import DEFAULT_VECTORS, board_config, board_result
-from tangent_unit.jobs import Job, run_jobs
+from tangent_unit.jobs import Job, counted, run_jobs
 from tangent_unit.fpga.boards import BOARDS, led_pins
 from tangent_unit.fpga.stimulus import DEFAULT_SEED
 from tangent_unit.fpga.targets import target
@@ -64,8 +64,7 @@ def collect(*, rows=BOARD_ROWS, out_dir, cache_dir=None, progress=None, workers=
         jobs.append(Job(f"{config.name} on {board}" + ("" if dsp else " without DSPs"),
                         board_result, (config, board),
                         {"out_dir": folder, "cache_dir": cache_dir, "dsp": dsp}))
-    told = (lambda done, total, job, result: progress(f"{job.label} ({done} of {total})")) \
-        if progress else None
+    told = counted(progress)
     return run_jobs(jobs, workers=workers, scheduler=scheduler, progress=told)
 
 

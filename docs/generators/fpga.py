@@ -17,7 +17,7 @@ from tangent_unit.rtl.export import export_files
 from tangent_unit.fpga.flow import result_key, synthesize
 from tangent_unit.fpga.measured import MEASURED_TARGETS, doc_configs
 from tangent_unit.fpga.targets import TARGETS
-from tangent_unit.jobs import Job, run_jobs
+from tangent_unit.jobs import Job, counted, run_jobs
 
 __all__ = ["DOC_SEEDS", "HEADER", "RANGE_COLUMN", "doc_configs", "collect", "row_cells",
            "render_fpga_doc", "shipped_entries"]
@@ -55,8 +55,7 @@ def collect(*, presets=tuple(PRESETS), targets=MEASURED_TARGETS, seeds=DOC_SEEDS
                                 {"seed": seed, "cache_dir": cache_dir, "files": files,
                                  "shipped": shipped}))
                 places.append((config.name, target))
-    told = (lambda done, total, job, result: progress(f"{job.label} ({done} of {total})")) \
-        if progress else None
+    told = counted(progress)
     results = {}
     for place, result in zip(places, run_jobs(jobs, workers=workers, scheduler=scheduler,
                                               progress=told)):

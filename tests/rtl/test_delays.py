@@ -141,5 +141,6 @@ def test_the_rom_blocks_bound_the_placed_designs(name):
                   for n in graph.nodes if n.op == "rom")
     placed = _shipped(config)["bram"]
     assert placed <= counted <= placed + 1
+    assert BLOCK_RAMS == target(UP5K).capacity["bram"]      # one count of the UP5K's RAMs
     closed = preset(f"{name}-closed")
     assert closed.delays == "registers" or _columns(closed) + counted <= BLOCK_RAMS
